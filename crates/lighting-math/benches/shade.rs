@@ -1,0 +1,91 @@
+//! `shade` in f32 and f64 with 1, 4 and 16 lights, generic (`shade` over `&[Light]`)
+//! against specialised (`LightSet::shade_with` with only the needed terms compiled in).
+//! The scene is diffuse-only point lights with trivial attenuation, so the specialised
+//! kernel drops the specular and attenuation terms that the generic path evaluates.
+#![allow(missing_docs)] // criterion_group! generates an undocumented function
+
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use glam::{DVec3, Vec3};
+use lighting_math::*;
+
+fn lights<V: Vector3>(count: usize) -> Vec<Light<V>> {
+    (0..count)
+        .map(|i| {
+            let s = |x: f64| V::Scalar::from_f64(x);
+            let angle = i as f64 * 0.7;
+            PointLight::new(
+                V::new(s(5.0 * angle.cos()), s(5.0 * angle.sin()), s(4.0)),
+                V::ZERO,
+                V::splat(s(0.3)),
+                V::ZERO,
+                Attenuation::NONE,
+            )
+            .unwrap()
+            .into()
+        })
+        .collect()
+}
+
+fn points<V: Vector3>() -> Vec<(V, V)> {
+    (0..64)
+        .map(|i| {
+            let s = |x: f64| V::Scalar::from_f64(x);
+            let t = i as f64 / 64.0;
+            (V::new(s(t - 0.5), s(0.5 - t), s(0.0)), V::new(s(0.1 * t), s(-0.1), s(1.0)))
+        })
+        .collect()
+}
+
+fn run<V: Vector3>(c: &mut Criterion, precision: &str) {
+    let mut group = c.benchmark_group(format!("shade_{precision}"));
+    let material =
+        Material::<V>::new(V::splat(V::Scalar::from_f64(0.2)), V::ONE, V::ZERO, V::Scalar::from_f64(50.0))
+            .unwrap();
+    let eye = V::new(V::Scalar::ZERO, V::Scalar::ZERO, V::Scalar::from_f64(5.0));
+    let samples = points::<V>();
+    for count in [1usize, 4, 16] {
+        let lights = lights::<V>(count);
+        let set = LightSet::new(&lights);
+        let summary = LightSummary::of(&lights, &[material]);
+        assert!(!summary.specular && !summary.attenuation);
+        group.throughput(criterion::Throughput::Elements(samples.len() as u64));
+        group.bench_with_input(BenchmarkId::new("generic", count), &count, |b, _| {
+            b.iter(|| {
+                let mut sum = V::ZERO;
+                for &(p, n) in &samples {
+                    sum += shade(&material, black_box(&lights), SpecularModel::Phong, p, n, eye, V::ONE);
+                }
+                sum
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("specialised", count), &count, |b, _| {
+            b.iter(|| {
+                let mut sum = V::ZERO;
+                for &(p, n) in &samples {
+                    sum += black_box(&set).shade_with::<false, false, false>(&material, p, n, eye, V::ONE);
+                }
+                sum
+            })
+        });
+    }
+    group.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    run::<Vec3>(c, "f32");
+    run::<DVec3>(c, "f64");
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(2))
+        .sample_size(30)
+}
+
+criterion_group! {
+    name = shade_benches;
+    config = config();
+    targets = benches
+}
+criterion_main!(shade_benches);

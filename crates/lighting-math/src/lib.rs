@@ -1,0 +1,108 @@
+//! # lighting-math
+//!
+//! The Phong lighting model of classic local illumination, as pure functions and types:
+//! the four light types (ambient, point, directional, spot), materials, the Phong and
+//! Blinn-Phong specular terms, distance attenuation and spot cones. This crate is the
+//! single source of truth of ilumina: the CPU and GPU renderers are tested against it.
+//!
+//! Everything is generic over the vector type, so the same code runs in `f32`
+//! ([`glam::Vec3`], the default) and in `f64` ([`glam::DVec3`], the reference).
+//!
+//! ## The lighting equation
+//!
+//! At a surface point `p` with unit normal `n`, seen from the eye `e`, with material
+//! (`Ka`, `Kd`, `Ks`, shininess `α`) and surface colour `C` (vertex colour, texture sample
+//! or the object's colour; `(1,1,1)` when none):
+//!
+//! ```text
+//! I = C ⊙ ( Σ_lights Ka ⊙ La
+//!         + Σ_lights f_att · f_spot · ( Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S ) )
+//! ```
+//!
+//! `⊙` multiplies R, G and B separately (`*` between two vectors here). Per light:
+//!
+//! | symbol | meaning | function |
+//! |---|---|---|
+//! | `l` | unit vector from `p` to the light: `normalize(P − p)` (point, spot), `−normalize(direction)` (directional) | [`direction_to_light`] |
+//! | `d` | `‖P − p‖` | [`length`] |
+//! | `f_att` | `1 / (kc + kl·d + kq·d²)` for point and spot lights, `1` otherwise; `Ka ⊙ La` is never attenuated | [`attenuation`] |
+//! | `v` | `normalize(e − p)` | [`direction_to_eye`] |
+//! | `S` (Phong) | `r = 2(n·l)n − l`, `S = max(v·r, 0)^α` | [`specular_factor`], [`reflect`] |
+//! | `S` (Blinn-Phong) | `h = normalize(l + v)`, `S = max(n·h, 0)^α` | [`specular_factor`] |
+//! | `f_spot` | `0` where `cosθ < cos(cutoff)`, else `ramp · max(cosθ, 0)^exponent`, `cosθ = dot(−l, s)`, `ramp = clamp((cosθ − cos(cutoff)) / (cos(inner) − cos(cutoff)), 0, 1)` and `1` when `inner = cutoff` | [`spot_factor`] |
+//! | `Kd ⊙ Ld · max(n·l, 0)` | the diffuse term | [`diffuse`] |
+//! | `Ks ⊙ Ls · S` | the specular term, zero wherever `n·l ≤ 0` | [`specular`] |
+//! | `I` | the whole sum | [`shade`], [`LightSet::shade_with`] |
+//!
+//! `x^0 = 1` for every `x ≥ 0`, including `0` ([`power`]). Nothing is clamped here: an
+//! 8-bit image clamps at output ([`quantize_8bit`]: `floor(255·c + 0.5)`), sRGB is optional
+//! ([`srgb_encode`]).
+//!
+//! ## Defined at the extremes
+//!
+//! Every function returns a finite colour for every finite input in the domain:
+//!
+//! - a zero or non-finite normal gives ambient only ([`shade`]);
+//! - `d = 0` (the light exactly at `p`) gives `l = n`; the denominator of `f_att` is never
+//!   below [`ATTENUATION_FLOOR`] (`1e-6`), so `kc = 0` cannot divide by zero;
+//! - the eye exactly at `p` gives `v = n`;
+//! - `α` from `0` to `1e6` ([`MAX_SHININESS`]); `d` up to `1e30` and beyond: lengths are
+//!   computed by [`length`] and [`normalize`] without forming an overflowing `d²`, and a zero
+//!   attenuation coefficient is skipped so `0·∞` never appears;
+//! - constructors reject a NaN or infinite number, a negative colour, attenuation coefficients
+//!   below zero or all zero, `shininess < 0`, `cutoff` outside `(0°, 90°]` and `inner > cutoff`
+//!   with a [`ParameterError`] naming the parameter.
+//!
+//! ## The domain the tests cover, and the f32 bound
+//!
+//! The property tests draw colours in `[0, 10]`, positions in `[−100, 100]³`, attenuation
+//! coefficients in `[0, 10]`, shininess in `[0, 1e6]` and cutoffs in `(0°, 90°]`. Over it the
+//! `f32` result stays within `|I₃₂ − I₆₄| ≤ 2e-4 · (1 + α) · (1 + |I₆₄|)` channel by channel
+//! (the `(1 + α)` is the condition number of `x^α`: an `f32` rounding of `v·r` is amplified
+//! `α` times). See the crate README for the measured figures.
+//!
+//! ## Example: the lesson's light on the lesson's cube
+//!
+//! ```
+//! use glam::Vec3;
+//! use lighting_math::*;
+//! let light = PointLight::new(Vec3::new(-5.0, -5.0, 5.0), Vec3::ONE, Vec3::ONE, Vec3::ONE,
+//!     Attenuation::new(0.0001, 0.03, 0.01)?)?;
+//! let material = Material::new(Vec3::splat(0.2), Vec3::new(0.9, 0.5, 0.5), Vec3::ONE, 100.0)?;
+//! let eye = Vec3::new(3.0 * std::f32::consts::FRAC_PI_4.sin(), 3.0 * std::f32::consts::FRAC_PI_4.cos(), 2.0);
+//! // The centre of the top face (z = +0.5).
+//! let i = shade(&material, &[light.into()], SpecularModel::Phong, Vec3::new(0.0, 0.0, 0.5), Vec3::Z, eye, Vec3::ONE);
+//! assert!(i.x > i.y && i.is_finite());
+//! # Ok::<(), lighting_math::ParameterError>(())
+//! ```
+//!
+//! ## Features
+//!
+//! `std` (default) uses the standard library's float functions; without it the crate is
+//! `no_std` (it needs `alloc` for [`LightSet`]) and uses `libm`.
+#![cfg_attr(not(feature = "std"), no_std)]
+
+extern crate alloc;
+
+mod color;
+mod error;
+mod light;
+mod light_set;
+mod material;
+mod real;
+mod shade;
+mod terms;
+mod vector;
+
+pub use color::{clamp_colour, quantize_8bit, srgb_decode, srgb_encode};
+pub use error::ParameterError;
+pub use light::{AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotCone, SpotLight};
+pub use light_set::{LightSet, LightSummary};
+pub use material::{Material, MAX_SHININESS};
+pub use real::{convert, Real, Vector3};
+pub use shade::{ambient_term, is_degenerate_normal, light_contribution, shade};
+pub use terms::{
+    attenuation, diffuse, direction_to_eye, direction_to_light, power, reflect, specular, specular_factor,
+    spot_factor, SpecularModel, ATTENUATION_FLOOR,
+};
+pub use vector::{length, normalize, normalize_and_length};

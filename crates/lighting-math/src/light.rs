@@ -1,0 +1,324 @@
+//! The four light types of the lesson: ambient, point, directional and spot.
+
+use crate::error::{check_colour, check_finite, ParameterError};
+use crate::{normalize, Real, Vector3};
+
+/// The attenuation coefficients `[kc, kl, kq]` of `1 / (kc + kl·d + kq·d²)`.
+///
+/// Valid when all three are finite and `≥ 0` and at least one is `> 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attenuation<S: Real = f32> {
+    /// `kc`: constant coefficient.
+    pub kc: S,
+    /// `kl`: linear coefficient.
+    pub kl: S,
+    /// `kq`: quadratic coefficient.
+    pub kq: S,
+}
+
+impl<S: Real> Attenuation<S> {
+    /// No attenuation: `kc = 1, kl = kq = 0`.
+    pub const NONE: Self = Self { kc: S::ONE, kl: S::ZERO, kq: S::ZERO };
+
+    /// Builds coefficients, rejecting NaN, negative values and all zeros.
+    ///
+    /// ```
+    /// let lesson = lighting_math::Attenuation::new(0.0001_f32, 0.03, 0.01).unwrap();
+    /// assert!(lighting_math::Attenuation::new(0.0_f32, 0.0, 0.0).is_err());
+    /// # let _ = lesson;
+    /// ```
+    pub fn new(kc: S, kl: S, kq: S) -> Result<Self, ParameterError> {
+        let attenuation = Self { kc, kl, kq };
+        attenuation.validate()?;
+        Ok(attenuation)
+    }
+
+    /// Checks the coefficients; [`Attenuation::new`] calls it.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        let all = [self.kc, self.kl, self.kq];
+        if all.iter().any(|k| !k.is_finite()) {
+            return Err(ParameterError::new("attenuation", "must be finite (got NaN or infinity)"));
+        }
+        if all.iter().any(|&k| k < S::ZERO) {
+            return Err(ParameterError::new("attenuation", "coefficients must not be negative"));
+        }
+        if all.iter().all(|&k| k == S::ZERO) {
+            return Err(ParameterError::new("attenuation", "coefficients must not all be zero"));
+        }
+        Ok(())
+    }
+
+    /// Whether `f_att = 1` at every distance (`kc = 1`, `kl = kq = 0`).
+    pub fn is_trivial(&self) -> bool {
+        self.kc == S::ONE && self.kl == S::ZERO && self.kq == S::ZERO
+    }
+
+    /// The same coefficients in another precision.
+    pub fn convert<T: Real>(&self) -> Attenuation<T> {
+        let c = |x: S| T::from_f64(x.to_f64());
+        Attenuation { kc: c(self.kc), kl: c(self.kl), kq: c(self.kq) }
+    }
+}
+
+impl<S: Real> Default for Attenuation<S> {
+    fn default() -> Self {
+        Self::NONE
+    }
+}
+
+/// Ambient light: adds `Ka ⊙ La` everywhere, never attenuated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AmbientLight<V: Vector3 = glam::Vec3> {
+    /// `La`.
+    pub la: V,
+}
+
+impl<V: Vector3> AmbientLight<V> {
+    /// Builds an ambient light, rejecting a negative or non-finite `la`.
+    pub fn new(la: V) -> Result<Self, ParameterError> {
+        Ok(Self { la: check_colour(la, "la")? })
+    }
+}
+
+/// A point light: emits in all directions from `position`, attenuated with distance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight<V: Vector3 = glam::Vec3> {
+    /// `P`: where the light is, in world space.
+    pub position: V,
+    /// `La`: this light's ambient colour (never attenuated).
+    pub la: V,
+    /// `Ld`: diffuse colour.
+    pub ld: V,
+    /// `Ls`: specular colour.
+    pub ls: V,
+    /// `kc`, `kl`, `kq`.
+    pub attenuation: Attenuation<V::Scalar>,
+}
+
+impl<V: Vector3> PointLight<V> {
+    /// Builds a point light, validating every parameter.
+    ///
+    /// ```
+    /// use glam::Vec3;
+    /// use lighting_math::{Attenuation, PointLight};
+    /// let lesson = PointLight::new(Vec3::new(-5.0, -5.0, 5.0), Vec3::ONE, Vec3::ONE, Vec3::ONE,
+    ///     Attenuation::new(0.0001, 0.03, 0.01).unwrap()).unwrap();
+    /// assert_eq!(lesson.position.x, -5.0);
+    /// ```
+    pub fn new(
+        position: V,
+        la: V,
+        ld: V,
+        ls: V,
+        attenuation: Attenuation<V::Scalar>,
+    ) -> Result<Self, ParameterError> {
+        attenuation.validate()?;
+        Ok(Self {
+            position: check_finite(position, "position")?,
+            la: check_colour(la, "la")?,
+            ld: check_colour(ld, "ld")?,
+            ls: check_colour(ls, "ls")?,
+            attenuation,
+        })
+    }
+}
+
+/// A directional light: parallel rays travelling along `direction` (like the sun).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectionalLight<V: Vector3 = glam::Vec3> {
+    /// Unit vector: where the light travels (so `l = −direction`).
+    pub direction: V,
+    /// `La`.
+    pub la: V,
+    /// `Ld`.
+    pub ld: V,
+    /// `Ls`.
+    pub ls: V,
+}
+
+impl<V: Vector3> DirectionalLight<V> {
+    /// Builds a directional light; `direction` is normalized and must not be zero.
+    pub fn new(direction: V, la: V, ld: V, ls: V) -> Result<Self, ParameterError> {
+        Ok(Self {
+            direction: unit_direction(direction)?,
+            la: check_colour(la, "la")?,
+            ld: check_colour(ld, "ld")?,
+            ls: check_colour(ls, "ls")?,
+        })
+    }
+}
+
+/// The cone of a spot light, kept as cosines so that [`spot_factor`](crate::spot_factor)
+/// needs no trigonometry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotCone<S: Real = f32> {
+    /// `cos(cutoff)`: outside this the spot gives nothing.
+    pub cos_cutoff: S,
+    /// `cos(inner)`: inside this the ramp is 1.
+    pub cos_inner: S,
+    /// The falloff exponent `max(cosθ, 0)^exponent`.
+    pub exponent: S,
+}
+
+impl<S: Real> SpotCone<S> {
+    /// Builds a cone from half-angles in degrees: `0 < inner ≤ cutoff ≤ 90`, `exponent ≥ 0`.
+    pub fn from_degrees(cutoff: S, inner: S, exponent: S) -> Result<Self, ParameterError> {
+        let ninety = S::from_f64(90.0);
+        if !(cutoff.is_finite() && cutoff > S::ZERO && cutoff <= ninety) {
+            return Err(ParameterError::new("cutoff", "must be in (0°, 90°]"));
+        }
+        if !inner.is_finite() || !(inner > S::ZERO) {
+            return Err(ParameterError::new("inner", "must be in (0°, cutoff]"));
+        }
+        if inner > cutoff {
+            return Err(ParameterError::new("inner", "must not be larger than cutoff"));
+        }
+        if !exponent.is_finite() || exponent < S::ZERO {
+            return Err(ParameterError::new("exponent", "must be finite and not negative"));
+        }
+        let radians = |degrees: S| degrees * S::from_f64(core::f64::consts::PI / 180.0);
+        Ok(Self { cos_cutoff: radians(cutoff).cos(), cos_inner: radians(inner).cos(), exponent })
+    }
+
+    /// The same cone in another precision.
+    pub fn convert<T: Real>(&self) -> SpotCone<T> {
+        let c = |x: S| T::from_f64(x.to_f64());
+        SpotCone { cos_cutoff: c(self.cos_cutoff), cos_inner: c(self.cos_inner), exponent: c(self.exponent) }
+    }
+}
+
+/// A spot light: a point light restricted to a cone around `direction`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotLight<V: Vector3 = glam::Vec3> {
+    /// `P`: where the light is.
+    pub position: V,
+    /// Unit vector `s`: the cone's axis, where the light points.
+    pub direction: V,
+    /// `La`.
+    pub la: V,
+    /// `Ld`.
+    pub ld: V,
+    /// `Ls`.
+    pub ls: V,
+    /// `kc`, `kl`, `kq`.
+    pub attenuation: Attenuation<V::Scalar>,
+    /// The cone (cosines of `cutoff` and `inner`, and the exponent).
+    pub cone: SpotCone<V::Scalar>,
+}
+
+impl<V: Vector3> SpotLight<V> {
+    /// Builds a spot light; angles in degrees (`0 < inner ≤ cutoff ≤ 90`).
+    pub fn new(
+        position: V,
+        direction: V,
+        la: V,
+        ld: V,
+        ls: V,
+        attenuation: Attenuation<V::Scalar>,
+        cutoff_degrees: V::Scalar,
+        inner_degrees: V::Scalar,
+        exponent: V::Scalar,
+    ) -> Result<Self, ParameterError> {
+        attenuation.validate()?;
+        Ok(Self {
+            position: check_finite(position, "position")?,
+            direction: unit_direction(direction)?,
+            la: check_colour(la, "la")?,
+            ld: check_colour(ld, "ld")?,
+            ls: check_colour(ls, "ls")?,
+            attenuation,
+            cone: SpotCone::from_degrees(cutoff_degrees, inner_degrees, exponent)?,
+        })
+    }
+}
+
+fn unit_direction<V: Vector3>(direction: V) -> Result<V, ParameterError> {
+    check_finite(direction, "direction")?;
+    normalize(direction).ok_or(ParameterError::new("direction", "must not be the zero vector"))
+}
+
+/// Any of the four light types.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light<V: Vector3 = glam::Vec3> {
+    /// See [`AmbientLight`].
+    Ambient(AmbientLight<V>),
+    /// See [`PointLight`].
+    Point(PointLight<V>),
+    /// See [`DirectionalLight`].
+    Directional(DirectionalLight<V>),
+    /// See [`SpotLight`].
+    Spot(SpotLight<V>),
+}
+
+impl<V: Vector3> Light<V> {
+    /// `La` of the light (its ambient colour).
+    pub fn la(&self) -> V {
+        match self {
+            Light::Ambient(l) => l.la,
+            Light::Point(l) => l.la,
+            Light::Directional(l) => l.la,
+            Light::Spot(l) => l.la,
+        }
+    }
+
+    /// `Ls` of the light (zero for an ambient light).
+    pub fn ls(&self) -> V {
+        match self {
+            Light::Ambient(_) => V::ZERO,
+            Light::Point(l) => l.ls,
+            Light::Directional(l) => l.ls,
+            Light::Spot(l) => l.ls,
+        }
+    }
+
+    /// The same light in another precision.
+    pub fn convert<W: Vector3>(&self) -> Light<W> {
+        use crate::convert as c;
+        match *self {
+            Light::Ambient(l) => Light::Ambient(AmbientLight { la: c(l.la) }),
+            Light::Point(l) => Light::Point(PointLight {
+                position: c(l.position),
+                la: c(l.la),
+                ld: c(l.ld),
+                ls: c(l.ls),
+                attenuation: l.attenuation.convert(),
+            }),
+            Light::Directional(l) => Light::Directional(DirectionalLight {
+                direction: c(l.direction),
+                la: c(l.la),
+                ld: c(l.ld),
+                ls: c(l.ls),
+            }),
+            Light::Spot(l) => Light::Spot(SpotLight {
+                position: c(l.position),
+                direction: c(l.direction),
+                la: c(l.la),
+                ld: c(l.ld),
+                ls: c(l.ls),
+                attenuation: l.attenuation.convert(),
+                cone: l.cone.convert(),
+            }),
+        }
+    }
+}
+
+impl<V: Vector3> From<AmbientLight<V>> for Light<V> {
+    fn from(l: AmbientLight<V>) -> Self {
+        Light::Ambient(l)
+    }
+}
+impl<V: Vector3> From<PointLight<V>> for Light<V> {
+    fn from(l: PointLight<V>) -> Self {
+        Light::Point(l)
+    }
+}
+impl<V: Vector3> From<DirectionalLight<V>> for Light<V> {
+    fn from(l: DirectionalLight<V>) -> Self {
+        Light::Directional(l)
+    }
+}
+impl<V: Vector3> From<SpotLight<V>> for Light<V> {
+    fn from(l: SpotLight<V>) -> Self {
+        Light::Spot(l)
+    }
+}

@@ -1,0 +1,205 @@
+//! Lights sorted by type, and [`LightSummary`]: what a scene needs, so a renderer runs
+//! only the terms that can be non-zero.
+
+use alloc::vec::Vec;
+
+use crate::{
+    attenuation, direction_to_light, normalize, power, spot_factor, DirectionalLight, Light, Material,
+    PointLight, Real, SpecularModel, SpotLight, Vector3,
+};
+
+/// What a light set and its materials need: renderers pick a kernel with it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LightSummary {
+    /// Number of ambient lights.
+    pub ambient: usize,
+    /// Number of point lights.
+    pub points: usize,
+    /// Number of directional lights.
+    pub directionals: usize,
+    /// Number of spot lights.
+    pub spots: usize,
+    /// Whether any specular term can be non-zero (some `Ls ≠ 0` and some `Ks ≠ 0`).
+    pub specular: bool,
+    /// Whether some point or spot light has non-trivial attenuation.
+    pub attenuation: bool,
+}
+
+impl LightSummary {
+    /// Summarises `lights` lit onto `materials`.
+    ///
+    /// ```
+    /// use glam::Vec3;
+    /// use lighting_math::{AmbientLight, Light, LightSummary, Material};
+    /// let lights = [Light::Ambient(AmbientLight::new(Vec3::ONE).unwrap())];
+    /// let summary = LightSummary::of(&lights, &[Material::default()]);
+    /// assert!(!summary.specular && summary.spots == 0 && !summary.any_direct());
+    /// ```
+    pub fn of<V: Vector3>(lights: &[Light<V>], materials: &[Material<V>]) -> Self {
+        let mut summary = Self::default();
+        let mut any_ls = false;
+        for light in lights {
+            match light {
+                Light::Ambient(_) => summary.ambient += 1,
+                Light::Point(p) => {
+                    summary.points += 1;
+                    summary.attenuation |= !p.attenuation.is_trivial();
+                }
+                Light::Directional(_) => summary.directionals += 1,
+                Light::Spot(s) => {
+                    summary.spots += 1;
+                    summary.attenuation |= !s.attenuation.is_trivial();
+                }
+            }
+            any_ls |= light.ls().max_abs_component() > V::Scalar::ZERO;
+        }
+        summary.specular = any_ls && materials.iter().any(Material::has_specular);
+        summary
+    }
+
+    /// Whether any light other than ambient is present.
+    pub fn any_direct(&self) -> bool {
+        self.points + self.directionals + self.spots > 0
+    }
+
+    /// Number of non-ambient lights.
+    pub fn direct_lights(&self) -> usize {
+        self.points + self.directionals + self.spots
+    }
+}
+
+/// Lights sorted by type, with the ambient colours summed: the form renderers shade with.
+///
+/// [`LightSet::shade_with`] is [`shade`](crate::shade) with the specular and attenuation
+/// terms switched at compile time, and gives the same value (tested).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LightSet<V: Vector3 = glam::Vec3> {
+    /// `Σ La` over every light.
+    pub la: V,
+    /// The point lights.
+    pub points: Vec<PointLight<V>>,
+    /// The directional lights.
+    pub directionals: Vec<DirectionalLight<V>>,
+    /// The spot lights.
+    pub spots: Vec<SpotLight<V>>,
+}
+
+impl<V: Vector3> LightSet<V> {
+    /// Sorts `lights` by type.
+    pub fn new(lights: &[Light<V>]) -> Self {
+        let mut set = Self { la: V::ZERO, points: Vec::new(), directionals: Vec::new(), spots: Vec::new() };
+        for light in lights {
+            set.la += light.la();
+            match *light {
+                Light::Ambient(_) => {}
+                Light::Point(p) => set.points.push(p),
+                Light::Directional(d) => set.directionals.push(d),
+                Light::Spot(s) => set.spots.push(s),
+            }
+        }
+        set
+    }
+
+    /// `Ka ⊙ Σ La`.
+    #[inline]
+    pub fn ambient(&self, material: &Material<V>) -> V {
+        material.ka * self.la
+    }
+
+    /// The equation with terms chosen at compile time.
+    ///
+    /// - `SPECULAR = false` drops `Ks ⊙ Ls · S` (valid when [`LightSummary::specular`] is false);
+    /// - `ATTENUATION = false` takes `f_att = 1` (valid when [`LightSummary::attenuation`] is false);
+    /// - `BLINN` picks [`SpecularModel::BlinnPhong`] over Phong.
+    ///
+    /// `normal` need not be unit; `eye` is the eye position.
+    #[inline(always)]
+    pub fn shade_with<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
+        &self,
+        material: &Material<V>,
+        point: V,
+        normal: V,
+        eye: V,
+        color: V,
+    ) -> V {
+        let ambient = material.ka * self.la;
+        let Some(n) = normalize(normal) else {
+            return color * ambient;
+        };
+        let v = if SPECULAR { crate::direction_to_eye(eye, point, n) } else { n };
+        let mut sum = ambient;
+        let one = V::Scalar::ONE;
+        for light in &self.points {
+            let (l, d) = direction_to_light(light.position, point, n);
+            let f = if ATTENUATION { attenuation(d, &light.attenuation) } else { one };
+            sum += direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls) * f;
+        }
+        for light in &self.directionals {
+            let l = -light.direction;
+            sum += direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls);
+        }
+        for light in &self.spots {
+            let (l, d) = direction_to_light(light.position, point, n);
+            let spot = spot_factor(-l.dot(light.direction), &light.cone);
+            if spot > V::Scalar::ZERO {
+                let f = if ATTENUATION { attenuation(d, &light.attenuation) } else { one };
+                sum += direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls) * (f * spot);
+            }
+        }
+        color * sum
+    }
+
+    /// [`LightSet::shade_with`] with the terms picked at run time from `summary` and `model`.
+    pub fn shade(
+        &self,
+        summary: &LightSummary,
+        model: SpecularModel,
+        material: &Material<V>,
+        point: V,
+        normal: V,
+        eye: V,
+        color: V,
+    ) -> V {
+        let blinn = model == SpecularModel::BlinnPhong;
+        match (summary.specular, summary.attenuation, blinn) {
+            (false, false, _) => self.shade_with::<false, false, false>(material, point, normal, eye, color),
+            (false, true, _) => self.shade_with::<false, true, false>(material, point, normal, eye, color),
+            (true, false, false) => {
+                self.shade_with::<true, false, false>(material, point, normal, eye, color)
+            }
+            (true, true, false) => self.shade_with::<true, true, false>(material, point, normal, eye, color),
+            (true, false, true) => self.shade_with::<true, false, true>(material, point, normal, eye, color),
+            (true, true, true) => self.shade_with::<true, true, true>(material, point, normal, eye, color),
+        }
+    }
+}
+
+/// `Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S` with the specular model fixed at compile time.
+#[inline(always)]
+fn direct<V: Vector3, const SPECULAR: bool, const BLINN: bool>(
+    material: &Material<V>,
+    n: V,
+    l: V,
+    v: V,
+    ld: V,
+    ls: V,
+) -> V {
+    let zero = V::Scalar::ZERO;
+    let n_dot_l = n.dot(l);
+    if !(n_dot_l > zero) {
+        return V::ZERO;
+    }
+    let diffuse = material.kd * ld * n_dot_l;
+    if !SPECULAR {
+        return diffuse;
+    }
+    let cosine = if BLINN {
+        match normalize(l + v) {
+            Some(h) => n.dot(h),
+            None => zero,
+        }
+    } else {
+        v.dot(n * (V::Scalar::TWO * n_dot_l) - l)
+    };
+    diffuse + material.ks * ls * power(cosine.max(zero), material.shininess)
+}

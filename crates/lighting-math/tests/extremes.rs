@@ -1,0 +1,283 @@
+//! Each item of SPEC §1 "Defined at the extremes", in f32 and f64.
+
+use glam::{DVec3, Vec3};
+use lighting_math::*;
+
+fn material() -> Material<Vec3> {
+    Material::new(Vec3::splat(0.2), Vec3::new(0.9, 0.5, 0.5), Vec3::ONE, 100.0).unwrap()
+}
+
+fn point_light(position: Vec3, k: (f32, f32, f32)) -> Light<Vec3> {
+    PointLight::new(position, Vec3::ZERO, Vec3::ONE, Vec3::ONE, Attenuation::new(k.0, k.1, k.2).unwrap())
+        .unwrap()
+        .into()
+}
+
+fn all_lights() -> Vec<Light<Vec3>> {
+    vec![
+        AmbientLight::new(Vec3::splat(0.1)).unwrap().into(),
+        point_light(Vec3::new(0.0, 0.0, 2.0), (1.0, 0.1, 0.01)),
+        DirectionalLight::new(Vec3::new(0.0, 0.0, -1.0), Vec3::ZERO, Vec3::ONE, Vec3::ONE).unwrap().into(),
+        SpotLight::new(
+            Vec3::new(0.0, 0.0, 3.0),
+            -Vec3::Z,
+            Vec3::ZERO,
+            Vec3::ONE,
+            Vec3::ONE,
+            Attenuation::NONE,
+            30.0,
+            20.0,
+            2.0,
+        )
+        .unwrap()
+        .into(),
+    ]
+}
+
+fn assert_finite(i: Vec3) {
+    assert!(i.is_finite(), "not finite: {i:?}");
+    assert!(i.min_element() >= 0.0, "negative: {i:?}");
+}
+
+#[test]
+fn zero_normal_gives_ambient_only() {
+    let m = material();
+    let lights = all_lights();
+    let ambient = ambient_term(&m, &lights);
+    for normal in [Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 1.0), Vec3::new(f32::INFINITY, 0.0, 0.0)] {
+        for model in [SpecularModel::Phong, SpecularModel::BlinnPhong] {
+            let i = shade(&m, &lights, model, Vec3::ZERO, normal, Vec3::Z * 5.0, Vec3::ONE);
+            assert_eq!(i, ambient, "normal {normal:?}");
+        }
+        let set = LightSet::new(&lights);
+        let summary = LightSummary::of(&lights, &[m]);
+        assert_eq!(
+            set.shade(&summary, SpecularModel::Phong, &m, Vec3::ZERO, normal, Vec3::Z, Vec3::ONE),
+            ambient
+        );
+    }
+    // f64 too
+    let lights64: Vec<Light<DVec3>> = lights.iter().map(Light::convert).collect();
+    let m64 = m.convert::<DVec3>();
+    let i = shade(&m64, &lights64, SpecularModel::Phong, DVec3::ZERO, DVec3::ZERO, DVec3::Z, DVec3::ONE);
+    assert_eq!(i, ambient_term(&m64, &lights64));
+}
+
+#[test]
+fn light_exactly_at_the_point_uses_l_equals_n() {
+    let m = material();
+    // kc = 0 and d = 0: the floor keeps f_att = 1e6, l = n, n·l = 1.
+    let light = point_light(Vec3::new(1.0, 2.0, 3.0), (0.0, 1.0, 1.0));
+    let i = shade(
+        &m,
+        &[light],
+        SpecularModel::Phong,
+        Vec3::new(1.0, 2.0, 3.0),
+        Vec3::Z,
+        Vec3::new(1.0, 2.0, 8.0),
+        Vec3::ONE,
+    );
+    assert_finite(i);
+    // diffuse: Kd·1·1e6 = 0.9e6; specular: v = n, r = n, S = 1: Ks·1e6 → R = 1.9e6
+    approx::assert_relative_eq!(i.x, 1.9e6, max_relative = 1e-5);
+}
+
+#[test]
+fn kc_zero_near_the_light_is_finite() {
+    let m = material();
+    for distance in [0.0_f32, 1e-30, 1e-7, 1e-3] {
+        let light = point_light(Vec3::new(0.0, 0.0, distance), (0.0, 0.0, 1.0));
+        let i = shade(&m, &[light], SpecularModel::Phong, Vec3::ZERO, Vec3::Z, Vec3::Z * 4.0, Vec3::ONE);
+        assert_finite(i);
+    }
+}
+
+#[test]
+fn eye_exactly_at_the_point_uses_v_equals_n() {
+    let m = material();
+    let light = point_light(Vec3::new(0.0, 0.0, 2.0), (1.0, 0.0, 0.0));
+    let i = shade(&m, &[light], SpecularModel::Phong, Vec3::ZERO, Vec3::Z, Vec3::ZERO, Vec3::ONE);
+    // l = n = v = z: diffuse Kd, S = 1: (1.9, 1.5, 1.5)
+    assert_eq!(i, Vec3::new(1.9, 1.5, 1.5));
+    let b = shade(&m, &[light], SpecularModel::BlinnPhong, Vec3::ZERO, Vec3::Z, Vec3::ZERO, Vec3::ONE);
+    assert_eq!(b, Vec3::new(1.9, 1.5, 1.5));
+}
+
+#[test]
+fn shininess_across_its_range() {
+    let lights = all_lights();
+    for alpha in [0.0_f32, 1e-6, 1.0, 100.0, 1e4, 1e6] {
+        let m = Material::new(Vec3::splat(0.2), Vec3::ONE, Vec3::ONE, alpha).unwrap();
+        for model in [SpecularModel::Phong, SpecularModel::BlinnPhong] {
+            for p in [Vec3::ZERO, Vec3::new(0.3, -0.2, 0.0), Vec3::new(5.0, 5.0, 0.0)] {
+                assert_finite(shade(&m, &lights, model, p, Vec3::Z, Vec3::new(1.0, 0.0, 4.0), Vec3::ONE));
+            }
+        }
+    }
+    // α = 0: S = 1 wherever n·l > 0, even where v·r ≤ 0.
+    let flat = Material::new(Vec3::ZERO, Vec3::ZERO, Vec3::ONE, 0.0).unwrap();
+    let light = point_light(Vec3::new(1.0, 0.0, 1.0), (1.0, 0.0, 0.0));
+    let i = shade(
+        &flat,
+        &[light],
+        SpecularModel::Phong,
+        Vec3::ZERO,
+        Vec3::Z,
+        Vec3::new(1.0, 0.0, 0.01),
+        Vec3::ONE,
+    );
+    approx::assert_relative_eq!(i, Vec3::ONE, max_relative = 1e-6);
+    assert!(Material::new(Vec3::ONE, Vec3::ONE, Vec3::ONE, 1.1e6_f32).is_err());
+}
+
+#[test]
+fn distance_up_to_1e30() {
+    let m = material();
+    for d in [1e10_f32, 1e20, 1e25, 1e30, 3e38] {
+        for k in [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (1.0, 1.0, 1.0)] {
+            let light = point_light(Vec3::new(0.0, 0.0, d), k);
+            let i = shade(&m, &[light], SpecularModel::Phong, Vec3::ZERO, Vec3::Z, Vec3::Z * 4.0, Vec3::ONE);
+            assert_finite(i);
+        }
+    }
+    // f64 at 1e30 with kq: d² = 1e60 fine, f_att = 1e-60.
+    let far = PointLight::new(
+        DVec3::new(0.0, 0.0, 1e30),
+        DVec3::ZERO,
+        DVec3::ONE,
+        DVec3::ZERO,
+        Attenuation::new(0.0, 0.0, 1.0).unwrap(),
+    )
+    .unwrap();
+    let m64 = Material::new(DVec3::ZERO, DVec3::ONE, DVec3::ZERO, 1.0).unwrap();
+    let i = shade(&m64, &[far.into()], SpecularModel::Phong, DVec3::ZERO, DVec3::Z, DVec3::Z, DVec3::ONE);
+    approx::assert_relative_eq!(i.x, 1e-60, max_relative = 1e-12);
+}
+
+#[test]
+fn normals_of_extreme_length() {
+    let m = material();
+    let lights = all_lights();
+    let unit =
+        shade(&m, &lights, SpecularModel::Phong, Vec3::ZERO, Vec3::Z, Vec3::new(0.5, 0.0, 4.0), Vec3::ONE);
+    for scale in [1e-30_f32, 1e-20, 1e20, 1e30] {
+        let i = shade(
+            &m,
+            &lights,
+            SpecularModel::Phong,
+            Vec3::ZERO,
+            Vec3::Z * scale,
+            Vec3::new(0.5, 0.0, 4.0),
+            Vec3::ONE,
+        );
+        approx::assert_relative_eq!(i, unit, max_relative = 1e-6);
+    }
+}
+
+#[test]
+fn out_of_domain_parameters_are_rejected_by_name() {
+    let nan = f32::NAN;
+    assert_eq!(
+        Material::new(Vec3::new(-0.1, 0.0, 0.0), Vec3::ONE, Vec3::ONE, 1.0).unwrap_err().parameter,
+        "ka"
+    );
+    assert_eq!(
+        Material::new(Vec3::ONE, Vec3::new(nan, 0.0, 0.0), Vec3::ONE, 1.0).unwrap_err().parameter,
+        "kd"
+    );
+    assert_eq!(
+        Material::new(Vec3::ONE, Vec3::ONE, Vec3::splat(f32::INFINITY), 1.0).unwrap_err().parameter,
+        "ks"
+    );
+    assert_eq!(Material::new(Vec3::ONE, Vec3::ONE, Vec3::ONE, -1.0).unwrap_err().parameter, "shininess");
+    assert_eq!(Material::new(Vec3::ONE, Vec3::ONE, Vec3::ONE, nan).unwrap_err().parameter, "shininess");
+    assert_eq!(Attenuation::new(0.0_f32, 0.0, 0.0).unwrap_err().parameter, "attenuation");
+    assert_eq!(Attenuation::new(1.0_f32, -0.1, 0.0).unwrap_err().parameter, "attenuation");
+    assert_eq!(Attenuation::new(1.0_f32, nan, 0.0).unwrap_err().parameter, "attenuation");
+    assert_eq!(AmbientLight::new(Vec3::new(0.0, -1.0, 0.0)).unwrap_err().parameter, "la");
+    let k = Attenuation::NONE;
+    assert_eq!(
+        PointLight::new(Vec3::splat(nan), Vec3::ZERO, Vec3::ONE, Vec3::ONE, k).unwrap_err().parameter,
+        "position"
+    );
+    assert_eq!(
+        PointLight::new(Vec3::ZERO, Vec3::ZERO, -Vec3::ONE, Vec3::ONE, k).unwrap_err().parameter,
+        "ld"
+    );
+    assert_eq!(
+        PointLight::new(Vec3::ZERO, Vec3::ZERO, Vec3::ONE, -Vec3::ONE, k).unwrap_err().parameter,
+        "ls"
+    );
+    assert_eq!(
+        DirectionalLight::new(Vec3::ZERO, Vec3::ZERO, Vec3::ONE, Vec3::ONE).unwrap_err().parameter,
+        "direction"
+    );
+    let spot = |cutoff: f32, inner: f32| {
+        SpotLight::new(Vec3::ZERO, -Vec3::Z, Vec3::ZERO, Vec3::ONE, Vec3::ONE, k, cutoff, inner, 0.0)
+            .map(|_| ())
+    };
+    assert_eq!(spot(0.0, 0.0).unwrap_err().parameter, "cutoff");
+    assert_eq!(spot(90.5, 10.0).unwrap_err().parameter, "cutoff");
+    assert_eq!(spot(30.0, 40.0).unwrap_err().parameter, "inner");
+    assert!(spot(90.0, 90.0).is_ok());
+    let message = Attenuation::new(0.0_f32, 0.0, 0.0).unwrap_err().to_string();
+    assert_eq!(message, "`attenuation` coefficients must not all be zero");
+}
+
+#[test]
+fn grazing_and_tangent_light() {
+    let m = material();
+    // light in the tangent plane: n·l = 0 exactly → diffuse 0 and no highlight
+    let tangent = point_light(Vec3::new(5.0, 0.0, 0.0), (1.0, 0.0, 0.0));
+    let i = shade(
+        &m,
+        &[tangent],
+        SpecularModel::Phong,
+        Vec3::ZERO,
+        Vec3::Z,
+        Vec3::new(-5.0, 0.0, 0.0),
+        Vec3::ONE,
+    );
+    assert_eq!(i, Vec3::ZERO);
+    // 89.99°: a tiny positive n·l = cos(89.99°) = 1.745e-4
+    let angle = 89.99_f64.to_radians();
+    let grazing = point_light(Vec3::new(angle.sin() as f32, 0.0, angle.cos() as f32) * 10.0, (1.0, 0.0, 0.0));
+    let i = shade(
+        &m,
+        &[grazing],
+        SpecularModel::Phong,
+        Vec3::ZERO,
+        Vec3::Z,
+        Vec3::new(-1.0, 0.0, 1.0),
+        Vec3::ONE,
+    );
+    approx::assert_relative_eq!(i.y, 0.5 * 1.745_329e-4, max_relative = 1e-3);
+}
+
+#[test]
+fn spot_edges_hard_and_soft() {
+    let m = Material::new(Vec3::ZERO, Vec3::ONE, Vec3::ZERO, 1.0).unwrap();
+    let spot = |inner: f32| -> Light<Vec3> {
+        SpotLight::new(
+            Vec3::new(0.0, 0.0, 1.0),
+            -Vec3::Z,
+            Vec3::ZERO,
+            Vec3::ONE,
+            Vec3::ZERO,
+            Attenuation::NONE,
+            45.0,
+            inner,
+            0.0,
+        )
+        .unwrap()
+        .into()
+    };
+    let at = |light: Light<Vec3>, x: f32| {
+        shade(&m, &[light], SpecularModel::Phong, Vec3::new(x, 0.0, 0.0), Vec3::Z, Vec3::Z, Vec3::ONE).x
+    };
+    // x = 0.99 is at 44.7°, inside the 45° hard cone; x = 1.01 at 45.3° outside.
+    assert!(at(spot(45.0), 0.99) > 0.5);
+    assert_eq!(at(spot(45.0), 1.01), 0.0);
+    // soft edge (inner 30°): at 44.7° the ramp is nearly 0.
+    assert!(at(spot(30.0), 0.99) < 0.05);
+}

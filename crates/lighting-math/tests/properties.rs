@@ -1,0 +1,155 @@
+//! Property tests over the documented domain (see the crate docs): finiteness,
+//! non-negativity, the f32-vs-f64 bound, and monotonicity.
+
+use glam::{DVec3, Vec3};
+use lighting_math::*;
+use proptest::prelude::*;
+
+fn colour() -> impl Strategy<Value = DVec3> {
+    (0.0..10.0_f64, 0.0..10.0_f64, 0.0..10.0_f64).prop_map(|(r, g, b)| DVec3::new(r, g, b))
+}
+fn position() -> impl Strategy<Value = DVec3> {
+    (-100.0..100.0_f64, -100.0..100.0_f64, -100.0..100.0_f64).prop_map(|(x, y, z)| DVec3::new(x, y, z))
+}
+fn direction() -> impl Strategy<Value = DVec3> {
+    position().prop_filter("non-zero", |d| d.length() > 1e-3)
+}
+fn shininess() -> impl Strategy<Value = f64> {
+    prop_oneof![Just(0.0), 0.0..1.0_f64, 1.0..200.0_f64, 200.0..1e6_f64, Just(1e6)]
+}
+fn attenuation_coefficients() -> impl Strategy<Value = Attenuation<f64>> {
+    (0.0..10.0_f64, 0.0..10.0_f64, 0.0..10.0_f64, 0..8u8).prop_map(|(kc, kl, kq, zeros)| {
+        // Exercise exact zeros too (kc = 0 is the interesting one).
+        let kc = if zeros & 1 != 0 { 0.0 } else { kc };
+        let kl = if zeros & 2 != 0 { 0.0 } else { kl };
+        let kq = if zeros & 4 != 0 { 0.0 } else { kq };
+        Attenuation::new(kc, kl, kq).unwrap_or(Attenuation::NONE)
+    })
+}
+fn material() -> impl Strategy<Value = Material<DVec3>> {
+    (colour(), colour(), colour(), shininess())
+        .prop_map(|(ka, kd, ks, a)| Material::new(ka, kd, ks, a).unwrap())
+}
+fn light() -> impl Strategy<Value = Light<DVec3>> {
+    prop_oneof![
+        colour().prop_map(|la| AmbientLight::new(la).unwrap().into()),
+        (position(), colour(), colour(), colour(), attenuation_coefficients())
+            .prop_map(|(p, la, ld, ls, k)| PointLight::new(p, la, ld, ls, k).unwrap().into()),
+        (direction(), colour(), colour(), colour()).prop_map(|(d, la, ld, ls)| DirectionalLight::new(
+            d, la, ld, ls
+        )
+        .unwrap()
+        .into()),
+        (
+            position(),
+            direction(),
+            colour(),
+            colour(),
+            colour(),
+            attenuation_coefficients(),
+            0.01..90.0_f64,
+            0.0..1.0_f64,
+            0.0..50.0_f64
+        )
+            .prop_map(|(p, d, la, ld, ls, k, cutoff, inner_share, e)| {
+                let inner = (cutoff * inner_share).max(0.005);
+                SpotLight::new(p, d, la, ld, ls, k, cutoff, inner, e).unwrap().into()
+            }),
+    ]
+}
+fn model() -> impl Strategy<Value = SpecularModel> {
+    prop_oneof![Just(SpecularModel::Phong), Just(SpecularModel::BlinnPhong)]
+}
+
+/// The documented f32 bound: |I32 − I64| ≤ 2e-4·(1 + α)·(1 + |I64|) per channel.
+fn f32_bound(alpha: f64, reference: f64) -> f64 {
+    2e-4 * (1.0 + alpha) * (1.0 + reference.abs())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4000))]
+
+    #[test]
+    fn shade_is_finite_and_non_negative(
+        m in material(), lights in proptest::collection::vec(light(), 0..6),
+        p in position(), n in position(), e in position(), c in colour(), model in model(),
+    ) {
+        let i = shade(&m, &lights, model, p, n, e, c);
+        prop_assert!(i.is_finite(), "{i:?}");
+        prop_assert!(i.min_element() >= 0.0, "{i:?}");
+        let m32 = m.convert::<Vec3>();
+        let l32: Vec<Light<Vec3>> = lights.iter().map(Light::convert).collect();
+        let i32 = shade(&m32, &l32, model, convert(p), convert(n), convert(e), convert(c));
+        prop_assert!(i32.is_finite(), "{i32:?}");
+        prop_assert!(i32.min_element() >= 0.0, "{i32:?}");
+    }
+
+    #[test]
+    fn f32_within_the_documented_bound_of_f64(
+        m in material(), lights in proptest::collection::vec(light(), 1..4),
+        p in position(), n in direction(), e in position(), model in model(),
+    ) {
+        // Keep the points apart from the lights and eye so that directions are well defined
+        // in f32 (at 1e-7 distances the direction itself is only known to f32 precision).
+        let i64 = shade(&m, &lights, model, p, n, e, DVec3::ONE);
+        let m32 = m.convert::<Vec3>();
+        let l32: Vec<Light<Vec3>> = lights.iter().map(Light::convert).collect();
+        // Use the f32-rounded inputs for the reference too: the bound is on the arithmetic.
+        let p32: Vec3 = convert(p);
+        let n32: Vec3 = convert(n);
+        let e32: Vec3 = convert(e);
+        let m64r = m32.convert::<DVec3>();
+        let l64r: Vec<Light<DVec3>> = l32.iter().map(Light::convert).collect();
+        let reference = shade(&m64r, &l64r, model, convert(p32), convert(n32), convert(e32), DVec3::ONE);
+        let i32 = shade(&m32, &l32, model, p32, n32, e32, Vec3::ONE);
+        let got: DVec3 = convert(i32);
+        for k in 0..3 {
+            let bound = f32_bound(m.shininess, reference[k]);
+            prop_assert!((got[k] - reference[k]).abs() <= bound,
+                "channel {k}: f32 {} vs f64 {} (bound {bound}); unrounded f64 {}", got[k], reference[k], i64[k]);
+        }
+    }
+
+    #[test]
+    fn farther_is_never_brighter(
+        k in attenuation_coefficients(), d in 0.0..1e6_f64, extra in 0.0..1e6_f64,
+    ) {
+        prop_assert!(attenuation(d + extra, &k) <= attenuation(d, &k));
+        let k32 = k.convert::<f32>();
+        prop_assert!(attenuation((d + extra) as f32, &k32) <= attenuation(d as f32, &k32));
+    }
+
+    #[test]
+    fn larger_cutoff_is_never_darker(
+        cos_theta in -1.0..1.0_f64, cutoff in 0.01..90.0_f64, more in 0.0..90.0_f64, exponent in 0.0..20.0_f64,
+    ) {
+        let wider = (cutoff + more).min(90.0);
+        let narrow = SpotCone::from_degrees(cutoff, cutoff, exponent).unwrap();
+        let wide = SpotCone::from_degrees(wider, wider, exponent).unwrap();
+        prop_assert!(spot_factor(cos_theta, &wide) >= spot_factor(cos_theta, &narrow));
+        let (n32, w32) = (narrow.convert::<f32>(), wide.convert::<f32>());
+        prop_assert!(spot_factor(cos_theta as f32, &w32) >= spot_factor(cos_theta as f32, &n32));
+    }
+
+    #[test]
+    fn light_set_equals_shade(
+        m in material(), lights in proptest::collection::vec(light(), 0..6),
+        p in position(), n in position(), e in position(), c in colour(), model in model(),
+    ) {
+        let reference = shade(&m, &lights, model, p, n, e, c);
+        let summary = LightSummary::of(&lights, &[m]);
+        let fast = LightSet::new(&lights).shade(&summary, model, &m, p, n, e, c);
+        for k in 0..3 {
+            prop_assert!((fast[k] - reference[k]).abs() <= 1e-9 * (1.0 + reference[k].abs()), "{fast:?} vs {reference:?}");
+        }
+    }
+
+    #[test]
+    fn terms_are_finite_for_any_distance(
+        k in attenuation_coefficients(), exponent in -30.0..38.0_f32,
+    ) {
+        let d = 10f32.powf(exponent);
+        let f = attenuation(d, &k.convert::<f32>());
+        prop_assert!(f.is_finite() && f >= 0.0 && f <= 1.0 / ATTENUATION_FLOOR as f32 * 1.0001);
+    }
+}
