@@ -1,0 +1,69 @@
+//! # mesh
+//!
+//! Triangle meshes for lighting: the [`Mesh`] type with validation, normals
+//! ([`face_normals`], [`flatten`], [`vertex_normals`] with [`Weighting`] uniform, area or
+//! angle, crease splitting and welding in [`smooth_normals`], the [`normal_matrix`]),
+//! winding checks ([`inconsistent_faces`], [`orient_consistently`]), [`primitives`]
+//! (the lesson's cubes and dice, spheres, plane, torus), and loading of OBJ+MTL
+//! ([`load_obj`]) and glTF 2.0 ([`load_gltf`], with `KHR_lights_punctual` lights as
+//! [`lighting_math`] lights).
+//!
+//! The lighting quantities (normals, materials) are those of
+//! [`lighting_math`'s equation](lighting_math#the-lighting-equation). No GPU crate is used.
+//!
+//! Every loader returns a [`MeshError`] naming the file and the line (OBJ) or element
+//! (glTF: mesh, primitive, accessor) instead of panicking.
+//!
+//! ```
+//! let sphere = mesh::primitives::sphere(32, 16);
+//! // Averaged over welded positions (the seam and the poles join), angle-weighted:
+//! let smooth = mesh::smooth_normals(&sphere, &mesh::NormalOptions::default());
+//! let error = mesh::normal_error(&smooth.positions, smooth.normals.as_ref().unwrap(), |p| p);
+//! assert!(error.max_degrees < 1.0);
+//! ```
+
+mod accuracy;
+mod error;
+mod gltf_load;
+mod mesh;
+mod normals;
+mod obj;
+pub mod primitives;
+mod texture;
+mod winding;
+
+use std::path::Path;
+
+pub use accuracy::{irregular_sphere, normal_error, NormalError, Random};
+pub use error::{Location, MeshError};
+pub use gltf_load::load_gltf;
+pub use mesh::{FileMaterial, Mesh, SubMesh};
+pub use normals::{
+    face_normal, face_normals, flatten, normal_matrix, smooth_normals, vertex_normals, weld_positions,
+    NormalOptions, Weighting,
+};
+pub use obj::{check_obj, load_obj};
+pub use texture::Texture;
+pub use winding::{inconsistent_faces, orient_consistently, signed_volume};
+
+/// What a mesh file gives: the mesh (with sub-meshes and materials), its lights, and
+/// warnings (a missing texture or material library: the load goes on without it).
+#[derive(Clone, Debug, Default)]
+pub struct Loaded {
+    /// The triangles, with every node transform applied.
+    pub mesh: Mesh,
+    /// Lights the file carries (glTF `KHR_lights_punctual`).
+    pub lights: Vec<lighting_math::Light>,
+    /// Problems that did not stop the load.
+    pub warnings: Vec<String>,
+}
+
+/// Loads a mesh file by its extension: `.obj`, `.gltf` or `.glb`.
+pub fn load(path: &Path) -> Result<Loaded, MeshError> {
+    let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("obj") => load_obj(path),
+        Some("gltf") | Some("glb") => load_gltf(path),
+        _ => Err(MeshError::file(path, "unknown mesh format (expected .obj, .gltf or .glb)")),
+    }
+}

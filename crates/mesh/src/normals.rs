@@ -1,0 +1,413 @@
+//! Normals: face normals, the flat (unwelded) conversion, vertex normals by averaging
+//! with uniform, area or angle weighting, crease-angle splitting, position welding and
+//! the normal matrix.
+
+use std::collections::HashMap;
+
+use glam::{Mat3, Mat4, Vec3};
+
+use crate::Mesh;
+
+/// The unit normal of triangle `(a, b, c)` (counter-clockwise), or zero if it is degenerate.
+///
+/// ```
+/// use glam::Vec3;
+/// assert_eq!(mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::Y), Vec3::Z);
+/// assert_eq!(mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 2.0), Vec3::ZERO);
+/// ```
+#[inline]
+pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    lighting_math::normalize((b - a).cross(c - a)).unwrap_or(Vec3::ZERO)
+}
+
+/// The unit normal of every triangle (zero for degenerate ones, never NaN).
+pub fn face_normals(mesh: &Mesh) -> Vec<Vec3> {
+    (0..mesh.triangle_count())
+        .map(|t| {
+            let [a, b, c] = mesh.triangle(t);
+            face_normal(mesh.positions[a], mesh.positions[b], mesh.positions[c])
+        })
+        .collect()
+}
+
+/// How the faces around a vertex are weighted when their normals are averaged.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Weighting {
+    /// Every face counts the same.
+    Uniform,
+    /// Faces count by their area.
+    Area,
+    /// Faces count by the angle they make at the vertex (Thürmer & Wüthrich 1998).
+    #[default]
+    Angle,
+}
+
+impl Weighting {
+    /// All weightings, for sweeps.
+    pub const ALL: [Weighting; 3] = [Weighting::Uniform, Weighting::Area, Weighting::Angle];
+
+    /// The name used in scene files (`"uniform"`, `"area"`, `"angle"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Weighting::Uniform => "uniform",
+            Weighting::Area => "area",
+            Weighting::Angle => "angle",
+        }
+    }
+}
+
+/// Options for [`smooth_normals`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalOptions {
+    /// The weighting of each face.
+    pub weighting: Weighting,
+    /// Faces whose normals differ by more than this many degrees do not share a vertex normal.
+    pub crease_angle_degrees: Option<f32>,
+    /// Vertices closer than this are treated as one when averaging (`None`: only identical
+    /// indices). The default, `1e-6`, joins a UV sphere's seam and poles.
+    pub weld_tolerance: Option<f32>,
+}
+
+impl Default for NormalOptions {
+    fn default() -> Self {
+        Self { weighting: Weighting::Angle, crease_angle_degrees: None, weld_tolerance: Some(1e-6) }
+    }
+}
+
+/// The angle at vertex `a` of triangle `(a, b, c)`, in radians (0 for a degenerate corner).
+fn corner_angle(a: Vec3, b: Vec3, c: Vec3) -> f32 {
+    let (u, v) = (b - a, c - a);
+    // atan2(|u×v|, u·v) is accurate at small and large angles alike.
+    let angle = u.cross(v).length().atan2(u.dot(v));
+    if angle.is_finite() {
+        angle
+    } else {
+        0.0
+    }
+}
+
+/// The weight of triangle `t`'s contribution at each of its three corners, times its unit normal.
+fn corner_contributions(mesh: &Mesh, weighting: Weighting, unit: &[Vec3]) -> Vec<[Vec3; 3]> {
+    (0..mesh.triangle_count())
+        .map(|t| {
+            let [ia, ib, ic] = mesh.triangle(t);
+            let (a, b, c) = (mesh.positions[ia], mesh.positions[ib], mesh.positions[ic]);
+            let n = unit[t];
+            match weighting {
+                Weighting::Uniform => [n; 3],
+                Weighting::Area => {
+                    let area = 0.5 * (b - a).cross(c - a).length();
+                    [n * area; 3]
+                }
+                Weighting::Angle => {
+                    [n * corner_angle(a, b, c), n * corner_angle(b, c, a), n * corner_angle(c, a, b)]
+                }
+            }
+        })
+        .collect()
+}
+
+/// Maps each vertex to a representative of the vertices within `tolerance` of it
+/// (a grid of cells of the tolerance's size; exact matches for `tolerance = 0`).
+pub fn weld_positions(positions: &[Vec3], tolerance: f32) -> Vec<u32> {
+    let mut canonical = Vec::with_capacity(positions.len());
+    if tolerance <= 0.0 || !tolerance.is_finite() {
+        let mut seen: HashMap<[u32; 3], u32> = HashMap::with_capacity(positions.len());
+        for (i, p) in positions.iter().enumerate() {
+            let key = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+            canonical.push(*seen.entry(key).or_insert(i as u32));
+        }
+        return canonical;
+    }
+    let cell = |p: Vec3| -> [i64; 3] {
+        let q = (p / tolerance).floor();
+        [q.x as i64, q.y as i64, q.z as i64]
+    };
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    for (i, &p) in positions.iter().enumerate() {
+        let [cx, cy, cz] = cell(p);
+        let mut found = None;
+        'search: for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(list) = grid.get(&[cx + dx, cy + dy, cz + dz]) {
+                        for &j in list {
+                            if positions[j as usize].distance(p) <= tolerance {
+                                found = Some(j);
+                                break 'search;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let representative = found.unwrap_or(i as u32);
+        if found.is_none() {
+            grid.entry([cx, cy, cz]).or_default().push(i as u32);
+        }
+        canonical.push(representative);
+    }
+    canonical
+}
+
+/// Vertex normals by averaging face normals with `weighting` (unit; zero where every
+/// adjacent face is degenerate). Shares normals only between identical vertex indices.
+pub fn vertex_normals(mesh: &Mesh, weighting: Weighting) -> Vec<Vec3> {
+    let unit = face_normals(mesh);
+    let contributions = corner_contributions(mesh, weighting, &unit);
+    let mut sums = vec![Vec3::ZERO; mesh.positions.len()];
+    for (t, corners) in contributions.iter().enumerate() {
+        for (k, &vertex) in mesh.triangle(t).iter().enumerate() {
+            sums[vertex] += corners[k];
+        }
+    }
+    sums.into_iter().map(|s| lighting_math::normalize(s).unwrap_or(Vec3::ZERO)).collect()
+}
+
+/// The mesh with vertex normals computed by `options`: welded by position, weighted,
+/// and split where faces meet at more than the crease angle (which adds vertices).
+pub fn smooth_normals(mesh: &Mesh, options: &NormalOptions) -> Mesh {
+    let canonical: Vec<u32> = match options.weld_tolerance {
+        Some(tolerance) => weld_positions(&mesh.positions, tolerance),
+        None => (0..mesh.positions.len() as u32).collect(),
+    };
+    let unit = face_normals(mesh);
+    let contributions = corner_contributions(mesh, options.weighting, &unit);
+    let Some(crease) = options.crease_angle_degrees else {
+        let mut sums = vec![Vec3::ZERO; mesh.positions.len()];
+        for (t, corners) in contributions.iter().enumerate() {
+            for (k, &vertex) in mesh.triangle(t).iter().enumerate() {
+                sums[canonical[vertex] as usize] += corners[k];
+            }
+        }
+        let normals = (0..mesh.positions.len())
+            .map(|v| lighting_math::normalize(sums[canonical[v] as usize]).unwrap_or(Vec3::ZERO))
+            .collect();
+        return Mesh { normals: Some(normals), ..mesh.clone() };
+    };
+    // Corners grouped by welded vertex.
+    let mut incident: HashMap<u32, Vec<(usize, usize)>> = HashMap::new();
+    for t in 0..mesh.triangle_count() {
+        for (k, &vertex) in mesh.triangle(t).iter().enumerate() {
+            incident.entry(canonical[vertex]).or_default().push((t, k));
+        }
+    }
+    let cos_crease = crease.to_radians().cos();
+    let mut out = Mesh { normals: None, ..mesh.clone() };
+    let mut normals = vec![Vec3::ZERO; mesh.positions.len()];
+    let mut assigned = vec![false; mesh.positions.len()];
+    let mut split: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+    for t in 0..mesh.triangle_count() {
+        for (k, &vertex) in mesh.triangle(t).iter().enumerate() {
+            let mut sum = Vec3::ZERO;
+            for &(g, kg) in &incident[&canonical[vertex]] {
+                if unit[t].dot(unit[g]) >= cos_crease || g == t {
+                    sum += contributions[g][kg];
+                }
+            }
+            let n = lighting_math::normalize(sum).unwrap_or(Vec3::ZERO);
+            let slot = 3 * t + k;
+            if !assigned[vertex] {
+                assigned[vertex] = true;
+                normals[vertex] = n;
+                split.insert((vertex as u32, n.to_array().map(f32::to_bits)), vertex as u32);
+            } else if normals[vertex] != n {
+                let key = (vertex as u32, n.to_array().map(f32::to_bits));
+                let index = *split.entry(key).or_insert_with(|| {
+                    let new = out.positions.len() as u32;
+                    out.positions.push(mesh.positions[vertex]);
+                    if let Some(uvs) = &mut out.uvs {
+                        uvs.push(uvs[vertex]);
+                    }
+                    if let Some(colors) = &mut out.colors {
+                        colors.push(colors[vertex]);
+                    }
+                    normals.push(n);
+                    new
+                });
+                out.indices[slot] = index;
+            }
+        }
+    }
+    out.normals = Some(normals);
+    out
+}
+
+/// The flat conversion: every triangle gets its own three vertices carrying its face normal.
+pub fn flatten(mesh: &Mesh) -> Mesh {
+    let unit = face_normals(mesh);
+    let count = mesh.indices.len();
+    let mut out = Mesh {
+        positions: Vec::with_capacity(count),
+        normals: Some(Vec::with_capacity(count)),
+        uvs: mesh.uvs.as_ref().map(|_| Vec::with_capacity(count)),
+        colors: mesh.colors.as_ref().map(|_| Vec::with_capacity(count)),
+        indices: (0..count as u32).collect(),
+        submeshes: mesh.submeshes.clone(),
+        materials: mesh.materials.clone(),
+    };
+    for (t, &face) in unit.iter().enumerate() {
+        // Orient the face normal to agree with the vertex normals, where the mesh has them.
+        let [a, b, c] = mesh.triangle(t);
+        let mut n = face;
+        if let Some(vn) = &mesh.normals {
+            if (vn[a] + vn[b] + vn[c]).dot(n) < 0.0 {
+                n = -n;
+            }
+        }
+        for v in [a, b, c] {
+            out.positions.push(mesh.positions[v]);
+            if let Some(normals) = &mut out.normals {
+                normals.push(n);
+            }
+            if let (Some(src), Some(dst)) = (&mesh.uvs, &mut out.uvs) {
+                dst.push(src[v]);
+            }
+            if let (Some(src), Some(dst)) = (&mesh.colors, &mut out.colors) {
+                dst.push(src[v]);
+            }
+        }
+    }
+    out
+}
+
+/// The normal matrix of a model matrix: the inverse-transpose of its upper 3×3, as the
+/// cofactor matrix (proportional to it, defined even for a singular matrix) with the
+/// sign of the determinant. Normals need renormalizing after it.
+///
+/// ```
+/// use glam::{Mat4, Vec3};
+/// // A plane y = x stretched ×2 along x: its normal (1, −1, 0)/√2 becomes ∝ (1, −2, 0).
+/// let m = mesh::normal_matrix(Mat4::from_scale(Vec3::new(2.0, 1.0, 1.0)));
+/// let n = (m * Vec3::new(1.0, -1.0, 0.0)).normalize();
+/// assert!((n - Vec3::new(1.0, -2.0, 0.0).normalize()).length() < 1e-6);
+/// ```
+pub fn normal_matrix(model: Mat4) -> Mat3 {
+    let m = Mat3::from_mat4(model);
+    let (c0, c1, c2) = (m.x_axis, m.y_axis, m.z_axis);
+    // The cofactor matrix of M = det(M) · M^{-T}; its columns are cross products.
+    let cofactor = Mat3::from_cols(c1.cross(c2), c2.cross(c0), c0.cross(c1));
+    if m.determinant() < 0.0 {
+        -cofactor
+    } else {
+        cofactor
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn quad_with_degenerate() -> Mesh {
+        Mesh::new(
+            vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y, Vec3::X * 2.0],
+            vec![0, 1, 2, 0, 2, 3, 0, 1, 4],
+        )
+    }
+
+    #[test]
+    fn face_normals_are_unit_or_zero() {
+        let normals = face_normals(&quad_with_degenerate());
+        assert_eq!(normals, vec![Vec3::Z, Vec3::Z, Vec3::ZERO]);
+    }
+
+    #[test]
+    fn flatten_unwelds() {
+        let flat = flatten(&quad_with_degenerate());
+        assert_eq!(flat.positions.len(), 9);
+        assert_eq!(flat.normals.as_ref().unwrap()[0], Vec3::Z);
+        assert_eq!(flat.normals.as_ref().unwrap()[8], Vec3::ZERO);
+        flat.validate().unwrap();
+    }
+
+    #[test]
+    fn weightings_differ_as_expected() {
+        // A vertex shared by a big triangle facing +z and a small one facing +x.
+        let mesh = Mesh::new(
+            vec![
+                Vec3::ZERO,
+                Vec3::new(10.0, 0.0, 0.0),
+                Vec3::new(0.0, 10.0, 0.0),
+                Vec3::new(0.0, 0.0, -1.0),
+                Vec3::new(0.0, 1.0, 0.0),
+            ],
+            vec![0, 1, 2, 0, 4, 3],
+        );
+        let uniform = vertex_normals(&mesh, Weighting::Uniform)[0];
+        let area = vertex_normals(&mesh, Weighting::Area)[0];
+        let angle = vertex_normals(&mesh, Weighting::Angle)[0];
+        // The small face (0, 4, 3) has normal y × (−z) = −x.
+        // uniform: (−x + z)/√2
+        assert_relative_eq!(uniform, Vec3::new(-1.0, 0.0, 1.0).normalize(), epsilon = 1e-6);
+        // area: big face area 50, small 0.5: ∝ (−0.5, 0, 50)
+        assert_relative_eq!(area, Vec3::new(-0.5, 0.0, 50.0).normalize(), epsilon = 1e-6);
+        // angle: both corners are right angles: same as uniform
+        assert_relative_eq!(angle, uniform, epsilon = 1e-6);
+    }
+
+    #[test]
+    fn crease_splits_a_cube_corner() {
+        let cube = crate::primitives::cube(Vec3::ONE);
+        // Weld the 24 vertices into 8 corners: without a crease each corner gets the diagonal.
+        let smooth =
+            smooth_normals(&cube, &NormalOptions { weld_tolerance: Some(1e-5), ..Default::default() });
+        let n = smooth.normals.as_ref().unwrap()[0];
+        assert_relative_eq!(n.abs(), Vec3::splat(1.0 / 3f32.sqrt()), epsilon = 1e-6);
+        // With a 30° crease every face keeps its own normal.
+        let creased = smooth_normals(
+            &cube,
+            &NormalOptions {
+                crease_angle_degrees: Some(30.0),
+                weld_tolerance: Some(1e-5),
+                ..Default::default()
+            },
+        );
+        let original = cube.normals.as_ref().unwrap();
+        for (i, n) in creased.normals.as_ref().unwrap().iter().enumerate().take(24) {
+            assert_relative_eq!(*n, original[i], epsilon = 1e-6);
+        }
+    }
+
+    #[test]
+    fn crease_split_adds_vertices_on_a_shared_corner() {
+        // Two faces sharing vertices 0 and 1 at 90°: with a crease, the shared vertices split.
+        // Face (1, 0, 3) has normal (−x) × (z − x) = +y.
+        let mesh = Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z], vec![0, 1, 2, 1, 0, 3]);
+        let creased =
+            smooth_normals(&mesh, &NormalOptions { crease_angle_degrees: Some(45.0), ..Default::default() });
+        assert_eq!(creased.positions.len(), 6);
+        creased.validate().unwrap();
+        let normals = creased.normals.unwrap();
+        for t in 0..2 {
+            for k in 0..3 {
+                let n = normals[creased.indices[3 * t + k] as usize];
+                assert_relative_eq!(n, if t == 0 { Vec3::Z } else { Vec3::Y }, epsilon = 1e-6);
+            }
+        }
+    }
+
+    #[test]
+    fn welding_with_tolerance() {
+        let positions = [Vec3::ZERO, Vec3::new(1e-7, 0.0, 0.0), Vec3::X, Vec3::new(1.0, 0.0, 2e-7)];
+        assert_eq!(weld_positions(&positions, 1e-6), vec![0, 0, 2, 2]);
+        assert_eq!(weld_positions(&positions, 0.0), vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn normal_matrix_under_non_uniform_scale() {
+        // A sphere point (1,1,0)/√2 with normal along it; scale x by 3: the surface
+        // x²/9 + y² = 1/2 has normal ∝ (x/9, y) = (3/√2 / 9, 1/√2) ∝ (1/3, 1).
+        let model = Mat4::from_scale(Vec3::new(3.0, 1.0, 1.0));
+        let n = (normal_matrix(model) * Vec3::new(1.0, 1.0, 0.0)).normalize();
+        assert_relative_eq!(n, Vec3::new(1.0 / 3.0, 1.0, 0.0).normalize(), epsilon = 1e-6);
+        // Rotation: the normal matrix is the rotation itself.
+        let r = Mat4::from_rotation_z(0.7);
+        assert_relative_eq!(normal_matrix(r), Mat3::from_mat4(r), epsilon = 1e-6);
+        // Mirror: normals follow the mirrored surface (det < 0 keeps orientation).
+        let mirror = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        assert_relative_eq!(normal_matrix(mirror) * Vec3::X, -Vec3::X, epsilon = 1e-6);
+        // Singular (flattened) matrix: still finite.
+        assert!(normal_matrix(Mat4::from_scale(Vec3::new(1.0, 1.0, 0.0))).is_finite());
+    }
+}

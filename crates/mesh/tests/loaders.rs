@@ -1,0 +1,140 @@
+//! Every asset under `tests/assets` loads; every hand-made broken file gives an error that
+//! names the file and the line or element, never a panic.
+
+use std::path::{Path, PathBuf};
+
+use mesh::{load, Location};
+
+fn asset(relative: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets").join(relative)
+}
+
+/// (path, triangles the shared assets' README lists)
+const ASSETS: [(&str, usize); 11] = [
+    ("obj/stanford-bunny/stanford-bunny.obj", 69_451),
+    ("obj/teapot/teapot.obj", 6_320),
+    ("obj/suzanne/suzanne.obj", 968),
+    ("obj/spot/spot_triangulated.obj", 5_856),
+    ("obj/cornell_box/cornell_box.obj", 36),
+    ("obj/textured_cube/cube.obj", 12),
+    ("gltf/Box/Box.gltf", 12),
+    ("gltf/Box/Box.glb", 12),
+    ("gltf/BoxTextured/BoxTextured.gltf", 12),
+    ("gltf/BoxTextured/BoxTextured.glb", 12),
+    ("gltf/CornellBox/CornellBox.glb", 36),
+];
+
+#[test]
+fn every_shared_asset_loads_with_its_triangle_count() {
+    for (path, triangles) in ASSETS {
+        let loaded = load(&asset(path)).unwrap_or_else(|e| panic!("{path}: {e}"));
+        assert_eq!(loaded.mesh.triangle_count(), triangles, "{path}");
+        loaded.mesh.validate().unwrap();
+        let normals = loaded.mesh.normals.as_ref().expect("normals are computed when absent");
+        assert!(normals.iter().all(|n| n.is_finite()), "{path}");
+    }
+}
+
+#[test]
+fn gltf_lights_become_lighting_math_lights() {
+    let loaded = load(&asset("gltf/lights/easy-gltf_cube_lights.glb")).unwrap();
+    assert_eq!(loaded.mesh.triangle_count(), 12);
+    let mut kinds: Vec<&str> = loaded
+        .lights
+        .iter()
+        .map(|l| match l {
+            lighting_math::Light::Point(_) => "point",
+            lighting_math::Light::Directional(_) => "directional",
+            lighting_math::Light::Spot(_) => "spot",
+            lighting_math::Light::Ambient(_) => "ambient",
+        })
+        .collect();
+    kinds.sort();
+    assert_eq!(kinds, ["directional", "point", "spot"]);
+    let spot = loaded
+        .lights
+        .iter()
+        .find_map(|l| if let lighting_math::Light::Spot(s) = l { Some(*s) } else { None })
+        .unwrap();
+    // inner 0.334 rad = 19.14°, outer 0.393 rad = 22.52°
+    assert!((spot.cone.cos_cutoff - 0.393f32.cos()).abs() < 1e-3, "{:?}", spot.cone);
+    assert!((spot.cone.cos_inner - 0.334f32.cos()).abs() < 1e-3, "{:?}", spot.cone);
+    let cubes = load(&asset("gltf/lights/bevy_Cubes.glb")).unwrap();
+    assert_eq!(cubes.mesh.triangle_count(), 36);
+    assert_eq!(cubes.lights.len(), 1);
+}
+
+#[test]
+fn textures_are_found_and_missing_ones_warn() {
+    let cube = load(&asset("obj/textured_cube/cube.obj")).unwrap();
+    let texture = cube.mesh.materials.iter().find_map(|m| m.texture.as_ref()).expect("wood.jpeg");
+    assert!(texture.width > 0 && texture.height > 0);
+    assert!(cube.mesh.uvs.is_some());
+    let boxed = load(&asset("gltf/BoxTextured/BoxTextured.glb")).unwrap();
+    assert!(boxed.mesh.materials.iter().any(|m| m.texture.is_some()));
+    // The Cornell box names textures that do not exist: warnings, still loads.
+    let cornell = load(&asset("obj/cornell_box/cornell_box.obj")).unwrap();
+    assert!(cornell.warnings.iter().any(|w| w.contains("not found")), "{:?}", cornell.warnings);
+    assert_eq!(cornell.mesh.submeshes.len(), 8);
+    assert!(cornell.mesh.materials.len() >= 5);
+}
+
+#[test]
+fn obj_vt_is_flipped_so_v_zero_is_the_top_row() {
+    // One triangle with vt (0,1): the image's top-left in OBJ's convention → v = 0 here.
+    let dir = std::env::temp_dir().join(format!("ilumina-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("uv.obj");
+    std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 1\nvt 1 1\nvt 0 0\nf 1/1 2/2 3/3\n").unwrap();
+    let loaded = load(&path).unwrap();
+    let uvs = loaded.mesh.uvs.unwrap();
+    assert_eq!(uvs[0], glam::Vec2::new(0.0, 0.0));
+    assert_eq!(uvs[2], glam::Vec2::new(0.0, 1.0));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+fn error_of(relative: &str) -> mesh::MeshError {
+    match load(&asset(relative)) {
+        Ok(_) => panic!("{relative} loaded but is broken"),
+        Err(e) => {
+            assert!(e.file.as_ref().unwrap().ends_with(Path::new(relative).file_name().unwrap()), "{e}");
+            e
+        }
+    }
+}
+
+#[test]
+fn broken_obj_files_name_the_line() {
+    let e = error_of("broken/index_out_of_range.obj");
+    assert_eq!(e.location, Location::Line(4), "{e}");
+    assert!(e.to_string().contains("index_out_of_range.obj:4: v index 7 is out of range"), "{e}");
+    assert_eq!(error_of("broken/truncated.obj").location, Location::Line(4));
+    let e = error_of("broken/nan_position.obj");
+    assert_eq!(e.location, Location::Line(2), "{e}");
+    assert!(e.message.contains("non-finite"));
+}
+
+#[test]
+fn broken_gltf_files_name_the_element() {
+    let e = error_of("broken/truncated.gltf");
+    assert!(e.message.contains("JSON"), "{e}");
+    let e = error_of("broken/missing_buffer.gltf");
+    assert!(e.message.contains("cannot read"), "{e}");
+    let e = error_of("broken/short_buffer.gltf");
+    assert!(e.to_string().contains("buffers[0]") && e.message.contains("byteLength"), "{e}");
+    let e = error_of("broken/wrong_magic.glb");
+    assert!(e.message.contains("GLB") || e.message.contains("JSON"), "{e}");
+    let e = error_of("broken/wrong_length.glb");
+    assert!(e.message.contains("GLB") || e.message.contains("length"), "{e}");
+    let e = error_of("broken/accessor_too_long.gltf");
+    let text = e.to_string();
+    assert!(text.contains("meshes[0].primitives[0]") || text.contains("accessors[1]"), "{e}");
+}
+
+#[test]
+fn missing_file_and_unknown_extension() {
+    let e = load(Path::new("/no/such/file.obj")).unwrap_err();
+    assert!(e.to_string().starts_with("/no/such/file.obj: cannot read"), "{e}");
+    let e = load(Path::new("mesh.stl")).unwrap_err();
+    assert!(e.message.contains("unknown mesh format"));
+}
