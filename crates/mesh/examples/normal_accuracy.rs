@@ -6,8 +6,11 @@
 use glam::Vec3;
 use mesh::{normal_error, primitives, smooth_normals, Mesh, NormalOptions, Weighting};
 
+/// A named mesh and its analytic normal.
+type Case = (&'static str, Mesh, Box<dyn Fn(Vec3) -> Vec3>);
+
 fn main() {
-    let cases: Vec<(&str, Mesh, Box<dyn Fn(Vec3) -> Vec3>)> = vec![
+    let cases: Vec<Case> = vec![
         ("UV sphere 32×16", primitives::sphere(32, 16), Box::new(|p| p)),
         ("icosphere (3 subdivisions)", primitives::icosphere(3), Box::new(|p| p)),
         (
