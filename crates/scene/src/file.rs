@@ -1,0 +1,150 @@
+//! The scene file as written (SPEC §3): every key optional unless marked, unknown keys rejected.
+
+use serde::Deserialize;
+
+/// `[output]`.
+#[derive(Clone, Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct OutputFile {
+    /// Image width in pixels (600).
+    pub width: Option<u32>,
+    /// Image height in pixels (600).
+    pub height: Option<u32>,
+    /// Clear colour ([0.85, 0.85, 0.85]).
+    pub background: Option<[f32; 3]>,
+    /// Encode with the sRGB transfer function (false).
+    pub srgb: Option<bool>,
+    /// Samples per pixel, 1 or 4 (1).
+    pub samples: Option<u32>,
+}
+
+/// `[camera]`.
+#[derive(Clone, Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct CameraFile {
+    /// Eye position ([0, 0, 5]).
+    pub eye: Option<[f32; 3]>,
+    /// Looked-at point ([0, 0, 0]).
+    pub target: Option<[f32; 3]>,
+    /// Up vector ([0, 1, 0]).
+    pub up: Option<[f32; 3]>,
+    /// Vertical field of view in degrees (45).
+    pub fov_y: Option<f32>,
+    /// Near plane distance (0.1).
+    pub near: Option<f32>,
+    /// Far plane distance (100).
+    pub far: Option<f32>,
+}
+
+/// One `[[lights]]` table; which keys apply depends on `type`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightFile {
+    /// `"ambient"`, `"point"`, `"directional"` or `"spot"` (required).
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// `La` of an ambient light.
+    pub color: Option<[f32; 3]>,
+    /// Position (point and spot; required there).
+    pub position: Option<[f32; 3]>,
+    /// Direction the light travels (directional and spot; required there).
+    pub direction: Option<[f32; 3]>,
+    /// `La` of a point, directional or spot light.
+    pub ambient: Option<[f32; 3]>,
+    /// `Ld`.
+    pub diffuse: Option<[f32; 3]>,
+    /// `Ls`.
+    pub specular: Option<[f32; 3]>,
+    /// `[kc, kl, kq]`.
+    pub attenuation: Option<[f32; 3]>,
+    /// Outer half-angle in degrees (spot; required).
+    pub cutoff: Option<f32>,
+    /// Inner half-angle in degrees (spot; default `cutoff`).
+    pub inner: Option<f32>,
+    /// Spot falloff exponent (0).
+    pub exponent: Option<f32>,
+}
+
+/// `[objects.material]`.
+#[derive(Clone, Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialFile {
+    /// `Ka`.
+    pub ambient: Option<[f32; 3]>,
+    /// `Kd`.
+    pub diffuse: Option<[f32; 3]>,
+    /// `Ks`.
+    pub specular: Option<[f32; 3]>,
+    /// `α`.
+    pub shininess: Option<f32>,
+}
+
+/// `scale = 1.0` or `scale = [sx, sy, sz]`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum ScaleFile {
+    /// The same factor on every axis.
+    Uniform(f32),
+    /// One factor per axis.
+    PerAxis([f32; 3]),
+}
+
+/// One `[[objects]]` table.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectFile {
+    /// A primitive name or a path to `.obj`, `.gltf`, `.glb` (required).
+    pub mesh: String,
+    /// `C` where the mesh has no vertex colours ([1, 1, 1]).
+    pub color: Option<[f32; 3]>,
+    /// An image multiplying the lit colour.
+    pub texture: Option<String>,
+    /// `"file"`, `"flat"`, `"uniform"`, `"area"` or `"angle"`.
+    pub normals: Option<String>,
+    /// Translation ([0, 0, 0]).
+    pub translate: Option<[f32; 3]>,
+    /// Axis x, y, z and angle in degrees ([0, 0, 1, 0]).
+    pub rotate: Option<[f32; 4]>,
+    /// Scale (1).
+    pub scale: Option<ScaleFile>,
+    /// Material overrides.
+    pub material: Option<MaterialFile>,
+    /// Sphere, plane and torus: segments.
+    pub segments: Option<u32>,
+    /// Sphere: rings.
+    pub rings: Option<u32>,
+    /// Icosphere: subdivisions.
+    pub subdivisions: Option<u32>,
+    /// Torus: distance from the axis to the tube's centre (1).
+    pub major_radius: Option<f32>,
+    /// Torus: tube radius (0.25).
+    pub minor_radius: Option<f32>,
+    /// Torus: segments around the tube (24).
+    pub sides: Option<u32>,
+}
+
+/// The whole file.
+#[derive(Clone, Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// `"flat"`, `"gouraud"` or `"phong"`.
+    pub shading: Option<String>,
+    /// `"phong"` or `"blinn-phong"`.
+    pub specular: Option<String>,
+    /// `"centroid"` or `"provoking"`.
+    pub flat_source: Option<String>,
+    /// `"none"` or `"back"`.
+    pub cull: Option<String>,
+    /// Draw triangle edges only.
+    pub wireframe: Option<bool>,
+    /// `[output]`.
+    pub output: Option<OutputFile>,
+    /// `[camera]`.
+    pub camera: Option<CameraFile>,
+    /// `[[lights]]`.
+    #[serde(default)]
+    pub lights: Vec<LightFile>,
+    /// `[[objects]]`.
+    #[serde(default)]
+    pub objects: Vec<ObjectFile>,
+}

@@ -1,0 +1,222 @@
+//! The loaded scene: plain data both renderers share.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3};
+use lighting_math::{Light, LightSummary, Material, SpecularModel};
+use mesh::{Mesh, Texture};
+
+/// The shading model (SPEC §2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Shading {
+    /// One lit colour per triangle.
+    Flat,
+    /// The equation at each vertex, the colour interpolated.
+    Gouraud,
+    /// The normal interpolated, the equation at every pixel.
+    #[default]
+    Phong,
+}
+
+impl Shading {
+    /// All three, in the lesson's order.
+    pub const ALL: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
+
+    /// The scene-file spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+        }
+    }
+
+    /// Parses the scene-file spelling.
+    pub fn parse(text: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == text)
+    }
+}
+
+/// Where flat shading evaluates the equation (SPEC §2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum FlatSource {
+    /// At the centroid with the geometric face normal.
+    #[default]
+    Centroid,
+    /// At the triangle's last vertex with its normal (OpenGL's `flat`).
+    Provoking,
+}
+
+/// Which triangles are discarded before rasterization.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Cull {
+    /// Draw both sides.
+    #[default]
+    None,
+    /// Discard triangles wound clockwise on screen (counter-clockwise is front, as OpenGL).
+    Back,
+}
+
+/// `[output]` resolved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Clear colour (linear).
+    pub background: Vec3,
+    /// Encode PNGs with the sRGB transfer function.
+    pub srgb: bool,
+    /// Samples per pixel (1 or 4).
+    pub samples: u32,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self { width: 600, height: 600, background: Vec3::splat(0.85), srgb: false, samples: 1 }
+    }
+}
+
+/// `[camera]` resolved: `gluLookAt(eye, target, up)` and `gluPerspective(fov_y, aspect, near, far)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// Eye position `e`.
+    pub eye: Vec3,
+    /// The looked-at point.
+    pub target: Vec3,
+    /// Up vector.
+    pub up: Vec3,
+    /// Vertical field of view, degrees.
+    pub fov_y_degrees: f32,
+    /// Near plane distance.
+    pub near: f32,
+    /// Far plane distance.
+    pub far: f32,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Self {
+            eye: Vec3::new(0.0, 0.0, 5.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y_degrees: 45.0,
+            near: 0.1,
+            far: 100.0,
+        }
+    }
+}
+
+impl Camera {
+    /// The view matrix (`gluLookAt`).
+    pub fn view(&self) -> Mat4 {
+        Mat4::look_at_rh(self.eye, self.target, self.up)
+    }
+
+    /// The projection matrix (`gluPerspective`, OpenGL's `[-1, 1]` depth).
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        Mat4::perspective_rh_gl(self.fov_y_degrees.to_radians(), aspect, self.near, self.far)
+    }
+}
+
+/// A range of an object's triangles with one material and texture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Part {
+    /// Range in the mesh's indices (whole triangles).
+    pub indices: std::ops::Range<usize>,
+    /// The material after the scene's overrides.
+    pub material: Material,
+    /// The texture: the scene's own, else the mesh file's.
+    pub texture: Option<Texture>,
+}
+
+/// An object: a mesh in model space, its model matrix, colour and parts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// `objects[i]` and the mesh name, for messages.
+    pub name: String,
+    /// The mesh, with normals as the `normals` key asked.
+    pub mesh: Arc<Mesh>,
+    /// `M = T · R · S`.
+    pub model: Mat4,
+    /// `C` where the mesh has no vertex colours.
+    pub color: Vec3,
+    /// Triangle ranges with their material and texture.
+    pub parts: Vec<Part>,
+}
+
+/// What a scene needs of a renderer: the light summary plus textures and vertex colours.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SceneNeeds {
+    /// Light types, specular, attenuation.
+    pub lights: LightSummary,
+    /// Whether any part has a texture.
+    pub textures: bool,
+    /// Whether any mesh has vertex colours.
+    pub vertex_colors: bool,
+}
+
+/// A loaded, validated scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The file it came from, if any.
+    pub source: Option<PathBuf>,
+    /// The shading model.
+    pub shading: Shading,
+    /// The specular model.
+    pub specular: SpecularModel,
+    /// Where flat shading evaluates.
+    pub flat_source: FlatSource,
+    /// Back-face culling.
+    pub cull: Cull,
+    /// Draw edges only.
+    pub wireframe: bool,
+    /// Image settings.
+    pub output: Output,
+    /// The camera.
+    pub camera: Camera,
+    /// Every light (the file's and the mesh files').
+    pub lights: Vec<Light>,
+    /// The objects.
+    pub objects: Vec<Object>,
+    /// Problems that did not stop the load (a missing texture in a mesh file).
+    pub warnings: Vec<String>,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Self {
+            source: None,
+            shading: Shading::default(),
+            specular: SpecularModel::default(),
+            flat_source: FlatSource::default(),
+            cull: Cull::default(),
+            wireframe: false,
+            output: Output::default(),
+            camera: Camera::default(),
+            lights: Vec::new(),
+            objects: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+}
+
+impl Scene {
+    /// What the scene needs (see [`lighting_math::LightSummary`]).
+    pub fn needs(&self) -> SceneNeeds {
+        let materials: Vec<Material> =
+            self.objects.iter().flat_map(|o| o.parts.iter().map(|p| p.material)).collect();
+        SceneNeeds {
+            lights: LightSummary::of(&self.lights, &materials),
+            textures: self.objects.iter().any(|o| o.parts.iter().any(|p| p.texture.is_some())),
+            vertex_colors: self.objects.iter().any(|o| o.mesh.colors.is_some()),
+        }
+    }
+
+    /// Number of triangles over all objects.
+    pub fn triangle_count(&self) -> usize {
+        self.objects.iter().map(|o| o.mesh.triangle_count()).sum()
+    }
+}
