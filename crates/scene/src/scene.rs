@@ -159,7 +159,7 @@ pub struct SceneNeeds {
 }
 
 /// A loaded, validated scene.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Scene {
     /// The file it came from, if any.
     pub source: Option<PathBuf>,
@@ -183,24 +183,6 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Problems that did not stop the load (a missing texture in a mesh file).
     pub warnings: Vec<String>,
-}
-
-impl Default for Scene {
-    fn default() -> Self {
-        Self {
-            source: None,
-            shading: Shading::default(),
-            specular: SpecularModel::default(),
-            flat_source: FlatSource::default(),
-            cull: Cull::default(),
-            wireframe: false,
-            output: Output::default(),
-            camera: Camera::default(),
-            lights: Vec::new(),
-            objects: Vec::new(),
-            warnings: Vec::new(),
-        }
-    }
 }
 
 impl Scene {
