@@ -1,0 +1,129 @@
+//! Homogeneous clipping (Sutherland–Hodgman) against the near and far planes and a guard
+//! band around the viewport, so that triangles behind the eye or huge on screen stay exact.
+
+use glam::Vec4;
+
+/// Attributes carried per vertex through clipping (the longest layout is Phong's 11).
+pub const MAX_ATTRIBUTES: usize = 11;
+
+/// A vertex in clip space with its attributes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ClipVertex {
+    /// Clip-space position.
+    pub clip: Vec4,
+    /// Attributes, interpolated linearly in clip space (which is perspective-correct).
+    pub attributes: [f32; MAX_ATTRIBUTES],
+}
+
+/// How far outside the viewport, in multiples of `w`, geometry is kept unclipped.
+/// Screen coordinates then stay within `±(GUARD_BAND + 1)/2` viewports, which keeps the
+/// rasterizer's fixed-point arithmetic exact.
+pub const GUARD_BAND: f32 = 4.0;
+
+/// The signed distances of a vertex to the six planes (inside where `≥ 0`).
+#[inline]
+fn distances(v: Vec4) -> [f32; 6] {
+    let g = GUARD_BAND * v.w;
+    [v.z + v.w, v.w - v.z, g - v.x, g + v.x, g - v.y, g + v.y]
+}
+
+/// Whether the triangle needs clipping (`Some(false)`: entirely inside; `None`: entirely
+/// outside one plane, so it can be dropped).
+#[inline]
+pub fn classify(a: Vec4, b: Vec4, c: Vec4) -> Option<bool> {
+    let (da, db, dc) = (distances(a), distances(b), distances(c));
+    let mut needs = false;
+    for k in 0..6 {
+        let inside = [da[k] >= 0.0, db[k] >= 0.0, dc[k] >= 0.0];
+        if inside.iter().all(|&i| !i) {
+            return None;
+        }
+        needs |= inside.iter().any(|&i| !i);
+    }
+    Some(needs)
+}
+
+/// Clips a triangle into a convex polygon (at most 9 vertices), written to `out`.
+/// Returns the vertex count (0 when nothing is left).
+pub fn clip_triangle(triangle: [ClipVertex; 3], out: &mut [ClipVertex; 9]) -> usize {
+    let mut a = [ClipVertex::default(); 9];
+    let mut b = [ClipVertex::default(); 9];
+    a[..3].copy_from_slice(&triangle);
+    let mut count = 3;
+    for plane in 0..6 {
+        let mut next = 0;
+        for i in 0..count {
+            let (p, q) = (a[i], a[(i + 1) % count]);
+            let (dp, dq) = (distances(p.clip)[plane], distances(q.clip)[plane]);
+            if dp >= 0.0 {
+                b[next] = p;
+                next += 1;
+            }
+            if (dp >= 0.0) != (dq >= 0.0) && next < 9 {
+                let t = dp / (dp - dq);
+                let mut v =
+                    ClipVertex { clip: p.clip + (q.clip - p.clip) * t, attributes: [0.0; MAX_ATTRIBUTES] };
+                for k in 0..MAX_ATTRIBUTES {
+                    v.attributes[k] = p.attributes[k] + (q.attributes[k] - p.attributes[k]) * t;
+                }
+                b[next] = v;
+                next += 1;
+            }
+        }
+        count = next;
+        a = b;
+        if count < 3 {
+            return 0;
+        }
+    }
+    out[..count].copy_from_slice(&a[..count]);
+    count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f32, y: f32, z: f32, w: f32) -> ClipVertex {
+        let mut attributes = [0.0; MAX_ATTRIBUTES];
+        attributes[0] = x;
+        ClipVertex { clip: Vec4::new(x, y, z, w), attributes }
+    }
+
+    #[test]
+    fn inside_triangles_are_untouched() {
+        let t = [v(0.0, 0.0, 0.0, 1.0), v(0.5, 0.0, 0.0, 1.0), v(0.0, 0.5, 0.0, 1.0)];
+        assert_eq!(classify(t[0].clip, t[1].clip, t[2].clip), Some(false));
+        let mut out = [ClipVertex::default(); 9];
+        assert_eq!(clip_triangle(t, &mut out), 3);
+    }
+
+    #[test]
+    fn behind_the_eye_is_dropped_and_straddling_is_cut() {
+        // All three behind the near plane (z < −w).
+        let behind = [v(0.0, 0.0, -2.0, 1.0), v(1.0, 0.0, -3.0, 1.0), v(0.0, 1.0, -2.5, 1.0)];
+        assert_eq!(classify(behind[0].clip, behind[1].clip, behind[2].clip), None);
+        // One vertex behind: a quad remains, every vertex on or inside the near plane.
+        let straddle = [v(0.0, 0.0, 0.0, 1.0), v(0.5, 0.0, 0.0, 1.0), v(0.0, 0.0, -3.0, 1.0)];
+        let mut out = [ClipVertex::default(); 9];
+        let n = clip_triangle(straddle, &mut out);
+        assert_eq!(n, 4);
+        for p in &out[..n] {
+            assert!(p.clip.z + p.clip.w >= -1e-6);
+            // attribute 0 equals x: interpolated with the same weight
+            assert!((p.attributes[0] - p.clip.x).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn huge_triangles_are_cut_to_the_guard_band() {
+        let huge = [v(-1e6, -1e6, 0.0, 1.0), v(1e6, -1e6, 0.0, 1.0), v(0.0, 1e6, 0.0, 1.0)];
+        let mut out = [ClipVertex::default(); 9];
+        let n = clip_triangle(huge, &mut out);
+        assert!(n >= 3);
+        for p in &out[..n] {
+            assert!(p.clip.x.abs() <= GUARD_BAND * p.clip.w * 1.0001);
+            assert!(p.clip.y.abs() <= GUARD_BAND * p.clip.w * 1.0001);
+        }
+    }
+}

@@ -1,0 +1,31 @@
+//! # shading-cpu
+//!
+//! A software rasterizer for ilumina scenes, shading with [`lighting_math`] (the equation is
+//! [documented there](lighting_math#the-lighting-equation)), with the three shading models of
+//! SPEC §2: flat (centroid or provoking vertex), Gouraud and Phong.
+//!
+//! The pipeline, one module per stage: [`vertex`] (world transform with the normal matrix,
+//! per-vertex or per-face lighting), [`clip`] (near, far and guard-band clipping in
+//! homogeneous coordinates), [`raster`] (24.8 fixed-point edge functions, pixel centres at
+//! +0.5, top-left fill rule, depth "less", into a visibility buffer), [`shade`] (one
+//! kernel per combination of model, texture, specular, attenuation and Blinn-Phong, chosen
+//! from what the scene needs), and [`renderer`] (bands of rows in parallel with rayon,
+//! bit-identical for any thread count). All interpolation is perspective-correct.
+//!
+//! ```
+//! let scene = scene::parse_scene("[output]\nwidth = 64\nheight = 64\n[[lights]]\ntype = \"point\"\nposition = [0.0, 0.0, 5.0]\n[[objects]]\nmesh = \"sphere\"\n",
+//!     std::path::Path::new("inline.toml")).unwrap();
+//! let image = shading_cpu::render(&scene);
+//! assert_eq!((image.width, image.height), (64, 64));
+//! assert_ne!(image.get(32, 32), scene.output.background); // the sphere covers the centre
+//! ```
+
+pub mod clip;
+mod framebuffer;
+pub mod raster;
+pub mod renderer;
+pub mod shade;
+pub mod vertex;
+
+pub use framebuffer::{Framebuffer, ImageFormat};
+pub use renderer::{render, Renderer, BAND_ROWS};

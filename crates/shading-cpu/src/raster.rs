@@ -1,0 +1,314 @@
+//! Triangle setup and rasterization into a visibility buffer (depth + triangle id).
+//!
+//! Vertices snap to 24.8 fixed point; edge functions are exact `i64`s evaluated at pixel
+//! centres `(x + 0.5, y + 0.5)` (row 0 at the top). The top-left fill rule decides pixels
+//! exactly on an edge, so triangles sharing an edge never both cover a pixel and never
+//! leave a gap. Depth test "less".
+
+use glam::Vec3;
+
+use crate::clip::MAX_ATTRIBUTES;
+
+/// Sub-pixel precision: 8 bits (1/256 pixel), as GPUs commonly use.
+pub const SUBPIXEL_BITS: u32 = 8;
+const ONE: i64 = 1 << SUBPIXEL_BITS;
+const HALF: i64 = ONE / 2;
+
+/// A vertex after the perspective divide and viewport transform.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ScreenVertex {
+    /// Column in pixels (0 at the left edge).
+    pub x: f32,
+    /// Row in pixels (0 at the top edge).
+    pub y: f32,
+    /// Depth in `[0, 1]`.
+    pub z: f32,
+    /// `1 / w`, for perspective-correct interpolation.
+    pub inv_w: f32,
+    /// Attributes (not divided by `w`).
+    pub attributes: [f32; MAX_ATTRIBUTES],
+}
+
+/// A set-up triangle: edge functions, bounding box, and what shading needs.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Triangle {
+    /// `E_k(X, Y) = a_k·X + b_k·Y + c_k` in fixed point; `E_k` is the edge opposite vertex `k`,
+    /// so `λ_k = E_k / area`. `c_k` includes the fill-rule bias.
+    pub edge_a: [i64; 3],
+    /// See `edge_a`.
+    pub edge_b: [i64; 3],
+    /// See `edge_a`.
+    pub edge_c: [i64; 3],
+    /// `1 / area` (twice the area, in fixed-point units²).
+    pub inv_area: f32,
+    /// Depth at the three vertices.
+    pub depth: [f32; 3],
+    /// `1 / w` at the three vertices.
+    pub inv_w: [f32; 3],
+    /// Per-vertex attributes.
+    pub attributes: [[f32; MAX_ATTRIBUTES]; 3],
+    /// `1 / (edge length in pixels · 256²)`, to turn `E_k` into a distance in pixels (wireframe).
+    pub edge_scale: [f32; 3],
+    /// Pixel bounding box: columns `x0..x1`, rows `y0..y1`, clamped to the viewport.
+    pub x0: i32,
+    /// See `x0`.
+    pub y0: i32,
+    /// See `x0`.
+    pub x1: i32,
+    /// See `x0`.
+    pub y1: i32,
+    /// Index of the part (material, texture) the triangle belongs to.
+    pub part: u32,
+    /// The lit colour of a flat-shaded triangle.
+    pub flat_colour: Vec3,
+}
+
+/// Sets up a triangle for a `width × height` viewport. Returns `None` for a triangle with
+/// no area, one covering no pixel centre's bounding box, or a back face when `cull_back`.
+/// Front faces are counter-clockwise in normalized device coordinates, as in OpenGL.
+pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull_back: bool) -> Option<Triangle> {
+    let fixed = |c: f32| -> i64 { (c * ONE as f32).round() as i64 };
+    let mut x = [fixed(v[0].x), fixed(v[1].x), fixed(v[2].x)];
+    let mut y = [fixed(v[0].y), fixed(v[1].y), fixed(v[2].y)];
+    // Twice the signed area with y pointing down: negative for counter-clockwise in NDC.
+    let area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    if area == 0 {
+        return None;
+    }
+    if area > 0 {
+        if cull_back {
+            return None;
+        }
+    } else {
+        v.swap(1, 2);
+        x.swap(1, 2);
+        y.swap(1, 2);
+    }
+    let area = area.abs();
+    let (min_x, max_x) = (x[0].min(x[1]).min(x[2]), x[0].max(x[1]).max(x[2]));
+    let (min_y, max_y) = (y[0].min(y[1]).min(y[2]), y[0].max(y[1]).max(y[2]));
+    // Pixel x is a candidate when its centre x·256 + 128 lies in [min_x, max_x].
+    let first = |min: i64| ((min - HALF + ONE - 1).div_euclid(ONE)) as i32;
+    let last = |max: i64| ((max - HALF).div_euclid(ONE)) as i32 + 1;
+    let x0 = first(min_x).max(0);
+    let x1 = last(max_x).min(width as i32);
+    let y0 = first(min_y).max(0);
+    let y1 = last(max_y).min(height as i32);
+    if x0 >= x1 || y0 >= y1 {
+        return None;
+    }
+    let mut t = Triangle { inv_area: 1.0 / area as f32, x0, x1, y0, y1, ..Triangle::default() };
+    for k in 0..3 {
+        // Edge opposite vertex k runs from vertex i to vertex j.
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let (dx, dy) = (x[j] - x[i], y[j] - y[i]);
+        // E(P) = dx·(Py − y_i) − dy·(Px − x_i), positive inside.
+        let a = -dy;
+        let b = dx;
+        let c = dy * x[i] - dx * y[i];
+        // Top edge: horizontal with the inside below (dx > 0); left edge: going up (dy < 0).
+        let top_left = dy < 0 || (dy == 0 && dx > 0);
+        t.edge_a[k] = a;
+        t.edge_b[k] = b;
+        t.edge_c[k] = if top_left { c } else { c - 1 };
+        let length = ((dx * dx + dy * dy) as f64).sqrt();
+        t.edge_scale[k] = if length > 0.0 { (1.0 / (length * ONE as f64)) as f32 } else { 0.0 };
+        t.depth[k] = v[k].z;
+        t.inv_w[k] = v[k].inv_w;
+        t.attributes[k] = v[k].attributes;
+    }
+    Some(t)
+}
+
+impl Triangle {
+    /// The edge functions at pixel `(x, y)`'s centre.
+    #[inline(always)]
+    pub fn edges_at(&self, x: i32, y: i32) -> [i64; 3] {
+        let px = x as i64 * ONE + HALF;
+        let py = y as i64 * ONE + HALF;
+        [0, 1, 2].map(|k| self.edge_a[k] * px + self.edge_b[k] * py + self.edge_c[k])
+    }
+
+    /// Perspective-correct barycentric weights at pixel `(x, y)`'s centre (they sum to 1).
+    #[inline(always)]
+    pub fn weights_at(&self, x: i32, y: i32) -> [f32; 3] {
+        let e = self.edges_at(x, y);
+        let l = [e[0] as f32 * self.inv_area, e[1] as f32 * self.inv_area, e[2] as f32 * self.inv_area];
+        let p = [l[0] * self.inv_w[0], l[1] * self.inv_w[1], l[2] * self.inv_w[2]];
+        let s = 1.0 / (p[0] + p[1] + p[2]);
+        [p[0] * s, p[1] * s, p[2] * s]
+    }
+
+    /// Rasterizes rows `band_start..band_end` into `depth` and `ids` (the band's rows,
+    /// `width` pixels each), writing `id` where the triangle is nearer ("less").
+    /// With `wireframe`, only pixels within half a pixel of an edge are covered.
+    pub fn rasterize(
+        &self,
+        id: u32,
+        band_start: i32,
+        band_end: i32,
+        width: usize,
+        depth: &mut [f32],
+        ids: &mut [u32],
+        wireframe: bool,
+    ) {
+        let y_start = self.y0.max(band_start);
+        let y_end = self.y1.min(band_end);
+        if y_start >= y_end {
+            return;
+        }
+        // Depth is affine in screen space: z = z0 + λ1 (z1 − z0) + λ2 (z2 − z0).
+        let dz1 = (self.depth[1] - self.depth[0]) * self.inv_area;
+        let dz2 = (self.depth[2] - self.depth[0]) * self.inv_area;
+        let step = [self.edge_a[0] * ONE, self.edge_a[1] * ONE, self.edge_a[2] * ONE];
+        for y in y_start..y_end {
+            let row = (y - band_start) as usize * width;
+            let mut e = self.edges_at(self.x0, y);
+            for x in self.x0..self.x1 {
+                if (e[0] | e[1] | e[2]) >= 0 {
+                    let covered = !wireframe || {
+                        let d = [
+                            e[0] as f32 * self.edge_scale[0],
+                            e[1] as f32 * self.edge_scale[1],
+                            e[2] as f32 * self.edge_scale[2],
+                        ];
+                        d[0].min(d[1]).min(d[2]) < 0.5
+                    };
+                    if covered {
+                        let z = self.depth[0] + e[1] as f32 * dz1 + e[2] as f32 * dz2;
+                        let i = row + x as usize;
+                        if z < depth[i] {
+                            depth[i] = z;
+                            ids[i] = id;
+                        }
+                    }
+                }
+                e[0] += step[0];
+                e[1] += step[1];
+                e[2] += step[2];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vertex(x: f32, y: f32) -> ScreenVertex {
+        ScreenVertex { x, y, z: 0.5, inv_w: 1.0, ..ScreenVertex::default() }
+    }
+
+    /// Coverage count per pixel of a list of triangles.
+    fn coverage(triangles: &[[ScreenVertex; 3]], width: u32, height: u32) -> Vec<u32> {
+        let mut count = vec![0u32; (width * height) as usize];
+        for tri in triangles {
+            if let Some(t) = setup(*tri, width, height, false) {
+                let mut depth = vec![1.0; count.len()];
+                let mut ids = vec![u32::MAX; count.len()];
+                t.rasterize(0, 0, height as i32, width as usize, &mut depth, &mut ids, false);
+                for (c, id) in count.iter_mut().zip(&ids) {
+                    *c += (*id == 0) as u32;
+                }
+            }
+        }
+        count
+    }
+
+    #[test]
+    fn shared_edges_cover_each_pixel_exactly_once() {
+        // A fan of triangles around a centre, with edges through pixel centres (the hard
+        // case for a fill rule): horizontal, vertical and diagonal edges in both directions.
+        let centre = vertex(8.5, 8.5);
+        let ring = [
+            (2.5, 2.5),
+            (8.5, 1.5),
+            (14.5, 2.5),
+            (15.5, 8.5),
+            (14.5, 14.5),
+            (8.5, 15.5),
+            (2.5, 14.5),
+            (1.5, 8.5),
+        ];
+        let mut fan = Vec::new();
+        for i in 0..ring.len() {
+            let (a, b) = (ring[i], ring[(i + 1) % ring.len()]);
+            fan.push([centre, vertex(a.0, a.1), vertex(b.0, b.1)]);
+        }
+        let count = coverage(&fan, 17, 17);
+        assert!(count.iter().all(|&c| c <= 1), "a pixel was covered twice");
+        // Every pixel strictly inside the octagon is covered once: its centre (8, 8) and
+        // neighbours, and the whole row through the centre between the extreme vertices.
+        for x in 2..15 {
+            assert_eq!(count[8 * 17 + x], 1, "gap at ({x}, 8)");
+            assert_eq!(count[x * 17 + 8], 1, "gap at (8, {x})");
+        }
+        // The same fan wound the other way covers the same pixels.
+        let reversed: Vec<_> = fan.iter().map(|t| [t[0], t[2], t[1]]).collect();
+        assert_eq!(coverage(&reversed, 17, 17), count);
+    }
+
+    #[test]
+    fn a_grid_of_quads_tiles_without_gaps_or_overlaps() {
+        // Quads split along alternating diagonals, corners off the pixel grid: every pixel
+        // of the 32×32 area is covered exactly once.
+        let mut triangles = Vec::new();
+        let coords = [0.0, 3.3, 7.5, 8.0, 12.75, 16.1, 21.5, 24.0, 29.9, 32.0];
+        for j in 0..coords.len() - 1 {
+            for i in 0..coords.len() - 1 {
+                let (a, b) = (vertex(coords[i], coords[j]), vertex(coords[i + 1], coords[j]));
+                let (c, d) = (vertex(coords[i], coords[j + 1]), vertex(coords[i + 1], coords[j + 1]));
+                if (i + j) % 2 == 0 {
+                    triangles.push([a, b, d]);
+                    triangles.push([a, d, c]);
+                } else {
+                    triangles.push([a, b, c]);
+                    triangles.push([b, d, c]);
+                }
+            }
+        }
+        let count = coverage(&triangles, 32, 32);
+        assert!(count.iter().all(|&c| c == 1), "{:?}", count.iter().enumerate().find(|(_, &c)| c != 1));
+    }
+
+    #[test]
+    fn pixel_centres_on_an_edge_follow_the_top_left_rule() {
+        // Square [2, 6]² split in two: pixel centres on x = 2.5... never exactly on edges
+        // here, so use edges through centres: a triangle with a top edge at y = 2.5.
+        let t = setup([vertex(1.5, 2.5), vertex(5.5, 2.5), vertex(1.5, 6.5)], 8, 8, false).unwrap();
+        let mut depth = vec![1.0; 64];
+        let mut ids = vec![u32::MAX; 64];
+        t.rasterize(7, 0, 8, 8, &mut depth, &mut ids, false);
+        // Top edge y = 2.5 (centres of row 2) is included; left edge x = 1.5 (column 1) too.
+        assert_eq!(ids[2 * 8 + 1], 7);
+        assert_eq!(ids[2 * 8 + 4], 7);
+        // The hypotenuse passes through centres (5.5, 2.5), (1.5, 6.5): a right edge, excluded.
+        assert_eq!(ids[2 * 8 + 5], u32::MAX);
+        assert_eq!(ids[6 * 8 + 1], u32::MAX);
+    }
+
+    #[test]
+    fn depth_test_is_less() {
+        let mut near = [vertex(0.0, 0.0), vertex(4.0, 0.0), vertex(0.0, 4.0)];
+        for v in &mut near {
+            v.z = 0.25;
+        }
+        let t = setup(near, 4, 4, false).unwrap();
+        let mut depth = vec![1.0; 16];
+        let mut ids = vec![u32::MAX; 16];
+        t.rasterize(1, 0, 4, 4, &mut depth, &mut ids, false);
+        t.rasterize(2, 0, 4, 4, &mut depth, &mut ids, false); // equal depth: not less
+        assert_eq!(ids[0], 1);
+        assert_eq!(depth[0], 0.25);
+    }
+
+    #[test]
+    fn back_faces_are_culled_on_request() {
+        // Clockwise on screen (y down) = counter-clockwise in NDC = front.
+        let front = [vertex(0.0, 0.0), vertex(0.0, 4.0), vertex(4.0, 0.0)];
+        let back = [front[0], front[2], front[1]];
+        assert!(setup(front, 8, 8, true).is_some());
+        assert!(setup(back, 8, 8, true).is_none());
+        assert!(setup(back, 8, 8, false).is_some());
+    }
+}

@@ -1,0 +1,213 @@
+//! The frame: vertex stage, clipping, setup, binning into bands of rows, then per band
+//! (in parallel) rasterization into the visibility buffer and shading.
+//!
+//! Each band processes its triangles in submission order and no band reads another's
+//! pixels, so the image is bit-identical for any number of threads.
+
+use glam::{Vec3, Vec4};
+use lighting_math::{LightSet, SpecularModel};
+use rayon::prelude::*;
+use scene::{Cull, Scene, Shading};
+
+use crate::clip::{classify, clip_triangle, ClipVertex};
+use crate::raster::{setup, ScreenVertex, Triangle};
+use crate::shade::{model, select_kernel, PartShading, ShadeInputs};
+use crate::vertex::{triangle_vertices, Lighting, VertexScratch};
+use crate::Framebuffer;
+
+/// Rows per band: the unit of parallel work.
+pub const BAND_ROWS: usize = 16;
+
+/// A reusable CPU renderer: keeps its buffers between frames and, optionally, its own
+/// thread pool.
+#[derive(Default)]
+pub struct Renderer {
+    pool: Option<rayon::ThreadPool>,
+    triangles: Vec<Triangle>,
+    bins: Vec<Vec<u32>>,
+    depth: Vec<f32>,
+    ids: Vec<u32>,
+    samples: Framebuffer,
+    scratch: VertexScratch,
+}
+
+impl Renderer {
+    /// A renderer on rayon's global thread pool (one thread per core).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A renderer with its own pool of `threads` threads (1 renders on a single thread).
+    pub fn with_threads(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build()?;
+        Ok(Self { pool: Some(pool), ..Self::default() })
+    }
+
+    /// Renders `scene` into a new framebuffer of `scene.output`'s size.
+    pub fn render(&mut self, scene: &Scene) -> Framebuffer {
+        let mut out = Framebuffer::default();
+        self.render_into(scene, &mut out);
+        out
+    }
+
+    /// Renders `scene` into `out` (resized to `scene.output`'s size; no allocation when it
+    /// already has that size and the scene is unchanged).
+    pub fn render_into(&mut self, scene: &Scene, out: &mut Framebuffer) {
+        let factor = if scene.output.samples >= 4 { 2 } else { 1 };
+        let (width, height) = (scene.output.width * factor, scene.output.height * factor);
+        let pool = self.pool.take();
+        match &pool {
+            Some(pool) => pool.install(|| self.frame(scene, width, height)),
+            None => self.frame(scene, width, height),
+        }
+        self.pool = pool;
+        if factor == 2 {
+            self.samples.downsample_2x2_into(out);
+        } else {
+            out.width = width;
+            out.height = height;
+            out.pixels.clone_from(&self.samples.pixels);
+        }
+    }
+
+    fn frame(&mut self, scene: &Scene, width: u32, height: u32) {
+        let camera = &scene.camera;
+        let view_projection = camera.projection(width as f32 / height as f32) * camera.view();
+        let lights = LightSet::new(&scene.lights);
+        let needs = scene.needs();
+        let lighting =
+            Lighting { lights: &lights, summary: &needs.lights, specular: scene.specular, eye: camera.eye };
+        let parts: Vec<PartShading> = scene
+            .objects
+            .iter()
+            .flat_map(|o| {
+                o.parts.iter().map(|p| PartShading { material: p.material, texture: p.texture.as_ref() })
+            })
+            .collect();
+
+        // Vertex stage, clipping and setup, in submission order.
+        self.triangles.clear();
+        let cull_back = scene.cull == Cull::Back;
+        let mut part_id = 0u32;
+        for object in &scene.objects {
+            self.scratch.transform(object, view_projection);
+            for part in &object.parts {
+                for t in part.indices.start / 3..part.indices.end / 3 {
+                    let corners = object.mesh.triangle(t);
+                    let (vertices, flat) = triangle_vertices(
+                        object,
+                        &mut self.scratch,
+                        corners,
+                        part_id,
+                        &part.material,
+                        scene.shading,
+                        scene.flat_source,
+                        &lighting,
+                    );
+                    emit(&mut self.triangles, vertices, flat, part_id, width, height, cull_back);
+                }
+                part_id += 1;
+            }
+        }
+
+        // Binning by bands of rows.
+        let bands = (height as usize).div_ceil(BAND_ROWS);
+        self.bins.resize_with(bands, Vec::new);
+        for bin in &mut self.bins {
+            bin.clear();
+        }
+        for (i, t) in self.triangles.iter().enumerate() {
+            for band in t.y0 as usize / BAND_ROWS..=(t.y1 as usize - 1) / BAND_ROWS {
+                self.bins[band].push(i as u32);
+            }
+        }
+
+        let pixels = width as usize * height as usize;
+        self.depth.clear();
+        self.depth.resize(pixels, 1.0);
+        self.ids.clear();
+        self.ids.resize(pixels, u32::MAX);
+        self.samples.width = width;
+        self.samples.height = height;
+        self.samples.pixels.clear();
+        self.samples.pixels.resize(pixels, scene.output.background);
+
+        let shading_model = match scene.shading {
+            Shading::Flat => model::FLAT,
+            Shading::Gouraud => model::GOURAUD,
+            Shading::Phong => model::PHONG,
+        };
+        let kernel = select_kernel(
+            shading_model,
+            needs.textures,
+            needs.lights.specular,
+            needs.lights.attenuation,
+            scene.specular == SpecularModel::BlinnPhong,
+        );
+        let inputs =
+            ShadeInputs { triangles: &self.triangles, parts: &parts, lights: &lights, eye: camera.eye };
+        let row = width as usize;
+        let (triangles, bins, wireframe) = (&self.triangles, &self.bins, scene.wireframe);
+        self.samples
+            .pixels
+            .par_chunks_mut(row * BAND_ROWS)
+            .zip(self.depth.par_chunks_mut(row * BAND_ROWS))
+            .zip(self.ids.par_chunks_mut(row * BAND_ROWS))
+            .enumerate()
+            .for_each(|(band, ((colours, depth), ids))| {
+                let start = (band * BAND_ROWS) as i32;
+                let end = start + (colours.len() / row) as i32;
+                for &t in &bins[band] {
+                    triangles[t as usize].rasterize(t, start, end, row, depth, ids, wireframe);
+                }
+                kernel(&inputs, start, row, ids, colours);
+            });
+    }
+}
+
+/// Clips (where needed), projects and sets up one triangle, appending the result.
+fn emit(
+    out: &mut Vec<Triangle>,
+    vertices: [ClipVertex; 3],
+    flat: Vec3,
+    part: u32,
+    width: u32,
+    height: u32,
+    cull_back: bool,
+) {
+    let screen = |v: &ClipVertex| -> ScreenVertex {
+        let inv_w = 1.0 / v.clip.w;
+        let ndc: Vec4 = v.clip * inv_w;
+        ScreenVertex {
+            x: (ndc.x + 1.0) * 0.5 * width as f32,
+            y: (1.0 - ndc.y) * 0.5 * height as f32,
+            z: ndc.z * 0.5 + 0.5,
+            inv_w,
+            attributes: v.attributes,
+        }
+    };
+    let mut push = |tri: [ScreenVertex; 3]| {
+        if let Some(mut t) = setup(tri, width, height, cull_back) {
+            t.part = part;
+            t.flat_colour = flat;
+            out.push(t);
+        }
+    };
+    match classify(vertices[0].clip, vertices[1].clip, vertices[2].clip) {
+        None => {}
+        Some(false) => push([screen(&vertices[0]), screen(&vertices[1]), screen(&vertices[2])]),
+        Some(true) => {
+            let mut polygon = [ClipVertex::default(); 9];
+            let n = clip_triangle(vertices, &mut polygon);
+            // A fan keeps the polygon's winding, so culling still sees the original face.
+            for k in 1..n.saturating_sub(1) {
+                push([screen(&polygon[0]), screen(&polygon[k]), screen(&polygon[k + 1])]);
+            }
+        }
+    }
+}
+
+/// Renders `scene` once on rayon's global pool.
+pub fn render(scene: &Scene) -> Framebuffer {
+    Renderer::new().render(scene)
+}

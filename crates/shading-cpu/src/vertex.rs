@@ -1,0 +1,158 @@
+//! The vertex stage: world transforms with the normal matrix, per-vertex (Gouraud, provoking
+//! flat) or per-face (centroid flat) lighting, and the attribute layout of each model.
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use lighting_math::{LightSet, LightSummary, Material, SpecularModel};
+use scene::{FlatSource, Object, Shading};
+
+use crate::clip::{ClipVertex, MAX_ATTRIBUTES};
+
+/// Where each model keeps its attributes (indices into [`ClipVertex::attributes`]).
+pub mod layout {
+    /// Phong: world position.
+    pub const POSITION: usize = 0;
+    /// Phong: world normal.
+    pub const NORMAL: usize = 3;
+    /// Phong: surface colour `C`; Gouraud: the lit colour.
+    pub const COLOUR: usize = 6;
+    /// Texture coordinates (every model, when textured).
+    pub const UV: usize = 9;
+}
+
+/// What the lighting of one frame needs.
+pub struct Lighting<'a> {
+    /// Lights sorted by type.
+    pub lights: &'a LightSet,
+    /// What the lights and materials need.
+    pub summary: &'a LightSummary,
+    /// Phong or Blinn-Phong.
+    pub specular: SpecularModel,
+    /// The eye position `e` (world space).
+    pub eye: Vec3,
+}
+
+impl Lighting<'_> {
+    /// The equation at one point (via the specialised [`LightSet::shade`]).
+    #[inline]
+    pub fn shade(&self, material: &Material, point: Vec3, normal: Vec3, colour: Vec3) -> Vec3 {
+        self.lights.shade(self.summary, self.specular, material, point, normal, self.eye, colour)
+    }
+}
+
+/// Per-vertex results of one object, reused between frames.
+#[derive(Default)]
+pub struct VertexScratch {
+    /// World positions.
+    pub world: Vec<Vec3>,
+    /// World normals (unit, or zero).
+    pub normals: Vec<Vec3>,
+    /// Clip-space positions.
+    pub clip: Vec<Vec4>,
+    /// Lit colour per vertex (Gouraud, provoking flat).
+    pub lit: Vec<Vec3>,
+    /// Which part last lit each vertex (`u32::MAX`: none).
+    pub lit_by: Vec<u32>,
+}
+
+impl VertexScratch {
+    /// Transforms every vertex of `object`.
+    pub fn transform(&mut self, object: &Object, view_projection: Mat4) {
+        let mesh = &object.mesh;
+        let n = mesh.positions.len();
+        let normal_matrix = mesh::normal_matrix(object.model);
+        self.world.clear();
+        self.world.extend(mesh.positions.iter().map(|&p| object.model.transform_point3(p)));
+        self.normals.clear();
+        match &mesh.normals {
+            Some(normals) => self.normals.extend(
+                normals.iter().map(|&n| lighting_math::normalize(normal_matrix * n).unwrap_or(Vec3::ZERO)),
+            ),
+            None => self.normals.resize(n, Vec3::ZERO),
+        }
+        self.clip.clear();
+        self.clip.extend(self.world.iter().map(|&p| view_projection * p.extend(1.0)));
+        self.lit.clear();
+        self.lit.resize(n, Vec3::ZERO);
+        self.lit_by.clear();
+        self.lit_by.resize(n, u32::MAX);
+    }
+
+    /// The lit colour at vertex `v` for `part` (computed once per part).
+    #[inline]
+    pub fn lit(
+        &mut self,
+        v: usize,
+        part: u32,
+        material: &Material,
+        colour: Vec3,
+        lighting: &Lighting,
+    ) -> Vec3 {
+        if self.lit_by[v] != part {
+            self.lit[v] = lighting.shade(material, self.world[v], self.normals[v], colour);
+            self.lit_by[v] = part;
+        }
+        self.lit[v]
+    }
+}
+
+/// The surface colour `C` of vertex `v`: its vertex colour, else the object's colour.
+#[inline]
+pub fn surface_colour(object: &Object, v: usize) -> Vec3 {
+    object.mesh.colors.as_ref().map_or(object.color, |c| c[v])
+}
+
+/// The three clip vertices of a triangle, with the attributes `shading` needs, and its flat colour.
+pub fn triangle_vertices(
+    object: &Object,
+    scratch: &mut VertexScratch,
+    corners: [usize; 3],
+    part: u32,
+    material: &Material,
+    shading: Shading,
+    flat_source: FlatSource,
+    lighting: &Lighting,
+) -> ([ClipVertex; 3], Vec3) {
+    let uvs = object.mesh.uvs.as_deref();
+    let mut out = [ClipVertex::default(); 3];
+    for (k, &v) in corners.iter().enumerate() {
+        let mut a = [0.0f32; MAX_ATTRIBUTES];
+        match shading {
+            Shading::Phong => {
+                a[layout::POSITION..layout::POSITION + 3].copy_from_slice(&scratch.world[v].to_array());
+                a[layout::NORMAL..layout::NORMAL + 3].copy_from_slice(&scratch.normals[v].to_array());
+                a[layout::COLOUR..layout::COLOUR + 3].copy_from_slice(&surface_colour(object, v).to_array());
+            }
+            Shading::Gouraud => {
+                let lit = scratch.lit(v, part, material, surface_colour(object, v), lighting);
+                a[layout::COLOUR..layout::COLOUR + 3].copy_from_slice(&lit.to_array());
+            }
+            Shading::Flat => {}
+        }
+        if let Some(uvs) = uvs {
+            let uv: Vec2 = uvs[v];
+            a[layout::UV] = uv.x;
+            a[layout::UV + 1] = uv.y;
+        }
+        out[k] = ClipVertex { clip: scratch.clip[v], attributes: a };
+    }
+    let flat = match (shading, flat_source) {
+        (Shading::Flat, FlatSource::Provoking) => {
+            // OpenGL's provoking vertex is the last one.
+            let v = corners[2];
+            scratch.lit(v, part, material, surface_colour(object, v), lighting)
+        }
+        (Shading::Flat, FlatSource::Centroid) => {
+            let [a, b, c] = corners.map(|v| scratch.world[v]);
+            let mut normal = (b - a).cross(c - a);
+            let sum = scratch.normals[corners[0]] + scratch.normals[corners[1]] + scratch.normals[corners[2]];
+            if object.mesh.normals.is_some() && normal.dot(sum) < 0.0 {
+                normal = -normal;
+            }
+            let centroid = (a + b + c) / 3.0;
+            let colour = corners.iter().map(|&v| surface_colour(object, v)).sum::<Vec3>() / 3.0;
+            lighting.shade(material, centroid, normal, colour)
+        }
+        _ => Vec3::ZERO,
+    };
+    (out, flat)
+}

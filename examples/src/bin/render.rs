@@ -1,0 +1,178 @@
+//! `render SCENE.toml -o OUT.png [flags]`: renders a scene file (SPEC §4).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, ValueEnum};
+use examples::{bench, check_output, write_image, Failure};
+use scene::{Scene, Shading};
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ShadingFlag {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum SpecularFlag {
+    Phong,
+    BlinnPhong,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Backend {
+    Cpu,
+    Gpu,
+}
+
+/// Renders an ilumina scene file to a PNG (8-bit) or EXR (linear float) image.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Arguments {
+    /// The scene file (TOML).
+    scene: PathBuf,
+    /// The output image (.png or .exr); optional with --bench.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Override the scene's shading model.
+    #[arg(long, value_enum)]
+    shading: Option<ShadingFlag>,
+    /// Override the scene's specular model.
+    #[arg(long, value_enum)]
+    specular: Option<SpecularFlag>,
+    /// Which renderer.
+    #[arg(long, value_enum, default_value = "cpu")]
+    backend: Backend,
+    /// Override the output size, WIDTHxHEIGHT.
+    #[arg(long, value_parser = parse_size)]
+    size: Option<(u32, u32)>,
+    /// Samples per pixel (1 or 4).
+    #[arg(long)]
+    samples: Option<u32>,
+    /// Draw triangle edges only.
+    #[arg(long)]
+    wireframe: bool,
+    /// Render N frames after one warm-up and print `frame_ms median=.. min=.. max=..`.
+    #[arg(long, value_name = "N")]
+    bench: Option<usize>,
+    /// Render threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Memory budget in MiB for the framebuffer and triangles.
+    #[arg(long, value_name = "MIB", default_value_t = scene::DEFAULT_MEMORY_BUDGET >> 20)]
+    memory_budget: u64,
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| format!("`{text}` is not WIDTHxHEIGHT"))?;
+    let w: u32 = w.parse().map_err(|_| format!("`{w}` is not a width"))?;
+    let h: u32 = h.parse().map_err(|_| format!("`{h}` is not a height"))?;
+    if w == 0 || h == 0 {
+        return Err("width and height must be at least 1".into());
+    }
+    Ok((w, h))
+}
+
+fn apply_flags(scene: &mut Scene, arguments: &Arguments) -> Result<(), Failure> {
+    if let Some(shading) = arguments.shading {
+        scene.shading = match shading {
+            ShadingFlag::Flat => Shading::Flat,
+            ShadingFlag::Gouraud => Shading::Gouraud,
+            ShadingFlag::Phong => Shading::Phong,
+        };
+    }
+    if let Some(specular) = arguments.specular {
+        scene.specular = match specular {
+            SpecularFlag::Phong => lighting_math::SpecularModel::Phong,
+            SpecularFlag::BlinnPhong => lighting_math::SpecularModel::BlinnPhong,
+        };
+    }
+    if let Some((w, h)) = arguments.size {
+        scene.output.width = w;
+        scene.output.height = h;
+    }
+    if let Some(samples) = arguments.samples {
+        if samples != 1 && samples != 4 {
+            return Err(Failure::bad_input(format!("--samples must be 1 or 4, got {samples}")));
+        }
+        scene.output.samples = samples;
+    }
+    if arguments.wireframe {
+        scene.wireframe = true;
+    }
+    let o = &scene.output;
+    scene::check_budget(
+        o.width,
+        o.height,
+        o.samples,
+        scene.triangle_count() as u64,
+        arguments.memory_budget << 20,
+    )
+    .map_err(|m| Failure::bad_input(format!("--size: {m}")))
+}
+
+fn run(arguments: &Arguments) -> Result<(), Failure> {
+    if arguments.output.is_none() && arguments.bench.is_none() {
+        return Err(Failure::bad_input("an output is required: -o OUT.png (optional only with --bench)"));
+    }
+    let mut inputs = vec![arguments.scene.clone()];
+    let format = match &arguments.output {
+        Some(output) => Some(check_output(output, &inputs)?),
+        None => None,
+    };
+    let mut scene = scene::load_scene(&arguments.scene).map_err(|e| Failure::bad_input(e.to_string()))?;
+    for warning in &scene.warnings {
+        eprintln!("warning: {warning}");
+    }
+    apply_flags(&mut scene, arguments)?;
+    // The output must not be any file the scene read (meshes and textures too).
+    let scene_dir = arguments.scene.parent().map(PathBuf::from).unwrap_or_default();
+    inputs.extend(
+        scene.objects.iter().flat_map(|o| o.parts.iter().filter_map(|p| p.texture.as_ref()?.source.clone())),
+    );
+    let _ = scene_dir;
+    if let Some(output) = &arguments.output {
+        check_output(output, &inputs)?;
+    }
+    if arguments.backend == Backend::Gpu {
+        return Err(Failure::other(
+            "the GPU backend is not available yet in this build (use --backend cpu, the default)",
+        ));
+    }
+    let mut renderer = match arguments.threads {
+        Some(n) => {
+            shading_cpu::Renderer::with_threads(n).map_err(|e| Failure::other(format!("threads: {e}")))?
+        }
+        None => shading_cpu::Renderer::new(),
+    };
+    let mut image = shading_cpu::Framebuffer::default();
+    if let Some(frames) = arguments.bench {
+        let times = bench(frames, || renderer.render_into(&scene, &mut image));
+        println!("{times}");
+    } else {
+        renderer.render_into(&scene, &mut image);
+    }
+    if let (Some(output), Some(format)) = (&arguments.output, format) {
+        write_image(&image, output, format, scene.output.srgb)?;
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let arguments = match Arguments::try_parse() {
+        Ok(a) => a,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            e.print().ok();
+            return ExitCode::from(code);
+        }
+    };
+    match run(&arguments) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("error: {}", failure.message);
+            ExitCode::from(failure.code as u8)
+        }
+    }
+}

@@ -1,0 +1,104 @@
+//! Shared pieces of ilumina's programs: the output-safety rule of SPEC §4 (write beside,
+//! then rename), exit codes, and frame timing for `--bench`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use shading_cpu::{Framebuffer, ImageFormat};
+
+/// Exit status for bad input (SPEC §4).
+pub const EXIT_BAD_INPUT: i32 = 2;
+/// Exit status for any other failure (SPEC §4).
+pub const EXIT_FAILURE: i32 = 1;
+
+/// A failure with the exit status it maps to.
+#[derive(Debug)]
+pub struct Failure {
+    /// 1 or 2.
+    pub code: i32,
+    /// The message for standard error.
+    pub message: String,
+}
+
+impl Failure {
+    /// Bad input: exit status 2.
+    pub fn bad_input(message: impl Into<String>) -> Self {
+        Self { code: EXIT_BAD_INPUT, message: message.into() }
+    }
+
+    /// Any other failure: exit status 1.
+    pub fn other(message: impl Into<String>) -> Self {
+        Self { code: EXIT_FAILURE, message: message.into() }
+    }
+}
+
+/// Checks that `output` can be written: a known extension, not one of `inputs`.
+pub fn check_output(output: &Path, inputs: &[PathBuf]) -> Result<ImageFormat, Failure> {
+    let format = ImageFormat::from_path(output).ok_or_else(|| {
+        Failure::bad_input(format!("{}: the output must end in .png or .exr", output.display()))
+    })?;
+    let canonical = |p: &Path| std::fs::canonicalize(p).ok();
+    if let Some(out) = canonical(output) {
+        for input in inputs {
+            if canonical(input).as_ref() == Some(&out) {
+                return Err(Failure::bad_input(format!(
+                    "{}: the output would overwrite an input of the render",
+                    output.display()
+                )));
+            }
+        }
+    }
+    Ok(format)
+}
+
+/// Writes `image` to `path` safely: into a temporary file beside it, then renamed over it,
+/// so a failure leaves an existing file untouched.
+pub fn write_image(image: &Framebuffer, path: &Path, format: ImageFormat, srgb: bool) -> Result<(), Failure> {
+    let directory = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let temporary = directory.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = image
+        .save(&temporary, format, srgb)
+        .map_err(|e| Failure::other(format!("{}: cannot write: {e}", path.display())))
+        .and_then(|()| {
+            std::fs::rename(&temporary, path)
+                .map_err(|e| Failure::other(format!("{}: cannot replace: {e}", path.display())))
+        });
+    if result.is_err() {
+        std::fs::remove_file(&temporary).ok();
+    }
+    result
+}
+
+/// Median, min and max of frame times in milliseconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameTimes {
+    /// Median.
+    pub median: f64,
+    /// Fastest.
+    pub min: f64,
+    /// Slowest.
+    pub max: f64,
+}
+
+impl std::fmt::Display for FrameTimes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "frame_ms median={:.3} min={:.3} max={:.3}", self.median, self.min, self.max)
+    }
+}
+
+/// Runs `frame` once to warm up, then `count` times, timing each.
+pub fn bench(count: usize, mut frame: impl FnMut()) -> FrameTimes {
+    frame();
+    let mut times: Vec<f64> = (0..count.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            frame();
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let n = times.len();
+    let median = if n % 2 == 1 { times[n / 2] } else { 0.5 * (times[n / 2 - 1] + times[n / 2]) };
+    FrameTimes { median, min: times[0], max: times[n - 1] }
+}
