@@ -41,6 +41,16 @@ pub struct Triangle {
     pub edge_c: [i64; 3],
     /// `1 / area` (twice the area, in fixed-point units²).
     pub inv_area: f32,
+    /// Interpolation planes from the unsnapped vertices: `λ_k = a_k·dx + b_k·dy + c_k`
+    /// with `(dx, dy)` the pixel centre minus vertex 0 (`origin`), in pixels. Coverage uses the
+    /// snapped edges (watertight); the weights use the exact positions (accurate).
+    pub weight_a: [f32; 3],
+    /// See `weight_a`.
+    pub weight_b: [f32; 3],
+    /// See `weight_a`.
+    pub weight_c: [f32; 3],
+    /// Vertex 0's unsnapped screen position.
+    pub origin: [f32; 2],
     /// Depth at the three vertices.
     pub depth: [f32; 3],
     /// `1 / w` at the three vertices.
@@ -98,6 +108,21 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull_back: bool)
         return None;
     }
     let mut t = Triangle { inv_area: 1.0 / area as f32, x0, x1, y0, y1, ..Triangle::default() };
+    // Interpolation planes in f64 from the unsnapped positions, relative to vertex 0; where
+    // the unsnapped triangle is (nearly) degenerate or flipped, the snapped one is used.
+    let exact = |k: usize| (v[k].x as f64, v[k].y as f64);
+    let snapped = |k: usize| (x[k] as f64 / ONE as f64, y[k] as f64 / ONE as f64);
+    let planes = |p: &dyn Fn(usize) -> (f64, f64)| {
+        let (ox, oy) = p(0);
+        let q = [0, 1, 2].map(|k| (p(k).0 - ox, p(k).1 - oy));
+        let area = (q[1].0 - q[0].0) * (q[2].1 - q[0].1) - (q[1].1 - q[0].1) * (q[2].0 - q[0].0);
+        (area, q, (ox, oy))
+    };
+    let (mut exact_area, mut q, mut origin) = planes(&exact);
+    if !(exact_area > 1e-9 * (area as f64 / (ONE * ONE) as f64).max(1e-12)) {
+        (exact_area, q, origin) = planes(&snapped);
+    }
+    t.origin = [origin.0 as f32, origin.1 as f32];
     for k in 0..3 {
         // Edge opposite vertex k runs from vertex i to vertex j.
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);
@@ -113,6 +138,12 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull_back: bool)
         t.edge_c[k] = if top_left { c } else { c - 1 };
         let length = ((dx * dx + dy * dy) as f64).sqrt();
         t.edge_scale[k] = if length > 0.0 { (1.0 / (length * ONE as f64)) as f32 } else { 0.0 };
+        let (qi, qj) = (q[i], q[j]);
+        // λ_k(d) = ((qj − qi) × (d − qi)) / area, with d relative to vertex 0.
+        let (ex, ey) = (qj.0 - qi.0, qj.1 - qi.1);
+        t.weight_a[k] = (-ey / exact_area) as f32;
+        t.weight_b[k] = (ex / exact_area) as f32;
+        t.weight_c[k] = ((ey * qi.0 - ex * qi.1) / exact_area) as f32;
         t.depth[k] = v[k].z;
         t.inv_w[k] = v[k].inv_w;
         t.attributes[k] = v[k].attributes;
@@ -129,11 +160,13 @@ impl Triangle {
         [0, 1, 2].map(|k| self.edge_a[k] * px + self.edge_b[k] * py + self.edge_c[k])
     }
 
-    /// Perspective-correct barycentric weights at pixel `(x, y)`'s centre (they sum to 1).
+    /// Perspective-correct barycentric weights at pixel `(x, y)`'s centre (they sum to 1),
+    /// from the unsnapped vertex positions.
     #[inline(always)]
     pub fn weights_at(&self, x: i32, y: i32) -> [f32; 3] {
-        let e = self.edges_at(x, y);
-        let l = [e[0] as f32 * self.inv_area, e[1] as f32 * self.inv_area, e[2] as f32 * self.inv_area];
+        let dx = x as f32 + 0.5 - self.origin[0];
+        let dy = y as f32 + 0.5 - self.origin[1];
+        let l = [0, 1, 2].map(|k| self.weight_a[k] * dx + self.weight_b[k] * dy + self.weight_c[k]);
         let p = [l[0] * self.inv_w[0], l[1] * self.inv_w[1], l[2] * self.inv_w[2]];
         let s = 1.0 / (p[0] + p[1] + p[2]);
         [p[0] * s, p[1] * s, p[2] * s]

@@ -127,11 +127,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     }
     apply_flags(&mut scene, arguments)?;
     // The output must not be any file the scene read (meshes and textures too).
-    let scene_dir = arguments.scene.parent().map(PathBuf::from).unwrap_or_default();
     inputs.extend(
         scene.objects.iter().flat_map(|o| o.parts.iter().filter_map(|p| p.texture.as_ref()?.source.clone())),
     );
-    let _ = scene_dir;
     if let Some(output) = &arguments.output {
         check_output(output, &inputs)?;
     }

@@ -1,0 +1,122 @@
+//! The `render` command of SPEC §4: exit codes, output safety, flags, `--bench`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn render_binary() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_render"))
+}
+
+/// The repository root.
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ilumina-cli-{name}-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let output = Command::new(render_binary()).args(args).current_dir(root()).output().unwrap();
+    (
+        output.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+fn scene_path() -> String {
+    root().join("examples/scenes/ex_lighting.toml").to_string_lossy().into_owned()
+}
+
+#[test]
+fn renders_png_and_exr_with_flags() {
+    let dir = temp_dir("ok");
+    let png = dir.join("cube.png");
+    let (code, _, err) =
+        run(&[&scene_path(), "-o", png.to_str().unwrap(), "--size", "64x48", "--shading", "gouraud"]);
+    assert_eq!(code, 0, "{err}");
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (64, 48));
+    let exr = dir.join("cube.exr");
+    let (code, _, err) =
+        run(&[&scene_path(), "-o", exr.to_str().unwrap(), "--size", "32x32", "--samples", "4"]);
+    assert_eq!(code, 0, "{err}");
+    let floats = image::open(&exr).unwrap().to_rgb32f();
+    // Unclamped: the highlight of the lesson's cube exceeds 1.
+    assert!(floats.pixels().any(|p| p[0] > 1.0), "EXR should keep values above 1");
+    // No temporary file is left beside the output.
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn bench_prints_one_line_of_frame_times() {
+    let (code, out, err) = run(&[&scene_path(), "--bench", "3", "--size", "64x64"]);
+    assert_eq!(code, 0, "{err}");
+    let line = out.trim();
+    assert!(line.starts_with("frame_ms median="), "{line}");
+    let numbers: Vec<f64> =
+        line.split_whitespace().skip(1).map(|kv| kv.split_once('=').unwrap().1.parse().unwrap()).collect();
+    assert_eq!(numbers.len(), 3);
+    assert!(numbers[1] <= numbers[0] && numbers[0] <= numbers[2], "{line}");
+}
+
+#[test]
+fn bad_input_exits_2_and_keeps_the_old_output() {
+    let dir = temp_dir("bad");
+    let out = dir.join("keep.png");
+    std::fs::write(&out, b"precious").unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[[lights]]\ntype = \"point\"\nposition = [0.0, 0.0, 1.0]\nattenuation = [-1.0, 0.0, 0.0]\n",
+    )
+    .unwrap();
+    let (code, _, err) = run(&[bad.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("bad.toml") && err.contains("lights[0].attenuation"), "{err}");
+    assert_eq!(std::fs::read(&out).unwrap(), b"precious");
+    // A missing scene, an unknown flag value, a bad size: all bad input.
+    assert_eq!(run(&["/no/such.toml", "-o", out.to_str().unwrap()]).0, 2);
+    assert_eq!(run(&[&scene_path(), "-o", out.to_str().unwrap(), "--shading", "smooth"]).0, 2);
+    let (code, _, err) = run(&[&scene_path(), "-o", out.to_str().unwrap(), "--size", "100000x100000"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("100000x100000"), "{err}");
+    assert_eq!(run(&[&scene_path(), "-o", dir.join("x.jpg").to_str().unwrap()]).0, 2);
+    assert_eq!(std::fs::read(&out).unwrap(), b"precious");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn the_output_is_never_an_input() {
+    let dir = temp_dir("input");
+    let scene = dir.join("scene.toml");
+    std::fs::copy(root().join("examples/scenes/ex_lighting.toml"), &scene).unwrap();
+    let before = std::fs::read(&scene).unwrap();
+    let (code, _, err) = run(&[scene.to_str().unwrap(), "-o", scene.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(std::fs::read(&scene).unwrap(), before);
+    // Nor a texture the scene reads.
+    let texture = dir.join("dice.png");
+    image::RgbImage::from_pixel(4, 4, image::Rgb([200, 10, 10])).save(&texture).unwrap();
+    std::fs::write(&scene, "[[objects]]\nmesh = \"dice\"\ntexture = \"dice.png\"\n").unwrap();
+    let (code, _, err) = run(&[scene.to_str().unwrap(), "-o", texture.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(image::open(&texture).unwrap().to_rgb8().get_pixel(0, 0)[0], 200);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn output_is_required_without_bench() {
+    let (code, _, err) = run(&[&scene_path()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("-o"), "{err}");
+}
