@@ -56,21 +56,23 @@ impl Renderer {
         let factor = if scene.output.samples >= 4 { 2 } else { 1 };
         let (width, height) = (scene.output.width * factor, scene.output.height * factor);
         let pool = self.pool.take();
+        // With one sample per pixel the frame renders straight into `out`; with four, into
+        // the renderer's own buffer at twice the size, then averaged down.
+        let mut samples = if factor == 2 { std::mem::take(&mut self.samples) } else { std::mem::take(out) };
         match &pool {
-            Some(pool) => pool.install(|| self.frame(scene, width, height)),
-            None => self.frame(scene, width, height),
+            Some(pool) => pool.install(|| self.frame(scene, width, height, &mut samples)),
+            None => self.frame(scene, width, height, &mut samples),
         }
         self.pool = pool;
         if factor == 2 {
-            self.samples.downsample_2x2_into(out);
+            samples.downsample_2x2_into(out);
+            self.samples = samples;
         } else {
-            out.width = width;
-            out.height = height;
-            out.pixels.clone_from(&self.samples.pixels);
+            *out = samples;
         }
     }
 
-    fn frame(&mut self, scene: &Scene, width: u32, height: u32) {
+    fn frame(&mut self, scene: &Scene, width: u32, height: u32, target: &mut Framebuffer) {
         let camera = &scene.camera;
         let view_projection = camera.projection(width as f32 / height as f32) * camera.view();
         let lights = LightSet::new(&scene.lights);
@@ -122,15 +124,14 @@ impl Renderer {
             }
         }
 
+        // Sized here, cleared band by band below (in parallel, while the band is in cache).
         let pixels = width as usize * height as usize;
-        self.depth.clear();
         self.depth.resize(pixels, 1.0);
-        self.ids.clear();
         self.ids.resize(pixels, u32::MAX);
-        self.samples.width = width;
-        self.samples.height = height;
-        self.samples.pixels.clear();
-        self.samples.pixels.resize(pixels, scene.output.background);
+        target.width = width;
+        target.height = height;
+        target.pixels.resize(pixels, scene.output.background);
+        let background = scene.output.background;
 
         let shading_model = match scene.shading {
             Shading::Flat => model::FLAT,
@@ -148,7 +149,7 @@ impl Renderer {
             ShadeInputs { triangles: &self.triangles, parts: &parts, lights: &lights, eye: camera.eye };
         let row = width as usize;
         let (triangles, bins, wireframe) = (&self.triangles, &self.bins, scene.wireframe);
-        self.samples
+        target
             .pixels
             .par_chunks_mut(row * BAND_ROWS)
             .zip(self.depth.par_chunks_mut(row * BAND_ROWS))
@@ -157,6 +158,9 @@ impl Renderer {
             .for_each(|(band, ((colours, depth), ids))| {
                 let start = (band * BAND_ROWS) as i32;
                 let end = start + (colours.len() / row) as i32;
+                depth.fill(1.0);
+                ids.fill(u32::MAX);
+                colours.fill(background);
                 for &t in &bins[band] {
                     triangles[t as usize].rasterize(t, start, end, row, depth, ids, wireframe);
                 }
