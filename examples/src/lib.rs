@@ -1,5 +1,10 @@
 //! Shared pieces of ilumina's programs: the output-safety rule of SPEC §4 (write beside,
-//! then rename), exit codes, and frame timing for `--bench`.
+//! then rename), exit codes, frame timing for `--bench`, the lesson examples' common
+//! options ([`lesson`]) and labelled contact sheets ([`sheet`]).
+
+pub mod ex_lighting;
+pub mod lesson;
+pub mod sheet;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -426,7 +426,8 @@ fn primitive(context: &Context, key: &str, raw: &ObjectFile) -> Result<Option<Me
             Ok(v)
         };
     Ok(Some(match raw.mesh.as_str() {
-        "cube" => mesh::primitives::cube(Vec3::ONE),
+        // Without vertex colours, so that the object's `color` is its C.
+        "cube" => Mesh { colors: None, ..mesh::primitives::cube(Vec3::ONE) },
         "rainbow-cube" => mesh::primitives::rainbow_cube(),
         "dice" => mesh::primitives::dice(),
         "sphere" => mesh::primitives::sphere(

@@ -174,7 +174,8 @@ impl Triangle {
 
     /// Rasterizes rows `band_start..band_end` into `depth` and `ids` (the band's rows,
     /// `width` pixels each), writing `id` where the triangle is nearer ("less").
-    /// With `wireframe`, only pixels within half a pixel of an edge are covered.
+    /// With `wireframe`, only pixels within one pixel inside an edge are covered (a shared
+    /// edge is drawn by both of its triangles, a silhouette edge by one).
     pub fn rasterize(
         &self,
         id: u32,
@@ -205,7 +206,7 @@ impl Triangle {
                             e[1] as f32 * self.edge_scale[1],
                             e[2] as f32 * self.edge_scale[2],
                         ];
-                        d[0].min(d[1]).min(d[2]) < 0.5
+                        d[0].min(d[1]).min(d[2]) < 1.0
                     };
                     if covered {
                         let z = self.depth[0] + e[1] as f32 * dz1 + e[2] as f32 * dz2;

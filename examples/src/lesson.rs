@@ -1,0 +1,89 @@
+//! What the lesson's examples share: the backend switch, the output folder, and rendering a
+//! scene in the three shading models.
+
+use std::path::{Path, PathBuf};
+
+use clap::ValueEnum;
+use scene::{Scene, Shading};
+use shading_cpu::{Framebuffer, ImageFormat};
+
+use crate::{write_image, Failure};
+
+/// Which renderer the examples use.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum Backend {
+    /// The software rasterizer (shading-cpu).
+    #[default]
+    Cpu,
+    /// The wgpu renderer (shading-gpu).
+    Gpu,
+}
+
+/// The options every lesson example takes.
+#[derive(clap::Args, Clone, Debug)]
+pub struct ExampleOptions {
+    /// Where to write the images.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Which renderer.
+    #[arg(long, value_enum, default_value = "cpu")]
+    pub backend: Backend,
+    /// Draw triangle edges only (the lesson's space key).
+    #[arg(long)]
+    pub wireframe: bool,
+}
+
+/// Renders `scene` with `backend`.
+pub fn render(scene: &Scene, backend: Backend) -> Result<Framebuffer, Failure> {
+    match backend {
+        Backend::Cpu => Ok(shading_cpu::render(scene)),
+        Backend::Gpu => Err(Failure::other(
+            "the GPU backend is not available yet in this build (use --backend cpu, the default)",
+        )),
+    }
+}
+
+/// The scene in each of the three shading models, in the lesson's order (flat, Gouraud, Phong).
+pub fn in_each_model(scene: &Scene, backend: Backend) -> Result<Vec<(Shading, Framebuffer)>, Failure> {
+    Shading::ALL
+        .iter()
+        .map(|&shading| {
+            let mut variant = scene.clone();
+            variant.shading = shading;
+            render(&variant, backend).map(|image| (shading, image))
+        })
+        .collect()
+}
+
+/// Loads a scene from `examples/scenes/`, found relative to the current folder or the crate.
+pub fn load_example_scene(name: &str) -> Result<Scene, Failure> {
+    let candidates = [
+        PathBuf::from("examples/scenes").join(name),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name),
+    ];
+    let path = candidates.iter().find(|p| p.exists()).unwrap_or(&candidates[1]);
+    scene::load_scene(path).map_err(|e| Failure::bad_input(e.to_string()))
+}
+
+/// Writes a framebuffer as `dir/name` (PNG) and returns the path.
+pub fn save(image: &Framebuffer, dir: &Path, name: &str, srgb: bool) -> Result<PathBuf, Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| Failure::other(format!("{}: {e}", dir.display())))?;
+    let path = dir.join(name);
+    write_image(image, &path, ImageFormat::Png, srgb)?;
+    Ok(path)
+}
+
+/// Writes an 8-bit image (a contact sheet) as `dir/name` safely and returns the path.
+pub fn save_rgb(image: &image::RgbImage, dir: &Path, name: &str) -> Result<PathBuf, Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| Failure::other(format!("{}: {e}", dir.display())))?;
+    let path = dir.join(name);
+    let temporary = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    image
+        .save_with_format(&temporary, image::ImageFormat::Png)
+        .and_then(|()| std::fs::rename(&temporary, &path).map_err(image::ImageError::IoError))
+        .map_err(|e| {
+            std::fs::remove_file(&temporary).ok();
+            Failure::other(format!("{}: cannot write: {e}", path.display()))
+        })?;
+    Ok(path)
+}
