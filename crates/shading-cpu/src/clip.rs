@@ -1,16 +1,19 @@
 //! Homogeneous clipping (Sutherland–Hodgman) against the near and far planes and a guard
 //! band around the viewport, so that triangles behind the eye or huge on screen stay exact.
 
-use glam::Vec4;
+use glam::DVec4;
 
 /// Attributes carried per vertex through clipping (the longest layout is Phong's 11).
 pub const MAX_ATTRIBUTES: usize = 11;
 
 /// A vertex in clip space with its attributes.
+///
+/// The position is `f64`: a huge triangle (a ground plane of two triangles, say) clipped in
+/// `f32` would move its clipped edges by `ulp(1e6) ≈ 0.06` clip units, pixels on screen.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ClipVertex {
     /// Clip-space position.
-    pub clip: Vec4,
+    pub clip: DVec4,
     /// Attributes, interpolated linearly in clip space (which is perspective-correct).
     pub attributes: [f32; MAX_ATTRIBUTES],
 }
@@ -18,11 +21,11 @@ pub struct ClipVertex {
 /// How far outside the viewport, in multiples of `w`, geometry is kept unclipped.
 /// Screen coordinates then stay within `±(GUARD_BAND + 1)/2` viewports, which keeps the
 /// rasterizer's fixed-point arithmetic exact.
-pub const GUARD_BAND: f32 = 4.0;
+pub const GUARD_BAND: f64 = 4.0;
 
 /// The signed distances of a vertex to the six planes (inside where `≥ 0`).
 #[inline]
-fn distances(v: Vec4) -> [f32; 6] {
+fn distances(v: DVec4) -> [f64; 6] {
     let g = GUARD_BAND * v.w;
     [v.z + v.w, v.w - v.z, g - v.x, g + v.x, g - v.y, g + v.y]
 }
@@ -30,7 +33,7 @@ fn distances(v: Vec4) -> [f32; 6] {
 /// Whether the triangle needs clipping (`Some(false)`: entirely inside; `None`: entirely
 /// outside one plane, so it can be dropped).
 #[inline]
-pub fn classify(a: Vec4, b: Vec4, c: Vec4) -> Option<bool> {
+pub fn classify(a: DVec4, b: DVec4, c: DVec4) -> Option<bool> {
     let (da, db, dc) = (distances(a), distances(b), distances(c));
     let mut needs = false;
     for k in 0..6 {
@@ -63,8 +66,9 @@ pub fn clip_triangle(triangle: [ClipVertex; 3], out: &mut [ClipVertex; 9]) -> us
                 let t = dp / (dp - dq);
                 let mut v =
                     ClipVertex { clip: p.clip + (q.clip - p.clip) * t, attributes: [0.0; MAX_ATTRIBUTES] };
+                let t32 = t as f32;
                 for k in 0..MAX_ATTRIBUTES {
-                    v.attributes[k] = p.attributes[k] + (q.attributes[k] - p.attributes[k]) * t;
+                    v.attributes[k] = p.attributes[k] + (q.attributes[k] - p.attributes[k]) * t32;
                 }
                 b[next] = v;
                 next += 1;
@@ -84,10 +88,10 @@ pub fn clip_triangle(triangle: [ClipVertex; 3], out: &mut [ClipVertex; 9]) -> us
 mod tests {
     use super::*;
 
-    fn v(x: f32, y: f32, z: f32, w: f32) -> ClipVertex {
+    fn v(x: f64, y: f64, z: f64, w: f64) -> ClipVertex {
         let mut attributes = [0.0; MAX_ATTRIBUTES];
-        attributes[0] = x;
-        ClipVertex { clip: Vec4::new(x, y, z, w), attributes }
+        attributes[0] = x as f32;
+        ClipVertex { clip: DVec4::new(x, y, z, w), attributes }
     }
 
     #[test]
@@ -111,7 +115,7 @@ mod tests {
         for p in &out[..n] {
             assert!(p.clip.z + p.clip.w >= -1e-6);
             // attribute 0 equals x: interpolated with the same weight
-            assert!((p.attributes[0] - p.clip.x).abs() < 1e-6);
+            assert!((p.attributes[0] as f64 - p.clip.x).abs() < 1e-6);
         }
     }
 
@@ -122,8 +126,20 @@ mod tests {
         let n = clip_triangle(huge, &mut out);
         assert!(n >= 3);
         for p in &out[..n] {
-            assert!(p.clip.x.abs() <= GUARD_BAND * p.clip.w * 1.0001);
-            assert!(p.clip.y.abs() <= GUARD_BAND * p.clip.w * 1.0001);
+            assert!(p.clip.x.abs() <= GUARD_BAND * p.clip.w + 1e-8);
+            assert!(p.clip.y.abs() <= GUARD_BAND * p.clip.w + 1e-8);
         }
+        // The triangle contains the whole guard box: the polygon is exactly its four corners.
+        assert_eq!(n, 4);
+        for p in &out[..n] {
+            assert!((p.clip.x.abs() - GUARD_BAND).abs() < 1e-8 && (p.clip.y.abs() - GUARD_BAND).abs() < 1e-8);
+        }
+        // A huge triangle whose edge from (−1e6, 0.3) to (1e6, 0.7) crosses the viewport: the
+        // clipped points on that edge stay on it to 1e-9 (in f32 they would be off by ~0.06).
+        let slanted = [v(-1e6, 0.3, 0.0, 1.0), v(1e6, 0.7, 0.0, 1.0), v(0.0, -1e6, 0.0, 1.0)];
+        let n = clip_triangle(slanted, &mut out);
+        let on_edge = |p: DVec4| (p.y - (0.5 + 0.2 * p.x / 1e6)).abs() < 1e-9;
+        let count = out[..n].iter().filter(|p| p.clip.y > 0.0 && on_edge(p.clip)).count();
+        assert_eq!(count, 2, "{:?}", &out[..n].iter().map(|p| p.clip).collect::<Vec<_>>());
     }
 }

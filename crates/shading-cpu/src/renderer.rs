@@ -4,7 +4,7 @@
 //! Each band processes its triangles in submission order and no band reads another's
 //! pixels, so the image is bit-identical for any number of threads.
 
-use glam::{Vec3, Vec4};
+use glam::{DMat4, DVec4, Vec3};
 use lighting_math::{LightSet, SpecularModel};
 use rayon::prelude::*;
 use scene::{Cull, Scene, Shading};
@@ -74,7 +74,13 @@ impl Renderer {
 
     fn frame(&mut self, scene: &Scene, width: u32, height: u32, target: &mut Framebuffer) {
         let camera = &scene.camera;
-        let view_projection = camera.projection(width as f32 / height as f32) * camera.view();
+        let view_projection =
+            DMat4::perspective_rh_gl(
+                (camera.fov_y_degrees as f64).to_radians(),
+                width as f64 / height as f64,
+                camera.near as f64,
+                camera.far as f64,
+            ) * DMat4::look_at_rh(camera.eye.as_dvec3(), camera.target.as_dvec3(), camera.up.as_dvec3());
         let lights = LightSet::new(&scene.lights);
         let needs = scene.needs();
         let lighting =
@@ -181,12 +187,12 @@ fn emit(
 ) {
     let screen = |v: &ClipVertex| -> ScreenVertex {
         let inv_w = 1.0 / v.clip.w;
-        let ndc: Vec4 = v.clip * inv_w;
+        let ndc: DVec4 = v.clip * inv_w;
         ScreenVertex {
-            x: (ndc.x + 1.0) * 0.5 * width as f32,
-            y: (1.0 - ndc.y) * 0.5 * height as f32,
-            z: ndc.z * 0.5 + 0.5,
-            inv_w,
+            x: ((ndc.x + 1.0) * 0.5 * width as f64) as f32,
+            y: ((1.0 - ndc.y) * 0.5 * height as f64) as f32,
+            z: (ndc.z * 0.5 + 0.5) as f32,
+            inv_w: inv_w as f32,
             attributes: v.attributes,
         }
     };

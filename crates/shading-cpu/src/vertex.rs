@@ -1,7 +1,7 @@
 //! The vertex stage: world transforms with the normal matrix, per-vertex (Gouraud, provoking
 //! flat) or per-face (centroid flat) lighting, and the attribute layout of each model.
 
-use glam::{Mat4, Vec2, Vec3, Vec4};
+use glam::{DMat4, DVec4, Vec2, Vec3};
 use lighting_math::{LightSet, LightSummary, Material, SpecularModel};
 use scene::{FlatSource, Object, Shading};
 
@@ -46,8 +46,8 @@ pub struct VertexScratch {
     pub world: Vec<Vec3>,
     /// World normals (unit, or zero).
     pub normals: Vec<Vec3>,
-    /// Clip-space positions.
-    pub clip: Vec<Vec4>,
+    /// Clip-space positions, in f64 (see [`ClipVertex`]).
+    pub clip: Vec<DVec4>,
     /// Lit colour per vertex (Gouraud, provoking flat).
     pub lit: Vec<Vec3>,
     /// Which part last lit each vertex (`u32::MAX`: none).
@@ -56,7 +56,7 @@ pub struct VertexScratch {
 
 impl VertexScratch {
     /// Transforms every vertex of `object`.
-    pub fn transform(&mut self, object: &Object, view_projection: Mat4) {
+    pub fn transform(&mut self, object: &Object, view_projection: DMat4) {
         let mesh = &object.mesh;
         let n = mesh.positions.len();
         let normal_matrix = mesh::normal_matrix(object.model);
@@ -70,7 +70,10 @@ impl VertexScratch {
             None => self.normals.resize(n, Vec3::ZERO),
         }
         self.clip.clear();
-        self.clip.extend(self.world.iter().map(|&p| view_projection * p.extend(1.0)));
+        // Positions to clip space in f64, from the model-space positions (not the f32 world
+        // positions), so that huge coordinates keep their precision for rasterization.
+        let model_view_projection = view_projection * object.model.as_dmat4();
+        self.clip.extend(mesh.positions.iter().map(|&p| model_view_projection * p.as_dvec3().extend(1.0)));
         self.lit.clear();
         self.lit.resize(n, Vec3::ZERO);
         self.lit_by.clear();
