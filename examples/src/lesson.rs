@@ -37,9 +37,10 @@ pub struct ExampleOptions {
 pub fn render(scene: &Scene, backend: Backend) -> Result<Framebuffer, Failure> {
     match backend {
         Backend::Cpu => Ok(shading_cpu::render(scene)),
-        Backend::Gpu => Err(Failure::other(
-            "the GPU backend is not available yet in this build (use --backend cpu, the default)",
-        )),
+        Backend::Gpu => {
+            let mut gpu = shading_gpu::GpuRenderer::new().map_err(|e| Failure::other(e.to_string()))?;
+            gpu.render(scene).map_err(|e| Failure::other(e.to_string()))
+        }
     }
 }
 

@@ -120,3 +120,22 @@ fn output_is_required_without_bench() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("-o"), "{err}");
 }
+
+#[test]
+fn gpu_backend_without_an_adapter_exits_1_with_the_cpu_hint() {
+    let dir = temp_dir("noadapter");
+    let out = dir.join("out.png");
+    std::fs::write(&out, b"old").unwrap();
+    let output = Command::new(render_binary())
+        .args([&scene_path(), "-o", out.to_str().unwrap(), "--backend", "gpu"])
+        .env("WGPU_BACKEND", "vulkan")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{err}");
+    assert!(err.contains("no GPU adapter found") && err.contains("--backend cpu"), "{err}");
+    assert_eq!(std::fs::read(&out).unwrap(), b"old");
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -56,6 +56,10 @@ struct Arguments {
     /// Render N frames after one warm-up and print `frame_ms median=.. min=.. max=..`.
     #[arg(long, value_name = "N")]
     bench: Option<usize>,
+    /// GPU only: one generic pipeline (run-time light counts, every term) instead of
+    /// pipelines specialised to the scene, for comparison.
+    #[arg(long)]
+    gpu_generic: bool,
     /// Render threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -134,9 +138,25 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         check_output(output, &inputs)?;
     }
     if arguments.backend == Backend::Gpu {
-        return Err(Failure::other(
-            "the GPU backend is not available yet in this build (use --backend cpu, the default)",
-        ));
+        let mut gpu = shading_gpu::GpuRenderer::new().map_err(|e| Failure::other(e.to_string()))?;
+        gpu.generic = arguments.gpu_generic;
+        let prepared = gpu.prepare(&scene).map_err(|e| Failure::other(e.to_string()))?;
+        let mut image = gpu.draw(&prepared).map_err(|e| Failure::other(e.to_string()))?;
+        if let Some(frames) = arguments.bench {
+            let mut failure = None;
+            let times = bench(frames, || match gpu.draw(&prepared) {
+                Ok(frame) => image = frame,
+                Err(e) => failure = Some(e),
+            });
+            if let Some(e) = failure {
+                return Err(Failure::other(e.to_string()));
+            }
+            println!("{times}");
+        }
+        if let (Some(output), Some(format)) = (&arguments.output, format) {
+            write_image(&image, output, format, scene.output.srgb)?;
+        }
+        return Ok(());
     }
     let mut renderer = match arguments.threads {
         Some(n) => {

@@ -1,0 +1,230 @@
+//! The CPU-side mirrors of the WGSL structs in `shaders/` (`#[repr(C)]`, padded to WGSL's
+//! alignment rules: a `vec3<f32>` takes 16 bytes, with the next scalar in its last 4).
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Mat4, Vec3};
+use lighting_math::{DirectionalLight, Material, PointLight, SpotLight};
+
+/// WGSL `Material`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuMaterial {
+    /// `Ka`.
+    pub ka: [f32; 3],
+    /// `α`.
+    pub shininess: f32,
+    /// `Kd`.
+    pub kd: [f32; 3],
+    /// Padding.
+    pub _pad0: f32,
+    /// `Ks`.
+    pub ks: [f32; 3],
+    /// Padding.
+    pub _pad1: f32,
+}
+
+impl From<&Material> for GpuMaterial {
+    fn from(m: &Material) -> Self {
+        Self {
+            ka: m.ka.to_array(),
+            shininess: m.shininess,
+            kd: m.kd.to_array(),
+            ks: m.ks.to_array(),
+            ..Self::default()
+        }
+    }
+}
+
+/// WGSL `PositionalLight`: a point light (cone wide open) or a spot light.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuPositionalLight {
+    /// `P`.
+    pub position: [f32; 3],
+    /// `kc`.
+    pub kc: f32,
+    /// `Ld`.
+    pub ld: [f32; 3],
+    /// `kl`.
+    pub kl: f32,
+    /// `Ls`.
+    pub ls: [f32; 3],
+    /// `kq`.
+    pub kq: f32,
+    /// The spot axis `s`.
+    pub direction: [f32; 3],
+    /// `cos(cutoff)` (−2 for a point light: never outside).
+    pub cos_cutoff: f32,
+    /// `cos(inner)`.
+    pub cos_inner: f32,
+    /// The spot exponent.
+    pub exponent: f32,
+    /// Padding.
+    pub _pad: [f32; 2],
+}
+
+impl From<&PointLight> for GpuPositionalLight {
+    fn from(l: &PointLight) -> Self {
+        Self {
+            position: l.position.to_array(),
+            kc: l.attenuation.kc,
+            ld: l.ld.to_array(),
+            kl: l.attenuation.kl,
+            ls: l.ls.to_array(),
+            kq: l.attenuation.kq,
+            direction: [0.0, 0.0, -1.0],
+            cos_cutoff: -2.0,
+            cos_inner: -2.0,
+            exponent: 0.0,
+            _pad: [0.0; 2],
+        }
+    }
+}
+
+impl From<&SpotLight> for GpuPositionalLight {
+    fn from(l: &SpotLight) -> Self {
+        Self {
+            position: l.position.to_array(),
+            kc: l.attenuation.kc,
+            ld: l.ld.to_array(),
+            kl: l.attenuation.kl,
+            ls: l.ls.to_array(),
+            kq: l.attenuation.kq,
+            direction: l.direction.to_array(),
+            cos_cutoff: l.cone.cos_cutoff,
+            cos_inner: l.cone.cos_inner,
+            exponent: l.cone.exponent,
+            _pad: [0.0; 2],
+        }
+    }
+}
+
+/// WGSL `DirectionalLight`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuDirectionalLight {
+    /// Where the light travels (unit).
+    pub direction: [f32; 3],
+    /// Padding.
+    pub _pad0: f32,
+    /// `Ld`.
+    pub ld: [f32; 3],
+    /// Padding.
+    pub _pad1: f32,
+    /// `Ls`.
+    pub ls: [f32; 3],
+    /// Padding.
+    pub _pad2: f32,
+}
+
+impl From<&DirectionalLight> for GpuDirectionalLight {
+    fn from(l: &DirectionalLight) -> Self {
+        Self {
+            direction: l.direction.to_array(),
+            ld: l.ld.to_array(),
+            ls: l.ls.to_array(),
+            ..Self::default()
+        }
+    }
+}
+
+/// WGSL `Frame`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuFrame {
+    /// Projection × view.
+    pub view_projection: [[f32; 4]; 4],
+    /// The eye position.
+    pub eye: [f32; 3],
+    /// Padding.
+    pub _pad0: f32,
+    /// `Σ La`.
+    pub ambient: [f32; 3],
+    /// Padding.
+    pub _pad1: f32,
+    /// Points, spots, directionals, unused: the generic pipeline's run-time counts.
+    pub counts: [u32; 4],
+}
+
+/// WGSL `Object`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuObject {
+    /// The model matrix.
+    pub model: [[f32; 4]; 4],
+    /// The normal matrix's columns, padded.
+    pub normal: [[f32; 4]; 3],
+    /// The part's material.
+    pub material: GpuMaterial,
+}
+
+impl GpuObject {
+    /// The uniform for an object's part.
+    pub fn new(model: Mat4, material: &Material) -> Self {
+        let n: Mat3 = mesh::normal_matrix(model);
+        let column = |c: Vec3| [c.x, c.y, c.z, 0.0];
+        Self {
+            model: model.to_cols_array_2d(),
+            normal: [column(n.x_axis), column(n.y_axis), column(n.z_axis)],
+            material: material.into(),
+        }
+    }
+}
+
+/// One corner of a de-indexed triangle (WGSL `VertexIn`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuVertex {
+    /// Model-space position.
+    pub position: [f32; 3],
+    /// Model-space normal.
+    pub normal: [f32; 3],
+    /// `C`.
+    pub colour: [f32; 3],
+    /// Texture coordinates.
+    pub uv: [f32; 2],
+    /// Where flat shading evaluates (centroid or last vertex), model space.
+    pub flat_position: [f32; 3],
+    /// The normal there (model space).
+    pub flat_normal: [f32; 3],
+    /// `C` there.
+    pub flat_colour: [f32; 3],
+    /// (1,0,0), (0,1,0), (0,0,1): for the wireframe's distance to the edges.
+    pub barycentric: [f32; 3],
+}
+
+/// WGSL `Case` of `compare.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuCase {
+    /// The material.
+    pub material: GpuMaterial,
+    /// `p`.
+    pub point: [f32; 3],
+    /// Padding.
+    pub _pad0: f32,
+    /// `n` (any length).
+    pub normal: [f32; 3],
+    /// Padding.
+    pub _pad1: f32,
+    /// `C`.
+    pub colour: [f32; 3],
+    /// Padding.
+    pub _pad2: f32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_match_the_wgsl_layouts() {
+        assert_eq!(std::mem::size_of::<GpuMaterial>(), 48);
+        assert_eq!(std::mem::size_of::<GpuPositionalLight>(), 80);
+        assert_eq!(std::mem::size_of::<GpuDirectionalLight>(), 48);
+        assert_eq!(std::mem::size_of::<GpuFrame>(), 112);
+        assert_eq!(std::mem::size_of::<GpuObject>(), 160);
+        assert_eq!(std::mem::size_of::<GpuVertex>(), 92);
+        assert_eq!(std::mem::size_of::<GpuCase>(), 96);
+    }
+}

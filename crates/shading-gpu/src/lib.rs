@@ -1,0 +1,56 @@
+//! # shading-gpu
+//!
+//! A wgpu renderer for ilumina scenes: the same scenes, shading models and lighting as
+//! `shading-cpu`, and the same [`shading_cpu::Framebuffer`] out. The WGSL lives in the
+//! workspace's `shaders/` folder: `lighting.wgsl` implements the terms of
+//! [lighting-math's equation](lighting_math#the-lighting-equation) with its behaviour at the
+//! extremes (WGSL's `pow(0, 0)` and `normalize(vec3(0))` are guarded), `shade.wgsl` the sum
+//! over the scene's lights, `render.wgsl` the flat, Gouraud and Phong stages and
+//! `compare.wgsl` a compute entry point for testing against lighting-math.
+//!
+//! Pipelines are specialised per scene with WGSL `override` constants (light counts per type,
+//! specular on or off, Blinn-Phong, attenuation, texture, shading model, wireframe) and
+//! cached by [`PipelineKey`]; [`GpuRenderer::generic`] switches to one pipeline that reads
+//! the counts at run time and evaluates every term, for comparison.
+//!
+//! ```no_run
+//! let scene = scene::load_scene("examples/scenes/ex_lighting.toml".as_ref()).unwrap();
+//! let mut gpu = shading_gpu::GpuRenderer::new().expect("a GPU adapter");
+//! let image = gpu.render(&scene).unwrap();
+//! # let _ = image;
+//! ```
+//!
+//! Headless by default (render to a texture, read back with 256-byte row alignment); a
+//! windowed program uses [`GpuRenderer::with_context`], [`GpuRenderer::prepare`] and
+//! [`GpuRenderer::encode`] into its surface's texture.
+
+mod compare;
+mod context;
+pub mod layout;
+mod renderer;
+pub mod shaders;
+
+pub use compare::ShadeCase;
+pub use context::{GpuContext, GpuError};
+pub use renderer::{GpuRenderer, GpuScene, PipelineKey, COLOUR_FORMAT, DEPTH_FORMAT};
+
+/// The environment variable that turns "skipped: no adapter" into a test failure (CI sets it).
+pub const REQUIRE_ADAPTER_VARIABLE: &str = "ILUMINA_REQUIRE_GPU";
+
+/// For tests: a renderer, or `None` after printing "skipped: no adapter" loudly, or a panic
+/// when [`REQUIRE_ADAPTER_VARIABLE`] is set (so CI cannot skip the GPU tests).
+pub fn renderer_for_tests() -> Option<GpuRenderer> {
+    match GpuRenderer::new() {
+        Ok(renderer) => {
+            eprintln!("GPU tests on {}", renderer.context().describe());
+            Some(renderer)
+        }
+        Err(error) => {
+            if std::env::var_os(REQUIRE_ADAPTER_VARIABLE).is_some_and(|v| v != "0" && !v.is_empty()) {
+                panic!("{REQUIRE_ADAPTER_VARIABLE} is set but the GPU renderer is unavailable: {error}");
+            }
+            eprintln!("\n*** skipped: no adapter ({error}) ***\n");
+            None
+        }
+    }
+}

@@ -1,0 +1,655 @@
+//! The headless renderer: a scene is uploaded once ([`GpuRenderer::prepare`]) and drawn as
+//! often as needed ([`GpuRenderer::draw`]), with pipelines specialised per scene by WGSL
+//! `override` constants and cached.
+
+use std::collections::HashMap;
+
+use glam::{Mat4, Vec3};
+use lighting_math::{Light, LightSummary, SpecularModel};
+use scene::{Cull, FlatSource, Scene, Shading};
+use shading_cpu::Framebuffer;
+use wgpu::util::DeviceExt;
+
+use crate::layout::{GpuDirectionalLight, GpuFrame, GpuObject, GpuPositionalLight, GpuVertex};
+use crate::{shaders, GpuContext, GpuError};
+
+/// What a pipeline is specialised for: the override constants of `render.wgsl`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    /// 0 flat, 1 Gouraud, 2 Phong.
+    pub shading: u32,
+    /// Whether the part has a texture.
+    pub textured: bool,
+    /// Edges only.
+    pub wireframe: bool,
+    /// Number of point lights.
+    pub points: u32,
+    /// Number of spot lights.
+    pub spots: u32,
+    /// Number of directional lights.
+    pub directionals: u32,
+    /// Whether the specular term is compiled in.
+    pub specular: bool,
+    /// Blinn-Phong instead of Phong.
+    pub blinn: bool,
+    /// Whether attenuation is compiled in.
+    pub attenuation: bool,
+    /// One pipeline for every scene: counts read at run time, every term evaluated.
+    pub generic: bool,
+    /// Discard back faces.
+    pub cull_back: bool,
+}
+
+impl PipelineKey {
+    /// The key for a scene's lights and switches (`textured` per part).
+    pub fn for_scene(scene: &Scene, summary: &LightSummary, textured: bool, generic: bool) -> Self {
+        Self {
+            shading: match scene.shading {
+                Shading::Flat => 0,
+                Shading::Gouraud => 1,
+                Shading::Phong => 2,
+            },
+            textured,
+            wireframe: scene.wireframe,
+            points: if generic { 0 } else { summary.points as u32 },
+            spots: if generic { 0 } else { summary.spots as u32 },
+            directionals: if generic { 0 } else { summary.directionals as u32 },
+            specular: generic || summary.specular,
+            blinn: scene.specular == SpecularModel::BlinnPhong,
+            attenuation: generic || summary.attenuation,
+            generic,
+            cull_back: scene.cull == Cull::Back,
+        }
+    }
+
+    fn constants(&self) -> Vec<(&'static str, f64)> {
+        let flag = |b: bool| if b { 1.0 } else { 0.0 };
+        vec![
+            ("SHADING", self.shading as f64),
+            ("TEXTURED", flag(self.textured)),
+            ("WIREFRAME", flag(self.wireframe)),
+            ("POINT_COUNT", self.points as f64),
+            ("SPOT_COUNT", self.spots as f64),
+            ("DIRECTIONAL_COUNT", self.directionals as f64),
+            ("SPECULAR", flag(self.specular)),
+            ("BLINN", flag(self.blinn)),
+            ("ATTENUATION", flag(self.attenuation)),
+            ("GENERIC", flag(self.generic)),
+        ]
+    }
+}
+
+/// The bind group layouts shared by the render and compare pipelines.
+pub(crate) struct Layouts {
+    pub frame: wgpu::BindGroupLayout,
+    pub object: wgpu::BindGroupLayout,
+    pub texture: wgpu::BindGroupLayout,
+}
+
+impl Layouts {
+    fn new(device: &wgpu::Device) -> Self {
+        let visibility =
+            wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
+        let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility,
+            ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None },
+            count: None,
+        };
+        let storage = wgpu::BufferBindingType::Storage { read_only: true };
+        let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[buffer(0, wgpu::BufferBindingType::Uniform), buffer(1, storage), buffer(2, storage)],
+        });
+        let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("object"),
+            entries: &[buffer(0, wgpu::BufferBindingType::Uniform)],
+        });
+        let texture = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("texture"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        Self { frame, object, texture }
+    }
+}
+
+/// A scene uploaded to the GPU, ready to draw.
+pub struct GpuScene {
+    width: u32,
+    height: u32,
+    supersample: bool,
+    background: Vec3,
+    frame_group: wgpu::BindGroup,
+    parts: Vec<GpuPart>,
+    colour: wgpu::Texture,
+    depth: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+struct GpuPart {
+    vertices: wgpu::Buffer,
+    count: u32,
+    object_group: wgpu::BindGroup,
+    texture_group: wgpu::BindGroup,
+    key: PipelineKey,
+}
+
+/// The wgpu renderer.
+pub struct GpuRenderer {
+    context: GpuContext,
+    layouts: Layouts,
+    module: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    sampler: wgpu::Sampler,
+    white: wgpu::TextureView,
+    /// Use one generic pipeline (run-time light counts, every term) instead of specialised ones.
+    pub generic: bool,
+}
+
+/// The colour target: linear, unclamped floats (like the CPU framebuffer).
+pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// The depth buffer.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+impl GpuRenderer {
+    /// Finds an adapter and builds the renderer; [`GpuError::NoAdapter`] where there is none.
+    pub fn new() -> Result<Self, GpuError> {
+        Ok(Self::with_context(GpuContext::new()?))
+    }
+
+    /// Builds the renderer on an existing context (a windowed program's).
+    pub fn with_context(context: GpuContext) -> Self {
+        let device = &context.device;
+        let layouts = Layouts::new(device);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("render.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(shaders::render_source().into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("render"),
+            bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.object), Some(&layouts.texture)],
+            immediate_size: 0,
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("bilinear repeat"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let white = upload_texture(&context, 1, 1, &[255, 255, 255, 255]);
+        Self {
+            context,
+            layouts,
+            module,
+            pipeline_layout,
+            pipelines: HashMap::new(),
+            sampler,
+            white,
+            generic: false,
+        }
+    }
+
+    /// The GPU in use.
+    pub fn context(&self) -> &GpuContext {
+        &self.context
+    }
+
+    pub(crate) fn layouts(&self) -> &Layouts {
+        &self.layouts
+    }
+
+    /// Number of pipelines built so far (one per distinct [`PipelineKey`]).
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    fn pipeline(&mut self, key: PipelineKey, format: wgpu::TextureFormat) -> &wgpu::RenderPipeline {
+        let (device, module, layout) = (&self.context.device, &self.module, &self.pipeline_layout);
+        self.pipelines.entry(key).or_insert_with(|| {
+            let constants = key.constants();
+            let options = wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                zero_initialize_workgroup_memory: true,
+            };
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("ilumina"),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: options.clone(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<GpuVertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![
+                            0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2,
+                            4 => Float32x3, 5 => Float32x3, 6 => Float32x3, 7 => Float32x3
+                        ],
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: key.cull_back.then_some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: options,
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
+    }
+
+    /// Uploads `scene`: geometry (de-indexed, with each triangle's flat source), materials,
+    /// textures, lights, and the render targets at the output size (twice it for 4 samples).
+    pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene, GpuError> {
+        let supersample = scene.output.samples >= 4;
+        let factor = if supersample { 2 } else { 1 };
+        let (width, height) = (scene.output.width * factor, scene.output.height * factor);
+        let max = self.context.device.limits().max_texture_dimension_2d;
+        if width > max || height > max {
+            return Err(GpuError::Other(format!(
+                "{width}x{height} exceeds the adapter's largest texture ({max})"
+            )));
+        }
+        let summary = scene.needs().lights;
+        let frame_group = self.frame_group(scene, width, height, &summary);
+        let mut parts = Vec::new();
+        for object in &scene.objects {
+            for part in &object.parts {
+                let vertices = deindex(object, part, scene.flat_source);
+                if vertices.is_empty() {
+                    continue;
+                }
+                let device = &self.context.device;
+                let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("vertices"),
+                    contents: bytemuck::cast_slice(&vertices),
+                    usage: wgpu::BufferUsages::VERTEX,
+                });
+                let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("object"),
+                    contents: bytemuck::bytes_of(&GpuObject::new(object.model, &part.material)),
+                    usage: wgpu::BufferUsages::UNIFORM,
+                });
+                let object_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("object"),
+                    layout: &self.layouts.object,
+                    entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+                });
+                let texture_view = match &part.texture {
+                    Some(t) => {
+                        let rgba: Vec<u8> = t
+                            .texels
+                            .iter()
+                            .flat_map(|c| {
+                                let b = |x: f32| (x * 255.0).round().clamp(0.0, 255.0) as u8;
+                                [b(c.x), b(c.y), b(c.z), 255]
+                            })
+                            .collect();
+                        upload_texture(&self.context, t.width, t.height, &rgba)
+                    }
+                    None => self.white.clone(),
+                };
+                let texture_group = self.context.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("texture"),
+                    layout: &self.layouts.texture,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: wgpu::BindingResource::TextureView(&texture_view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::Sampler(&self.sampler),
+                        },
+                    ],
+                });
+                let key = PipelineKey::for_scene(scene, &summary, part.texture.is_some(), self.generic);
+                self.pipeline(key, COLOUR_FORMAT);
+                parts.push(GpuPart {
+                    vertices: buffer,
+                    count: vertices.len() as u32,
+                    object_group,
+                    texture_group,
+                    key,
+                });
+            }
+        }
+        let device = &self.context.device;
+        let colour = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("colour"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: COLOUR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let depth = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("depth"),
+                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: DEPTH_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        // Rows of the copy must be multiples of 256 bytes.
+        let padded_row =
+            (width * 16).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded_row as u64 * height as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Ok(GpuScene {
+            width,
+            height,
+            supersample,
+            background: scene.output.background,
+            frame_group,
+            parts,
+            colour,
+            depth,
+            readback,
+            padded_row,
+        })
+    }
+
+    fn frame_group(&self, scene: &Scene, width: u32, height: u32, summary: &LightSummary) -> wgpu::BindGroup {
+        let (positional, directional, ambient) = light_buffers(&scene.lights);
+        let c = &scene.camera;
+        let view_projection =
+            Mat4::perspective_rh(c.fov_y_degrees.to_radians(), width as f32 / height as f32, c.near, c.far)
+                * c.view();
+        let frame = GpuFrame {
+            view_projection: view_projection.to_cols_array_2d(),
+            eye: c.eye.to_array(),
+            ambient: ambient.to_array(),
+            counts: [summary.points as u32, summary.spots as u32, summary.directionals as u32, 0],
+            ..GpuFrame::default()
+        };
+        frame_bind_group(&self.context.device, &self.layouts.frame, &frame, &positional, &directional)
+    }
+
+    /// Encodes the scene's draw into `view` (a texture of `COLOUR_FORMAT`-compatible
+    /// `format`, with `depth`), for windowed programs that present it themselves.
+    pub fn encode(
+        &mut self,
+        prepared: &GpuScene,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+    ) {
+        for part in &prepared.parts {
+            self.pipeline(part.key, format);
+        }
+        let b = prepared.background;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: b.x as f64,
+                        g: b.y as f64,
+                        b: b.z as f64,
+                        a: 1.0,
+                    }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &prepared.frame_group, &[]);
+        for part in &prepared.parts {
+            pass.set_pipeline(&self.pipelines[&part.key]);
+            pass.set_bind_group(1, &part.object_group, &[]);
+            pass.set_bind_group(2, &part.texture_group, &[]);
+            pass.set_vertex_buffer(0, part.vertices.slice(..));
+            pass.draw(0..part.count, 0..1);
+        }
+    }
+
+    /// Draws a prepared scene and reads it back as a linear framebuffer.
+    pub fn draw(&mut self, prepared: &GpuScene) -> Result<Framebuffer, GpuError> {
+        let view = prepared.colour.create_view(&Default::default());
+        let mut encoder = self.context.device.create_command_encoder(&Default::default());
+        self.encode(prepared, &mut encoder, &view, &prepared.depth, COLOUR_FORMAT);
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &prepared.colour,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &prepared.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(prepared.padded_row),
+                    rows_per_image: Some(prepared.height),
+                },
+            },
+            wgpu::Extent3d { width: prepared.width, height: prepared.height, depth_or_array_layers: 1 },
+        );
+        self.context.queue.submit([encoder.finish()]);
+        let floats = read_buffer(&self.context, &prepared.readback)?;
+        let row_floats = prepared.padded_row as usize / 4;
+        let mut image = Framebuffer::new(prepared.width, prepared.height, Vec3::ZERO);
+        for y in 0..prepared.height as usize {
+            for x in 0..prepared.width as usize {
+                let i = y * row_floats + 4 * x;
+                image.pixels[y * prepared.width as usize + x] =
+                    Vec3::new(floats[i], floats[i + 1], floats[i + 2]);
+            }
+        }
+        Ok(if prepared.supersample { image.downsample_2x2() } else { image })
+    }
+
+    /// Uploads and draws `scene` once.
+    pub fn render(&mut self, scene: &Scene) -> Result<Framebuffer, GpuError> {
+        let prepared = self.prepare(scene)?;
+        self.draw(&prepared)
+    }
+}
+
+/// Maps a buffer and returns its contents as floats.
+pub(crate) fn read_buffer(context: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<f32>, GpuError> {
+    let slice = buffer.slice(..);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        sender.send(result).ok();
+    });
+    context.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Other(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| GpuError::Other(e.to_string()))?
+        .map_err(|e| GpuError::Other(format!("readback: {e}")))?;
+    let view = slice.get_mapped_range().map_err(|e| GpuError::Other(format!("readback: {e}")))?;
+    let floats = bytemuck::cast_slice::<u8, f32>(&view).to_vec();
+    drop(view);
+    buffer.unmap();
+    Ok(floats)
+}
+
+/// The light arrays for the shaders (points then spots; at least one entry each) and `Σ La`.
+pub(crate) fn light_buffers(lights: &[Light]) -> (Vec<GpuPositionalLight>, Vec<GpuDirectionalLight>, Vec3) {
+    let mut points = Vec::new();
+    let mut spots = Vec::new();
+    let mut directional = Vec::new();
+    let mut ambient = Vec3::ZERO;
+    for light in lights {
+        ambient += light.la();
+        match light {
+            Light::Ambient(_) => {}
+            Light::Point(p) => points.push(GpuPositionalLight::from(p)),
+            Light::Spot(s) => spots.push(GpuPositionalLight::from(s)),
+            Light::Directional(d) => directional.push(GpuDirectionalLight::from(d)),
+        }
+    }
+    points.extend(spots);
+    if points.is_empty() {
+        points.push(GpuPositionalLight::default());
+    }
+    if directional.is_empty() {
+        directional.push(GpuDirectionalLight::default());
+    }
+    (points, directional, ambient)
+}
+
+/// The frame bind group: uniforms and the two light arrays.
+pub(crate) fn frame_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    frame: &GpuFrame,
+    positional: &[GpuPositionalLight],
+    directional: &[GpuDirectionalLight],
+) -> wgpu::BindGroup {
+    let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("frame"),
+        contents: bytemuck::bytes_of(frame),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let storage = |label, contents: &[u8]| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage: wgpu::BufferUsages::STORAGE,
+        })
+    };
+    let positional = storage("positional lights", bytemuck::cast_slice(positional));
+    let directional = storage("directional lights", bytemuck::cast_slice(directional));
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("frame"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: positional.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: directional.as_entire_binding() },
+        ],
+    })
+}
+
+fn upload_texture(context: &GpuContext, width: u32, height: u32, rgba: &[u8]) -> wgpu::TextureView {
+    context
+        .device
+        .create_texture_with_data(
+            &context.queue,
+            &wgpu::TextureDescriptor {
+                label: Some("surface texture"),
+                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            rgba,
+        )
+        .create_view(&Default::default())
+}
+
+/// One part's triangles as de-indexed vertices, each carrying its triangle's flat source
+/// (SPEC §2): the centroid with the face normal (oriented by the vertex normals) and the mean
+/// colour, or the last vertex (OpenGL's provoking vertex) with its normal and colour.
+fn deindex(object: &scene::Object, part: &scene::Part, flat_source: FlatSource) -> Vec<GpuVertex> {
+    let mesh = &object.mesh;
+    let colour = |v: usize| mesh.colors.as_ref().map_or(object.color, |c| c[v]);
+    let normal = |v: usize| mesh.normals.as_ref().map_or(Vec3::ZERO, |n| n[v]);
+    let uv = |v: usize| mesh.uvs.as_ref().map_or([0.0, 0.0], |u| u[v].to_array());
+    let mut out = Vec::with_capacity(part.indices.len());
+    for t in part.indices.start / 3..part.indices.end / 3 {
+        let corners = mesh.triangle(t);
+        let [a, b, c] = corners.map(|v| mesh.positions[v]);
+        let (flat_position, flat_normal, flat_colour) = match flat_source {
+            FlatSource::Centroid => {
+                let mut n = (b - a).cross(c - a);
+                let sum = normal(corners[0]) + normal(corners[1]) + normal(corners[2]);
+                if mesh.normals.is_some() && n.dot(sum) < 0.0 {
+                    n = -n;
+                }
+                let mean = (colour(corners[0]) + colour(corners[1]) + colour(corners[2])) / 3.0;
+                ((a + b + c) / 3.0, n, mean)
+            }
+            FlatSource::Provoking => {
+                let last = corners[2];
+                (mesh.positions[last], normal(last), colour(last))
+            }
+        };
+        for (k, &v) in corners.iter().enumerate() {
+            let mut barycentric = [0.0; 3];
+            barycentric[k] = 1.0;
+            out.push(GpuVertex {
+                position: mesh.positions[v].to_array(),
+                normal: normal(v).to_array(),
+                colour: colour(v).to_array(),
+                uv: uv(v),
+                flat_position: flat_position.to_array(),
+                flat_normal: flat_normal.to_array(),
+                flat_colour: flat_colour.to_array(),
+                barycentric,
+            });
+        }
+    }
+    out
+}

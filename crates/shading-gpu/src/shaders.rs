@@ -1,0 +1,35 @@
+//! The WGSL sources of `shaders/`, and the modules composed from them.
+
+/// `shaders/lighting.wgsl`: the equation's terms (no bindings).
+pub const LIGHTING: &str = include_str!("../../../shaders/lighting.wgsl");
+/// `shaders/shade.wgsl`: the whole equation over the bound lights.
+pub const SHADE: &str = include_str!("../../../shaders/shade.wgsl");
+/// `shaders/render.wgsl`: the vertex and fragment stages.
+pub const RENDER: &str = include_str!("../../../shaders/render.wgsl");
+/// `shaders/compare.wgsl`: a compute entry point evaluating `shade` for test cases.
+pub const COMPARE: &str = include_str!("../../../shaders/compare.wgsl");
+
+/// Every file of `shaders/` with its path, for validation.
+pub const FILES: [(&str, &str); 4] = [
+    ("shaders/lighting.wgsl", LIGHTING),
+    ("shaders/shade.wgsl", SHADE),
+    ("shaders/render.wgsl", RENDER),
+    ("shaders/compare.wgsl", COMPARE),
+];
+
+/// The modules wgpu compiles: each a list of files, concatenated in order.
+pub const MODULES: [(&str, &[&str]); 3] = [
+    ("lighting", &[LIGHTING]),
+    ("render", &[LIGHTING, SHADE, RENDER]),
+    ("compare", &[LIGHTING, SHADE, COMPARE]),
+];
+
+/// The render module's source.
+pub fn render_source() -> String {
+    [LIGHTING, SHADE, RENDER].concat()
+}
+
+/// The compare module's source.
+pub fn compare_source() -> String {
+    [LIGHTING, SHADE, COMPARE].concat()
+}

@@ -1,0 +1,61 @@
+//! The GPU renderer against the CPU renderer, image by image: the lesson's scenes and lit
+//! OBJ/glTF scenes of all four light types, in every shading model. ≥ 99.5% of pixels within
+//! 2/255, or a diff image is written. Skips loudly without an adapter (CI requires one).
+
+use ilumina_tests::{compare, load};
+use scene::{FlatSource, Scene, Shading};
+
+fn check(gpu: &mut shading_gpu::GpuRenderer, name: &str, scene: &Scene, failures: &mut Vec<String>) {
+    let cpu = shading_cpu::render(scene).to_rgb8(scene.output.srgb);
+    let gpu_image = match gpu.render(scene) {
+        Ok(image) => image.to_rgb8(scene.output.srgb),
+        Err(e) => return failures.push(format!("{name}: {e}")),
+    };
+    match compare(&format!("gpu_{name}"), &gpu_image, &cpu, 2, 0.995) {
+        Ok(c) => println!("{name}: {:.3}% within 2/255, max {}", 100.0 * c.share(), c.max),
+        Err(message) => failures.push(message),
+    }
+}
+
+#[test]
+fn gpu_matches_cpu() {
+    let Some(mut gpu) = shading_gpu::renderer_for_tests() else { return };
+    let mut failures = Vec::new();
+    let mut count = 0;
+    let mut cases: Vec<(String, Scene)> = Vec::new();
+    for (shape, scene) in examples::ex_lighting::scenes().unwrap() {
+        cases.push((format!("ex_lighting_{shape}"), scene));
+    }
+    cases.push(("dice".into(), load("examples/scenes/ex_lighting_texture2.toml")));
+    cases.push(("files_all_lights".into(), load("tests/scenes/files_all_lights.toml")));
+    cases.push(("sphere".into(), load("tests/scenes/sphere_point.toml")));
+    cases.push(("plane_spot".into(), load("tests/scenes/plane_spot.toml")));
+    cases.push(("teapot".into(), load("examples/scenes/ex_normals.toml")));
+    cases.push(("bunny".into(), load("examples/scenes/bench/bunny.toml")));
+    for (name, mut scene) in cases {
+        scene.output.width = scene.output.width.min(320);
+        scene.output.height = scene.output.height.min(240);
+        for shading in Shading::ALL {
+            scene.shading = shading;
+            check(&mut gpu, &format!("{name}_{}", shading.name()), &scene, &mut failures);
+            count += 1;
+        }
+        scene.shading = Shading::Flat;
+        scene.flat_source = FlatSource::Provoking;
+        check(&mut gpu, &format!("{name}_flat_provoking"), &scene, &mut failures);
+        count += 1;
+    }
+    // Blinn-Phong, culling, 4 samples and wireframe on the all-lights scene.
+    let mut scene = load("tests/scenes/files_all_lights.toml");
+    scene.specular = lighting_math::SpecularModel::BlinnPhong;
+    check(&mut gpu, "files_blinn", &scene, &mut failures);
+    scene.cull = scene::Cull::Back;
+    check(&mut gpu, "files_cull_back", &scene, &mut failures);
+    scene.output.samples = 4;
+    check(&mut gpu, "files_4_samples", &scene, &mut failures);
+    scene.output.samples = 1;
+    scene.wireframe = true;
+    check(&mut gpu, "files_wireframe", &scene, &mut failures);
+    count += 4;
+    assert!(failures.is_empty(), "{} of {count} differ:\n{}", failures.len(), failures.join("\n"));
+}
