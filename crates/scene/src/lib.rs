@@ -38,4 +38,4 @@ pub use load::{
     check_budget, framebuffer_bytes, load_scene, parse_scene, triangle_bytes, DEFAULT_MEMORY_BUDGET,
     MAX_DIMENSION,
 };
-pub use scene::{Camera, Cull, FlatSource, Object, Output, Part, Scene, SceneNeeds, Shading};
+pub use scene::{axes, Camera, Cull, FlatSource, Line, Object, Output, Part, Scene, SceneNeeds, Shading};

@@ -147,6 +147,25 @@ pub struct Object {
     pub parts: Vec<Part>,
 }
 
+/// An unlit line segment (the viewer's axes): drawn in its colour, depth-tested.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Line {
+    /// One end, world space.
+    pub start: Vec3,
+    /// The other end.
+    pub end: Vec3,
+    /// Its colour (linear).
+    pub colour: Vec3,
+}
+
+/// The three axes from the origin, `length` long: x red, y green, z blue (as the lesson's).
+pub fn axes(length: f32) -> Vec<Line> {
+    [(Vec3::X, Vec3::X), (Vec3::Y, Vec3::Y), (Vec3::Z, Vec3::Z)]
+        .into_iter()
+        .map(|(direction, colour)| Line { start: Vec3::ZERO, end: direction * length, colour })
+        .collect()
+}
+
 /// What a scene needs of a renderer: the light summary plus textures and vertex colours.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SceneNeeds {
@@ -181,6 +200,8 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// The objects.
     pub objects: Vec<Object>,
+    /// Unlit lines drawn over the objects, depth-tested (not part of the scene file).
+    pub lines: Vec<Line>,
     /// Problems that did not stop the load (a missing texture in a mesh file).
     pub warnings: Vec<String>,
 }

@@ -172,6 +172,43 @@ impl Renderer {
                 }
                 kernel(&inputs, start, row, ids, colours);
             });
+        draw_lines(&scene.lines, view_projection, width, height, &mut self.depth, &mut target.pixels);
+    }
+}
+
+/// Draws unlit lines (clipped to the near plane), one pixel wide, depth-tested against the
+/// triangles ("less"), in submission order.
+fn draw_lines(lines: &[scene::Line], view_projection: DMat4, width: u32, height: u32, depth: &mut [f32], colours: &mut [Vec3]) {
+    for line in lines {
+        let mut a = view_projection * line.start.as_dvec3().extend(1.0);
+        let mut b = view_projection * line.end.as_dvec3().extend(1.0);
+        let (da, db) = (a.z + a.w, b.z + b.w);
+        if da < 0.0 && db < 0.0 {
+            continue;
+        }
+        if da < 0.0 {
+            a += (b - a) * (da / (da - db));
+        } else if db < 0.0 {
+            b += (a - b) * (db / (db - da));
+        }
+        let screen = |p: DVec4| {
+            let n = p.truncate() / p.w;
+            ((n.x + 1.0) * 0.5 * width as f64, (1.0 - n.y) * 0.5 * height as f64, n.z * 0.5 + 0.5)
+        };
+        let (pa, pb) = (screen(a), screen(b));
+        let steps = (pb.0 - pa.0).abs().max((pb.1 - pa.1).abs()).ceil().clamp(1.0, 1e5) as usize;
+        for i in 0..=steps {
+            let t = i as f64 / steps as f64;
+            let (x, y, z) = (pa.0 + (pb.0 - pa.0) * t, pa.1 + (pb.1 - pa.1) * t, pa.2 + (pb.2 - pa.2) * t);
+            if x < 0.0 || y < 0.0 || x >= width as f64 || y >= height as f64 || !(0.0..=1.0).contains(&z) {
+                continue;
+            }
+            let index = y as usize * width as usize + x as usize;
+            if (z as f32) < depth[index] {
+                depth[index] = z as f32;
+                colours[index] = line.colour;
+            }
+        }
     }
 }
 

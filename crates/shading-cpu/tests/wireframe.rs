@@ -25,3 +25,20 @@ fn wireframe_draws_edges_only() {
     let centre = (8..56).filter(|&y| wire.get(31, y).x > 0.5 || wire.get(32, y).x > 0.5).count();
     assert!(centre >= 46, "the middle edge has gaps: {centre} of 48 rows");
 }
+
+#[test]
+fn axes_are_drawn_unlit_and_hidden_behind_surfaces() {
+    let text = "[output]\nwidth = 64\nheight = 64\nbackground = [0.0, 0.0, 0.0]\n[camera]\neye = [3.0, 2.0, 4.0]\n\
+                [[objects]]\nmesh = \"cube\"\nscale = 0.5\n[objects.material]\nambient = [0.0, 0.0, 0.0]\n";
+    let mut scene = scene::parse_scene(text, Path::new("axes.toml")).unwrap();
+    scene.lines = scene::axes(1.5);
+    let image = shading_cpu::render(&scene);
+    let count = |c: glam::Vec3| image.pixels.iter().filter(|&&p| p == c).count();
+    // Each axis leaves the (black, unlit) cube and shows in its exact colour.
+    for colour in [glam::Vec3::X, glam::Vec3::Y, glam::Vec3::Z] {
+        assert!(count(colour) >= 10, "axis {colour} drew {} pixels", count(colour));
+    }
+    // Inside the cube the axes are hidden: the centre pixel (the origin) is the cube's.
+    let (cx, cy) = (32, 32);
+    assert_ne!(image.get(cx, cy), glam::Vec3::X);
+}

@@ -137,6 +137,8 @@ pub struct GpuScene {
     supersample: bool,
     background: Vec3,
     frame_group: wgpu::BindGroup,
+    frame_buffer: wgpu::Buffer,
+    lines: Option<(wgpu::Buffer, u32)>,
     parts: Vec<GpuPart>,
     colour: wgpu::Texture,
     depth: wgpu::TextureView,
@@ -158,7 +160,9 @@ pub struct GpuRenderer {
     layouts: Layouts,
     module: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
-    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    pipelines: HashMap<(PipelineKey, wgpu::TextureFormat), wgpu::RenderPipeline>,
+    line_pipelines: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
+    line_module: wgpu::ShaderModule,
     sampler: wgpu::Sampler,
     white: wgpu::TextureView,
     /// Use one generic pipeline (run-time light counts, every term) instead of specialised ones.
@@ -198,12 +202,18 @@ impl GpuRenderer {
             ..Default::default()
         });
         let white = upload_texture(&context, 1, 1, &[255, 255, 255, 255]);
+        let line_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("lines.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(shaders::lines_source().into()),
+        });
         Self {
             context,
             layouts,
             module,
             pipeline_layout,
             pipelines: HashMap::new(),
+            line_pipelines: HashMap::new(),
+            line_module,
             sampler,
             white,
             generic: false,
@@ -226,7 +236,7 @@ impl GpuRenderer {
 
     fn pipeline(&mut self, key: PipelineKey, format: wgpu::TextureFormat) -> &wgpu::RenderPipeline {
         let (device, module, layout) = (&self.context.device, &self.module, &self.pipeline_layout);
-        self.pipelines.entry(key).or_insert_with(|| {
+        self.pipelines.entry((key, format)).or_insert_with(|| {
             let constants = key.constants();
             let options = wgpu::PipelineCompilationOptions {
                 constants: &constants,
@@ -278,6 +288,55 @@ impl GpuRenderer {
         })
     }
 
+    fn line_pipeline(&mut self, format: wgpu::TextureFormat) {
+        let (device, module, frame) = (&self.context.device, &self.line_module, &self.layouts.frame);
+        self.line_pipelines.entry(format).or_insert_with(|| {
+            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("lines"),
+                bind_group_layouts: &[Some(frame)],
+                immediate_size: 0,
+            });
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("lines"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_line"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: 24,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                    })],
+                },
+                primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("fs_line"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        });
+    }
+
+    /// Rewrites the camera and lights of a prepared scene (no geometry upload): for a viewer
+    /// that orbits. The scene must have the same light counts as when it was prepared.
+    pub fn update_frame(&self, prepared: &GpuScene, scene: &Scene) {
+        let frame = frame_uniform(scene, prepared.width, prepared.height, &scene.needs().lights);
+        self.context.queue.write_buffer(&prepared.frame_buffer, 0, bytemuck::bytes_of(&frame));
+    }
+
     /// Uploads `scene`: geometry (de-indexed, with each triangle's flat source), materials,
     /// textures, lights, and the render targets at the output size (twice it for 4 samples).
     pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene, GpuError> {
@@ -291,7 +350,26 @@ impl GpuRenderer {
             )));
         }
         let summary = scene.needs().lights;
-        let frame_group = self.frame_group(scene, width, height, &summary);
+        let (positional, directional, _) = light_buffers(&scene.lights);
+        let frame = frame_uniform(scene, width, height, &summary);
+        let (frame_group, frame_buffer) =
+            frame_bind_group_with_buffer(&self.context.device, &self.layouts.frame, &frame, &positional, &directional);
+        let lines = (!scene.lines.is_empty()).then(|| {
+            let vertices: Vec<[f32; 6]> = scene
+                .lines
+                .iter()
+                .flat_map(|l| {
+                    let c = l.colour.to_array();
+                    [[l.start.x, l.start.y, l.start.z, c[0], c[1], c[2]], [l.end.x, l.end.y, l.end.z, c[0], c[1], c[2]]]
+                })
+                .collect();
+            let buffer = self.context.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("lines"),
+                contents: bytemuck::cast_slice(&vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            });
+            (buffer, vertices.len() as u32)
+        });
         let mut parts = Vec::new();
         for object in &scene.objects {
             for part in &object.parts {
@@ -392,28 +470,14 @@ impl GpuRenderer {
             supersample,
             background: scene.output.background,
             frame_group,
+            frame_buffer,
+            lines,
             parts,
             colour,
             depth,
             readback,
             padded_row,
         })
-    }
-
-    fn frame_group(&self, scene: &Scene, width: u32, height: u32, summary: &LightSummary) -> wgpu::BindGroup {
-        let (positional, directional, ambient) = light_buffers(&scene.lights);
-        let c = &scene.camera;
-        let view_projection =
-            Mat4::perspective_rh(c.fov_y_degrees.to_radians(), width as f32 / height as f32, c.near, c.far)
-                * c.view();
-        let frame = GpuFrame {
-            view_projection: view_projection.to_cols_array_2d(),
-            eye: c.eye.to_array(),
-            ambient: ambient.to_array(),
-            counts: [summary.points as u32, summary.spots as u32, summary.directionals as u32, 0],
-            ..GpuFrame::default()
-        };
-        frame_bind_group(&self.context.device, &self.layouts.frame, &frame, &positional, &directional)
     }
 
     /// Encodes the scene's draw into `view` (a texture of `COLOUR_FORMAT`-compatible
@@ -428,6 +492,9 @@ impl GpuRenderer {
     ) {
         for part in &prepared.parts {
             self.pipeline(part.key, format);
+        }
+        if prepared.lines.is_some() {
+            self.line_pipeline(format);
         }
         let b = prepared.background;
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -460,11 +527,17 @@ impl GpuRenderer {
         });
         pass.set_bind_group(0, &prepared.frame_group, &[]);
         for part in &prepared.parts {
-            pass.set_pipeline(&self.pipelines[&part.key]);
+            pass.set_pipeline(&self.pipelines[&(part.key, format)]);
             pass.set_bind_group(1, &part.object_group, &[]);
             pass.set_bind_group(2, &part.texture_group, &[]);
             pass.set_vertex_buffer(0, part.vertices.slice(..));
             pass.draw(0..part.count, 0..1);
+        }
+        if let Some((buffer, count)) = &prepared.lines {
+            pass.set_pipeline(&self.line_pipelines[&format]);
+            pass.set_bind_group(0, &prepared.frame_group, &[]);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..*count, 0..1);
         }
     }
 
@@ -508,6 +581,21 @@ impl GpuRenderer {
     pub fn render(&mut self, scene: &Scene) -> Result<Framebuffer, GpuError> {
         let prepared = self.prepare(scene)?;
         self.draw(&prepared)
+    }
+}
+
+/// The frame uniform of a scene drawn at `width × height`.
+fn frame_uniform(scene: &Scene, width: u32, height: u32, summary: &LightSummary) -> GpuFrame {
+    let (_, _, ambient) = light_buffers(&scene.lights);
+    let c = &scene.camera;
+    let view_projection =
+        Mat4::perspective_rh(c.fov_y_degrees.to_radians(), width as f32 / height as f32, c.near, c.far) * c.view();
+    GpuFrame {
+        view_projection: view_projection.to_cols_array_2d(),
+        eye: c.eye.to_array(),
+        ambient: ambient.to_array(),
+        counts: [summary.points as u32, summary.spots as u32, summary.directionals as u32, 0],
+        ..GpuFrame::default()
     }
 }
 
@@ -563,10 +651,21 @@ pub(crate) fn frame_bind_group(
     positional: &[GpuPositionalLight],
     directional: &[GpuDirectionalLight],
 ) -> wgpu::BindGroup {
+    frame_bind_group_with_buffer(device, layout, frame, positional, directional).0
+}
+
+/// [`frame_bind_group`], also returning the uniform buffer (to update the camera later).
+pub(crate) fn frame_bind_group_with_buffer(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    frame: &GpuFrame,
+    positional: &[GpuPositionalLight],
+    directional: &[GpuDirectionalLight],
+) -> (wgpu::BindGroup, wgpu::Buffer) {
     let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("frame"),
         contents: bytemuck::bytes_of(frame),
-        usage: wgpu::BufferUsages::UNIFORM,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
     });
     let storage = |label, contents: &[u8]| {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -577,7 +676,7 @@ pub(crate) fn frame_bind_group(
     };
     let positional = storage("positional lights", bytemuck::cast_slice(positional));
     let directional = storage("directional lights", bytemuck::cast_slice(directional));
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("frame"),
         layout,
         entries: &[
@@ -585,7 +684,8 @@ pub(crate) fn frame_bind_group(
             wgpu::BindGroupEntry { binding: 1, resource: positional.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 2, resource: directional.as_entire_binding() },
         ],
-    })
+    });
+    (group, uniform)
 }
 
 fn upload_texture(context: &GpuContext, width: u32, height: u32, rgba: &[u8]) -> wgpu::TextureView {

@@ -9,20 +9,30 @@ pub const RENDER: &str = include_str!("../../../shaders/render.wgsl");
 /// `shaders/compare.wgsl`: a compute entry point evaluating `shade` for test cases.
 pub const COMPARE: &str = include_str!("../../../shaders/compare.wgsl");
 
+/// `shaders/lines.wgsl`: unlit, depth-tested lines (the axes).
+pub const LINES: &str = include_str!("../../../shaders/lines.wgsl");
+
 /// Every file of `shaders/` with its path, for validation.
-pub const FILES: [(&str, &str); 4] = [
+pub const FILES: [(&str, &str); 5] = [
     ("shaders/lighting.wgsl", LIGHTING),
     ("shaders/shade.wgsl", SHADE),
     ("shaders/render.wgsl", RENDER),
     ("shaders/compare.wgsl", COMPARE),
+    ("shaders/lines.wgsl", LINES),
 ];
 
 /// The modules wgpu compiles: each a list of files, concatenated in order.
-pub const MODULES: [(&str, &[&str]); 3] = [
+pub const MODULES: [(&str, &[&str]); 4] = [
     ("lighting", &[LIGHTING]),
     ("render", &[LIGHTING, SHADE, RENDER]),
     ("compare", &[LIGHTING, SHADE, COMPARE]),
+    ("lines", &[LIGHTING, SHADE, LINES]),
 ];
+
+/// The lines module's source.
+pub fn lines_source() -> String {
+    [LIGHTING, SHADE, LINES].concat()
+}
 
 /// The render module's source.
 pub fn render_source() -> String {
