@@ -59,3 +59,17 @@ fn gpu_matches_cpu() {
     count += 4;
     assert!(failures.is_empty(), "{} of {count} differ:\n{}", failures.len(), failures.join("\n"));
 }
+
+#[test]
+fn gpu_draws_the_unlit_axes() {
+    let Some(mut gpu) = shading_gpu::renderer_for_tests() else { return };
+    let mut scene = load("examples/scenes/ex_lighting.toml");
+    scene.output.width = 200;
+    scene.output.height = 200;
+    scene.lines = scene::axes(1.5);
+    let image = gpu.render(&scene).unwrap();
+    for colour in [glam::Vec3::X, glam::Vec3::Y, glam::Vec3::Z] {
+        let count = image.pixels.iter().filter(|&&p| p == colour).count();
+        assert!(count >= 10, "axis {colour}: {count} pixels");
+    }
+}

@@ -23,7 +23,8 @@ fn run_viewer(args: &[&str], screenshot: &std::path::Path) -> (bool, String) {
         .args(["--frames", "4", "--screenshot", screenshot.to_str().unwrap()])
         .output()
         .unwrap();
-    let text = String::from_utf8_lossy(&output.stdout).into_owned() + &String::from_utf8_lossy(&output.stderr);
+    let text =
+        String::from_utf8_lossy(&output.stdout).into_owned() + &String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "viewer failed: {text}");
     (true, text)
 }

@@ -178,7 +178,14 @@ impl Renderer {
 
 /// Draws unlit lines (clipped to the near plane), one pixel wide, depth-tested against the
 /// triangles ("less"), in submission order.
-fn draw_lines(lines: &[scene::Line], view_projection: DMat4, width: u32, height: u32, depth: &mut [f32], colours: &mut [Vec3]) {
+fn draw_lines(
+    lines: &[scene::Line],
+    view_projection: DMat4,
+    width: u32,
+    height: u32,
+    depth: &mut [f32],
+    colours: &mut [Vec3],
+) {
     for line in lines {
         let mut a = view_projection * line.start.as_dvec3().extend(1.0);
         let mut b = view_projection * line.end.as_dvec3().extend(1.0);

@@ -28,7 +28,8 @@ fn wireframe_draws_edges_only() {
 
 #[test]
 fn axes_are_drawn_unlit_and_hidden_behind_surfaces() {
-    let text = "[output]\nwidth = 64\nheight = 64\nbackground = [0.0, 0.0, 0.0]\n[camera]\neye = [3.0, 2.0, 4.0]\n\
+    let text =
+        "[output]\nwidth = 64\nheight = 64\nbackground = [0.0, 0.0, 0.0]\n[camera]\neye = [3.0, 2.0, 4.0]\n\
                 [[objects]]\nmesh = \"cube\"\nscale = 0.5\n[objects.material]\nambient = [0.0, 0.0, 0.0]\n";
     let mut scene = scene::parse_scene(text, Path::new("axes.toml")).unwrap();
     scene.lines = scene::axes(1.5);

@@ -309,7 +309,10 @@ impl GpuRenderer {
                         attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
                     })],
                 },
-                primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::LineList,
+                    ..Default::default()
+                },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(true),
@@ -322,7 +325,11 @@ impl GpuRenderer {
                     module,
                     entry_point: Some("fs_line"),
                     compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -352,15 +359,23 @@ impl GpuRenderer {
         let summary = scene.needs().lights;
         let (positional, directional, _) = light_buffers(&scene.lights);
         let frame = frame_uniform(scene, width, height, &summary);
-        let (frame_group, frame_buffer) =
-            frame_bind_group_with_buffer(&self.context.device, &self.layouts.frame, &frame, &positional, &directional);
+        let (frame_group, frame_buffer) = frame_bind_group_with_buffer(
+            &self.context.device,
+            &self.layouts.frame,
+            &frame,
+            &positional,
+            &directional,
+        );
         let lines = (!scene.lines.is_empty()).then(|| {
             let vertices: Vec<[f32; 6]> = scene
                 .lines
                 .iter()
                 .flat_map(|l| {
                     let c = l.colour.to_array();
-                    [[l.start.x, l.start.y, l.start.z, c[0], c[1], c[2]], [l.end.x, l.end.y, l.end.z, c[0], c[1], c[2]]]
+                    [
+                        [l.start.x, l.start.y, l.start.z, c[0], c[1], c[2]],
+                        [l.end.x, l.end.y, l.end.z, c[0], c[1], c[2]],
+                    ]
                 })
                 .collect();
             let buffer = self.context.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -589,7 +604,8 @@ fn frame_uniform(scene: &Scene, width: u32, height: u32, summary: &LightSummary)
     let (_, _, ambient) = light_buffers(&scene.lights);
     let c = &scene.camera;
     let view_projection =
-        Mat4::perspective_rh(c.fov_y_degrees.to_radians(), width as f32 / height as f32, c.near, c.far) * c.view();
+        Mat4::perspective_rh(c.fov_y_degrees.to_radians(), width as f32 / height as f32, c.near, c.far)
+            * c.view();
     GpuFrame {
         view_projection: view_projection.to_cols_array_2d(),
         eye: c.eye.to_array(),

@@ -68,7 +68,8 @@ impl View {
         let up = c.up.normalize_or_zero();
         let offset = c.eye - c.target;
         let right = offset.cross(up).normalize_or_zero();
-        let rotated = Quat::from_axis_angle(up, self.azimuth) * (Quat::from_axis_angle(right, self.elevation) * offset);
+        let rotated =
+            Quat::from_axis_angle(up, self.azimuth) * (Quat::from_axis_angle(right, self.elevation) * offset);
         c.eye = c.target + rotated;
         scene
     }
@@ -184,7 +185,8 @@ impl App {
             ..wgpu::InstanceDescriptor::new_without_display_handle()
         });
         let surface = instance.create_surface(window.clone()).map_err(|e| e.to_string())?;
-        let context = shading_gpu::GpuContext::with_instance(instance, Some(&surface)).map_err(|e| e.to_string())?;
+        let context =
+            shading_gpu::GpuContext::with_instance(instance, Some(&surface)).map_err(|e| e.to_string())?;
         let size = window.inner_size();
         let capabilities = surface.get_capabilities(&context.adapter);
         // The lesson writes linear values: prefer a non-sRGB format.
@@ -235,8 +237,11 @@ impl App {
                     other => {
                         // Outdated or lost: reconfigure and try on the next frame.
                         gpu.surface.configure(&gpu.renderer.context().device, &gpu.config);
-                        return Err(format!("surface texture unavailable ({:?}), reconfigured", std::mem::discriminant(&other)))
-                            .or(Ok(()));
+                        return Err(format!(
+                            "surface texture unavailable ({:?}), reconfigured",
+                            std::mem::discriminant(&other)
+                        ))
+                        .or(Ok(()));
                     }
                 };
                 let view = frame.texture.create_view(&Default::default());
@@ -274,7 +279,8 @@ impl App {
             }
         }
         // Throttle to the display's refresh (FIFO alone does not throttle under Xvfb).
-        let refresh = window.current_monitor().and_then(|m| m.refresh_rate_millihertz()).unwrap_or(60_000).max(1000);
+        let refresh =
+            window.current_monitor().and_then(|m| m.refresh_rate_millihertz()).unwrap_or(60_000).max(1000);
         let period = Duration::from_secs_f64(1000.0 / refresh as f64);
         let elapsed = self.last_frame.elapsed();
         if elapsed < period {
@@ -383,7 +389,9 @@ impl ApplicationHandler for App {
 
 fn scenes(arguments: &Arguments) -> Result<Vec<(String, Scene)>, Failure> {
     match &arguments.scene {
-        None => Ok(examples::ex_lighting::scenes()?.into_iter().map(|(n, s)| (format!("{n} cube"), s)).collect()),
+        None => {
+            Ok(examples::ex_lighting::scenes()?.into_iter().map(|(n, s)| (format!("{n} cube"), s)).collect())
+        }
         Some(path) => {
             let scene = scene::load_scene(path).map_err(|e| Failure::bad_input(e.to_string()))?;
             let mut list = vec![("all objects".to_string(), scene.clone())];
@@ -442,8 +450,17 @@ mod tests {
     use super::*;
 
     fn view() -> View {
-        let scenes = examples::ex_lighting::scenes().unwrap().into_iter().map(|(n, s)| (n.to_string(), s)).collect();
-        View { scenes, current: 0, shading: Shading::Phong, wireframe: false, axes: false, azimuth: 0.0, elevation: 0.0 }
+        let scenes =
+            examples::ex_lighting::scenes().unwrap().into_iter().map(|(n, s)| (n.to_string(), s)).collect();
+        View {
+            scenes,
+            current: 0,
+            shading: Shading::Phong,
+            wireframe: false,
+            axes: false,
+            azimuth: 0.0,
+            elevation: 0.0,
+        }
     }
 
     #[test]
