@@ -28,22 +28,41 @@ fn reference(scene: &Scene, hit: &Hit) -> DVec3 {
         |p: DVec3, n: DVec3, c: DVec3| lighting_math::shade(&material, &lights, scene.specular, p, n, eye, c);
     let w = hit.weights;
     let mix = |f: &dyn Fn(usize) -> DVec3| f(corners[0]) * w[0] + f(corners[1]) * w[1] + f(corners[2]) * w[2];
-    match (scene.shading, scene.flat_source) {
-        (Shading::Phong, _) => shade(mix(&position), mix(&normal), mix(&colour)),
-        (Shading::Gouraud, _) => mix(&|v| shade(position(v), normal(v), colour(v))),
-        (Shading::Flat, FlatSource::Provoking) => {
-            shade(position(corners[2]), normal(corners[2]), colour(corners[2]))
+    // A texture multiplies the lit colour in every model, sampled at the interpolated uv.
+    let texel = match (&part.texture, &mesh.uvs) {
+        (Some(texture), Some(uvs)) => {
+            let uv = uvs[corners[0]].as_dvec2() * w[0]
+                + uvs[corners[1]].as_dvec2() * w[1]
+                + uvs[corners[2]].as_dvec2() * w[2];
+            texture.sample_bilinear(uv.as_vec2()).as_dvec3()
         }
-        (Shading::Flat, FlatSource::Centroid) => {
-            let [a, b, c] = corners.map(position);
-            let mut n = (b - a).cross(c - a);
-            if n.dot(normal(corners[0]) + normal(corners[1]) + normal(corners[2])) < 0.0 {
-                n = -n;
+        _ => DVec3::ONE,
+    };
+    texel
+        * match (scene.shading, scene.flat_source) {
+            (Shading::Phong, _) => shade(mix(&position), mix(&normal), mix(&colour)),
+            (Shading::Gouraud, _) => mix(&|v| shade(position(v), normal(v), colour(v))),
+            (Shading::Flat, FlatSource::Provoking) => {
+                shade(position(corners[2]), normal(corners[2]), colour(corners[2]))
             }
-            let mean = (colour(corners[0]) + colour(corners[1]) + colour(corners[2])) / 3.0;
-            shade((a + b + c) / 3.0, n, mean)
+            (Shading::Flat, FlatSource::Centroid) => {
+                let [a, b, c] = corners.map(position);
+                let mut n = (b - a).cross(c - a);
+                if n.dot(normal(corners[0]) + normal(corners[1]) + normal(corners[2])) < 0.0 {
+                    n = -n;
+                }
+                let mean = (colour(corners[0]) + colour(corners[1]) + colour(corners[2])) / 3.0;
+                shade((a + b + c) / 3.0, n, mean)
+            }
         }
-    }
+}
+
+#[test]
+fn the_lessons_textured_dice() {
+    let mut scene = load("examples/scenes/ex_lighting_texture2.toml");
+    scene.output.width = 120;
+    scene.output.height = 120;
+    all_models(&mut scene, "dice", 3);
 }
 
 /// Renders and compares every `step`-th pixel whose hit is not within `margin` (barycentric)

@@ -46,11 +46,55 @@ fn gltf_error(path: &Path, error: gltf::Error) -> MeshError {
     }
 }
 
+/// The JSON of a `.gltf` file, or of a `.glb`'s first chunk, if it can be found.
+fn json_of(bytes: &[u8]) -> Option<&[u8]> {
+    if bytes.starts_with(b"glTF") {
+        let length = u32::from_le_bytes(bytes.get(12..16)?.try_into().ok()?) as usize;
+        bytes.get(20..20usize.checked_add(length)?)
+    } else {
+        Some(bytes)
+    }
+}
+
+/// Checks what gltf-json 1.4.1's validation indexes without checking (a fuzzer found it
+/// panicking): every primitive's `POSITION` accessor must exist.
+fn precheck(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
+    let Some(json) = json_of(bytes) else { return Ok(()) };
+    let Ok(value) = serde_json::from_slice::<serde_json::Value>(json) else { return Ok(()) };
+    let accessors = value.get("accessors").and_then(|a| a.as_array()).map_or(0, Vec::len);
+    let meshes = value.get("meshes").and_then(|m| m.as_array()).cloned().unwrap_or_default();
+    for (m, mesh) in meshes.iter().enumerate() {
+        let primitives = mesh.get("primitives").and_then(|p| p.as_array()).cloned().unwrap_or_default();
+        for (p, primitive) in primitives.iter().enumerate() {
+            if let Some(index) = primitive.pointer("/attributes/POSITION").and_then(|v| v.as_u64()) {
+                if index as usize >= accessors {
+                    return Err(MeshError {
+                        file: Some(path.to_path_buf()),
+                        location: crate::Location::Element(format!(
+                            "meshes[{m}].primitives[{p}].attributes.POSITION"
+                        )),
+                        message: format!("accessor {index} does not exist (the file has {accessors})"),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Loads a `.gltf` or `.glb` file: every mesh of the default scene (or of all root nodes)
 /// with its node transform baked in, its materials and its punctual lights.
 pub fn load_gltf(path: &Path) -> Result<Loaded, MeshError> {
     let bytes = std::fs::read(path).map_err(|e| MeshError::file(path, format!("cannot read: {e}")))?;
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| gltf_error(path, e))?;
+    precheck(path, &bytes)?;
+    // Belt and braces: a panic inside the gltf crate on some other malformed input becomes an
+    // error naming the file (the fuzzer's regression files keep the known ones checked).
+    std::panic::catch_unwind(|| load_gltf_bytes(path, &bytes))
+        .unwrap_or_else(|_| Err(MeshError::file(path, "the glTF parser failed on this malformed file")))
+}
+
+fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| gltf_error(path, e))?;
     let base = path.parent();
     let document = &gltf.document;
     let buffers = gltf::import_buffers(document, base, gltf.blob.clone()).map_err(|e| gltf_error(path, e))?;

@@ -21,17 +21,20 @@ const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
 /// normals; `uv_of(face, corner)` gives the uv of each corner (corners in the order
 /// (−right −up), (+right −up), (+right +up), (−right +up)).
 fn cube_with(uv_of: impl Fn(usize, usize) -> Vec2) -> Mesh {
-    let mut mesh = Mesh { normals: Some(vec![]), uvs: Some(vec![]), ..Mesh::default() };
+    let mut mesh = Mesh::default();
+    let (mut normals, mut uvs) = (Vec::new(), Vec::new());
     for (f, &(normal, right, up)) in CUBE_FACES.iter().enumerate() {
         debug_assert_eq!(right.cross(up), normal);
         let base = mesh.positions.len() as u32;
         for (k, (sr, su)) in [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)].into_iter().enumerate() {
             mesh.positions.push(normal * 0.5 + right * sr + up * su);
-            mesh.normals.as_mut().unwrap().push(normal);
-            mesh.uvs.as_mut().unwrap().push(uv_of(f, k));
+            normals.push(normal);
+            uvs.push(uv_of(f, k));
         }
         mesh.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
     }
+    mesh.normals = Some(normals);
+    mesh.uvs = Some(uvs);
     mesh
 }
 
@@ -103,7 +106,8 @@ pub fn dice() -> Mesh {
 /// (so each polar triangle has its own uv).
 pub fn sphere(segments: u32, rings: u32) -> Mesh {
     let (segments, rings) = (segments.max(3), rings.max(2));
-    let mut mesh = Mesh { normals: Some(vec![]), uvs: Some(vec![]), ..Mesh::default() };
+    let mut mesh = Mesh::default();
+    let (mut normals, mut uvs) = (Vec::new(), Vec::new());
     for ring in 0..=rings {
         let v = ring as f32 / rings as f32;
         let theta = v * PI; // from +z (north pole) down to −z
@@ -120,8 +124,8 @@ pub fn sphere(segments: u32, rings: u32) -> Mesh {
                 Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
             };
             mesh.positions.push(p);
-            mesh.normals.as_mut().unwrap().push(p);
-            mesh.uvs.as_mut().unwrap().push(Vec2::new(u_at, v));
+            normals.push(p);
+            uvs.push(Vec2::new(u_at, v));
         }
     }
     let row = segments + 1;
@@ -137,6 +141,8 @@ pub fn sphere(segments: u32, rings: u32) -> Mesh {
             }
         }
     }
+    mesh.normals = Some(normals);
+    mesh.uvs = Some(uvs);
     mesh
 }
 
@@ -193,13 +199,14 @@ pub fn icosphere(subdivisions: u32) -> Mesh {
 /// The square `[−1, 1]²` at `z = 0`, normal `+z`, split into `segments × segments` quads.
 pub fn plane(segments: u32) -> Mesh {
     let n = segments.max(1);
-    let mut mesh = Mesh { normals: Some(vec![]), uvs: Some(vec![]), ..Mesh::default() };
+    let mut mesh = Mesh::default();
+    let (mut normals, mut uvs) = (Vec::new(), Vec::new());
     for j in 0..=n {
         for i in 0..=n {
             let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
             mesh.positions.push(Vec3::new(2.0 * u - 1.0, 1.0 - 2.0 * v, 0.0));
-            mesh.normals.as_mut().unwrap().push(Vec3::Z);
-            mesh.uvs.as_mut().unwrap().push(Vec2::new(u, v));
+            normals.push(Vec3::Z);
+            uvs.push(Vec2::new(u, v));
         }
     }
     for j in 0..n {
@@ -210,6 +217,8 @@ pub fn plane(segments: u32) -> Mesh {
             mesh.indices.extend([a, c, d, a, d, b]);
         }
     }
+    mesh.normals = Some(normals);
+    mesh.uvs = Some(uvs);
     mesh
 }
 
@@ -217,7 +226,8 @@ pub fn plane(segments: u32) -> Mesh {
 /// `segments` around the axis and `sides` around the tube (each ≥ 3), seams duplicated.
 pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
     let (segments, sides) = (segments.max(3), sides.max(3));
-    let mut mesh = Mesh { normals: Some(vec![]), uvs: Some(vec![]), ..Mesh::default() };
+    let mut mesh = Mesh::default();
+    let (mut normals, mut uvs) = (Vec::new(), Vec::new());
     for i in 0..=segments {
         let u = i as f32 / segments as f32;
         let phi = u * TAU;
@@ -227,8 +237,8 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
             let theta = v * TAU;
             let normal = radial * theta.cos() + Vec3::Z * theta.sin();
             mesh.positions.push(radial * major + normal * minor);
-            mesh.normals.as_mut().unwrap().push(normal);
-            mesh.uvs.as_mut().unwrap().push(Vec2::new(u, v));
+            normals.push(normal);
+            uvs.push(Vec2::new(u, v));
         }
     }
     let row = sides + 1;
@@ -239,6 +249,8 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
             mesh.indices.extend([a, c, d, a, d, b]);
         }
     }
+    mesh.normals = Some(normals);
+    mesh.uvs = Some(uvs);
     mesh
 }
 

@@ -35,7 +35,7 @@ mod scene;
 
 pub use error::{ErrorKind, SceneError};
 pub use load::{
-    check_budget, framebuffer_bytes, load_scene, parse_scene, triangle_bytes, DEFAULT_MEMORY_BUDGET,
-    MAX_DIMENSION,
+    check_budget, framebuffer_bytes, load_scene, load_scene_with, parse_scene, parse_scene_with,
+    triangle_bytes, LoadOptions, DEFAULT_MEMORY_BUDGET, MAX_DIMENSION,
 };
 pub use scene::{axes, Camera, Cull, FlatSource, Line, Object, Output, Part, Scene, SceneNeeds, Shading};

@@ -56,9 +56,25 @@ pub fn check_budget(
     Ok(())
 }
 
+/// How a scene is loaded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// The most memory a render of the scene may need, in bytes (framebuffer at the sample
+    /// resolution, depth, triangle ids, and about 200 bytes per triangle). A scene over it is
+    /// refused with the estimate in the message, before anything large is allocated.
+    pub memory_budget: u64,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self { memory_budget: DEFAULT_MEMORY_BUDGET }
+    }
+}
+
 struct Context<'a> {
     file: &'a Path,
     directory: PathBuf,
+    options: LoadOptions,
 }
 
 impl Context<'_> {
@@ -102,6 +118,11 @@ impl Context<'_> {
 
 /// Parses a scene from TOML text; `file` names it in errors and anchors relative paths.
 pub fn parse_scene(text: &str, file: &Path) -> Result<Scene, SceneError> {
+    parse_scene_with(text, file, &LoadOptions::default())
+}
+
+/// [`parse_scene`] with options (the memory budget).
+pub fn parse_scene_with(text: &str, file: &Path, options: &LoadOptions) -> Result<Scene, SceneError> {
     let raw: SceneFile = toml::from_str(text).map_err(|e| {
         let position = e.span().map(|span| line_column(text, span.start));
         let message = e.message().to_string();
@@ -110,12 +131,17 @@ pub fn parse_scene(text: &str, file: &Path) -> Result<Scene, SceneError> {
         SceneError { file: file.to_path_buf(), key, position, message, kind: ErrorKind::BadInput }
     })?;
     let directory = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let context = Context { file, directory };
+    let context = Context { file, directory, options: *options };
     resolve_scene(&context, raw)
 }
 
 /// Loads a scene file (and the meshes and textures it names, relative to it).
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    load_scene_with(path, &LoadOptions::default())
+}
+
+/// [`load_scene`] with options (the memory budget).
+pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path).map_err(|e| SceneError {
         file: path.to_path_buf(),
         key: None,
@@ -123,7 +149,7 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
         message: format!("cannot read the scene file: {e}"),
         kind: ErrorKind::BadInput,
     })?;
-    let mut scene = parse_scene(&text, path)?;
+    let mut scene = parse_scene_with(&text, path, options)?;
     scene.source = Some(path.to_path_buf());
     Ok(scene)
 }
@@ -219,6 +245,10 @@ fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, SceneError>
     }
     scene.wireframe = raw.wireframe.unwrap_or(false);
     scene.output = resolve_output(context, raw.output.unwrap_or_default())?;
+    // The framebuffer alone first: refuse an absurd size before loading any mesh.
+    let budget = context.options.memory_budget;
+    check_budget(scene.output.width, scene.output.height, scene.output.samples, 0, budget)
+        .map_err(|message| context.error("output", message))?;
     scene.camera = resolve_camera(context, raw.camera.unwrap_or_default())?;
     for (i, light) in raw.lights.iter().enumerate() {
         scene.lights.push(resolve_light(context, &format!("lights[{i}]"), light)?);
@@ -231,14 +261,8 @@ fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, SceneError>
         scene.warnings.extend(warnings);
     }
     let triangles = scene.triangle_count() as u64;
-    check_budget(
-        scene.output.width,
-        scene.output.height,
-        scene.output.samples,
-        triangles,
-        DEFAULT_MEMORY_BUDGET,
-    )
-    .map_err(|message| context.error("output", message))?;
+    check_budget(scene.output.width, scene.output.height, scene.output.samples, triangles, budget)
+        .map_err(|message| context.error("objects", message))?;
     Ok(scene)
 }
 
@@ -425,6 +449,27 @@ fn primitive(context: &Context, key: &str, raw: &ObjectFile) -> Result<Option<Me
             }
             Ok(v)
         };
+    // Refuse a primitive over the memory budget before building it.
+    let count_of = |value: Option<u32>, default: u32| value.unwrap_or(default) as u64;
+    let triangles = match raw.mesh.as_str() {
+        "sphere" => 2 * count_of(raw.segments, 32) * count_of(raw.rings, 16),
+        "plane" => 2 * count_of(raw.segments, 1).pow(2),
+        "torus" => 2 * count_of(raw.segments, 48) * count_of(raw.sides, 24),
+        "icosphere" => 20 * 4u64.pow(raw.subdivisions.unwrap_or(3).min(8)),
+        _ => 12,
+    };
+    if triangle_bytes(triangles) > context.options.memory_budget {
+        let key = if raw.mesh == "icosphere" { "subdivisions" } else { "segments" };
+        return Err(context.error(
+            k(key),
+            format!(
+                "the {} would have {triangles} triangles, about {} MiB, over the memory budget of {} MiB",
+                raw.mesh,
+                triangle_bytes(triangles) >> 20,
+                context.options.memory_budget >> 20
+            ),
+        ));
+    }
     Ok(Some(match raw.mesh.as_str() {
         // Without vertex colours, so that the object's `color` is its C.
         "cube" => Mesh { colors: None, ..mesh::primitives::cube(Vec3::ONE) },

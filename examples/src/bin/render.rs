@@ -125,7 +125,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         Some(output) => Some(check_output(output, &inputs)?),
         None => None,
     };
-    let mut scene = scene::load_scene(&arguments.scene).map_err(|e| Failure::bad_input(e.to_string()))?;
+    let options = scene::LoadOptions { memory_budget: arguments.memory_budget.saturating_mul(1 << 20) };
+    let mut scene =
+        scene::load_scene_with(&arguments.scene, &options).map_err(|e| Failure::bad_input(e.to_string()))?;
     for warning in &scene.warnings {
         eprintln!("warning: {warning}");
     }
