@@ -197,30 +197,77 @@ impl Triangle {
         let step = [self.edge_a[0] * ONE, self.edge_a[1] * ONE, self.edge_a[2] * ONE];
         for y in y_start..y_end {
             let row = (y - band_start) as usize * width;
-            let mut e = self.edges_at(self.x0, y);
-            for x in self.x0..self.x1 {
-                if (e[0] | e[1] | e[2]) >= 0 {
-                    let covered = !wireframe || {
-                        let d = [
-                            e[0] as f32 * self.edge_scale[0],
-                            e[1] as f32 * self.edge_scale[1],
-                            e[2] as f32 * self.edge_scale[2],
-                        ];
-                        d[0].min(d[1]).min(d[2]) < 1.0
-                    };
-                    if covered {
-                        let z = self.depth[0] + e[1] as f32 * dz1 + e[2] as f32 * dz2;
-                        let i = row + x as usize;
-                        if z < depth[i] {
-                            depth[i] = z;
-                            ids[i] = id;
-                        }
+            let e = self.edges_at(self.x0, y);
+            if wireframe {
+                self.rasterize_row_wireframe(id, row, e, step, dz1, dz2, depth, ids);
+                continue;
+            }
+            // The covered span of this row, solved from the three edge functions: pixel
+            // x0 + i is inside edge k when e_k + i·step_k ≥ 0.
+            let (mut low, mut high) = (0i64, (self.x1 - self.x0) as i64);
+            for k in 0..3 {
+                let (ek, sk) = (e[k], step[k]);
+                if sk > 0 {
+                    if ek < 0 {
+                        low = low.max((-ek + sk - 1) / sk);
+                    }
+                } else if sk < 0 {
+                    if ek < 0 {
+                        high = 0;
+                    } else {
+                        high = high.min(ek / -sk + 1);
+                    }
+                } else if ek < 0 {
+                    high = 0;
+                }
+            }
+            let mut e1 = e[1] + low * step[1];
+            let mut e2 = e[2] + low * step[2];
+            for i in low..high {
+                let z = self.depth[0] + e1 as f32 * dz1 + e2 as f32 * dz2;
+                let index = row + (self.x0 as i64 + i) as usize;
+                if z < depth[index] {
+                    depth[index] = z;
+                    ids[index] = id;
+                }
+                e1 += step[1];
+                e2 += step[2];
+            }
+        }
+    }
+
+    /// One row of wireframe coverage: inside the triangle and within one pixel of an edge.
+    #[allow(clippy::too_many_arguments)]
+    fn rasterize_row_wireframe(
+        &self,
+        id: u32,
+        row: usize,
+        mut e: [i64; 3],
+        step: [i64; 3],
+        dz1: f32,
+        dz2: f32,
+        depth: &mut [f32],
+        ids: &mut [u32],
+    ) {
+        for x in self.x0..self.x1 {
+            if (e[0] | e[1] | e[2]) >= 0 {
+                let d = [
+                    e[0] as f32 * self.edge_scale[0],
+                    e[1] as f32 * self.edge_scale[1],
+                    e[2] as f32 * self.edge_scale[2],
+                ];
+                if d[0].min(d[1]).min(d[2]) < 1.0 {
+                    let z = self.depth[0] + e[1] as f32 * dz1 + e[2] as f32 * dz2;
+                    let i = row + x as usize;
+                    if z < depth[i] {
+                        depth[i] = z;
+                        ids[i] = id;
                     }
                 }
-                e[0] += step[0];
-                e[1] += step[1];
-                e[2] += step[2];
             }
+            e[0] += step[0];
+            e[1] += step[1];
+            e[2] += step[2];
         }
     }
 }

@@ -137,7 +137,6 @@ impl Renderer {
         target.width = width;
         target.height = height;
         target.pixels.resize(pixels, scene.output.background);
-        let background = scene.output.background;
 
         let shading_model = match scene.shading {
             Shading::Flat => model::FLAT,
@@ -151,8 +150,13 @@ impl Renderer {
             needs.lights.attenuation,
             scene.specular == SpecularModel::BlinnPhong,
         );
-        let inputs =
-            ShadeInputs { triangles: &self.triangles, parts: &parts, lights: &lights, eye: camera.eye };
+        let inputs = ShadeInputs {
+            triangles: &self.triangles,
+            parts: &parts,
+            lights: &lights,
+            eye: camera.eye,
+            background: scene.output.background,
+        };
         let row = width as usize;
         let (triangles, bins, wireframe) = (&self.triangles, &self.bins, scene.wireframe);
         target
@@ -164,9 +168,9 @@ impl Renderer {
             .for_each(|(band, ((colours, depth), ids))| {
                 let start = (band * BAND_ROWS) as i32;
                 let end = start + (colours.len() / row) as i32;
+                // Colours need no clear: the shading pass writes every pixel.
                 depth.fill(1.0);
                 ids.fill(u32::MAX);
-                colours.fill(background);
                 for &t in &bins[band] {
                     triangles[t as usize].rasterize(t, start, end, row, depth, ids, wireframe);
                 }

@@ -26,6 +26,8 @@ pub struct ShadeInputs<'a> {
     pub lights: &'a LightSet,
     /// The eye position.
     pub eye: Vec3,
+    /// The clear colour, written where no triangle covers a pixel.
+    pub background: Vec3,
 }
 
 /// Which model a kernel implements.
@@ -50,8 +52,8 @@ fn interpolate2(t: &Triangle, w: &[f32; 3], at: usize) -> Vec2 {
     a(0) * w[0] + a(1) * w[1] + a(2) * w[2]
 }
 
-/// Shades the band's covered pixels: `ids` and `colours` are the band's rows, starting at
-/// row `band_start`, `width` pixels each. Uncovered pixels (`u32::MAX`) keep their colour.
+/// Shades the band's pixels: `ids` and `colours` are the band's rows, starting at row
+/// `band_start`, `width` pixels each. Uncovered pixels (`u32::MAX`) get the background.
 #[inline(never)]
 pub fn shade_band<
     const MODEL: u8,
@@ -66,12 +68,34 @@ pub fn shade_band<
     ids: &[u32],
     colours: &mut [Vec3],
 ) {
-    for (i, (&id, colour)) in ids.iter().zip(colours.iter_mut()).enumerate() {
-        if id == u32::MAX {
-            continue;
+    for (row, (ids, colours)) in ids.chunks_exact(width).zip(colours.chunks_exact_mut(width)).enumerate() {
+        let y = band_start + row as i32;
+        for (x, (&id, colour)) in ids.iter().zip(colours.iter_mut()).enumerate() {
+            if id == u32::MAX {
+                *colour = inputs.background;
+                continue;
+            }
+            *colour = shade_pixel::<MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(inputs, id, x as i32, y);
         }
+    }
+}
+
+/// The lit colour of one covered pixel.
+#[inline(always)]
+fn shade_pixel<
+    const MODEL: u8,
+    const TEXTURE: bool,
+    const SPECULAR: bool,
+    const ATTENUATION: bool,
+    const BLINN: bool,
+>(
+    inputs: &ShadeInputs,
+    id: u32,
+    x: i32,
+    y: i32,
+) -> Vec3 {
+    {
         let t = &inputs.triangles[id as usize];
-        let (x, y) = ((i % width) as i32, band_start + (i / width) as i32);
         let needs_weights = MODEL != model::FLAT || TEXTURE;
         let w = if needs_weights { t.weights_at(x, y) } else { [0.0; 3] };
         let part = &inputs.parts[t.part as usize];
@@ -90,7 +114,7 @@ pub fn shade_band<
                 lit *= texture.sample_bilinear(interpolate2(t, &w, layout::UV));
             }
         }
-        *colour = lit;
+        lit
     }
 }
 
