@@ -107,3 +107,20 @@ pub fn bench(count: usize, mut frame: impl FnMut()) -> FrameTimes {
     let median = if n % 2 == 1 { times[n / 2] } else { 0.5 * (times[n / 2 - 1] + times[n / 2]) };
     FrameTimes { median, min: times[0], max: times[n - 1] }
 }
+
+/// Runs an example's body: prints `wrote PATH` for each file it wrote, or the failure on
+/// standard error, and maps the result to the exit status of SPEC §4.
+pub fn run_example(body: impl FnOnce() -> Result<Vec<PathBuf>, Failure>) -> std::process::ExitCode {
+    match body() {
+        Ok(written) => {
+            for path in &written {
+                println!("wrote {}", path.display());
+            }
+            std::process::ExitCode::SUCCESS
+        }
+        Err(failure) => {
+            eprintln!("error: {}", failure.message);
+            std::process::ExitCode::from(failure.code as u8)
+        }
+    }
+}

@@ -176,7 +176,7 @@ fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
                 single.submeshes.clear();
                 single.materials.clear();
                 let base_vertex = loaded.mesh.positions.len() as u32;
-                merge_attributes(&mut loaded.mesh, &single);
+                loaded.mesh.append_vertices(&single);
                 loaded.mesh.indices.extend(single.indices.iter().map(|i| i + base_vertex));
                 loaded.mesh.submeshes.push(SubMesh {
                     name: mesh.name().unwrap_or("").to_string(),
@@ -194,19 +194,6 @@ fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
     }
     loaded.mesh.validate().map_err(|e| e.in_file(path))?;
     Ok(loaded)
-}
-
-fn merge_attributes(all: &mut Mesh, part: &Mesh) {
-    let mut whole = std::mem::take(all);
-    let indices = std::mem::take(&mut whole.indices);
-    let submeshes = std::mem::take(&mut whole.submeshes);
-    let materials = std::mem::take(&mut whole.materials);
-    let vertices_only = Mesh { indices: Vec::new(), ..part.clone() };
-    whole.append(&vertices_only);
-    whole.indices = indices;
-    whole.submeshes = submeshes;
-    whole.materials = materials;
-    *all = whole;
 }
 
 fn read_primitive(

@@ -162,19 +162,11 @@ impl Mesh {
         }
     }
 
-    /// Appends `other` (its sub-meshes and materials too).
-    pub fn append(&mut self, other: &Mesh) {
-        let base = self.positions.len() as u32;
-        let index_base = self.indices.len();
-        let material_base = self.materials.len();
+    /// Appends `other`'s vertices and their attributes (a missing attribute is filled: zero
+    /// normals and uvs, white colours), leaving indices, sub-meshes and materials alone.
+    pub(crate) fn append_vertices(&mut self, other: &Mesh) {
         let (n_self, n_other) = (self.positions.len(), other.positions.len());
-        fn merge<T: Clone + Default>(
-            a: &mut Option<Vec<T>>,
-            b: &Option<Vec<T>>,
-            n_a: usize,
-            n_b: usize,
-            fill: T,
-        ) {
+        fn merge<T: Clone>(a: &mut Option<Vec<T>>, b: &Option<Vec<T>>, n_a: usize, n_b: usize, fill: T) {
             match (a.as_mut(), b) {
                 (Some(a), Some(b)) => a.extend_from_slice(b),
                 (Some(a), None) => a.extend(std::iter::repeat_n(fill, n_b)),
@@ -189,6 +181,14 @@ impl Mesh {
         merge(&mut self.normals, &other.normals, n_self, n_other, Vec3::ZERO);
         merge(&mut self.uvs, &other.uvs, n_self, n_other, Vec2::ZERO);
         merge(&mut self.colors, &other.colors, n_self, n_other, Vec3::ONE);
+        self.positions.extend_from_slice(&other.positions);
+    }
+
+    /// Appends `other` (its sub-meshes and materials too).
+    pub fn append(&mut self, other: &Mesh) {
+        let base = self.positions.len() as u32;
+        let index_base = self.indices.len();
+        let material_base = self.materials.len();
         if self.submeshes.is_empty() && !self.indices.is_empty() {
             self.submeshes.push(SubMesh {
                 name: String::new(),
@@ -196,7 +196,7 @@ impl Mesh {
                 material: None,
             });
         }
-        self.positions.extend_from_slice(&other.positions);
+        self.append_vertices(other);
         self.indices.extend(other.indices.iter().map(|i| i + base));
         for sub in other.submeshes_or_whole() {
             self.submeshes.push(SubMesh {

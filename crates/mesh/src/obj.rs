@@ -187,7 +187,7 @@ pub fn load_obj(path: &Path) -> Result<Loaded, MeshError> {
             );
         }
         let base = mesh.positions.len() as u32;
-        append_attributes(&mut mesh, &part_mesh);
+        mesh.append_vertices(&part_mesh);
         mesh.indices.extend(part_mesh.indices.iter().map(|i| i + base));
         mesh.submeshes.push(SubMesh {
             name: model.name.clone(),
@@ -200,33 +200,6 @@ pub fn load_obj(path: &Path) -> Result<Loaded, MeshError> {
     }
     mesh.validate().map_err(|e| e.in_file(path))?;
     Ok(Loaded { mesh, lights: Vec::new(), warnings })
-}
-
-fn append_attributes(mesh: &mut Mesh, part: &Mesh) {
-    let n_before = mesh.positions.len();
-    let n_part = part.positions.len();
-    mesh.positions.extend_from_slice(&part.positions);
-    fn extend<T: Copy>(
-        all: &mut Option<Vec<T>>,
-        part: &Option<Vec<T>>,
-        n_before: usize,
-        n_part: usize,
-        fill: T,
-    ) {
-        match (all.as_mut(), part) {
-            (Some(a), Some(p)) => a.extend_from_slice(p),
-            (Some(a), None) => a.extend(std::iter::repeat_n(fill, n_part)),
-            (None, Some(p)) => {
-                let mut v = vec![fill; n_before];
-                v.extend_from_slice(p);
-                *all = Some(v);
-            }
-            (None, None) => {}
-        }
-    }
-    extend(&mut mesh.normals, &part.normals, n_before, n_part, Vec3::ZERO);
-    extend(&mut mesh.uvs, &part.uvs, n_before, n_part, Vec2::ZERO);
-    extend(&mut mesh.colors, &part.colors, n_before, n_part, Vec3::ONE);
 }
 
 fn convert_model(model: &tobj::Model) -> Mesh {

@@ -56,7 +56,7 @@ fn panels() -> Vec<(&'static str, Option<Light>)> {
     ]
 }
 
-fn run(arguments: &Arguments) -> Result<(), Failure> {
+fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
     let options = &arguments.options;
     let base = load_example_scene("ex_light_types.toml")?;
     let mut row = Vec::new();
@@ -82,18 +82,10 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         &[row],
     );
     written.push(save_rgb(&contact, &options.out, "ex_light_types.png")?);
-    for path in &written {
-        println!("wrote {}", path.display());
-    }
-    Ok(())
+    Ok(written)
 }
 
 fn main() -> ExitCode {
-    match run(&Arguments::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            eprintln!("error: {}", f.message);
-            ExitCode::from(f.code as u8)
-        }
-    }
+    let arguments = Arguments::parse();
+    examples::run_example(|| run(&arguments))
 }

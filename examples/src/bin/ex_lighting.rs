@@ -18,7 +18,7 @@ struct Arguments {
     cell: u32,
 }
 
-fn run(arguments: &Arguments) -> Result<(), Failure> {
+fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
     let options = &arguments.options;
     let mut cells = Vec::new();
     let mut written = Vec::new();
@@ -43,18 +43,10 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     let title = "ex_lighting: one point light at (-5,-5,5), Ka 0.2, Kd (0.9,0.5,0.5), Ks 1, shininess 100";
     let contact = sheet::contact_sheet(title, &columns, &rows, &cells);
     written.push(save_rgb(&contact, &options.out, "ex_lighting.png")?);
-    for path in &written {
-        println!("wrote {}", path.display());
-    }
-    Ok(())
+    Ok(written)
 }
 
 fn main() -> ExitCode {
-    match run(&Arguments::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            eprintln!("error: {}", f.message);
-            ExitCode::from(f.code as u8)
-        }
-    }
+    let arguments = Arguments::parse();
+    examples::run_example(|| run(&arguments))
 }

@@ -18,7 +18,7 @@ struct Arguments {
     cell: u32,
 }
 
-fn run(arguments: &Arguments) -> Result<(), Failure> {
+fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
     let options = &arguments.options;
     let mut scene = load_example_scene("ex_lighting_texture2.toml")?;
     scene.wireframe |= options.wireframe;
@@ -38,18 +38,10 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         &cells,
     );
     written.push(save_rgb(&contact, &options.out, "ex_lighting_texture2.png")?);
-    for path in &written {
-        println!("wrote {}", path.display());
-    }
-    Ok(())
+    Ok(written)
 }
 
 fn main() -> ExitCode {
-    match run(&Arguments::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            eprintln!("error: {}", f.message);
-            ExitCode::from(f.code as u8)
-        }
-    }
+    let arguments = Arguments::parse();
+    examples::run_example(|| run(&arguments))
 }

@@ -41,7 +41,7 @@ fn schemes() -> Vec<(&'static str, Scheme)> {
     ]
 }
 
-fn run(arguments: &Arguments) -> Result<(), Failure> {
+fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
     let options = &arguments.options;
     let base = load_example_scene("ex_normals.toml")?;
     let source = base.objects[0].mesh.clone();
@@ -75,18 +75,10 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         &rows,
     );
     written.push(save_rgb(&contact, &options.out, "ex_normals.png")?);
-    for path in &written {
-        println!("wrote {}", path.display());
-    }
-    Ok(())
+    Ok(written)
 }
 
 fn main() -> ExitCode {
-    match run(&Arguments::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            eprintln!("error: {}", f.message);
-            ExitCode::from(f.code as u8)
-        }
-    }
+    let arguments = Arguments::parse();
+    examples::run_example(|| run(&arguments))
 }
