@@ -73,3 +73,28 @@ fn gpu_draws_the_unlit_axes() {
         assert!(count >= 10, "axis {colour}: {count} pixels");
     }
 }
+
+#[test]
+fn every_scene_file_renders_on_both_backends_alike() {
+    let Some(mut gpu) = shading_gpu::renderer_for_tests() else { return };
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for dir in ["examples/scenes", "examples/scenes/bench", "tests/scenes"] {
+        let mut files: Vec<_> = std::fs::read_dir(ilumina_tests::root().join(dir))
+            .unwrap()
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        for file in files {
+            let mut scene = scene::load_scene(&file).unwrap_or_else(|e| panic!("{e}"));
+            scene.output.width = scene.output.width.min(200);
+            scene.output.height = scene.output.height.min(150);
+            let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+            check(&mut gpu, &format!("file_{name}"), &scene, &mut failures);
+            count += 1;
+        }
+    }
+    assert!(count >= 12, "only {count} scene files");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

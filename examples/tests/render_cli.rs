@@ -139,3 +139,36 @@ fn gpu_backend_without_an_adapter_exits_1_with_the_cpu_hint() {
     assert_eq!(std::fs::read(&out).unwrap(), b"old");
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn ex_lighting_writes_the_sheet_and_every_cell_on_the_gpu_too() {
+    if std::env::var_os("ILUMINA_REQUIRE_GPU").is_none()
+        && Command::new(render_binary())
+            .args([&scene_path(), "--backend", "gpu", "--bench", "1", "--size", "8x8"])
+            .output()
+            .map(|o| !o.status.success())
+            .unwrap_or(true)
+    {
+        eprintln!("\n*** skipped: no adapter ***\n");
+        return;
+    }
+    let dir = temp_dir("exgpu");
+    let output = Command::new(env!("CARGO_BIN_EXE_ex_lighting"))
+        .args(["--out", dir.to_str().unwrap(), "--backend", "gpu", "--cell", "48"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    for shape in ["red", "green", "blue", "yellow", "rainbow"] {
+        for model in ["flat", "gouraud", "phong"] {
+            let path = dir.join(format!("{shape}_{model}.png"));
+            assert!(
+                path.exists() && stdout.contains(&path.display().to_string()),
+                "{} missing",
+                path.display()
+            );
+        }
+    }
+    assert!(image::open(dir.join("ex_lighting.png")).unwrap().width() > 3 * 48);
+    std::fs::remove_dir_all(dir).ok();
+}
