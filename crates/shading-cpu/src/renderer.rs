@@ -5,7 +5,7 @@
 //! pixels, so the image is bit-identical for any number of threads.
 
 use glam::{DMat4, DVec4, Vec3};
-use lighting_math::{LightSet, SpecularModel};
+use lighting_math::{Light, LightSet, SpecularModel};
 use rayon::prelude::*;
 use scene::{Cull, Scene, Shading};
 
@@ -81,10 +81,14 @@ impl Renderer {
                 camera.near as f64,
                 camera.far as f64,
             ) * DMat4::look_at_rh(camera.eye.as_dvec3(), camera.target.as_dvec3(), camera.up.as_dvec3());
-        let lights = LightSet::new(&scene.lights);
+        // Shading is camera-relative: the eye is the origin, positions and lights are shifted by
+        // it in f64, so a small object far from the world origin keeps f32 precision.
+        let origin = camera.eye.as_dvec3();
+        let shifted: Vec<Light> = scene.lights.iter().map(|l| relative_to(l, origin)).collect();
+        let lights = LightSet::new(&shifted);
         let needs = scene.needs();
         let lighting =
-            Lighting { lights: &lights, summary: &needs.lights, specular: scene.specular, eye: camera.eye };
+            Lighting { lights: &lights, summary: &needs.lights, specular: scene.specular, eye: Vec3::ZERO };
         let parts: Vec<PartShading> = scene
             .objects
             .iter()
@@ -98,7 +102,7 @@ impl Renderer {
         let cull_back = scene.cull == Cull::Back;
         let mut part_id = 0u32;
         for object in &scene.objects {
-            self.scratch.transform(object, view_projection);
+            self.scratch.transform(object, view_projection, origin);
             for part in &object.parts {
                 for t in part.indices.start / 3..part.indices.end / 3 {
                     let corners = object.mesh.triangle(t);
@@ -154,7 +158,7 @@ impl Renderer {
             triangles: &self.triangles,
             parts: &parts,
             lights: &lights,
-            eye: camera.eye,
+            eye: Vec3::ZERO,
             background: scene.output.background,
         };
         let row = width as usize;
@@ -220,6 +224,22 @@ fn draw_lines(
                 colours[index] = line.colour;
             }
         }
+    }
+}
+
+/// A light moved into the frame centred on `origin` (positions shifted in f64).
+pub fn relative_to(light: &Light, origin: glam::DVec3) -> Light {
+    let shift = |p: Vec3| (p.as_dvec3() - origin).as_vec3();
+    match *light {
+        Light::Point(mut p) => {
+            p.position = shift(p.position);
+            Light::Point(p)
+        }
+        Light::Spot(mut s) => {
+            s.position = shift(s.position);
+            Light::Spot(s)
+        }
+        other => other,
     }
 }
 

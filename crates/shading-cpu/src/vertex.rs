@@ -27,7 +27,7 @@ pub struct Lighting<'a> {
     pub summary: &'a LightSummary,
     /// Phong or Blinn-Phong.
     pub specular: SpecularModel,
-    /// The eye position `e` (world space).
+    /// The eye position `e`, in the same (camera-relative) frame as the positions and lights.
     pub eye: Vec3,
 }
 
@@ -42,7 +42,8 @@ impl Lighting<'_> {
 /// Per-vertex results of one object, reused between frames.
 #[derive(Default)]
 pub struct VertexScratch {
-    /// World positions.
+    /// World positions relative to the eye (camera-relative: computed in f64, then rounded to
+    /// f32, so that `P − p` and `e − p` keep their precision far from the origin).
     pub world: Vec<Vec3>,
     /// World normals (unit, or zero).
     pub normals: Vec<Vec3>,
@@ -56,12 +57,16 @@ pub struct VertexScratch {
 
 impl VertexScratch {
     /// Transforms every vertex of `object`.
-    pub fn transform(&mut self, object: &Object, view_projection: DMat4) {
+    /// `origin` is the eye position: shading happens in a frame centred on it.
+    pub fn transform(&mut self, object: &Object, view_projection: DMat4, origin: glam::DVec3) {
         let mesh = &object.mesh;
         let n = mesh.positions.len();
         let normal_matrix = mesh::normal_matrix(object.model);
         self.world.clear();
-        self.world.extend(mesh.positions.iter().map(|&p| object.model.transform_point3(p)));
+        let model = object.model.as_dmat4();
+        self.world.extend(
+            mesh.positions.iter().map(|&p| (model.transform_point3(p.as_dvec3()) - origin).as_vec3()),
+        );
         self.normals.clear();
         match &mesh.normals {
             Some(normals) => self.normals.extend(

@@ -138,6 +138,7 @@ pub struct GpuScene {
     background: Vec3,
     frame_group: wgpu::BindGroup,
     frame_buffer: wgpu::Buffer,
+    positional_buffer: wgpu::Buffer,
     lines: Option<(wgpu::Buffer, u32)>,
     parts: Vec<GpuPart>,
     colour: wgpu::Texture,
@@ -147,6 +148,9 @@ pub struct GpuScene {
 }
 
 struct GpuPart {
+    object_buffer: wgpu::Buffer,
+    model: Mat4,
+    material: lighting_math::Material,
     vertices: wgpu::Buffer,
     count: u32,
     object_group: wgpu::BindGroup,
@@ -328,8 +332,26 @@ impl GpuRenderer {
     /// Rewrites the camera and lights of a prepared scene (no geometry upload): for a viewer
     /// that orbits. The scene must have the same light counts as when it was prepared.
     pub fn update_frame(&self, prepared: &GpuScene, scene: &Scene) {
+        let queue = &self.context.queue;
         let frame = frame_uniform(scene, prepared.width, prepared.height, &scene.needs().lights);
-        self.context.queue.write_buffer(&prepared.frame_buffer, 0, bytemuck::bytes_of(&frame));
+        queue.write_buffer(&prepared.frame_buffer, 0, bytemuck::bytes_of(&frame));
+        // Shading is relative to the eye: the objects and lights move with it.
+        for part in &prepared.parts {
+            let object = GpuObject::new(relative_model(part.model, scene), &part.material);
+            queue.write_buffer(&part.object_buffer, 0, bytemuck::bytes_of(&object));
+        }
+        if let Some((buffer, count)) = &prepared.lines {
+            let vertices = line_vertices(&scene.lines, scene.camera.eye);
+            if vertices.len() as u32 == *count {
+                queue.write_buffer(buffer, 0, bytemuck::cast_slice(&vertices));
+            }
+        }
+        let (positional, _, _) = light_buffers(&relative_lights(scene));
+        if positional.len() as u64 * std::mem::size_of::<GpuPositionalLight>() as u64
+            == prepared.positional_buffer.size()
+        {
+            queue.write_buffer(&prepared.positional_buffer, 0, bytemuck::cast_slice(&positional));
+        }
     }
 
     /// Uploads `scene`: geometry (de-indexed, with each triangle's flat source), materials,
@@ -345,9 +367,10 @@ impl GpuRenderer {
             )));
         }
         let summary = scene.needs().lights;
-        let (positional, directional, _) = light_buffers(&scene.lights);
+        // Camera-relative, as the CPU renderer: see `relative_lights` and `relative_model`.
+        let (positional, directional, _) = light_buffers(&relative_lights(scene));
         let frame = frame_uniform(scene, width, height, &summary);
-        let (frame_group, frame_buffer) = frame_bind_group_with_buffer(
+        let (frame_group, frame_buffer, positional_buffer) = frame_bind_group_with_buffer(
             &self.context.device,
             &self.layouts.frame,
             &frame,
@@ -355,21 +378,11 @@ impl GpuRenderer {
             &directional,
         );
         let lines = (!scene.lines.is_empty()).then(|| {
-            let vertices: Vec<[f32; 6]> = scene
-                .lines
-                .iter()
-                .flat_map(|l| {
-                    let c = l.colour.to_array();
-                    [
-                        [l.start.x, l.start.y, l.start.z, c[0], c[1], c[2]],
-                        [l.end.x, l.end.y, l.end.z, c[0], c[1], c[2]],
-                    ]
-                })
-                .collect();
+            let vertices = line_vertices(&scene.lines, scene.camera.eye);
             let buffer = self.context.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("lines"),
                 contents: bytemuck::cast_slice(&vertices),
-                usage: wgpu::BufferUsages::VERTEX,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             });
             (buffer, vertices.len() as u32)
         });
@@ -388,8 +401,11 @@ impl GpuRenderer {
                 });
                 let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("object"),
-                    contents: bytemuck::bytes_of(&GpuObject::new(object.model, &part.material)),
-                    usage: wgpu::BufferUsages::UNIFORM,
+                    contents: bytemuck::bytes_of(&GpuObject::new(
+                        relative_model(object.model, scene),
+                        &part.material,
+                    )),
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 });
                 let object_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("object"),
@@ -427,6 +443,9 @@ impl GpuRenderer {
                 let key = PipelineKey::for_scene(scene, &summary, part.texture.is_some(), self.generic);
                 self.pipeline(key, COLOUR_FORMAT);
                 parts.push(GpuPart {
+                    object_buffer: uniform,
+                    model: object.model,
+                    material: part.material,
                     vertices: buffer,
                     count: vertices.len() as u32,
                     object_group,
@@ -474,6 +493,7 @@ impl GpuRenderer {
             background: scene.output.background,
             frame_group,
             frame_buffer,
+            positional_buffer,
             lines,
             parts,
             colour,
@@ -587,6 +607,30 @@ impl GpuRenderer {
     }
 }
 
+/// Line vertices (position, colour) relative to the eye.
+fn line_vertices(lines: &[scene::Line], eye: Vec3) -> Vec<[f32; 6]> {
+    let eye = eye.as_dvec3();
+    lines
+        .iter()
+        .flat_map(|l| {
+            let c = l.colour.to_array();
+            let (a, b) = ((l.start.as_dvec3() - eye).as_vec3(), (l.end.as_dvec3() - eye).as_vec3());
+            [[a.x, a.y, a.z, c[0], c[1], c[2]], [b.x, b.y, b.z, c[0], c[1], c[2]]]
+        })
+        .collect()
+}
+
+/// The scene's lights shifted so that the eye is the origin (as the CPU renderer shades).
+fn relative_lights(scene: &Scene) -> Vec<Light> {
+    let origin = scene.camera.eye.as_dvec3();
+    scene.lights.iter().map(|l| shading_cpu::renderer::relative_to(l, origin)).collect()
+}
+
+/// `T(−eye) · M`, computed in f64: the model matrix in the eye-centred frame.
+fn relative_model(model: Mat4, scene: &Scene) -> Mat4 {
+    (glam::DMat4::from_translation(-scene.camera.eye.as_dvec3()) * model.as_dmat4()).as_mat4()
+}
+
 /// Depth test "less" with writes, as both renderers use.
 fn depth_less() -> Option<wgpu::DepthStencilState> {
     Some(wgpu::DepthStencilState {
@@ -602,12 +646,18 @@ fn depth_less() -> Option<wgpu::DepthStencilState> {
 fn frame_uniform(scene: &Scene, width: u32, height: u32, summary: &LightSummary) -> GpuFrame {
     let (_, _, ambient) = light_buffers(&scene.lights);
     let c = &scene.camera;
-    let view_projection =
-        Mat4::perspective_rh(c.fov_y_degrees.to_radians(), width as f32 / height as f32, c.near, c.far)
-            * c.view();
+    // The view from the eye placed at the origin (objects and lights are shifted by the eye).
+    let view = glam::DMat4::look_at_rh(glam::DVec3::ZERO, (c.target - c.eye).as_dvec3(), c.up.as_dvec3());
+    let projection = glam::DMat4::perspective_rh(
+        (c.fov_y_degrees as f64).to_radians(),
+        width as f64 / height as f64,
+        c.near as f64,
+        c.far as f64,
+    );
+    let view_projection = (projection * view).as_mat4();
     GpuFrame {
         view_projection: view_projection.to_cols_array_2d(),
-        eye: c.eye.to_array(),
+        eye: [0.0; 3],
         ambient: ambient.to_array(),
         counts: [summary.points as u32, summary.spots as u32, summary.directionals as u32, 0],
         ..GpuFrame::default()
@@ -676,7 +726,7 @@ pub(crate) fn frame_bind_group_with_buffer(
     frame: &GpuFrame,
     positional: &[GpuPositionalLight],
     directional: &[GpuDirectionalLight],
-) -> (wgpu::BindGroup, wgpu::Buffer) {
+) -> (wgpu::BindGroup, wgpu::Buffer, wgpu::Buffer) {
     let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("frame"),
         contents: bytemuck::bytes_of(frame),
@@ -686,7 +736,7 @@ pub(crate) fn frame_bind_group_with_buffer(
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
             contents,
-            usage: wgpu::BufferUsages::STORAGE,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         })
     };
     let positional = storage("positional lights", bytemuck::cast_slice(positional));
@@ -700,7 +750,7 @@ pub(crate) fn frame_bind_group_with_buffer(
             wgpu::BindGroupEntry { binding: 2, resource: directional.as_entire_binding() },
         ],
     });
-    (group, uniform)
+    (group, uniform, positional)
 }
 
 fn upload_texture(context: &GpuContext, width: u32, height: u32, rgba: &[u8]) -> wgpu::TextureView {
