@@ -83,3 +83,27 @@ fn identical_input_gives_identical_png_bytes() {
     assert_eq!(one, png(2));
     assert_eq!(one, png(1));
 }
+
+#[test]
+fn a_mesh_file_over_the_budget_is_refused_before_it_is_read() {
+    // The bunny (2.4 MB) under a 10 MiB budget: up to 401k triangles, about 76 MiB.
+    let small = scene::LoadOptions { memory_budget: 10 << 20 };
+    let text = "[output]\nwidth = 64\nheight = 64\n[[objects]]\nmesh = \"../assets/obj/stanford-bunny/stanford-bunny.obj\"\n";
+    let e = scene::parse_scene_with(text, &root().join("tests/scenes/x.toml"), &small)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("objects[0].mesh") && e.contains("over the memory budget of 10 MiB"), "{e}");
+    assert!(scene::parse_scene_with(
+        text,
+        &root().join("tests/scenes/x.toml"),
+        &scene::LoadOptions::default()
+    )
+    .is_ok());
+}
+
+#[test]
+fn an_absurd_size_fails_with_a_message_about_memory() {
+    let e = scene_error("[output]\nwidth = 100000\nheight = 100000\n", &scene::LoadOptions::default());
+    assert!(e.contains("exceeds the largest side") && e.contains("MiB of memory"), "{e}");
+}

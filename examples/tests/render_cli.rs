@@ -89,7 +89,7 @@ fn bad_input_exits_2_and_keeps_the_old_output() {
     assert_eq!(run(&[&scene_path(), "-o", out.to_str().unwrap(), "--shading", "smooth"]).0, 2);
     let (code, _, err) = run(&[&scene_path(), "-o", out.to_str().unwrap(), "--size", "100000x100000"]);
     assert_eq!(code, 2);
-    assert!(err.contains("100000x100000"), "{err}");
+    assert!(err.contains("100000x100000") && err.contains("MiB of memory"), "{err}");
     assert_eq!(run(&[&scene_path(), "-o", dir.join("x.jpg").to_str().unwrap()]).0, 2);
     assert_eq!(std::fs::read(&out).unwrap(), b"precious");
     std::fs::remove_dir_all(dir).ok();

@@ -42,10 +42,14 @@ pub fn check_budget(
     if width == 0 || height == 0 {
         return Err(format!("size {width}x{height} has no pixels"));
     }
-    if width > MAX_DIMENSION || height > MAX_DIMENSION {
-        return Err(format!("size {width}x{height} exceeds the largest side of {MAX_DIMENSION} pixels"));
-    }
     let need = framebuffer_bytes(width, height, samples) + triangle_bytes(triangles);
+    if width > MAX_DIMENSION || height > MAX_DIMENSION {
+        return Err(format!(
+            "size {width}x{height} exceeds the largest side of {MAX_DIMENSION} pixels (it would need about {} MiB of memory; the budget is {} MiB)",
+            need >> 20,
+            budget >> 20
+        ));
+    }
     if need > budget {
         return Err(format!(
             "a {width}x{height} render at {samples} sample(s) with {triangles} triangles needs about {} MiB, over the memory budget of {} MiB",
@@ -508,6 +512,24 @@ fn resolve_object(
         Some(mesh) => (mesh, Vec::new()),
         None => {
             let path = context.resolve(&raw.mesh);
+            // A mesh file holds at most one triangle per 6 bytes (16-bit glTF indices), so its
+            // size bounds what rendering it could need: refuse it before reading it.
+            if let Ok(metadata) = std::fs::metadata(&path) {
+                let most = triangle_bytes(metadata.len() / 6);
+                if most > context.options.memory_budget {
+                    return Err(context.error(
+                        k("mesh"),
+                        format!(
+                            "{} is {} MiB: up to {} triangles, about {} MiB to render, over the memory budget of {} MiB",
+                            path.display(),
+                            metadata.len() >> 20,
+                            metadata.len() / 6,
+                            most >> 20,
+                            context.options.memory_budget >> 20
+                        ),
+                    ));
+                }
+            }
             let loaded = mesh::load(&path).map_err(|e| SceneError {
                 file: context.file.to_path_buf(),
                 key: Some(k("mesh")),
