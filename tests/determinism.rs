@@ -14,6 +14,8 @@ fn one_and_two_threads_give_identical_bits() {
         ("examples/scenes/ex_lighting.toml", (200, 200)),
         ("tests/scenes/sphere_point.toml", (320, 240)),
         ("tests/scenes/plane_spot.toml", (320, 240)),
+        // 69,451 triangles: 34 setup chunks of 2048, concatenated in order.
+        ("examples/scenes/bench/bunny.toml", (240, 135)),
     ] {
         let mut scene = load(path);
         scene.output.width = size.0;

@@ -29,7 +29,12 @@ pub struct Renderer {
     ids: Vec<u32>,
     samples: Framebuffer,
     scratch: VertexScratch,
+    /// Per-chunk triangle lists, reused between frames.
+    chunks: Vec<Vec<Triangle>>,
 }
+
+/// Triangles per chunk of the parallel setup.
+const SETUP_CHUNK: usize = 2048;
 
 impl Renderer {
     /// A renderer on rayon's global thread pool (one thread per core).
@@ -104,19 +109,47 @@ impl Renderer {
         for object in &scene.objects {
             self.scratch.transform(object, view_projection, origin);
             for part in &object.parts {
-                for t in part.indices.start / 3..part.indices.end / 3 {
-                    let corners = object.mesh.triangle(t);
-                    let (vertices, flat) = triangle_vertices(
+                let per_vertex = matches!(
+                    (scene.shading, scene.flat_source),
+                    (Shading::Gouraud, _) | (Shading::Flat, scene::FlatSource::Provoking)
+                );
+                if per_vertex {
+                    self.scratch.light_part(
                         object,
-                        &mut self.scratch,
-                        corners,
-                        part_id,
+                        &object.mesh.indices[part.indices.clone()],
                         &part.material,
-                        scene.shading,
-                        scene.flat_source,
                         &lighting,
                     );
-                    emit(&mut self.triangles, vertices, flat, part_id, width, height, cull_back);
+                }
+                // Clip and set up in parallel chunks, concatenated in submission order (so the
+                // image is the same for any number of threads).
+                let first = part.indices.start / 3;
+                let count = part.indices.end / 3 - first;
+                let chunks = count.div_ceil(SETUP_CHUNK);
+                if self.chunks.len() < chunks {
+                    self.chunks.resize_with(chunks, Vec::new);
+                }
+                let scratch = &self.scratch;
+                let (shading, flat_source) = (scene.shading, scene.flat_source);
+                self.chunks[..chunks].par_iter_mut().enumerate().for_each(|(c, out)| {
+                    out.clear();
+                    let start = first + c * SETUP_CHUNK;
+                    for t in start..(start + SETUP_CHUNK).min(first + count) {
+                        let corners = object.mesh.triangle(t);
+                        let (vertices, flat) = triangle_vertices(
+                            object,
+                            scratch,
+                            corners,
+                            &part.material,
+                            shading,
+                            flat_source,
+                            &lighting,
+                        );
+                        emit(out, vertices, flat, part_id, width, height, cull_back);
+                    }
+                });
+                for out in &self.chunks[..chunks] {
+                    self.triangles.extend_from_slice(out);
                 }
                 part_id += 1;
             }

@@ -3,6 +3,7 @@
 
 use glam::{DMat4, DVec4, Vec2, Vec3};
 use lighting_math::{LightSet, LightSummary, Material, SpecularModel};
+use rayon::prelude::*;
 use scene::{FlatSource, Object, Shading};
 
 use crate::clip::{ClipVertex, MAX_ATTRIBUTES};
@@ -51,7 +52,7 @@ pub struct VertexScratch {
     pub clip: Vec<DVec4>,
     /// Lit colour per vertex (Gouraud, provoking flat).
     pub lit: Vec<Vec3>,
-    /// Which part last lit each vertex (`u32::MAX`: none).
+    /// Marks the vertices [`VertexScratch::light_part`] must light (0) or has lit.
     pub lit_by: Vec<u32>,
 }
 
@@ -78,28 +79,27 @@ impl VertexScratch {
         // Positions to clip space in f64, from the model-space positions (not the f32 world
         // positions), so that huge coordinates keep their precision for rasterization.
         let model_view_projection = view_projection * object.model.as_dmat4();
-        self.clip.extend(mesh.positions.iter().map(|&p| model_view_projection * p.as_dvec3().extend(1.0)));
+        self.clip
+            .par_extend(mesh.positions.par_iter().map(|&p| model_view_projection * p.as_dvec3().extend(1.0)));
         self.lit.clear();
         self.lit.resize(n, Vec3::ZERO);
         self.lit_by.clear();
         self.lit_by.resize(n, u32::MAX);
     }
 
-    /// The lit colour at vertex `v` for `part` (computed once per part).
-    #[inline]
-    pub fn lit(
-        &mut self,
-        v: usize,
-        part: u32,
-        material: &Material,
-        colour: Vec3,
-        lighting: &Lighting,
-    ) -> Vec3 {
-        if self.lit_by[v] != part {
-            self.lit[v] = lighting.shade(material, self.world[v], self.normals[v], colour);
-            self.lit_by[v] = part;
+    /// Lights every vertex that `indices` (one part's triangles) refer to, in parallel, for
+    /// the per-vertex models (Gouraud, provoking flat).
+    pub fn light_part(&mut self, object: &Object, indices: &[u32], material: &Material, lighting: &Lighting) {
+        for &v in indices {
+            self.lit_by[v as usize] = 0;
         }
-        self.lit[v]
+        let (world, normals) = (&self.world, &self.normals);
+        self.lit.par_iter_mut().zip(self.lit_by.par_iter_mut()).enumerate().for_each(|(v, (lit, used))| {
+            if *used == 0 {
+                *lit = lighting.shade(material, world[v], normals[v], surface_colour(object, v));
+                *used = u32::MAX;
+            }
+        });
     }
 }
 
@@ -112,9 +112,8 @@ pub fn surface_colour(object: &Object, v: usize) -> Vec3 {
 /// The three clip vertices of a triangle, with the attributes `shading` needs, and its flat colour.
 pub fn triangle_vertices(
     object: &Object,
-    scratch: &mut VertexScratch,
+    scratch: &VertexScratch,
     corners: [usize; 3],
-    part: u32,
     material: &Material,
     shading: Shading,
     flat_source: FlatSource,
@@ -131,8 +130,7 @@ pub fn triangle_vertices(
                 a[layout::COLOUR..layout::COLOUR + 3].copy_from_slice(&surface_colour(object, v).to_array());
             }
             Shading::Gouraud => {
-                let lit = scratch.lit(v, part, material, surface_colour(object, v), lighting);
-                a[layout::COLOUR..layout::COLOUR + 3].copy_from_slice(&lit.to_array());
+                a[layout::COLOUR..layout::COLOUR + 3].copy_from_slice(&scratch.lit[v].to_array());
             }
             Shading::Flat => {}
         }
@@ -146,8 +144,7 @@ pub fn triangle_vertices(
     let flat = match (shading, flat_source) {
         (Shading::Flat, FlatSource::Provoking) => {
             // OpenGL's provoking vertex is the last one.
-            let v = corners[2];
-            scratch.lit(v, part, material, surface_colour(object, v), lighting)
+            scratch.lit[corners[2]]
         }
         (Shading::Flat, FlatSource::Centroid) => {
             let [a, b, c] = corners.map(|v| scratch.world[v]);
