@@ -172,3 +172,16 @@ fn ex_lighting_writes_the_sheet_and_every_cell_on_the_gpu_too() {
     assert!(image::open(dir.join("ex_lighting.png")).unwrap().width() > 3 * 48);
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn the_cpu_renderer_allocates_nothing_per_frame_after_the_first() {
+    for scene in ["examples/scenes/ex_lighting_texture2.toml", "tests/scenes/files_all_lights.toml"] {
+        let output = Command::new(env!("CARGO_BIN_EXE_frame_memory"))
+            .args([root().join(scene).to_str().unwrap(), "--size", "96x64", "--frames", "9"])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&output.stdout);
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        assert!(text.starts_with("allocations_per_frame=0 "), "{scene}: {text}");
+    }
+}

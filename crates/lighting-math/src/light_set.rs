@@ -36,6 +36,14 @@ impl LightSummary {
     /// assert!(!summary.specular && summary.spots == 0 && !summary.any_direct());
     /// ```
     pub fn of<V: Vector3>(lights: &[Light<V>], materials: &[Material<V>]) -> Self {
+        Self::of_materials(lights, materials.iter())
+    }
+
+    /// [`LightSummary::of`] over any sequence of materials (no collection needed).
+    pub fn of_materials<'a, V: Vector3>(
+        lights: &[Light<V>],
+        materials: impl IntoIterator<Item = &'a Material<V>>,
+    ) -> Self {
         let mut summary = Self::default();
         let mut any_ls = false;
         for light in lights {
@@ -53,7 +61,7 @@ impl LightSummary {
             }
             any_ls |= light.ls().max_abs_component() > V::Scalar::ZERO;
         }
-        summary.specular = any_ls && materials.iter().any(Material::has_specular);
+        summary.specular = any_ls && materials.into_iter().any(Material::has_specular);
         summary
     }
 
@@ -88,16 +96,26 @@ impl<V: Vector3> LightSet<V> {
     /// Sorts `lights` by type.
     pub fn new(lights: &[Light<V>]) -> Self {
         let mut set = Self { la: V::ZERO, points: Vec::new(), directionals: Vec::new(), spots: Vec::new() };
+        set.rebuild(lights.iter().copied());
+        set
+    }
+
+    /// Refills the set from `lights`, keeping its allocations (no allocation once the set has
+    /// held as many lights of each type).
+    pub fn rebuild(&mut self, lights: impl IntoIterator<Item = Light<V>>) {
+        self.la = V::ZERO;
+        self.points.clear();
+        self.directionals.clear();
+        self.spots.clear();
         for light in lights {
-            set.la += light.la();
-            match *light {
+            self.la += light.la();
+            match light {
                 Light::Ambient(_) => {}
-                Light::Point(p) => set.points.push(p),
-                Light::Directional(d) => set.directionals.push(d),
-                Light::Spot(s) => set.spots.push(s),
+                Light::Point(p) => self.points.push(p),
+                Light::Directional(d) => self.directionals.push(d),
+                Light::Spot(s) => self.spots.push(s),
             }
         }
-        set
     }
 
     /// `Ka ⊙ Σ La`.

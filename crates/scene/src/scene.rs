@@ -209,10 +209,9 @@ pub struct Scene {
 impl Scene {
     /// What the scene needs (see [`lighting_math::LightSummary`]).
     pub fn needs(&self) -> SceneNeeds {
-        let materials: Vec<Material> =
-            self.objects.iter().flat_map(|o| o.parts.iter().map(|p| p.material)).collect();
+        let materials = self.objects.iter().flat_map(|o| o.parts.iter().map(|p| &p.material));
         SceneNeeds {
-            lights: LightSummary::of(&self.lights, &materials),
+            lights: LightSummary::of_materials(&self.lights, materials),
             textures: self.objects.iter().any(|o| o.parts.iter().any(|p| p.texture.is_some())),
             vertex_colors: self.objects.iter().any(|o| o.mesh.colors.is_some()),
         }

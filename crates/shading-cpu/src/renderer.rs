@@ -11,7 +11,7 @@ use scene::{Cull, Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex};
 use crate::raster::{setup, ScreenVertex, Triangle};
-use crate::shade::{model, select_kernel, PartShading, ShadeInputs};
+use crate::shade::{model, select_kernel, ShadeInputs};
 use crate::vertex::{triangle_vertices, Lighting, VertexScratch};
 use crate::Framebuffer;
 
@@ -31,6 +31,10 @@ pub struct Renderer {
     scratch: VertexScratch,
     /// Per-chunk triangle lists, reused between frames.
     chunks: Vec<Vec<Triangle>>,
+    /// The scene's lights, camera-relative, sorted by type (reused between frames).
+    lights: LightSet,
+    /// `(object, part)` of each part id (reused between frames).
+    parts: Vec<(u32, u32)>,
 }
 
 /// Triangles per chunk of the parallel setup.
@@ -89,18 +93,16 @@ impl Renderer {
         // Shading is camera-relative: the eye is the origin, positions and lights are shifted by
         // it in f64, so a small object far from the world origin keeps f32 precision.
         let origin = camera.eye.as_dvec3();
-        let shifted: Vec<Light> = scene.lights.iter().map(|l| relative_to(l, origin)).collect();
-        let lights = LightSet::new(&shifted);
+        // No allocation here once the renderer has seen the scene: the light set and the part
+        // table keep their capacity between frames.
+        self.lights.rebuild(scene.lights.iter().map(|l| relative_to(l, origin)));
         let needs = scene.needs();
-        let lighting =
-            Lighting { lights: &lights, summary: &needs.lights, specular: scene.specular, eye: Vec3::ZERO };
-        let parts: Vec<PartShading> = scene
-            .objects
-            .iter()
-            .flat_map(|o| {
-                o.parts.iter().map(|p| PartShading { material: p.material, texture: p.texture.as_ref() })
-            })
-            .collect();
+        self.parts.clear();
+        for (o, object) in scene.objects.iter().enumerate() {
+            self.parts.extend((0..object.parts.len()).map(|p| (o as u32, p as u32)));
+        }
+        let lights = &self.lights;
+        let lighting = Lighting { lights, summary: &needs.lights, specular: scene.specular, eye: Vec3::ZERO };
 
         // Vertex stage, clipping and setup, in submission order.
         self.triangles.clear();
@@ -189,8 +191,9 @@ impl Renderer {
         );
         let inputs = ShadeInputs {
             triangles: &self.triangles,
-            parts: &parts,
-            lights: &lights,
+            scene,
+            parts: &self.parts,
+            lights,
             eye: Vec3::ZERO,
             background: scene.output.background,
         };

@@ -2,26 +2,19 @@
 //! with kernels specialised (const generics) to what the scene needs.
 
 use glam::{Vec2, Vec3};
-use lighting_math::{LightSet, Material};
-use mesh::Texture;
+use lighting_math::LightSet;
 
 use crate::raster::Triangle;
 use crate::vertex::layout;
-
-/// A part's material and texture, as the shading pass sees them.
-pub struct PartShading<'a> {
-    /// `Ka`, `Kd`, `Ks`, `α`.
-    pub material: Material,
-    /// The texture, if the part has one.
-    pub texture: Option<&'a Texture>,
-}
 
 /// Everything the shading pass of one frame reads.
 pub struct ShadeInputs<'a> {
     /// Set-up triangles, indexed by the visibility buffer.
     pub triangles: &'a [Triangle],
-    /// Parts, indexed by [`Triangle::part`].
-    pub parts: &'a [PartShading<'a>],
+    /// The scene (for the parts' materials and textures).
+    pub scene: &'a scene::Scene,
+    /// `(object, part)` of each [`Triangle::part`].
+    pub parts: &'a [(u32, u32)],
     /// Lights sorted by type.
     pub lights: &'a LightSet,
     /// The eye position.
@@ -98,7 +91,8 @@ fn shade_pixel<
         let t = &inputs.triangles[id as usize];
         let needs_weights = MODEL != model::FLAT || TEXTURE;
         let w = if needs_weights { t.weights_at(x, y) } else { [0.0; 3] };
-        let part = &inputs.parts[t.part as usize];
+        let (o, p) = inputs.parts[t.part as usize];
+        let part = &inputs.scene.objects[o as usize].parts[p as usize];
         let mut lit = match MODEL {
             model::FLAT => t.flat_colour,
             model::GOURAUD => interpolate3(t, &w, layout::COLOUR),
@@ -110,7 +104,7 @@ fn shade_pixel<
             }
         };
         if TEXTURE {
-            if let Some(texture) = part.texture {
+            if let Some(texture) = &part.texture {
                 lit *= texture.sample_bilinear(interpolate2(t, &w, layout::UV));
             }
         }
