@@ -88,6 +88,3 @@ pub fn shade<V: Vector3>(
 pub fn is_degenerate_normal<V: Vector3>(normal: V) -> bool {
     normalize(normal).is_none()
 }
-
-#[allow(unused_imports)]
-use Real as _;

@@ -94,35 +94,28 @@ pub fn load_gltf(path: &Path) -> Result<Loaded, MeshError> {
 }
 
 fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| gltf_error(path, e))?;
+    let gltf::Gltf { document, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| gltf_error(path, e))?;
     let base = path.parent();
-    let document = &gltf.document;
-    let buffers = gltf::import_buffers(document, base, gltf.blob.clone()).map_err(|e| gltf_error(path, e))?;
+    let document = &document;
+    let buffers = gltf::import_buffers(document, base, blob).map_err(|e| gltf_error(path, e))?;
     let mut warnings = Vec::new();
 
     // Images: decode each; an unreadable one is a warning (the material renders untextured).
     let textures: Vec<Option<Texture>> = document
         .images()
-        .map(|image| match gltf::image::Data::from_source(image.source(), base, &buffers) {
-            Ok(data) => match image_to_texture(&data) {
-                Ok(t) => Some(t),
-                Err(e) => {
+        .map(|image| {
+            let decoded = gltf::image::Data::from_source(image.source(), base, &buffers)
+                .map_err(|e| e.to_string())
+                .and_then(|data| image_to_texture(&data).map_err(|e| e.to_string()));
+            decoded
+                .map_err(|e| {
                     warnings.push(format!(
                         "{}: images[{}]: {e}; rendering untextured",
                         path.display(),
                         image.index()
-                    ));
-                    None
-                }
-            },
-            Err(e) => {
-                warnings.push(format!(
-                    "{}: images[{}]: {e}; rendering untextured",
-                    path.display(),
-                    image.index()
-                ));
-                None
-            }
+                    ))
+                })
+                .ok()
         })
         .collect();
 

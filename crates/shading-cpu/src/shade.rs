@@ -87,29 +87,27 @@ fn shade_pixel<
     x: i32,
     y: i32,
 ) -> Vec3 {
-    {
-        let t = &inputs.triangles[id as usize];
-        let needs_weights = MODEL != model::FLAT || TEXTURE;
-        let w = if needs_weights { t.weights_at(x, y) } else { [0.0; 3] };
-        let (o, p) = inputs.parts[t.part as usize];
-        let part = &inputs.scene.objects[o as usize].parts[p as usize];
-        let mut lit = match MODEL {
-            model::FLAT => t.flat_colour,
-            model::GOURAUD => interpolate3(t, &w, layout::COLOUR),
-            _ => {
-                let p = interpolate3(t, &w, layout::POSITION);
-                let n = interpolate3(t, &w, layout::NORMAL);
-                let c = interpolate3(t, &w, layout::COLOUR);
-                inputs.lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(&part.material, p, n, inputs.eye, c)
-            }
-        };
-        if TEXTURE {
-            if let Some(texture) = &part.texture {
-                lit *= texture.sample_bilinear(interpolate2(t, &w, layout::UV));
-            }
+    let t = &inputs.triangles[id as usize];
+    let needs_weights = MODEL != model::FLAT || TEXTURE;
+    let w = if needs_weights { t.weights_at(x, y) } else { [0.0; 3] };
+    let (o, p) = inputs.parts[t.part as usize];
+    let part = &inputs.scene.objects[o as usize].parts[p as usize];
+    let mut lit = match MODEL {
+        model::FLAT => t.flat_colour,
+        model::GOURAUD => interpolate3(t, &w, layout::COLOUR),
+        _ => {
+            let p = interpolate3(t, &w, layout::POSITION);
+            let n = interpolate3(t, &w, layout::NORMAL);
+            let c = interpolate3(t, &w, layout::COLOUR);
+            inputs.lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(&part.material, p, n, inputs.eye, c)
         }
-        lit
+    };
+    if TEXTURE {
+        if let Some(texture) = &part.texture {
+            lit *= texture.sample_bilinear(interpolate2(t, &w, layout::UV));
+        }
     }
+    lit
 }
 
 /// A shading kernel: one instantiation of [`shade_band`].
