@@ -59,11 +59,23 @@ pub fn check_output(output: &Path, inputs: &[PathBuf]) -> Result<ImageFormat, Fa
 /// Writes `image` to `path` safely: into a temporary file beside it, then renamed over it,
 /// so a failure leaves an existing file untouched.
 pub fn write_image(image: &Framebuffer, path: &Path, format: ImageFormat, srgb: bool) -> Result<(), Failure> {
+    write_replacing(path, |temporary| image.save(temporary, format, srgb))
+}
+
+/// [`write_image`] for an 8-bit image (PNG).
+pub fn write_png8(image: &shading_cpu::Rgba8Framebuffer, path: &Path) -> Result<(), Failure> {
+    write_replacing(path, |temporary| image.to_rgb8().save_with_format(temporary, image::ImageFormat::Png))
+}
+
+/// Calls `save` on a temporary path beside `path`, then renames it over `path`.
+fn write_replacing(
+    path: &Path,
+    save: impl FnOnce(&Path) -> Result<(), image::ImageError>,
+) -> Result<(), Failure> {
     let directory = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let temporary = directory.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = image
-        .save(&temporary, format, srgb)
+    let result = save(&temporary)
         .map_err(|e| Failure::other(format!("{}: cannot write: {e}", path.display())))
         .and_then(|()| {
             std::fs::rename(&temporary, path)

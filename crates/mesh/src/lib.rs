@@ -44,7 +44,7 @@ pub use normals::{
 };
 pub use obj::{check_obj, load_obj};
 pub use texture::Texture;
-pub use winding::{inconsistent_faces, orient_consistently, signed_volume};
+pub use winding::{inconsistent_faces, is_closed, orient_consistently, signed_volume, CLOSED_TOLERANCE};
 
 /// What a mesh file gives: the mesh (with sub-meshes and materials), its lights, and
 /// warnings (a missing texture or material library: the load goes on without it).

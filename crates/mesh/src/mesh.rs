@@ -62,6 +62,12 @@ impl Mesh {
         self.indices.len() / 3
     }
 
+    /// The axis-aligned box `(min, max)` around the positions (`None` without any).
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let first = *self.positions.first()?;
+        Some(self.positions.iter().fold((first, first), |(low, high), &p| (low.min(p), high.max(p))))
+    }
+
     /// Number of vertices.
     pub fn vertex_count(&self) -> usize {
         self.positions.len()

@@ -115,7 +115,9 @@ pub fn sphere(segments: u32, rings: u32) -> Mesh {
             let u = segment as f32 / segments as f32;
             // Polar vertices sit at the middle of their segment's uv span.
             let u_at = if ring == 0 || ring == rings { (segment as f32 + 0.5) / segments as f32 } else { u };
-            let phi = u * TAU;
+            // The seam's last column repeats the first exactly (TAU would differ by an
+            // ulp), so the sphere is closed by position.
+            let phi = if segment == segments { 0.0 } else { u * TAU };
             let p = if ring == 0 {
                 Vec3::Z
             } else if ring == rings {
@@ -230,11 +232,13 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
     let (mut normals, mut uvs) = (Vec::new(), Vec::new());
     for i in 0..=segments {
         let u = i as f32 / segments as f32;
-        let phi = u * TAU;
+        // The seams repeat the first row and column exactly, so the torus is closed by
+        // position.
+        let phi = if i == segments { 0.0 } else { u * TAU };
         let radial = Vec3::new(phi.cos(), phi.sin(), 0.0);
         for j in 0..=sides {
             let v = j as f32 / sides as f32;
-            let theta = v * TAU;
+            let theta = if j == sides { 0.0 } else { v * TAU };
             let normal = radial * theta.cos() + Vec3::Z * theta.sin();
             mesh.positions.push(radial * major + normal * minor);
             normals.push(normal);

@@ -85,6 +85,52 @@ fn orientation_flips(mesh: &Mesh) -> Vec<bool> {
     flip
 }
 
+/// Positions closer than this fraction of a mesh's bounding-box diagonal are joined by
+/// [`is_closed`]. A crack that narrow is below the rasterizer's 1/256-pixel snapping in any
+/// view where the mesh is under 3,900 pixels across.
+pub const CLOSED_TOLERANCE: f32 = 1.0e-6;
+
+/// Whether the mesh is closed and consistently wound: every edge is shared by exactly two
+/// triangles that traverse it in opposite directions. Vertices are compared by position, so
+/// split normals and uv seams count as joined, and positions closer than
+/// [`CLOSED_TOLERANCE`] of the mesh's size are one (a seam written as `-0` and `2.4e-17`
+/// is closed). Triangles with two joined corners are ignored (they have no area). Such a
+/// mesh seen from outside hides its back faces behind its front faces, which renderers use
+/// to skip them.
+///
+/// ```
+/// use glam::Vec3;
+/// assert!(mesh::is_closed(&mesh::primitives::cube(Vec3::ONE)));
+/// assert!(!mesh::is_closed(&mesh::primitives::plane(1)));
+/// ```
+pub fn is_closed(mesh: &Mesh) -> bool {
+    if !mesh.positions.iter().all(|p| p.is_finite()) {
+        return false;
+    }
+    if mesh.triangle_count() == 0 {
+        return false;
+    }
+    let size = mesh.bounds().map_or(0.0, |(low, high)| (high - low).length());
+    let canonical = weld_positions(&mesh.positions, size * CLOSED_TOLERANCE);
+    // Per undirected edge: how often it is traversed low → high and high → low.
+    let mut uses: HashMap<(u32, u32), (u32, u32)> = HashMap::new();
+    for t in 0..mesh.triangle_count() {
+        let e = edges(mesh, &canonical, t);
+        if e.iter().any(|&(a, b)| a == b) {
+            continue;
+        }
+        for (a, b) in e {
+            let entry = uses.entry((a.min(b), a.max(b))).or_default();
+            if a < b {
+                entry.0 += 1;
+            } else {
+                entry.1 += 1;
+            }
+        }
+    }
+    !uses.is_empty() && uses.values().all(|&u| u == (1, 1))
+}
+
 /// The signed volume enclosed by a closed mesh (positive when wound outward).
 pub fn signed_volume(mesh: &Mesh) -> f64 {
     (0..mesh.triangle_count())
@@ -143,5 +189,45 @@ mod tests {
         let (fixed, flipped) = orient_consistently(&sphere);
         assert_eq!(flipped, sphere.triangle_count());
         assert!(signed_volume(&fixed) > 0.0);
+    }
+}
+
+#[cfg(test)]
+mod closed_tests {
+    use super::*;
+    use crate::primitives;
+    use glam::Vec3;
+
+    #[test]
+    fn closedness_of_primitives_and_files() {
+        assert!(is_closed(&primitives::cube(Vec3::ONE)));
+        assert!(is_closed(&crate::flatten(&primitives::cube(Vec3::ONE))));
+        assert!(is_closed(&primitives::sphere(32, 16)));
+        assert!(is_closed(&primitives::icosphere(2)));
+        assert!(is_closed(&primitives::torus(1.0, 0.3, 24, 12)));
+        assert!(!is_closed(&primitives::plane(4)));
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/assets/oracle/sphere.obj");
+        let sphere = crate::load_obj(std::path::Path::new(path)).unwrap().mesh;
+        assert!(is_closed(&sphere), "the oracle's sphere");
+        let path =
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/assets/obj/stanford-bunny/stanford-bunny.obj");
+        // The scanned bunny has holes in its base.
+        let bunny = crate::load_obj(std::path::Path::new(path)).unwrap().mesh;
+        assert!(!is_closed(&bunny));
+    }
+
+    #[test]
+    fn a_hole_or_a_flipped_face_is_not_closed() {
+        let cube = primitives::cube(Vec3::ONE);
+        let mut open = cube.clone();
+        open.indices.truncate(open.indices.len() - 3);
+        assert!(!is_closed(&open));
+        let mut flipped = cube.clone();
+        flipped.indices.swap(0, 1);
+        assert!(!is_closed(&flipped));
+        // Two cubes sharing nothing are closed; a face added twice is not.
+        let mut doubled = cube.clone();
+        doubled.indices.extend_from_slice(&cube.indices[..3]);
+        assert!(!is_closed(&doubled));
     }
 }

@@ -605,7 +605,17 @@ fn resolve_object(
         })
         .collect::<Result<Vec<_>, SceneError>>()?;
     let lights = lights.into_iter().map(|l| transform_light(l, model)).collect();
-    let object = Object { name: format!("{key} ({})", raw.mesh), mesh: Arc::new(mesh), model, color, parts };
+    let closed = mesh::is_closed(&mesh) && mesh::signed_volume(&mesh) > 0.0;
+    let bounds = mesh.bounds().unwrap_or_default();
+    let object = Object {
+        name: format!("{key} ({})", raw.mesh),
+        mesh: Arc::new(mesh),
+        model,
+        color,
+        parts,
+        closed,
+        bounds,
+    };
     Ok((object, lights, warnings))
 }
 

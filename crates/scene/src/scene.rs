@@ -145,6 +145,11 @@ pub struct Object {
     pub color: Vec3,
     /// Triangle ranges with their material and texture.
     pub parts: Vec<Part>,
+    /// Whether the mesh is closed ([`mesh::is_closed`]) and wound outward (positive signed
+    /// volume): seen from outside, its back faces are hidden.
+    pub closed: bool,
+    /// The mesh's bounding box in object space (`min`, `max`).
+    pub bounds: (Vec3, Vec3),
 }
 
 /// An unlit line segment (the viewer's axes): drawn in its colour, depth-tested.

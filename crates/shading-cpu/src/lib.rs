@@ -22,10 +22,11 @@
 
 pub mod clip;
 mod framebuffer;
+pub mod lanes;
 pub mod raster;
 pub mod renderer;
 pub mod shade;
 pub mod vertex;
 
-pub use framebuffer::{Framebuffer, ImageFormat};
+pub use framebuffer::{Framebuffer, ImageFormat, Pixel, Rgba8Framebuffer};
 pub use renderer::{render, Renderer, BAND_ROWS};

@@ -73,10 +73,22 @@ pub struct Triangle {
     pub flat_colour: Vec3,
 }
 
+/// Which faces [`setup`] drops.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CullFace {
+    /// None.
+    #[default]
+    None,
+    /// Back faces (clockwise in normalized device coordinates).
+    Back,
+    /// Front faces (counter-clockwise): the back faces of a mirrored object.
+    Front,
+}
+
 /// Sets up a triangle for a `width × height` viewport. Returns `None` for a triangle with
-/// no area, one covering no pixel centre's bounding box, or a back face when `cull_back`.
+/// no area, one covering no pixel centre's bounding box, or a face that `cull` drops.
 /// Front faces are counter-clockwise in normalized device coordinates, as in OpenGL.
-pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull_back: bool) -> Option<Triangle> {
+pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) -> Option<Triangle> {
     let fixed = |c: f32| -> i64 { (c * ONE as f32).round() as i64 };
     let mut x = [fixed(v[0].x), fixed(v[1].x), fixed(v[2].x)];
     let mut y = [fixed(v[0].y), fixed(v[1].y), fixed(v[2].y)];
@@ -86,10 +98,13 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull_back: bool)
         return None;
     }
     if area > 0 {
-        if cull_back {
+        if cull == CullFace::Back {
             return None;
         }
     } else {
+        if cull == CullFace::Front {
+            return None;
+        }
         v.swap(1, 2);
         x.swap(1, 2);
         y.swap(1, 2);
@@ -151,6 +166,137 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull_back: bool)
     Some(t)
 }
 
+/// One row's covered pixels of a triangle: columns `x..x + count` of row `y`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Span {
+    /// The row.
+    pub y: i32,
+    /// The first column.
+    pub x: i32,
+    /// Index of the first pixel in the band's buffers.
+    pub first: usize,
+    /// Number of pixels.
+    pub count: usize,
+    /// Depth at the first pixel's centre.
+    pub z_start: f32,
+    /// Depth step per pixel: pixel `k` of the span has depth `z_start + k·z_step`.
+    pub z_step: f32,
+}
+
+/// The iterator of [`Triangle::spans`].
+pub struct Spans<'a> {
+    triangle: &'a Triangle,
+    y: i32,
+    y_end: i32,
+    band_start: i32,
+    width: usize,
+    dz: [f64; 2],
+    step: [i64; 3],
+    inverse_step: [f64; 3],
+    z_step: f32,
+}
+
+impl Iterator for Spans<'_> {
+    type Item = Span;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Span> {
+        let t = self.triangle;
+        while self.y < self.y_end {
+            let y = self.y;
+            self.y += 1;
+            let e = t.edges_at(t.x0, y);
+            // The covered span of this row, solved from the three edge functions: pixel
+            // x0 + i is inside edge k when e_k + i·step_k ≥ 0.
+            // The quotients come from a float multiply by 1/step, corrected to the exact
+            // integer answer (an i64 division per edge and row cost more than the row's pixels).
+            let (mut low, mut high) = (0i64, (t.x1 - t.x0) as i64);
+            for k in 0..3 {
+                let (ek, sk) = (e[k], self.step[k]);
+                if sk > 0 {
+                    if ek < 0 {
+                        // The smallest i with ek + i·sk ≥ 0.
+                        let mut i = (-ek as f64 * self.inverse_step[k]).ceil() as i64;
+                        if ek + (i - 1) * sk >= 0 {
+                            i -= 1;
+                        } else if ek + i * sk < 0 {
+                            i += 1;
+                        }
+                        low = low.max(i);
+                    }
+                } else if sk < 0 {
+                    if ek < 0 {
+                        high = 0;
+                    } else {
+                        // The largest i with ek + i·sk ≥ 0, plus one.
+                        let mut i = (ek as f64 * -self.inverse_step[k]).floor() as i64;
+                        if ek + (i + 1) * sk >= 0 {
+                            i += 1;
+                        } else if ek + i * sk < 0 {
+                            i -= 1;
+                        }
+                        high = high.min(i + 1);
+                    }
+                } else if ek < 0 {
+                    high = 0;
+                }
+            }
+            if low >= high {
+                continue;
+            }
+            let (e1, e2) = (e[1] + low * self.step[1], e[2] + low * self.step[2]);
+            let z_start = (t.depth[0] as f64 + e1 as f64 * self.dz[0] + e2 as f64 * self.dz[1]) as f32;
+            let x = t.x0 + low as i32;
+            let row = (y - self.band_start) as usize * self.width;
+            return Some(Span {
+                y,
+                x,
+                first: row + x as usize,
+                count: (high - low) as usize,
+                z_start,
+                z_step: self.z_step,
+            });
+        }
+        None
+    }
+}
+
+/// Depth test "less" along one span: pixel `k` has depth `z_start + k·z_step`. Written
+/// without branches (a select per pixel) so that it vectorizes.
+#[inline(always)]
+fn depth_test_span_body(id: u32, z_start: f32, z_step: f32, depth: &mut [f32], ids: &mut [u32]) {
+    for (k, (d, i)) in depth.iter_mut().zip(ids.iter_mut()).enumerate() {
+        // Through i32, whose conversion to f32 vectorizes (usize's does not); exact, as
+        // spans are far shorter than 2²⁴.
+        let z = z_start + k as i32 as f32 * z_step;
+        let nearer = z < *d;
+        *d = if nearer { z } else { *d };
+        *i = if nearer { id } else { *i };
+    }
+}
+
+/// [`depth_test_span_body`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn depth_test_span_avx2(id: u32, z_start: f32, z_step: f32, depth: &mut [f32], ids: &mut [u32]) {
+    depth_test_span_body(id, z_start, z_step, depth, ids)
+}
+
+/// [`depth_test_span_body`], with AVX2 where the CPU has it.
+#[inline]
+fn depth_test_span(id: u32, z_start: f32, z_step: f32, depth: &mut [f32], ids: &mut [u32]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the only requirement of a `target_feature` function is that the CPU has
+        // the feature, checked just above.
+        #[allow(unsafe_code)]
+        unsafe {
+            return depth_test_span_avx2(id, z_start, z_step, depth, ids);
+        }
+    }
+    depth_test_span_body(id, z_start, z_step, depth, ids)
+}
+
 impl Triangle {
     /// The edge functions at pixel `(x, y)`'s centre.
     #[inline(always)]
@@ -186,53 +332,43 @@ impl Triangle {
         ids: &mut [u32],
         wireframe: bool,
     ) {
-        let y_start = self.y0.max(band_start);
-        let y_end = self.y1.min(band_end);
-        if y_start >= y_end {
+        if wireframe {
+            let y_start = self.y0.max(band_start);
+            let y_end = self.y1.min(band_end);
+            let dz1 = (self.depth[1] - self.depth[0]) * self.inv_area;
+            let dz2 = (self.depth[2] - self.depth[0]) * self.inv_area;
+            let step = [self.edge_a[0] * ONE, self.edge_a[1] * ONE, self.edge_a[2] * ONE];
+            for y in y_start..y_end {
+                let row = (y - band_start) as usize * width;
+                let e = self.edges_at(self.x0, y);
+                self.rasterize_row_wireframe(id, row, e, step, dz1, dz2, depth, ids);
+            }
             return;
         }
+        for span in self.spans(band_start, band_end, width) {
+            let range = span.first..span.first + span.count;
+            depth_test_span(id, span.z_start, span.z_step, &mut depth[range.clone()], &mut ids[range]);
+        }
+    }
+
+    /// The covered span of each row of `band_start..band_end` that has one (row-major
+    /// indices into the band's `width`-pixel rows).
+    #[inline(always)]
+    pub fn spans(&self, band_start: i32, band_end: i32, width: usize) -> Spans<'_> {
         // Depth is affine in screen space: z = z0 + λ1 (z1 − z0) + λ2 (z2 − z0).
         let dz1 = (self.depth[1] - self.depth[0]) * self.inv_area;
         let dz2 = (self.depth[2] - self.depth[0]) * self.inv_area;
         let step = [self.edge_a[0] * ONE, self.edge_a[1] * ONE, self.edge_a[2] * ONE];
-        for y in y_start..y_end {
-            let row = (y - band_start) as usize * width;
-            let e = self.edges_at(self.x0, y);
-            if wireframe {
-                self.rasterize_row_wireframe(id, row, e, step, dz1, dz2, depth, ids);
-                continue;
-            }
-            // The covered span of this row, solved from the three edge functions: pixel
-            // x0 + i is inside edge k when e_k + i·step_k ≥ 0.
-            let (mut low, mut high) = (0i64, (self.x1 - self.x0) as i64);
-            for k in 0..3 {
-                let (ek, sk) = (e[k], step[k]);
-                if sk > 0 {
-                    if ek < 0 {
-                        low = low.max((-ek + sk - 1) / sk);
-                    }
-                } else if sk < 0 {
-                    if ek < 0 {
-                        high = 0;
-                    } else {
-                        high = high.min(ek / -sk + 1);
-                    }
-                } else if ek < 0 {
-                    high = 0;
-                }
-            }
-            let mut e1 = e[1] + low * step[1];
-            let mut e2 = e[2] + low * step[2];
-            for i in low..high {
-                let z = self.depth[0] + e1 as f32 * dz1 + e2 as f32 * dz2;
-                let index = row + (self.x0 as i64 + i) as usize;
-                if z < depth[index] {
-                    depth[index] = z;
-                    ids[index] = id;
-                }
-                e1 += step[1];
-                e2 += step[2];
-            }
+        Spans {
+            triangle: self,
+            y: self.y0.max(band_start),
+            y_end: self.y1.min(band_end),
+            band_start,
+            width,
+            dz: [dz1 as f64, dz2 as f64],
+            step,
+            inverse_step: step.map(|s| if s != 0 { 1.0 / s as f64 } else { 0.0 }),
+            z_step: (step[1] as f64 * dz1 as f64 + step[2] as f64 * dz2 as f64) as f32,
         }
     }
 
@@ -284,7 +420,7 @@ mod tests {
     fn coverage(triangles: &[[ScreenVertex; 3]], width: u32, height: u32) -> Vec<u32> {
         let mut count = vec![0u32; (width * height) as usize];
         for tri in triangles {
-            if let Some(t) = setup(*tri, width, height, false) {
+            if let Some(t) = setup(*tri, width, height, CullFace::None) {
                 let mut depth = vec![1.0; count.len()];
                 let mut ids = vec![u32::MAX; count.len()];
                 t.rasterize(0, 0, height as i32, width as usize, &mut depth, &mut ids, false);
@@ -356,7 +492,7 @@ mod tests {
     fn pixel_centres_on_an_edge_follow_the_top_left_rule() {
         // Square [2, 6]² split in two: pixel centres on x = 2.5... never exactly on edges
         // here, so use edges through centres: a triangle with a top edge at y = 2.5.
-        let t = setup([vertex(1.5, 2.5), vertex(5.5, 2.5), vertex(1.5, 6.5)], 8, 8, false).unwrap();
+        let t = setup([vertex(1.5, 2.5), vertex(5.5, 2.5), vertex(1.5, 6.5)], 8, 8, CullFace::None).unwrap();
         let mut depth = vec![1.0; 64];
         let mut ids = vec![u32::MAX; 64];
         t.rasterize(7, 0, 8, 8, &mut depth, &mut ids, false);
@@ -374,7 +510,7 @@ mod tests {
         for v in &mut near {
             v.z = 0.25;
         }
-        let t = setup(near, 4, 4, false).unwrap();
+        let t = setup(near, 4, 4, CullFace::None).unwrap();
         let mut depth = vec![1.0; 16];
         let mut ids = vec![u32::MAX; 16];
         t.rasterize(1, 0, 4, 4, &mut depth, &mut ids, false);
@@ -388,8 +524,10 @@ mod tests {
         // Clockwise on screen (y down) = counter-clockwise in NDC = front.
         let front = [vertex(0.0, 0.0), vertex(0.0, 4.0), vertex(4.0, 0.0)];
         let back = [front[0], front[2], front[1]];
-        assert!(setup(front, 8, 8, true).is_some());
-        assert!(setup(back, 8, 8, true).is_none());
-        assert!(setup(back, 8, 8, false).is_some());
+        assert!(setup(front, 8, 8, CullFace::Back).is_some());
+        assert!(setup(back, 8, 8, CullFace::Back).is_none());
+        assert!(setup(back, 8, 8, CullFace::None).is_some());
+        assert!(setup(front, 8, 8, CullFace::Front).is_none());
+        assert!(setup(back, 8, 8, CullFace::Front).is_some());
     }
 }

@@ -10,10 +10,11 @@ use rayon::prelude::*;
 use scene::{Cull, Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex};
-use crate::raster::{setup, ScreenVertex, Triangle};
-use crate::shade::{model, select_kernel, ShadeInputs};
+use crate::lanes::Power;
+use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
+use crate::shade::{model, select_forward_kernel, select_kernel, ShadeInputs};
 use crate::vertex::{triangle_vertices, Lighting, VertexScratch};
-use crate::Framebuffer;
+use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 
 /// Rows per band: the unit of parallel work.
 pub const BAND_ROWS: usize = 16;
@@ -22,12 +23,17 @@ pub const BAND_ROWS: usize = 16;
 /// thread pool.
 #[derive(Default)]
 pub struct Renderer {
+    /// Rasterize the hidden back faces of closed meshes too (see [`culling`]): off by
+    /// default; on, for comparison and tests.
+    pub draw_hidden_faces: bool,
     pool: Option<rayon::ThreadPool>,
     triangles: Vec<Triangle>,
     bins: Vec<Vec<u32>>,
     depth: Vec<f32>,
     ids: Vec<u32>,
     samples: Framebuffer,
+    /// The 4-sample frame averaged down, before quantization to 8 bits.
+    resolved: Framebuffer,
     scratch: VertexScratch,
     /// Per-chunk triangle lists, reused between frames.
     chunks: Vec<Vec<Triangle>>,
@@ -35,6 +41,8 @@ pub struct Renderer {
     lights: LightSet,
     /// `(object, part)` of each part id (reused between frames).
     parts: Vec<(u32, u32)>,
+    /// The specular power of each part id (reused between frames).
+    powers: Vec<Power>,
 }
 
 /// Triangles per chunk of the parallel setup.
@@ -68,9 +76,11 @@ impl Renderer {
         // With one sample per pixel the frame renders straight into `out`; with four, into
         // the renderer's own buffer at twice the size, then averaged down.
         let mut samples = if factor == 2 { std::mem::take(&mut self.samples) } else { std::mem::take(out) };
+        samples.width = width;
+        samples.height = height;
         match &pool {
-            Some(pool) => pool.install(|| self.frame(scene, width, height, &mut samples)),
-            None => self.frame(scene, width, height, &mut samples),
+            Some(pool) => pool.install(|| self.frame(scene, width, height, &mut samples.pixels)),
+            None => self.frame(scene, width, height, &mut samples.pixels),
         }
         self.pool = pool;
         if factor == 2 {
@@ -81,15 +91,41 @@ impl Renderer {
         }
     }
 
-    fn frame(&mut self, scene: &Scene, width: u32, height: u32, target: &mut Framebuffer) {
+    /// Renders `scene` into an 8-bit image of `scene.output`'s size, quantizing (and
+    /// sRGB-encoding where the scene asks) in the shading pass: the same bytes as
+    /// [`Renderer::render_into`] followed by [`Framebuffer::to_rgb8`], with a quarter of
+    /// the memory traffic. With 4 samples per pixel the average is taken in float first.
+    pub fn render_rgba8_into(&mut self, scene: &Scene, out: &mut Rgba8Framebuffer) {
+        let (width, height) = (scene.output.width, scene.output.height);
+        out.width = width;
+        out.height = height;
+        if scene.output.samples >= 4 {
+            let mut resolved = std::mem::take(&mut self.resolved);
+            self.render_into(scene, &mut resolved);
+            out.pixels.clear();
+            out.pixels.extend(resolved.pixels.iter().map(|&c| <[u8; 4]>::from_linear(c, scene.output.srgb)));
+            self.resolved = resolved;
+            return;
+        }
+        let pool = self.pool.take();
+        let mut pixels = std::mem::take(&mut out.pixels);
+        match &pool {
+            Some(pool) => pool.install(|| self.frame(scene, width, height, &mut pixels)),
+            None => self.frame(scene, width, height, &mut pixels),
+        }
+        self.pool = pool;
+        out.pixels = pixels;
+    }
+
+    fn frame<P: Pixel>(&mut self, scene: &Scene, width: u32, height: u32, target: &mut Vec<P>) {
         let camera = &scene.camera;
-        let view_projection =
-            DMat4::perspective_rh_gl(
-                (camera.fov_y_degrees as f64).to_radians(),
-                width as f64 / height as f64,
-                camera.near as f64,
-                camera.far as f64,
-            ) * DMat4::look_at_rh(camera.eye.as_dvec3(), camera.target.as_dvec3(), camera.up.as_dvec3());
+        let view = DMat4::look_at_rh(camera.eye.as_dvec3(), camera.target.as_dvec3(), camera.up.as_dvec3());
+        let view_projection = DMat4::perspective_rh_gl(
+            (camera.fov_y_degrees as f64).to_radians(),
+            width as f64 / height as f64,
+            camera.near as f64,
+            camera.far as f64,
+        ) * view;
         // Shading is camera-relative: the eye is the origin, positions and lights are shifted by
         // it in f64, so a small object far from the world origin keeps f32 precision.
         let origin = camera.eye.as_dvec3();
@@ -98,17 +134,23 @@ impl Renderer {
         self.lights.rebuild(scene.lights.iter().map(|l| relative_to(l, origin)));
         let needs = scene.needs();
         self.parts.clear();
+        self.powers.clear();
         for (o, object) in scene.objects.iter().enumerate() {
             self.parts.extend((0..object.parts.len()).map(|p| (o as u32, p as u32)));
+            self.powers.extend(object.parts.iter().map(|p| Power::new(p.material.shininess)));
         }
         let lights = &self.lights;
         let lighting = Lighting { lights, summary: &needs.lights, specular: scene.specular, eye: Vec3::ZERO };
 
         // Vertex stage, clipping and setup, in submission order.
         self.triangles.clear();
-        let cull_back = scene.cull == Cull::Back;
         let mut part_id = 0u32;
         for object in &scene.objects {
+            let cull = match culling(scene, object, view) {
+                CullFace::Back if self.draw_hidden_faces && scene.cull != Cull::Back => CullFace::None,
+                CullFace::Front if self.draw_hidden_faces => CullFace::None,
+                cull => cull,
+            };
             self.scratch.transform(object, view_projection, origin);
             for part in &object.parts {
                 let per_vertex = matches!(
@@ -147,7 +189,7 @@ impl Renderer {
                             flat_source,
                             &lighting,
                         );
-                        emit(out, vertices, flat, part_id, width, height, cull_back);
+                        emit(out, vertices, flat, part_id, width, height, cull);
                     }
                 });
                 for out in &self.chunks[..chunks] {
@@ -173,34 +215,36 @@ impl Renderer {
         let pixels = width as usize * height as usize;
         self.depth.resize(pixels, 1.0);
         self.ids.resize(pixels, u32::MAX);
-        target.width = width;
-        target.height = height;
-        target.pixels.resize(pixels, scene.output.background);
+        let srgb = scene.output.srgb;
+        target.resize(pixels, P::from_linear(scene.output.background, srgb));
 
         let shading_model = match scene.shading {
             Shading::Flat => model::FLAT,
             Shading::Gouraud => model::GOURAUD,
             Shading::Phong => model::PHONG,
         };
-        let kernel = select_kernel(
+        let kernel = select_kernel::<P>(
             shading_model,
             needs.textures,
             needs.lights.specular,
             needs.lights.attenuation,
             scene.specular == SpecularModel::BlinnPhong,
         );
+        let forward =
+            if scene.wireframe { None } else { select_forward_kernel::<P>(shading_model, needs.textures) };
         let inputs = ShadeInputs {
             triangles: &self.triangles,
             scene,
             parts: &self.parts,
+            powers: &self.powers,
             lights,
             eye: Vec3::ZERO,
             background: scene.output.background,
+            srgb,
         };
         let row = width as usize;
         let (triangles, bins, wireframe) = (&self.triangles, &self.bins, scene.wireframe);
         target
-            .pixels
             .par_chunks_mut(row * BAND_ROWS)
             .zip(self.depth.par_chunks_mut(row * BAND_ROWS))
             .zip(self.ids.par_chunks_mut(row * BAND_ROWS))
@@ -208,27 +252,35 @@ impl Renderer {
             .for_each(|(band, ((colours, depth), ids))| {
                 let start = (band * BAND_ROWS) as i32;
                 let end = start + (colours.len() / row) as i32;
-                // Colours need no clear: the shading pass writes every pixel.
                 depth.fill(1.0);
-                ids.fill(u32::MAX);
-                for &t in &bins[band] {
-                    triangles[t as usize].rasterize(t, start, end, row, depth, ids, wireframe);
+                if let Some(forward) = forward {
+                    forward(&inputs, &bins[band], start, end, row, depth, colours);
+                    return;
                 }
-                kernel(&inputs, start, row, ids, colours);
+                // Colours need no clear: the shading pass writes every pixel.
+                ids.fill(u32::MAX);
+                let mut columns = (row, 0);
+                for &t in &bins[band] {
+                    let triangle = &triangles[t as usize];
+                    triangle.rasterize(t, start, end, row, depth, ids, wireframe);
+                    columns = (columns.0.min(triangle.x0 as usize), columns.1.max(triangle.x1 as usize));
+                }
+                kernel(&inputs, start, row, columns, ids, colours);
             });
-        draw_lines(&scene.lines, view_projection, width, height, &mut self.depth, &mut target.pixels);
+        draw_lines(&scene.lines, view_projection, width, height, srgb, &mut self.depth, target);
     }
 }
 
 /// Draws unlit lines (clipped to the near plane), one pixel wide, depth-tested against the
 /// triangles ("less"), in submission order.
-fn draw_lines(
+fn draw_lines<P: Pixel>(
     lines: &[scene::Line],
     view_projection: DMat4,
     width: u32,
     height: u32,
+    srgb: bool,
     depth: &mut [f32],
-    colours: &mut [Vec3],
+    colours: &mut [P],
 ) {
     for line in lines {
         let mut a = view_projection * line.start.as_dvec3().extend(1.0);
@@ -257,9 +309,60 @@ fn draw_lines(
             let index = y as usize * width as usize + x as usize;
             if (z as f32) < depth[index] {
                 depth[index] = z as f32;
-                colours[index] = line.colour;
+                colours[index] = P::from_linear(line.colour, srgb);
             }
         }
+    }
+}
+
+/// Which faces of `object` the frame skips: back faces where the scene culls them; and,
+/// where it does not, the back faces of a closed mesh ([`scene::Object::closed`]) seen from
+/// outside its bounding box with the box wholly beyond the near plane. Those are hidden
+/// behind the mesh's own front faces (every ray from the eye enters the mesh before it
+/// leaves), so skipping them changes no pixel but halves the rasterization; a mirroring
+/// model matrix turns them into counter-clockwise ones. Never in wireframe, where hidden
+/// edges show.
+pub fn culling(scene: &Scene, object: &scene::Object, view: DMat4) -> CullFace {
+    if scene.cull == Cull::Back {
+        return CullFace::Back;
+    }
+    if scene.wireframe || !object.closed {
+        return CullFace::None;
+    }
+    let model = object.model.as_dmat4();
+    let determinant = model.determinant();
+    if !(determinant.abs() > 0.0) || !determinant.is_finite() {
+        return CullFace::None;
+    }
+    let (low, high) = (object.bounds.0.as_dvec3(), object.bounds.1.as_dvec3());
+    let corners = (0..8).map(|i| {
+        let pick = |bit: usize, l: f64, h: f64| if i & bit == 0 { l } else { h };
+        model.transform_point3(glam::DVec3::new(
+            pick(1, low.x, high.x),
+            pick(2, low.y, high.y),
+            pick(4, low.z, high.z),
+        ))
+    });
+    let (mut world_low, mut world_high) = (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY);
+    let near = scene.camera.near as f64;
+    for corner in corners {
+        world_low = world_low.min(corner);
+        world_high = world_high.max(corner);
+        // View space looks down −z: the corner must lie beyond the near plane.
+        if !(-view.transform_point3(corner).z > near * (1.0 + 1e-6)) {
+            return CullFace::None;
+        }
+    }
+    let margin = (world_high - world_low).length() * 1e-6;
+    let eye = scene.camera.eye.as_dvec3();
+    let inside = eye.cmpge(world_low - margin).all() && eye.cmple(world_high + margin).all();
+    if inside || !(world_high - world_low).is_finite() {
+        return CullFace::None;
+    }
+    if determinant > 0.0 {
+        CullFace::Back
+    } else {
+        CullFace::Front
     }
 }
 
@@ -287,7 +390,7 @@ fn emit(
     part: u32,
     width: u32,
     height: u32,
-    cull_back: bool,
+    cull: CullFace,
 ) {
     let screen = |v: &ClipVertex| -> ScreenVertex {
         let inv_w = 1.0 / v.clip.w;
@@ -301,7 +404,7 @@ fn emit(
         }
     };
     let mut push = |tri: [ScreenVertex; 3]| {
-        if let Some(mut t) = setup(tri, width, height, cull_back) {
+        if let Some(mut t) = setup(tri, width, height, cull) {
             t.part = part;
             t.flat_colour = flat;
             out.push(t);

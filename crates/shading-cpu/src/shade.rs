@@ -1,11 +1,18 @@
 //! The pixel-shading pass: one lit colour per covered pixel of the visibility buffer,
 //! with kernels specialised (const generics) to what the scene needs.
+//!
+//! Each row is walked as runs of pixels covered by the same triangle; a run is shaded
+//! [`LANES`] pixels at a time in structure-of-arrays form ([`crate::lanes`]), with the
+//! perspective-correct weights of [`Triangle::weights_at`]. On x86-64 the kernel is
+//! compiled twice, for SSE2 and for AVX2, and the AVX2 one runs where the CPU has it.
 
 use glam::{Vec2, Vec3};
 use lighting_math::LightSet;
 
+use crate::lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::raster::Triangle;
 use crate::vertex::layout;
+use crate::Pixel;
 
 /// Everything the shading pass of one frame reads.
 pub struct ShadeInputs<'a> {
@@ -15,12 +22,16 @@ pub struct ShadeInputs<'a> {
     pub scene: &'a scene::Scene,
     /// `(object, part)` of each [`Triangle::part`].
     pub parts: &'a [(u32, u32)],
+    /// [`Power`] of each part's shininess, by part id.
+    pub powers: &'a [Power],
     /// Lights sorted by type.
     pub lights: &'a LightSet,
     /// The eye position.
     pub eye: Vec3,
     /// The clear colour, written where no triangle covers a pixel.
     pub background: Vec3,
+    /// Whether 8-bit targets are sRGB-encoded.
+    pub srgb: bool,
 }
 
 /// Which model a kernel implements.
@@ -33,22 +44,145 @@ pub mod model {
     pub const PHONG: u8 = 2;
 }
 
+/// The perspective-correct weights of lanes `x..x + LANES` of row `y` (as
+/// [`Triangle::weights_at`], operation for operation).
 #[inline(always)]
-fn interpolate3(t: &Triangle, w: &[f32; 3], at: usize) -> Vec3 {
-    let a = |k: usize| Vec3::new(t.attributes[k][at], t.attributes[k][at + 1], t.attributes[k][at + 2]);
-    a(0) * w[0] + a(1) * w[1] + a(2) * w[2]
+fn weights_lanes(t: &Triangle, x: i32, y: i32) -> [Lanes; 3] {
+    let dy = y as f32 + 0.5 - t.origin[1];
+    let mut w = [[0.0; LANES]; 3];
+    for i in 0..LANES {
+        let dx = (x as f32 + LANE_INDEX[i]) + 0.5 - t.origin[0];
+        let l = [0, 1, 2].map(|k| t.weight_a[k] * dx + t.weight_b[k] * dy + t.weight_c[k]);
+        let p = [l[0] * t.inv_w[0], l[1] * t.inv_w[1], l[2] * t.inv_w[2]];
+        let s = 1.0 / (p[0] + p[1] + p[2]);
+        for k in 0..3 {
+            w[k][i] = p[k] * s;
+        }
+    }
+    w
 }
 
+/// Attribute `at..at + 3` interpolated in every lane.
+#[inline(always)]
+fn interpolate3(t: &Triangle, w: &[Lanes; 3], at: usize) -> Vec3Lanes {
+    let mut out = Vec3Lanes::default();
+    let a = |k: usize| Vec3::new(t.attributes[k][at], t.attributes[k][at + 1], t.attributes[k][at + 2]);
+    let (a0, a1, a2) = (a(0), a(1), a(2));
+    for i in 0..LANES {
+        out.x[i] = a0.x * w[0][i] + a1.x * w[1][i] + a2.x * w[2][i];
+        out.y[i] = a0.y * w[0][i] + a1.y * w[1][i] + a2.y * w[2][i];
+        out.z[i] = a0.z * w[0][i] + a1.z * w[1][i] + a2.z * w[2][i];
+    }
+    out
+}
+
+/// The interpolated inputs of one chunk of lanes.
+#[derive(Default)]
+struct Attributes {
+    position: Vec3Lanes,
+    normal: Vec3Lanes,
+    /// Phong: the surface colour; Gouraud and flat: the lit colour.
+    colour: Vec3Lanes,
+    uv: [Lanes; 2],
+}
+
+/// A colour in every lane.
+#[inline(always)]
+fn splat(c: Vec3) -> Vec3Lanes {
+    Vec3Lanes { x: [c.x; LANES], y: [c.y; LANES], z: [c.z; LANES] }
+}
+
+/// The attributes of lanes `x..x + LANES` of row `y`, all covered by triangle `t`: the
+/// weights and the interpolation run lane-parallel.
+#[inline(always)]
+fn uniform_attributes<const MODEL: u8>(t: &Triangle, texture: bool, x: i32, y: i32) -> Attributes {
+    let mut a = Attributes::default();
+    if MODEL == model::FLAT && !texture {
+        a.colour = splat(t.flat_colour);
+        return a;
+    }
+    let w = weights_lanes(t, x, y);
+    match MODEL {
+        model::FLAT => a.colour = splat(t.flat_colour),
+        model::GOURAUD => a.colour = interpolate3(t, &w, layout::COLOUR),
+        _ => {
+            a.position = interpolate3(t, &w, layout::POSITION);
+            a.normal = interpolate3(t, &w, layout::NORMAL);
+            a.colour = interpolate3(t, &w, layout::COLOUR);
+        }
+    }
+    if texture {
+        for i in 0..LANES {
+            let uv = interpolate2(t, &[w[0][i], w[1][i], w[2][i]], layout::UV);
+            a.uv[0][i] = uv.x;
+            a.uv[1][i] = uv.y;
+        }
+    }
+    a
+}
+
+/// The attributes of lanes `x..x + ids.len()` of row `y`, each from its own triangle.
+#[inline(always)]
+fn gathered_attributes<const MODEL: u8>(
+    triangles: &[Triangle],
+    ids: &[u32],
+    texture: bool,
+    x: i32,
+    y: i32,
+) -> Attributes {
+    let mut a = Attributes::default();
+    let one = |t: &Triangle, w: &[f32; 3], at: usize| {
+        let v = |k: usize| Vec3::new(t.attributes[k][at], t.attributes[k][at + 1], t.attributes[k][at + 2]);
+        v(0) * w[0] + v(1) * w[1] + v(2) * w[2]
+    };
+    for (i, &id) in ids.iter().enumerate() {
+        let t = &triangles[id as usize];
+        if MODEL == model::FLAT && !texture {
+            a.colour.set(i, t.flat_colour);
+            continue;
+        }
+        let w = t.weights_at(x + i as i32, y);
+        match MODEL {
+            model::FLAT => a.colour.set(i, t.flat_colour),
+            model::GOURAUD => a.colour.set(i, one(t, &w, layout::COLOUR)),
+            _ => {
+                a.position.set(i, one(t, &w, layout::POSITION));
+                a.normal.set(i, one(t, &w, layout::NORMAL));
+                a.colour.set(i, one(t, &w, layout::COLOUR));
+            }
+        }
+        if texture {
+            let uv = interpolate2(t, &w, layout::UV);
+            a.uv[0][i] = uv.x;
+            a.uv[1][i] = uv.y;
+        }
+    }
+    // Unused lanes repeat lane 0, so that they shade something harmless.
+    for i in ids.len()..LANES {
+        a.position.set(i, a.position.get(0));
+        a.normal.set(i, a.normal.get(0));
+        a.colour.set(i, a.colour.get(0));
+    }
+    a
+}
+
+/// Attribute `at..at + 2` at weights `w`.
 #[inline(always)]
 fn interpolate2(t: &Triangle, w: &[f32; 3], at: usize) -> Vec2 {
     let a = |k: usize| Vec2::new(t.attributes[k][at], t.attributes[k][at + 1]);
     a(0) * w[0] + a(1) * w[1] + a(2) * w[2]
 }
 
-/// Shades the band's pixels: `ids` and `colours` are the band's rows, starting at row
-/// `band_start`, `width` pixels each. Uncovered pixels (`u32::MAX`) get the background.
-#[inline(never)]
-pub fn shade_band<
+/// Shades the band's pixels: `ids` and `pixels` are the band's rows, starting at row
+/// `band_start`, `width` pixels each. Uncovered pixels (`u32::MAX`) get the background;
+/// no triangle covers the columns outside `columns`, so those are filled without a look.
+///
+/// A row is cut into chunks of up to [`LANES`] consecutive covered pixels of one part (one
+/// material); a chunk covered by one triangle interpolates lane-parallel, a chunk of several
+/// (small triangles) gathers each lane's attributes from its own triangle.
+#[inline(always)]
+fn shade_band_body<
+    P: Pixel,
     const MODEL: u8,
     const TEXTURE: bool,
     const SPECULAR: bool,
@@ -58,24 +192,203 @@ pub fn shade_band<
     inputs: &ShadeInputs,
     band_start: i32,
     width: usize,
+    columns: (usize, usize),
     ids: &[u32],
-    colours: &mut [Vec3],
+    pixels: &mut [P],
 ) {
-    for (row, (ids, colours)) in ids.chunks_exact(width).zip(colours.chunks_exact_mut(width)).enumerate() {
+    let background = P::from_linear(inputs.background, inputs.srgb);
+    let triangles = inputs.triangles;
+    for (row, (ids, pixels)) in ids.chunks_exact(width).zip(pixels.chunks_exact_mut(width)).enumerate() {
         let y = band_start + row as i32;
-        for (x, (&id, colour)) in ids.iter().zip(colours.iter_mut()).enumerate() {
+        let (first, last) = (columns.0.min(width), columns.1.min(width));
+        pixels[..first].fill(background);
+        pixels[last.max(first)..].fill(background);
+        let mut start = first;
+        while start < last {
+            let id = ids[start];
+            let mut end = start + 1;
             if id == u32::MAX {
-                *colour = inputs.background;
+                // Skip uncovered pixels a block at a time.
+                while end + LANES <= last && ids[end..end + LANES].iter().all(|&i| i == u32::MAX) {
+                    end += LANES;
+                }
+                while end < last && ids[end] == u32::MAX {
+                    end += 1;
+                }
+                pixels[start..end].fill(background);
+                start = end;
                 continue;
             }
-            *colour = shade_pixel::<MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(inputs, id, x as i32, y);
+            let part_id = triangles[id as usize].part;
+            let mut uniform = true;
+            while end < last && end - start < LANES {
+                let next = ids[end];
+                if next == u32::MAX || (next != id && triangles[next as usize].part != part_id) {
+                    break;
+                }
+                uniform &= next == id;
+                end += 1;
+            }
+            let (o, p) = inputs.parts[part_id as usize];
+            let part = &inputs.scene.objects[o as usize].parts[p as usize];
+            let texture = if TEXTURE { part.texture.as_ref() } else { None };
+            let x = start as i32;
+            let a = if uniform {
+                uniform_attributes::<MODEL>(&triangles[id as usize], texture.is_some(), x, y)
+            } else {
+                gathered_attributes::<MODEL>(triangles, &ids[start..end], texture.is_some(), x, y)
+            };
+            let count = end - start;
+            let mut lit = a.colour;
+            if MODEL == model::PHONG {
+                shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
+                    inputs.lights,
+                    &part.material,
+                    inputs.powers[part_id as usize],
+                    inputs.eye,
+                    &a.position,
+                    &a.normal,
+                    &a.colour,
+                    count,
+                    &mut lit,
+                );
+            }
+            if let Some(texture) = texture {
+                for i in 0..count {
+                    let texel = texture.sample_bilinear(Vec2::new(a.uv[0][i], a.uv[1][i]));
+                    lit.set(i, lit.get(i) * texel);
+                }
+            }
+            P::store(&lit, inputs.srgb, &mut pixels[start..end]);
+            start = end;
         }
     }
 }
 
-/// The lit colour of one covered pixel.
+/// Forward shading of one band for the cheap models (flat and Gouraud, untextured): each
+/// triangle of `bin` is depth-tested and shaded span by span as it is rasterized, and no
+/// visibility buffer is read back. The image is the same as the deferred pass gives: the same
+/// depths, the same weights, and "less" keeps the first of equal depths in both.
 #[inline(always)]
-fn shade_pixel<
+fn forward_band_body<P: Pixel, const MODEL: u8>(
+    inputs: &ShadeInputs,
+    bin: &[u32],
+    band_start: i32,
+    band_end: i32,
+    width: usize,
+    depth: &mut [f32],
+    pixels: &mut [P],
+) {
+    pixels.fill(P::from_linear(inputs.background, inputs.srgb));
+    for &id in bin {
+        let t = &inputs.triangles[id as usize];
+        let flat = splat(t.flat_colour);
+        for span in t.spans(band_start, band_end, width) {
+            for k in (0..span.count).step_by(LANES) {
+                let first = span.first + k;
+                let n = LANES.min(span.count - k);
+                let mut mask: Mask = [0; LANES];
+                if n == LANES {
+                    let depth: &mut [f32; LANES] = (&mut depth[first..first + LANES]).try_into().unwrap();
+                    depth_test_lanes(span.z_start, span.z_step, k, depth, &mut mask);
+                } else {
+                    // A partial chunk, padded with depth −∞ (which no z passes).
+                    let mut d = [f32::NEG_INFINITY; LANES];
+                    d[..n].copy_from_slice(&depth[first..first + n]);
+                    depth_test_lanes(span.z_start, span.z_step, k, &mut d, &mut mask);
+                    depth[first..first + n].copy_from_slice(&d[..n]);
+                }
+                if mask.iter().fold(0, |any, &m| any | m) == 0 {
+                    continue;
+                }
+                let colour = if MODEL == model::FLAT {
+                    flat
+                } else {
+                    interpolate3(t, &weights_lanes(t, span.x + k as i32, span.y), layout::COLOUR)
+                };
+                P::store_masked(&colour, inputs.srgb, &mask, &mut pixels[first..first + n]);
+            }
+        }
+    }
+}
+
+/// Each lane's index as a float.
+const LANE_INDEX: Lanes = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+
+/// Depth test "less" of lanes `k..k + LANES` of a span, in place; `mask` says which passed.
+#[inline(always)]
+fn depth_test_lanes(z_start: f32, z_step: f32, k: usize, depth: &mut [f32; LANES], mask: &mut Mask) {
+    for i in 0..LANES {
+        // (k + i) as a float, built from exact small-integer floats (a usize → f32
+        // conversion per lane does not vectorize).
+        let z = z_start + (k as f32 + LANE_INDEX[i]) * z_step;
+        let nearer = z < depth[i];
+        mask[i] = if nearer { u32::MAX } else { 0 };
+        depth[i] = if nearer { z } else { depth[i] };
+    }
+}
+
+/// [`forward_band_body`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn forward_band_avx2<P: Pixel, const MODEL: u8>(
+    inputs: &ShadeInputs,
+    bin: &[u32],
+    band_start: i32,
+    band_end: i32,
+    width: usize,
+    depth: &mut [f32],
+    pixels: &mut [P],
+) {
+    forward_band_body::<P, MODEL>(inputs, bin, band_start, band_end, width, depth, pixels)
+}
+
+/// Rasterizes and shades one band in one pass (see [`forward_band_body`]), with AVX2 where
+/// the CPU has it.
+#[inline(never)]
+pub fn forward_band<P: Pixel, const MODEL: u8>(
+    inputs: &ShadeInputs,
+    bin: &[u32],
+    band_start: i32,
+    band_end: i32,
+    width: usize,
+    depth: &mut [f32],
+    pixels: &mut [P],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the only requirement of a `target_feature` function is that the CPU has
+        // the feature, checked just above.
+        #[allow(unsafe_code)]
+        unsafe {
+            return forward_band_avx2::<P, MODEL>(inputs, bin, band_start, band_end, width, depth, pixels);
+        }
+    }
+    forward_band_body::<P, MODEL>(inputs, bin, band_start, band_end, width, depth, pixels)
+}
+
+/// A forward kernel: one instantiation of [`forward_band`].
+pub type ForwardKernel<P> = fn(&ShadeInputs, &[u32], i32, i32, usize, &mut [f32], &mut [P]);
+
+/// The forward kernel for `model`, where the model has one: flat and Gouraud without a
+/// texture (a per-pixel model, or a texture fetch, is cheaper shaded once per pixel after
+/// visibility is known).
+pub fn select_forward_kernel<P: Pixel>(model: u8, texture: bool) -> Option<ForwardKernel<P>> {
+    match (model, texture) {
+        (model::FLAT, false) => Some(forward_band::<P, { model::FLAT }>),
+        (model::GOURAUD, false) => Some(forward_band::<P, { model::GOURAUD }>),
+        _ => None,
+    }
+}
+
+/// A shading kernel: one instantiation of the band shader.
+pub type Kernel<P> = fn(&ShadeInputs, i32, usize, (usize, usize), &[u32], &mut [P]);
+
+/// The band shader compiled for AVX2 (called only where the CPU has it).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn shade_band_avx2<
+    P: Pixel,
     const MODEL: u8,
     const TEXTURE: bool,
     const SPECULAR: bool,
@@ -83,56 +396,76 @@ fn shade_pixel<
     const BLINN: bool,
 >(
     inputs: &ShadeInputs,
-    id: u32,
-    x: i32,
-    y: i32,
-) -> Vec3 {
-    let t = &inputs.triangles[id as usize];
-    let needs_weights = MODEL != model::FLAT || TEXTURE;
-    let w = if needs_weights { t.weights_at(x, y) } else { [0.0; 3] };
-    let (o, p) = inputs.parts[t.part as usize];
-    let part = &inputs.scene.objects[o as usize].parts[p as usize];
-    let mut lit = match MODEL {
-        model::FLAT => t.flat_colour,
-        model::GOURAUD => interpolate3(t, &w, layout::COLOUR),
-        _ => {
-            let p = interpolate3(t, &w, layout::POSITION);
-            let n = interpolate3(t, &w, layout::NORMAL);
-            let c = interpolate3(t, &w, layout::COLOUR);
-            inputs.lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(&part.material, p, n, inputs.eye, c)
-        }
-    };
-    if TEXTURE {
-        if let Some(texture) = &part.texture {
-            lit *= texture.sample_bilinear(interpolate2(t, &w, layout::UV));
-        }
-    }
-    lit
+    band_start: i32,
+    width: usize,
+    columns: (usize, usize),
+    ids: &[u32],
+    pixels: &mut [P],
+) {
+    shade_band_body::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
+        inputs, band_start, width, columns, ids, pixels,
+    )
 }
 
-/// A shading kernel: one instantiation of [`shade_band`].
-pub type Kernel = fn(&ShadeInputs, i32, usize, &[u32], &mut [Vec3]);
+/// Shades one band (see [`Kernel`]), with AVX2 where the CPU has it.
+#[inline(never)]
+pub fn shade_band<
+    P: Pixel,
+    const MODEL: u8,
+    const TEXTURE: bool,
+    const SPECULAR: bool,
+    const ATTENUATION: bool,
+    const BLINN: bool,
+>(
+    inputs: &ShadeInputs,
+    band_start: i32,
+    width: usize,
+    columns: (usize, usize),
+    ids: &[u32],
+    pixels: &mut [P],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the only requirement of a `target_feature` function is that the CPU has
+        // the feature, checked just above.
+        #[allow(unsafe_code)]
+        unsafe {
+            return shade_band_avx2::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
+                inputs, band_start, width, columns, ids, pixels,
+            );
+        }
+    }
+    shade_band_body::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
+        inputs, band_start, width, columns, ids, pixels,
+    )
+}
 
 /// Picks the kernel for a model, texturing and the light summary: only the terms the scene
 /// needs are compiled into it.
-pub fn select_kernel(model: u8, texture: bool, specular: bool, attenuation: bool, blinn: bool) -> Kernel {
+pub fn select_kernel<P: Pixel>(
+    model: u8,
+    texture: bool,
+    specular: bool,
+    attenuation: bool,
+    blinn: bool,
+) -> Kernel<P> {
     macro_rules! pick {
         ($m:expr, $t:expr) => {
             match (specular, attenuation, blinn) {
-                (false, false, _) => shade_band::<$m, $t, false, false, false>,
-                (false, true, _) => shade_band::<$m, $t, false, true, false>,
-                (true, false, false) => shade_band::<$m, $t, true, false, false>,
-                (true, true, false) => shade_band::<$m, $t, true, true, false>,
-                (true, false, true) => shade_band::<$m, $t, true, false, true>,
-                (true, true, true) => shade_band::<$m, $t, true, true, true>,
+                (false, false, _) => shade_band::<P, $m, $t, false, false, false>,
+                (false, true, _) => shade_band::<P, $m, $t, false, true, false>,
+                (true, false, false) => shade_band::<P, $m, $t, true, false, false>,
+                (true, true, false) => shade_band::<P, $m, $t, true, true, false>,
+                (true, false, true) => shade_band::<P, $m, $t, true, false, true>,
+                (true, true, true) => shade_band::<P, $m, $t, true, true, true>,
             }
         };
     }
     match (model, texture) {
-        (model::FLAT, false) => shade_band::<{ model::FLAT }, false, false, false, false>,
-        (model::FLAT, true) => shade_band::<{ model::FLAT }, true, false, false, false>,
-        (model::GOURAUD, false) => shade_band::<{ model::GOURAUD }, false, false, false, false>,
-        (model::GOURAUD, true) => shade_band::<{ model::GOURAUD }, true, false, false, false>,
+        (model::FLAT, false) => shade_band::<P, { model::FLAT }, false, false, false, false>,
+        (model::FLAT, true) => shade_band::<P, { model::FLAT }, true, false, false, false>,
+        (model::GOURAUD, false) => shade_band::<P, { model::GOURAUD }, false, false, false, false>,
+        (model::GOURAUD, true) => shade_band::<P, { model::GOURAUD }, true, false, false, false>,
         (_, false) => pick!({ model::PHONG }, false),
         (_, true) => pick!({ model::PHONG }, true),
     }

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
-use examples::{bench, check_output, write_image, Failure};
+use examples::{bench, check_output, write_image, write_png8, Failure};
 use scene::{Scene, Shading};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -166,15 +166,34 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         }
         None => shading_cpu::Renderer::new(),
     };
-    let mut image = shading_cpu::Framebuffer::default();
+    // An 8-bit output (PNG, or none with --bench) is quantized in the shading pass; EXR keeps
+    // the linear floats.
+    if format == Some(shading_cpu::ImageFormat::Exr) {
+        let mut image = shading_cpu::Framebuffer::default();
+        let times = match arguments.bench {
+            Some(frames) => Some(bench(frames, || renderer.render_into(&scene, &mut image))),
+            None => {
+                renderer.render_into(&scene, &mut image);
+                None
+            }
+        };
+        if let Some(times) = times {
+            println!("{times}");
+        }
+        if let Some(output) = &arguments.output {
+            write_image(&image, output, shading_cpu::ImageFormat::Exr, scene.output.srgb)?;
+        }
+        return Ok(());
+    }
+    let mut image = shading_cpu::Rgba8Framebuffer::default();
     if let Some(frames) = arguments.bench {
-        let times = bench(frames, || renderer.render_into(&scene, &mut image));
+        let times = bench(frames, || renderer.render_rgba8_into(&scene, &mut image));
         println!("{times}");
     } else {
-        renderer.render_into(&scene, &mut image);
+        renderer.render_rgba8_into(&scene, &mut image);
     }
-    if let (Some(output), Some(format)) = (&arguments.output, format) {
-        write_image(&image, output, format, scene.output.srgb)?;
+    if let Some(output) = &arguments.output {
+        write_png8(&image, output)?;
     }
     Ok(())
 }
