@@ -192,7 +192,6 @@ pub struct Spans<'a> {
     width: usize,
     dz: [f64; 2],
     step: [i64; 3],
-    inverse_step: [f64; 3],
     z_step: f32,
 }
 
@@ -208,34 +207,18 @@ impl Iterator for Spans<'_> {
             let e = t.edges_at(t.x0, y);
             // The covered span of this row, solved from the three edge functions: pixel
             // x0 + i is inside edge k when e_k + i·step_k ≥ 0.
-            // The quotients come from a float multiply by 1/step, corrected to the exact
-            // integer answer (an i64 division per edge and row cost more than the row's pixels).
             let (mut low, mut high) = (0i64, (t.x1 - t.x0) as i64);
             for k in 0..3 {
                 let (ek, sk) = (e[k], self.step[k]);
                 if sk > 0 {
                     if ek < 0 {
-                        // The smallest i with ek + i·sk ≥ 0.
-                        let mut i = (-ek as f64 * self.inverse_step[k]).ceil() as i64;
-                        if ek + (i - 1) * sk >= 0 {
-                            i -= 1;
-                        } else if ek + i * sk < 0 {
-                            i += 1;
-                        }
-                        low = low.max(i);
+                        low = low.max((-ek + sk - 1) / sk);
                     }
                 } else if sk < 0 {
                     if ek < 0 {
                         high = 0;
                     } else {
-                        // The largest i with ek + i·sk ≥ 0, plus one.
-                        let mut i = (ek as f64 * -self.inverse_step[k]).floor() as i64;
-                        if ek + (i + 1) * sk >= 0 {
-                            i += 1;
-                        } else if ek + i * sk < 0 {
-                            i -= 1;
-                        }
-                        high = high.min(i + 1);
+                        high = high.min(ek / -sk + 1);
                     }
                 } else if ek < 0 {
                     high = 0;
@@ -367,7 +350,6 @@ impl Triangle {
             width,
             dz: [dz1 as f64, dz2 as f64],
             step,
-            inverse_step: step.map(|s| if s != 0 { 1.0 / s as f64 } else { 0.0 }),
             z_step: (step[1] as f64 * dz1 as f64 + step[2] as f64 * dz2 as f64) as f32,
         }
     }
