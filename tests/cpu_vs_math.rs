@@ -68,7 +68,20 @@ fn the_lessons_textured_dice() {
 /// Renders and compares every `step`-th pixel whose hit is not within `margin` (barycentric)
 /// of an edge. Returns (pixels compared, largest error).
 fn check(scene: &Scene, step: u32, margin: f64, tolerance: f64) -> (usize, f64) {
-    let image = shading_cpu::render(scene);
+    check_at(scene, shading_cpu::Precision::F32, step, margin, tolerance)
+}
+
+/// [`check`] with the renderer's lighting in `precision`.
+fn check_at(
+    scene: &Scene,
+    precision: shading_cpu::Precision,
+    step: u32,
+    margin: f64,
+    tolerance: f64,
+) -> (usize, f64) {
+    let mut renderer = shading_cpu::Renderer::new();
+    renderer.precision = precision;
+    let image = renderer.render(scene);
     let (mut compared, mut worst) = (0, 0.0f64);
     for y in (step / 2..scene.output.height).step_by(step as usize) {
         for x in (step / 2..scene.output.width).step_by(step as usize) {
@@ -180,4 +193,25 @@ fn rainbow_cube_vertex_colours() {
     scene.output.width = 100;
     scene.output.height = 100;
     all_models(&mut scene, "rainbow", 3);
+}
+
+#[test]
+fn f64_lighting_is_closer_to_lighting_math_than_f32() {
+    let mut scene = load("examples/scenes/bench/sphere.toml");
+    scene.output.width = 160;
+    scene.output.height = 90;
+    for shading in [Shading::Phong, Shading::Gouraud, Shading::Flat] {
+        scene.shading = shading;
+        let (_, f32_worst) = check_at(&scene, shading_cpu::Precision::F32, 2, 0.02, 1e-4);
+        let (compared, f64_worst) = check_at(&scene, shading_cpu::Precision::F64, 2, 0.02, 1e-4);
+        println!("{shading:?}: f32 worst {f32_worst:.2e}, f64 worst {f64_worst:.2e} over {compared} pixels");
+        assert!(compared > 500);
+        // What remains in f64 is the vertex data's own f32 rounding (the flat centroid's face
+        // normal is a cross product of f32 positions).
+        let bound = if shading == Shading::Flat { 1e-5 } else { 1e-6 };
+        assert!(
+            f64_worst <= bound && f64_worst < f32_worst,
+            "{shading:?}: f64 {f64_worst:e} vs f32 {f32_worst:e}"
+        );
+    }
 }

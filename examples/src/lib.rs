@@ -5,6 +5,7 @@
 pub mod ex_lighting;
 pub mod lesson;
 pub mod sheet;
+pub mod tradeoff;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -1,9 +1,11 @@
 //! Helpers for the cross-crate tests: paths, golden-image comparison with a diff image on
 //! failure, and an exact (f64 ray-cast) reference for a rendered pixel.
 
+pub mod stability;
+
 use std::path::{Path, PathBuf};
 
-use glam::{DMat4, DVec3, DVec4};
+use glam::DVec3;
 use scene::Scene;
 
 /// The repository root.
@@ -103,20 +105,7 @@ pub struct Hit {
 
 /// The primary ray through pixel `(x, y)`'s centre: origin and direction in world space.
 pub fn pixel_ray(scene: &Scene, x: u32, y: u32) -> (DVec3, DVec3) {
-    let (w, h) = (scene.output.width as f64, scene.output.height as f64);
-    let c = &scene.camera;
-    let view = DMat4::look_at_rh(c.eye.as_dvec3(), c.target.as_dvec3(), c.up.as_dvec3());
-    let projection =
-        DMat4::perspective_rh_gl((c.fov_y_degrees as f64).to_radians(), w / h, c.near as f64, c.far as f64);
-    let inverse = (projection * view).inverse();
-    let ndc_x = (x as f64 + 0.5) / w * 2.0 - 1.0;
-    let ndc_y = 1.0 - (y as f64 + 0.5) / h * 2.0;
-    let unproject = |z: f64| {
-        let p: DVec4 = inverse * DVec4::new(ndc_x, ndc_y, z, 1.0);
-        p.truncate() / p.w
-    };
-    let (near, far) = (unproject(-1.0), unproject(1.0));
-    (near, (far - near).normalize())
+    scene.camera.ray(scene.output.width, scene.output.height, x as f64 + 0.5, y as f64 + 0.5)
 }
 
 /// The nearest hit of a ray with the scene's triangles (Möller–Trumbore, f64).

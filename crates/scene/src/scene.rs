@@ -96,6 +96,44 @@ pub struct Camera {
     pub far: f32,
 }
 
+impl Camera {
+    /// The view matrix (`gluLookAt`), in f64.
+    pub fn view_f64(&self) -> glam::DMat4 {
+        glam::DMat4::look_at_rh(self.eye.as_dvec3(), self.target.as_dvec3(), self.up.as_dvec3())
+    }
+
+    /// The projection matrix (`gluPerspective`) for a `width × height` image, in f64.
+    pub fn projection_f64(&self, width: u32, height: u32) -> glam::DMat4 {
+        glam::DMat4::perspective_rh_gl(
+            (self.fov_y_degrees as f64).to_radians(),
+            width as f64 / height as f64,
+            self.near as f64,
+            self.far as f64,
+        )
+    }
+
+    /// The primary ray through the point `(x, y)` of a `width × height` image, in pixels
+    /// (pixel `(i, j)`'s centre is `(i + 0.5, j + 0.5)`, row 0 at the top): the ray's origin
+    /// on the near plane and its unit direction, in world space, in f64.
+    ///
+    /// ```
+    /// let camera = scene::Camera::default(); // at (0, 0, 5), looking at the origin
+    /// let (_, direction) = camera.ray(64, 64, 32.0, 32.0);
+    /// assert!((direction - glam::DVec3::NEG_Z).length() < 1e-12);
+    /// ```
+    pub fn ray(&self, width: u32, height: u32, x: f64, y: f64) -> (glam::DVec3, glam::DVec3) {
+        let inverse = (self.projection_f64(width, height) * self.view_f64()).inverse();
+        let ndc_x = x / width as f64 * 2.0 - 1.0;
+        let ndc_y = 1.0 - y / height as f64 * 2.0;
+        let unproject = |z: f64| {
+            let p = inverse * glam::DVec4::new(ndc_x, ndc_y, z, 1.0);
+            p.truncate() / p.w
+        };
+        let (near, far) = (unproject(-1.0), unproject(1.0));
+        (near, (far - near).normalize())
+    }
+}
+
 impl Default for Camera {
     fn default() -> Self {
         Self {

@@ -30,3 +30,4 @@ pub mod vertex;
 
 pub use framebuffer::{Framebuffer, ImageFormat, Pixel, Rgba8Framebuffer};
 pub use renderer::{render, Renderer, BAND_ROWS};
+pub use vertex::Precision;

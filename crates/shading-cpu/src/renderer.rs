@@ -13,7 +13,7 @@ use crate::clip::{classify, clip_triangle, ClipVertex};
 use crate::lanes::Power;
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
 use crate::shade::{model, select_forward_kernel, select_kernel, ShadeInputs};
-use crate::vertex::{triangle_vertices, Lighting, VertexScratch};
+use crate::vertex::{triangle_vertices, Lighting, Precision, VertexScratch};
 use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 
 /// Rows per band: the unit of parallel work.
@@ -26,6 +26,8 @@ pub struct Renderer {
     /// Rasterize the hidden back faces of closed meshes too (see [`culling`]): off by
     /// default; on, for comparison and tests.
     pub draw_hidden_faces: bool,
+    /// f32 (default) or f64 lighting.
+    pub precision: Precision,
     pool: Option<rayon::ThreadPool>,
     triangles: Vec<Triangle>,
     bins: Vec<Vec<u32>>,
@@ -39,6 +41,8 @@ pub struct Renderer {
     chunks: Vec<Vec<Triangle>>,
     /// The scene's lights, camera-relative, sorted by type (reused between frames).
     lights: LightSet,
+    /// The same in f64 (for [`Precision::F64`]).
+    lights64: LightSet<glam::DVec3>,
     /// `(object, part)` of each part id (reused between frames).
     parts: Vec<(u32, u32)>,
     /// The specular power of each part id (reused between frames).
@@ -119,13 +123,8 @@ impl Renderer {
 
     fn frame<P: Pixel>(&mut self, scene: &Scene, width: u32, height: u32, target: &mut Vec<P>) {
         let camera = &scene.camera;
-        let view = DMat4::look_at_rh(camera.eye.as_dvec3(), camera.target.as_dvec3(), camera.up.as_dvec3());
-        let view_projection = DMat4::perspective_rh_gl(
-            (camera.fov_y_degrees as f64).to_radians(),
-            width as f64 / height as f64,
-            camera.near as f64,
-            camera.far as f64,
-        ) * view;
+        let view = camera.view_f64();
+        let view_projection = camera.projection_f64(width, height) * view;
         // Shading is camera-relative: the eye is the origin, positions and lights are shifted by
         // it in f64, so a small object far from the world origin keeps f32 precision.
         let origin = camera.eye.as_dvec3();
@@ -139,8 +138,18 @@ impl Renderer {
             self.parts.extend((0..object.parts.len()).map(|p| (o as u32, p as u32)));
             self.powers.extend(object.parts.iter().map(|p| Power::new(p.material.shininess)));
         }
+        if self.precision == Precision::F64 {
+            self.lights64.rebuild(scene.lights.iter().map(|l| relative_to_f64(l, origin)));
+        }
         let lights = &self.lights;
-        let lighting = Lighting { lights, summary: &needs.lights, specular: scene.specular, eye: Vec3::ZERO };
+        let lighting = Lighting {
+            lights,
+            lights64: &self.lights64,
+            precision: self.precision,
+            summary: &needs.lights,
+            specular: scene.specular,
+            eye: Vec3::ZERO,
+        };
 
         // Vertex stage, clipping and setup, in submission order.
         self.triangles.clear();
@@ -224,6 +233,7 @@ impl Renderer {
             Shading::Phong => model::PHONG,
         };
         let kernel = select_kernel::<P>(
+            self.precision,
             shading_model,
             needs.textures,
             needs.lights.specular,
@@ -238,6 +248,9 @@ impl Renderer {
             parts: &self.parts,
             powers: &self.powers,
             lights,
+            lights64: &self.lights64,
+            summary: needs.lights,
+            specular: scene.specular,
             eye: Vec3::ZERO,
             background: scene.output.background,
             srgb,
@@ -364,6 +377,17 @@ pub fn culling(scene: &Scene, object: &scene::Object, view: DMat4) -> CullFace {
     } else {
         CullFace::Front
     }
+}
+
+/// [`relative_to`] in f64, kept in f64.
+pub fn relative_to_f64(light: &Light, origin: glam::DVec3) -> Light<glam::DVec3> {
+    let mut light: Light<glam::DVec3> = light.convert();
+    match &mut light {
+        Light::Point(p) => p.position -= origin,
+        Light::Spot(s) => s.position -= origin,
+        _ => {}
+    }
+    light
 }
 
 /// A light moved into the frame centred on `origin` (positions shifted in f64).

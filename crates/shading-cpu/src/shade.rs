@@ -11,7 +11,7 @@ use lighting_math::LightSet;
 
 use crate::lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::raster::Triangle;
-use crate::vertex::layout;
+use crate::vertex::{layout, Precision};
 use crate::Pixel;
 
 /// Everything the shading pass of one frame reads.
@@ -26,6 +26,12 @@ pub struct ShadeInputs<'a> {
     pub powers: &'a [Power],
     /// Lights sorted by type.
     pub lights: &'a LightSet,
+    /// The same lights in f64 (for [`Precision::F64`]).
+    pub lights64: &'a LightSet<glam::DVec3>,
+    /// What the lights and materials need (the f64 kernel dispatches on it per pixel).
+    pub summary: lighting_math::LightSummary,
+    /// Phong or Blinn-Phong.
+    pub specular: lighting_math::SpecularModel,
     /// The eye position.
     pub eye: Vec3,
     /// The clear colour, written where no triangle covers a pixel.
@@ -440,9 +446,76 @@ pub fn shade_band<
     )
 }
 
-/// Picks the kernel for a model, texturing and the light summary: only the terms the scene
-/// needs are compiled into it.
+/// The Phong pass in f64 ([`Precision::F64`]): per covered pixel, the weights and the
+/// attributes in f64, then [`LightSet::shade`] on `DVec3`. Scalar: it is the accuracy
+/// reference of the trade-off study, not a fast path.
+pub fn shade_band_f64<P: Pixel>(
+    inputs: &ShadeInputs,
+    band_start: i32,
+    width: usize,
+    _columns: (usize, usize),
+    ids: &[u32],
+    pixels: &mut [P],
+) {
+    let background = P::from_linear(inputs.background, inputs.srgb);
+    let eye = inputs.eye.as_dvec3();
+    for (row, (ids, pixels)) in ids.chunks_exact(width).zip(pixels.chunks_exact_mut(width)).enumerate() {
+        let y = band_start + row as i32;
+        for (x, (&id, pixel)) in ids.iter().zip(pixels.iter_mut()).enumerate() {
+            if id == u32::MAX {
+                *pixel = background;
+                continue;
+            }
+            let t = &inputs.triangles[id as usize];
+            let (dx, dy) = (x as f64 + 0.5 - t.origin[0] as f64, y as f64 + 0.5 - t.origin[1] as f64);
+            let l = [0, 1, 2]
+                .map(|k| t.weight_a[k] as f64 * dx + t.weight_b[k] as f64 * dy + t.weight_c[k] as f64);
+            let p = [0, 1, 2].map(|k| l[k] * t.inv_w[k] as f64);
+            let s = 1.0 / (p[0] + p[1] + p[2]);
+            let w = p.map(|p| p * s);
+            let mix = |at: usize| {
+                let a = |k: usize| {
+                    glam::DVec3::new(
+                        t.attributes[k][at] as f64,
+                        t.attributes[k][at + 1] as f64,
+                        t.attributes[k][at + 2] as f64,
+                    )
+                };
+                a(0) * w[0] + a(1) * w[1] + a(2) * w[2]
+            };
+            let (o, part) = inputs.parts[t.part as usize];
+            let part = &inputs.scene.objects[o as usize].parts[part as usize];
+            let mut lit = inputs
+                .lights64
+                .shade(
+                    &inputs.summary,
+                    inputs.specular,
+                    &part.material.convert(),
+                    mix(layout::POSITION),
+                    mix(layout::NORMAL),
+                    eye,
+                    mix(layout::COLOUR),
+                )
+                .as_vec3();
+            if let Some(texture) = &part.texture {
+                let uv = |k: usize| {
+                    glam::DVec2::new(
+                        t.attributes[k][layout::UV] as f64,
+                        t.attributes[k][layout::UV + 1] as f64,
+                    )
+                };
+                let uv = uv(0) * w[0] + uv(1) * w[1] + uv(2) * w[2];
+                lit *= texture.sample_bilinear(uv.as_vec2());
+            }
+            *pixel = P::from_linear(lit, inputs.srgb);
+        }
+    }
+}
+
+/// Picks the kernel for a precision, a model, texturing and the light summary: only the terms
+/// the scene needs are compiled into it.
 pub fn select_kernel<P: Pixel>(
+    precision: Precision,
     model: u8,
     texture: bool,
     specular: bool,
@@ -460,6 +533,9 @@ pub fn select_kernel<P: Pixel>(
                 (true, true, true) => shade_band::<P, $m, $t, true, true, true>,
             }
         };
+    }
+    if precision == Precision::F64 && model == model::PHONG {
+        return shade_band_f64::<P>;
     }
     match (model, texture) {
         (model::FLAT, false) => shade_band::<P, { model::FLAT }, false, false, false, false>,

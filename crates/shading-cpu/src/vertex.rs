@@ -20,10 +20,25 @@ pub mod layout {
     pub const UV: usize = 9;
 }
 
+/// The arithmetic the lighting equation runs in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Precision {
+    /// f32 throughout (the fast path).
+    #[default]
+    F32,
+    /// The equation in f64 (per vertex, per face, per pixel), on attributes interpolated in
+    /// f64 from their f32 vertex values: the accuracy reference the trade-off study uses.
+    F64,
+}
+
 /// What the lighting of one frame needs.
 pub struct Lighting<'a> {
     /// Lights sorted by type.
     pub lights: &'a LightSet,
+    /// The same lights in f64 (used with [`Precision::F64`]).
+    pub lights64: &'a LightSet<glam::DVec3>,
+    /// f32 or f64.
+    pub precision: Precision,
     /// What the lights and materials need.
     pub summary: &'a LightSummary,
     /// Phong or Blinn-Phong.
@@ -36,7 +51,23 @@ impl Lighting<'_> {
     /// The equation at one point (via the specialised [`LightSet::shade`]).
     #[inline]
     pub fn shade(&self, material: &Material, point: Vec3, normal: Vec3, colour: Vec3) -> Vec3 {
-        self.lights.shade(self.summary, self.specular, material, point, normal, self.eye, colour)
+        match self.precision {
+            Precision::F32 => {
+                self.lights.shade(self.summary, self.specular, material, point, normal, self.eye, colour)
+            }
+            Precision::F64 => self
+                .lights64
+                .shade(
+                    self.summary,
+                    self.specular,
+                    &material.convert(),
+                    point.as_dvec3(),
+                    normal.as_dvec3(),
+                    self.eye.as_dvec3(),
+                    colour.as_dvec3(),
+                )
+                .as_vec3(),
+        }
     }
 }
 

@@ -1,0 +1,76 @@
+//! `cargo run -p ilumina-tests --bin stability`: the numerical-stability table of the README
+//! (issue 7, part 3), measured: each extreme case's f64 expected value and the f32 errors of
+//! lighting-math, shading-cpu's kernel and shading-gpu's WGSL, then the domain over which
+//! each stays within 1/255. See `support/stability.rs`.
+
+use ilumina_tests::stability::{
+    cases, domain, error, expected, far_from_origin, gpu, measure, mirror, near_light, Case,
+};
+
+fn column(value: Option<f64>) -> String {
+    match value {
+        Some(v) if v == 0.0 => "0".into(),
+        Some(v) => format!("{v:.1e}"),
+        None => "—".into(),
+    }
+}
+
+fn main() {
+    let renderer = match shading_gpu::GpuRenderer::new() {
+        Ok(r) => Some(r),
+        Err(e) => {
+            eprintln!("*** GPU column skipped: no adapter ({e}) ***");
+            None
+        }
+    };
+    let adapter = renderer.as_ref().map_or("no adapter".to_string(), |r| r.context().describe());
+    let cases = cases();
+    let measured = measure(&cases, renderer.as_ref());
+    println!(
+        "| case | expected (largest channel) | lighting-math f32 | shading-cpu | shading-gpu ({adapter}) |"
+    );
+    println!("|---|---|---|---|---|");
+    for (case, m) in cases.iter().zip(&measured) {
+        println!(
+            "| {} | {:.4e} | {} | {} | {} |",
+            case.name,
+            m.expected.max_element(),
+            column(Some(m.math)),
+            column(Some(m.cpu)),
+            column(m.gpu)
+        );
+    }
+    println!();
+    // Domains: how far each implementation goes before an error above 1/255.
+    let sweep = |name: &str, parameters: &[f64], make: &dyn Fn(f64) -> Case| {
+        let built: Vec<Case> = parameters.iter().map(|&p| make(p)).collect();
+        let gpu_values = renderer.as_ref().map(|r| gpu(r, &built).expect("the GPU evaluation"));
+        let index = |p: f64| parameters.iter().position(|&q| q == p).unwrap();
+        let math = domain(parameters, |p| {
+            let c = &built[index(p)];
+            error(ilumina_tests::stability::math_f32(c), expected(c))
+        });
+        let cpu = domain(parameters, |p| {
+            let c = &built[index(p)];
+            error(ilumina_tests::stability::cpu(c), expected(c))
+        });
+        let gpu_domain = gpu_values
+            .as_ref()
+            .map(|g| domain(parameters, |p| error(g[index(p)], expected(&built[index(p)]))));
+        println!(
+            "| {name} | {} | {} | {} |",
+            column(math),
+            column(cpu),
+            gpu_domain.map_or("—".into(), column)
+        );
+    };
+    println!("| within 1/255 up to | lighting-math f32 | shading-cpu | shading-gpu |");
+    println!("|---|---|---|---|");
+    sweep("shininess α at the mirror direction", &[1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6], &mirror);
+    sweep(
+        "the light this close to the surface",
+        &[1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9],
+        &near_light,
+    );
+    sweep("world coordinates of this size", &[1e2, 1e3, 1e4, 1e5, 1e6, 1e7], &far_from_origin);
+}
