@@ -4,12 +4,12 @@
 //! each stays within 1/255. See `support/stability.rs`.
 
 use ilumina_tests::stability::{
-    cases, domain, error, expected, far_from_origin, gpu, measure, mirror, near_light, Case,
+    cases, domain, error, expected, far_from_origin, gpu, highlight_edge, measure, near_light, Case,
 };
 
 fn column(value: Option<f64>) -> String {
     match value {
-        Some(v) if v == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(v) => format!("{v:.1e}"),
         None => "—".into(),
     }
@@ -64,13 +64,17 @@ fn main() {
             gpu_domain.map_or("—".into(), column)
         );
     };
-    println!("| within 1/255 up to | lighting-math f32 | shading-cpu | shading-gpu |");
+    println!("| within 1/255 as far as | lighting-math f32 | shading-cpu | shading-gpu |");
     println!("|---|---|---|---|");
-    sweep("shininess α at the mirror direction", &[1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6], &mirror);
     sweep(
-        "the light this close to the surface",
-        &[1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9],
+        "shininess α, at the highlight's half-intensity point",
+        &[1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1e3, 3e3, 1e4, 3e4, 1e5, 3e5, 1e6],
+        &highlight_edge,
+    );
+    sweep(
+        "the light as close to the surface as",
+        &[1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 1e-9],
         &near_light,
     );
-    sweep("world coordinates of this size", &[1e2, 1e3, 1e4, 1e5, 1e6, 1e7], &far_from_origin);
+    sweep("world coordinates of this size", &[1e2, 1e3, 1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7], &far_from_origin);
 }

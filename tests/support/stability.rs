@@ -89,16 +89,21 @@ fn generic(name: &str, offset: DVec3, shininess: f64) -> Case {
     }
 }
 
-/// The light and the eye mirror images of each other about a tilted normal: `r = v`
-/// exactly, so `S = 1` for every `α`, the hardest case for a large exponent.
-pub fn mirror(shininess: f64) -> Case {
+/// The eye at the half-intensity point of the highlight: the angle `δ` between `r` and `v`
+/// with `cos(δ)^α = 1/2` (about the normal tilted in 3D). The hardest case for a large
+/// exponent: an error `ε` in `cos δ` becomes `α·ε` in `S`.
+pub fn highlight_edge(shininess: f64) -> Case {
     let n = DVec3::new(1.0, 2.0, 3.0).normalize();
     let p = DVec3::new(0.3, 0.2, 0.7);
     let tangent = n.cross(DVec3::Z).normalize();
     let l = (n + tangent * 0.8).normalize();
-    let v = (n * (2.0 * n.dot(l)) - l).normalize();
+    let r = n * (2.0 * n.dot(l)) - l;
+    let delta = 0.5f64.powf(1.0 / shininess).acos();
+    // Turn r by δ about an axis perpendicular to it.
+    let axis = r.cross(n).normalize();
+    let v = r * delta.cos() + axis.cross(r) * delta.sin();
     Case {
-        name: format!("α = {shininess:e}, mirror direction (S = 1)"),
+        name: format!("α = {shininess:e}, the highlight's half-intensity point (S = 1/2)"),
         lights: vec![ambient(), point_light(p + l * 3.0, (1.0, 0.0, 0.0))],
         material: material(shininess),
         specular: SpecularModel::Phong,
@@ -135,10 +140,11 @@ pub fn far_from_origin(offset: f64) -> Case {
 pub fn cases() -> Vec<Case> {
     let mut out = Vec::new();
     for shininess in [0.0, 1e-6] {
-        out.push(generic(&format!("α = {shininess:e}"), DVec3::ZERO, shininess));
+        let name = if shininess == 0.0 { "α = 0".to_string() } else { format!("α = {shininess:e}") };
+        out.push(generic(&name, DVec3::ZERO, shininess));
     }
     for shininess in [1e4, 1e6] {
-        out.push(mirror(shininess));
+        out.push(highlight_edge(shininess));
     }
     out.push(near_light(1e-7));
     let mut far = generic("light 1e25 away", DVec3::ZERO, 32.0);

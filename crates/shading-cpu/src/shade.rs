@@ -334,7 +334,7 @@ fn depth_test_lanes(z_start: f32, z_step: f32, k: usize, depth: &mut [f32; LANES
     }
 }
 
-/// [`forward_band_body`] compiled for AVX2.
+/// `forward_band_body` compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn forward_band_avx2<P: Pixel, const MODEL: u8>(
@@ -349,8 +349,9 @@ fn forward_band_avx2<P: Pixel, const MODEL: u8>(
     forward_band_body::<P, MODEL>(inputs, bin, band_start, band_end, width, depth, pixels)
 }
 
-/// Rasterizes and shades one band in one pass (see [`forward_band_body`]), with AVX2 where
-/// the CPU has it.
+/// Rasterizes and shades one band in one pass, with AVX2 where the CPU has it: each
+/// triangle of `bin` is depth-tested and shaded span by span as it is rasterized (flat and
+/// untextured Gouraud), giving the image the deferred pass gives.
 #[inline(never)]
 pub fn forward_band<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
