@@ -108,6 +108,11 @@ impl std::fmt::Display for FrameTimes {
 /// Runs `frame` once to warm up, then `count` times, timing each.
 pub fn bench(count: usize, mut frame: impl FnMut()) -> FrameTimes {
     frame();
+    time_frames(count, frame)
+}
+
+/// Runs `frame` `count` times (at least once), timing each: no warm-up.
+pub fn time_frames(count: usize, mut frame: impl FnMut()) -> FrameTimes {
     let mut times: Vec<f64> = (0..count.max(1))
         .map(|_| {
             let start = Instant::now();

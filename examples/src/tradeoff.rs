@@ -614,28 +614,36 @@ pub fn cheapest_within<'a>(rows: &'a [Row], metric: Metric, budget: f64, filter:
 pub const CSV_HEADER: &str =
     "mesh,shading,segments,backend,precision,specular,samples,lights,ms,rmse,max,p99,visible";
 
+/// The configuration columns shared by the CSV and the Markdown table: mesh, shading,
+/// segments, backend, precision, specular, samples, lights.
+fn config_columns(c: &Config) -> [String; 8] {
+    [
+        c.surface.mesh_name(),
+        c.model.name().into(),
+        c.surface.segments(),
+        backend_name(c.backend).into(),
+        precision_name(c.precision).into(),
+        specular_name(c.specular).into(),
+        c.samples.to_string(),
+        c.lights.to_string(),
+    ]
+}
+
 /// `tradeoff.csv`: one row per configuration.
 pub fn csv(rows: &[Row]) -> String {
     let mut out = String::from(CSV_HEADER);
     out.push('\n');
     for r in rows {
-        let c = &r.config;
+        let e = &r.errors;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{:.4},{:.6e},{:.6e},{:.6e},{:.6}",
-            c.surface.mesh_name(),
-            c.model.name(),
-            c.surface.segments(),
-            backend_name(c.backend),
-            precision_name(c.precision),
-            specular_name(c.specular),
-            c.samples,
-            c.lights,
+            "{},{:.4},{:.6e},{:.6e},{:.6e},{:.6}",
+            config_columns(&r.config).join(","),
             r.ms,
-            r.errors.rmse,
-            r.errors.max,
-            r.errors.p99,
-            r.errors.visible,
+            e.rmse,
+            e.max,
+            e.p99,
+            e.visible
         );
     }
     out
@@ -733,23 +741,16 @@ fn table<'a>(out: &mut String, rows: impl Iterator<Item = &'a Row>) {
     );
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
-        let c = &r.config;
+        let e = &r.errors;
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2e} | {:.2e} | {:.2e} | {:.1}% |",
-            c.surface.mesh_name(),
-            c.model.name(),
-            c.surface.segments(),
-            backend_name(c.backend),
-            precision_name(c.precision),
-            specular_name(c.specular),
-            c.samples,
-            c.lights,
+            "| {} | {:.2} | {:.2e} | {:.2e} | {:.2e} | {:.1}% |",
+            config_columns(&r.config).join(" | "),
             r.ms,
-            r.errors.rmse,
-            r.errors.max,
-            r.errors.p99,
-            r.errors.visible * 100.0,
+            e.rmse,
+            e.max,
+            e.p99,
+            e.visible * 100.0
         );
     }
 }

@@ -275,15 +275,18 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
     for light in &lights.spots {
         let (l, d) = to_light(light.position, &mut exceptional);
         let cone = &light.cone;
+        // cosθ = −l·s, and max(cosθ, 0) for the falloff's power.
         let mut cosine = [0.0; LANES];
+        let mut positive = [0.0; LANES];
         for i in 0..LANES {
-            let c = -(l.x[i] * light.direction.x + l.y[i] * light.direction.y + l.z[i] * light.direction.z);
-            cosine[i] = c.max(0.0);
+            cosine[i] =
+                -(l.x[i] * light.direction.x + l.y[i] * light.direction.y + l.z[i] * light.direction.z);
+            positive[i] = cosine[i].max(0.0);
         }
-        let falloff = Power::new(cone.exponent).apply(&cosine);
+        let falloff = Power::new(cone.exponent).apply(&positive);
         let mut factor = if ATTENUATION { attenuation(&d, &light.attenuation) } else { [1.0; LANES] };
         for i in 0..LANES {
-            let c = -(l.x[i] * light.direction.x + l.y[i] * light.direction.y + l.z[i] * light.direction.z);
+            let c = cosine[i];
             let ramp = if cone.cos_inner > cone.cos_cutoff {
                 ((c - cone.cos_cutoff) / (cone.cos_inner - cone.cos_cutoff)).clamp(0.0, 1.0)
             } else {

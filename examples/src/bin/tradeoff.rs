@@ -129,20 +129,7 @@ fn time(frames: usize, mut frame: impl FnMut()) -> f64 {
         frames
     }
     .max(1);
-    let mut times: Vec<f64> = (0..count)
-        .map(|_| {
-            let start = Instant::now();
-            frame();
-            start.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    let n = times.len();
-    if n % 2 == 1 {
-        times[n / 2]
-    } else {
-        0.5 * (times[n / 2 - 1] + times[n / 2])
-    }
+    examples::time_frames(count, frame).median
 }
 
 /// Measures one configuration.
