@@ -185,3 +185,21 @@ fn the_cpu_renderer_allocates_nothing_per_frame_after_the_first() {
         assert!(text.starts_with("allocations_per_frame=0 "), "{scene}: {text}");
     }
 }
+
+#[test]
+fn precision_f64_renders_within_one_level_of_f32_and_is_cpu_only() {
+    let dir = temp_dir("precision");
+    let (f32_png, f64_png) = (dir.join("f32.png"), dir.join("f64.png"));
+    for (path, precision) in [(&f32_png, "f32"), (&f64_png, "f64")] {
+        let (code, _, err) =
+            run(&[&scene_path(), "-o", path.to_str().unwrap(), "--size", "64x48", "--precision", precision]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (a, b) = (image::open(&f32_png).unwrap().to_rgb8(), image::open(&f64_png).unwrap().to_rgb8());
+    let worst = a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| x.abs_diff(*y)).max().unwrap();
+    assert!(worst <= 1, "f32 and f64 differ by {worst} levels");
+    let (code, _, err) = run(&[&scene_path(), "--bench", "1", "--precision", "f64", "--backend", "gpu"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--precision f64"), "{err}");
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -21,6 +21,12 @@ enum SpecularFlag {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum PrecisionFlag {
+    F32,
+    F64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum Backend {
     Cpu,
     Gpu,
@@ -60,6 +66,10 @@ struct Arguments {
     /// pipelines specialised to the scene, for comparison.
     #[arg(long)]
     gpu_generic: bool,
+    /// CPU only: the lighting equation in f32 (default) or f64 (the accuracy reference of
+    /// `tradeoff`, about twice as slow on Phong).
+    #[arg(long, value_enum, default_value = "f32")]
+    precision: PrecisionFlag,
     /// Render threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -139,6 +149,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     if let Some(output) = &arguments.output {
         check_output(output, &inputs)?;
     }
+    if arguments.backend == Backend::Gpu && arguments.precision == PrecisionFlag::F64 {
+        return Err(Failure::bad_input("--precision f64 is the CPU renderer's only (the GPU lights in f32)"));
+    }
     if arguments.backend == Backend::Gpu {
         let mut gpu = shading_gpu::GpuRenderer::new().map_err(|e| Failure::other(e.to_string()))?;
         gpu.generic = arguments.gpu_generic;
@@ -166,6 +179,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         }
         None => shading_cpu::Renderer::new(),
     };
+    if arguments.precision == PrecisionFlag::F64 {
+        renderer.precision = shading_cpu::Precision::F64;
+    }
     // An 8-bit output (PNG, or none with --bench) is quantized in the shading pass; EXR keeps
     // the linear floats.
     if format == Some(shading_cpu::ImageFormat::Exr) {
