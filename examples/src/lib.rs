@@ -27,6 +27,12 @@ pub struct Failure {
 }
 
 impl Failure {
+    /// Prints `error: MESSAGE` on standard error and gives the failure's exit status.
+    pub fn report(&self) -> std::process::ExitCode {
+        eprintln!("error: {}", self.message);
+        std::process::ExitCode::from(self.code as u8)
+    }
+
     /// Bad input: exit status 2.
     pub fn bad_input(message: impl Into<String>) -> Self {
         Self { code: EXIT_BAD_INPUT, message: message.into() }
@@ -136,9 +142,16 @@ pub fn run_example(body: impl FnOnce() -> Result<Vec<PathBuf>, Failure>) -> std:
             }
             std::process::ExitCode::SUCCESS
         }
-        Err(failure) => {
-            eprintln!("error: {}", failure.message);
-            std::process::ExitCode::from(failure.code as u8)
-        }
+        Err(failure) => failure.report(),
     }
+}
+
+/// A program's command line, or the exit status to end with: 0 after `--help` or
+/// `--version`, 2 for a usage error (SPEC §4), clap's message printed either way.
+pub fn parse_arguments<A: clap::Parser>() -> Result<A, std::process::ExitCode> {
+    A::try_parse().map_err(|e| {
+        let code = if e.use_stderr() { 2 } else { 0 };
+        e.print().ok();
+        std::process::ExitCode::from(code)
+    })
 }

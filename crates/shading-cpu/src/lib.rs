@@ -7,10 +7,13 @@
 //! The pipeline, one module per stage: [`vertex`] (world transform with the normal matrix,
 //! per-vertex or per-face lighting), [`clip`] (near, far and guard-band clipping in
 //! homogeneous coordinates), [`raster`] (24.8 fixed-point edge functions, pixel centres at
-//! +0.5, top-left fill rule, depth "less", into a visibility buffer), [`shade`] (one
-//! kernel per combination of model, texture, specular, attenuation and Blinn-Phong, chosen
-//! from what the scene needs), and [`renderer`] (bands of rows in parallel with rayon,
-//! bit-identical for any thread count). All interpolation is perspective-correct.
+//! +0.5, top-left fill rule, depth "less"), [`shade`] (one kernel per combination of model,
+//! texture, specular, attenuation and Blinn-Phong, chosen from what the scene needs: Phong
+//! and textures through a visibility buffer, flat and Gouraud as they rasterize), [`lanes`]
+//! (the equation over 8 pixels at once, SSE2 or AVX2), and [`renderer`] (bands of rows in
+//! parallel with rayon, bit-identical for any thread count; the hidden back faces of closed
+//! meshes skipped). The target is linear f32 ([`Framebuffer`]) or 8-bit
+//! ([`Rgba8Framebuffer`]). All interpolation is perspective-correct.
 //!
 //! ```
 //! let scene = scene::parse_scene("[output]\nwidth = 64\nheight = 64\n[[lights]]\ntype = \"point\"\nposition = [0.0, 0.0, 5.0]\n[[objects]]\nmesh = \"sphere\"\n",

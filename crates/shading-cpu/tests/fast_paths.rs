@@ -109,8 +109,7 @@ fn culling_applies_only_where_it_is_safe() {
     use shading_cpu::raster::CullFace;
     use shading_cpu::renderer::culling;
     let s = scene(&format!("[camera]\neye = [0.0, 0.5, 4.0]\n{OBJECTS}"));
-    let view =
-        glam::DMat4::look_at_rh(s.camera.eye.as_dvec3(), s.camera.target.as_dvec3(), s.camera.up.as_dvec3());
+    let view = s.camera.view_f64();
     // The sphere is closed, the torus closed and mirrored (scale y < 0), the plane open.
     assert_eq!(culling(&s, &s.objects[0], view), CullFace::Back);
     assert_eq!(culling(&s, &s.objects[1], view), CullFace::Front);
@@ -119,12 +118,9 @@ fn culling_applies_only_where_it_is_safe() {
     wire.wireframe = true;
     assert_eq!(culling(&wire, &wire.objects[0], view), CullFace::None);
     // From inside the sphere's box.
-    let inside = glam::DMat4::look_at_rh(
-        glam::DVec3::new(-0.8, 0.0, 0.2),
-        glam::DVec3::new(-0.8, 0.0, -1.0),
-        glam::DVec3::Y,
-    );
     let mut s_inside = s.clone();
     s_inside.camera.eye = glam::Vec3::new(-0.8, 0.0, 0.2);
+    s_inside.camera.target = glam::Vec3::new(-0.8, 0.0, -1.0);
+    let inside = s_inside.camera.view_f64();
     assert_eq!(culling(&s_inside, &s_inside.objects[0], inside), CullFace::None);
 }

@@ -186,48 +186,35 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     // the linear floats.
     if format == Some(shading_cpu::ImageFormat::Exr) {
         let mut image = shading_cpu::Framebuffer::default();
-        let times = match arguments.bench {
-            Some(frames) => Some(bench(frames, || renderer.render_into(&scene, &mut image))),
-            None => {
-                renderer.render_into(&scene, &mut image);
-                None
-            }
-        };
-        if let Some(times) = times {
-            println!("{times}");
-        }
+        render_or_bench(arguments.bench, || renderer.render_into(&scene, &mut image));
         if let Some(output) = &arguments.output {
             write_image(&image, output, shading_cpu::ImageFormat::Exr, scene.output.srgb)?;
         }
         return Ok(());
     }
     let mut image = shading_cpu::Rgba8Framebuffer::default();
-    if let Some(frames) = arguments.bench {
-        let times = bench(frames, || renderer.render_rgba8_into(&scene, &mut image));
-        println!("{times}");
-    } else {
-        renderer.render_rgba8_into(&scene, &mut image);
-    }
+    render_or_bench(arguments.bench, || renderer.render_rgba8_into(&scene, &mut image));
     if let Some(output) = &arguments.output {
         write_png8(&image, output)?;
     }
     Ok(())
 }
 
+/// Renders one frame, or with `--bench N` times N after a warm-up and prints the times.
+fn render_or_bench(frames: Option<usize>, mut frame: impl FnMut()) {
+    match frames {
+        Some(frames) => println!("{}", bench(frames, frame)),
+        None => frame(),
+    }
+}
+
 fn main() -> ExitCode {
-    let arguments = match Arguments::try_parse() {
+    let arguments: Arguments = match examples::parse_arguments() {
         Ok(a) => a,
-        Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            e.print().ok();
-            return ExitCode::from(code);
-        }
+        Err(code) => return code,
     };
     match run(&arguments) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(failure) => {
-            eprintln!("error: {}", failure.message);
-            ExitCode::from(failure.code as u8)
-        }
+        Err(failure) => failure.report(),
     }
 }

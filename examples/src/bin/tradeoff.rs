@@ -285,20 +285,13 @@ fn run(arguments: &Arguments) -> Result<bool, Failure> {
 }
 
 fn main() -> ExitCode {
-    let arguments = match Arguments::try_parse() {
+    let arguments: Arguments = match examples::parse_arguments() {
         Ok(a) => a,
-        Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            e.print().ok();
-            return ExitCode::from(code);
-        }
+        Err(code) => return code,
     };
     match run(&arguments) {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
-        Err(failure) => {
-            eprintln!("error: {}", failure.message);
-            ExitCode::from(failure.code as u8)
-        }
+        Err(failure) => failure.report(),
     }
 }
