@@ -1,9 +1,13 @@
-// Unlit lines (the viewer's axes): the colour as given, depth-tested against the scene.
-// Needs lighting.wgsl and shade.wgsl before it (for the frame's view-projection).
+// Unlit lines (the lesson's axes): the colour interpolated from one end to the other,
+// depth-tested against the scene, one pixel wide as OpenGL draws lines (line_quad.wgsl).
+// Needs lighting.wgsl, shade.wgsl and line_quad.wgsl before it.
 
-struct LineVertex {
-    @location(0) position: vec3<f32>,
-    @location(1) colour: vec3<f32>,
+// One instance per line.
+struct LineIn {
+    @location(0) start: vec3<f32>,
+    @location(1) start_colour: vec3<f32>,
+    @location(2) end: vec3<f32>,
+    @location(3) end_colour: vec3<f32>,
 }
 
 struct LineOut {
@@ -12,10 +16,13 @@ struct LineOut {
 }
 
 @vertex
-fn vs_line(v: LineVertex) -> LineOut {
+fn vs_line(@builtin(vertex_index) index: u32, line: LineIn) -> LineOut {
+    let a = frame.view_projection * vec4<f32>(line.start, 1.0);
+    let b = frame.view_projection * vec4<f32>(line.end, 1.0);
+    let corner = line_corner(a, b, index);
     var out: LineOut;
-    out.clip = frame.view_projection * vec4<f32>(v.position, 1.0);
-    out.colour = v.colour;
+    out.clip = corner.clip;
+    out.colour = mix(line.start_colour, line.end_colour, corner.s);
     return out;
 }
 

@@ -1,4 +1,5 @@
-// The three shading models (SPEC §2). Needs lighting.wgsl and shade.wgsl before it.
+// The three shading models (SPEC §2), and wireframe edges. Needs lighting.wgsl, shade.wgsl
+// and line_quad.wgsl before it.
 //
 // Flat shading: WGSL's @interpolate(flat) takes the first vertex of a triangle, SPEC's
 // provoking vertex is the last. The renderer de-indexes each triangle and gives all three of
@@ -7,7 +8,8 @@
 
 override SHADING: u32 = 2u; // 0 flat, 1 Gouraud, 2 Phong
 override TEXTURED: bool = false;
-override WIREFRAME: bool = false;
+// Wireframe with culling: edges of back faces are not drawn (the triangle pipeline culls itself).
+override CULL_BACK: bool = false;
 
 struct Object {
     model: mat4x4<f32>,
@@ -30,7 +32,6 @@ struct VertexIn {
     @location(4) flat_position: vec3<f32>,
     @location(5) flat_normal: vec3<f32>,
     @location(6) flat_colour: vec3<f32>,
-    @location(7) barycentric: vec3<f32>,
 }
 
 struct VertexOut {
@@ -43,8 +44,6 @@ struct VertexOut {
     @location(4) lit: vec3<f32>,
     // Flat: the lit colour, the same at all three vertices.
     @location(5) @interpolate(flat) flat_lit: vec3<f32>,
-    // Screen-space (linear) barycentrics: their gradient is constant over the triangle.
-    @location(6) @interpolate(linear) barycentric: vec3<f32>,
 }
 
 fn normal_matrix() -> mat3x3<f32> {
@@ -60,8 +59,9 @@ fn world_normal(n: vec3<f32>) -> vec3<f32> {
     return safe_normalize(normal_matrix() * n, vec3<f32>(0.0));
 }
 
-@vertex
-fn vs_main(v: VertexIn) -> VertexOut {
+// The vertex stage of one vertex: clip position, world position and normal, and the lit
+// colour of the per-vertex models.
+fn vertex(v: VertexIn) -> VertexOut {
     var out: VertexOut;
     let world = to_world(v.position);
     out.clip = frame.view_projection * vec4<f32>(world, 1.0);
@@ -69,7 +69,6 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.normal = world_normal(v.normal);
     out.colour = v.colour;
     out.uv = v.uv;
-    out.barycentric = v.barycentric;
     out.lit = vec3<f32>(0.0);
     out.flat_lit = vec3<f32>(0.0);
     if SHADING == 1u {
@@ -82,27 +81,95 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return out;
 }
 
-@fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    // Distance to each edge in pixels: λ / |∇λ| with screen-space λ (exactly the CPU's
-    // edge function over the edge length); derivatives before any branch.
-    let dx = dpdx(in.barycentric);
-    let dy = dpdy(in.barycentric);
-    let gradient = sqrt(dx * dx + dy * dy);
-    let edge = in.barycentric / max(gradient, vec3<f32>(1e-12));
-    if WIREFRAME && min(edge.x, min(edge.y, edge.z)) >= 1.0 {
-        discard;
-    }
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    return vertex(v);
+}
+
+// The lit colour of a fragment, in every model.
+fn surface(world: vec3<f32>, normal: vec3<f32>, colour: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>) -> vec3<f32> {
     var lit: vec3<f32>;
     if SHADING == 2u {
-        lit = shade(object.material, in.world, in.normal, in.colour);
+        lit = shade(object.material, world, normal, colour);
     } else if SHADING == 1u {
-        lit = in.lit;
+        lit = lit_vertex;
     } else {
-        lit = in.flat_lit;
+        lit = flat_lit;
     }
     if TEXTURED {
-        lit = lit * textureSample(surface_texture, surface_sampler, in.uv).rgb;
+        lit = lit * textureSample(surface_texture, surface_sampler, uv).rgb;
     }
-    return vec4<f32>(lit, 1.0);
+    return lit;
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(surface(in.world, in.normal, in.colour, in.uv, in.lit, in.flat_lit), 1.0);
+}
+
+// Wireframe: one instance per triangle edge, its two ends (the flat source is the
+// triangle's, the same for both), drawn as OpenGL's one-pixel line (line_quad.wgsl).
+struct EdgeIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) colour: vec3<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) flat_position: vec3<f32>,
+    @location(5) flat_normal: vec3<f32>,
+    @location(6) flat_colour: vec3<f32>,
+    @location(7) end_position: vec3<f32>,
+    @location(8) end_normal: vec3<f32>,
+    @location(9) end_colour: vec3<f32>,
+    @location(10) end_uv: vec2<f32>,
+    @location(11) opposite: vec3<f32>,
+}
+
+struct EdgeOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) colour: vec3<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) lit: vec3<f32>,
+    @location(5) @interpolate(flat) flat_lit: vec3<f32>,
+    // The edge's depth along its major axis (see `edge_depth`).
+    @location(6) @interpolate(flat) ends: vec4<f32>,
+    @location(7) @interpolate(flat) major: u32,
+}
+
+@vertex
+fn vs_edge(@builtin(vertex_index) index: u32, e: EdgeIn) -> EdgeOut {
+    let a = vertex(VertexIn(e.position, e.normal, e.colour, e.uv, e.flat_position, e.flat_normal, e.flat_colour));
+    let b = vertex(VertexIn(e.end_position, e.end_normal, e.end_colour, e.end_uv, e.flat_position, e.flat_normal, e.flat_colour));
+    var corner = line_corner(a.clip, b.clip, index);
+    // A back face (clockwise seen from the eye, which is the origin of the frame) draws none
+    // of its edges: the same test as the screen's winding, wherever the triangle is clipped.
+    let c = to_world(e.opposite);
+    if CULL_BACK && dot(cross(b.world - a.world, c - a.world), -a.world) <= 0.0 {
+        corner.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
+    }
+    var out: EdgeOut;
+    out.clip = corner.clip;
+    out.world = mix(a.world, b.world, corner.s);
+    out.normal = mix(a.normal, b.normal, corner.s);
+    out.colour = mix(a.colour, b.colour, corner.s);
+    out.uv = mix(a.uv, b.uv, corner.s);
+    out.lit = mix(a.lit, b.lit, corner.s);
+    out.flat_lit = a.flat_lit;
+    out.ends = edge_ends(corner.screen_a, corner.screen_b);
+    out.major = edge_major(corner.screen_a, corner.screen_b);
+    return out;
+}
+
+struct EdgeFragment {
+    @location(0) colour: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+}
+
+@fragment
+fn fs_edge(in: EdgeOut) -> EdgeFragment {
+    var out: EdgeFragment;
+    out.colour = vec4<f32>(surface(in.world, in.normal, in.colour, in.uv, in.lit, in.flat_lit), 1.0);
+    out.depth = clamp(edge_depth(in.clip.xy, in.ends, in.major), 0.0, 1.0);
+    return out;
 }

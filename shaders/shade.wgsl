@@ -20,6 +20,8 @@ struct Frame {
     _pad1: f32,
     // Run-time light counts for the generic pipeline: points, spots, directionals.
     counts: vec4<u32>,
+    // Width and height of the target in pixels (for one-pixel lines), unused, unused.
+    viewport: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;

@@ -60,6 +60,8 @@ fn reference(scene: &Scene, hit: &Hit) -> DVec3 {
 #[test]
 fn the_lessons_textured_dice() {
     let mut scene = load("examples/scenes/ex_lighting_texture2.toml");
+    // The lesson's axes are unlit lines, not the equation.
+    scene.lines.clear();
     scene.output.width = 120;
     scene.output.height = 120;
     all_models(&mut scene, "dice", 3);
@@ -182,6 +184,8 @@ fn sphere_with_point_light() {
 #[test]
 fn the_lessons_cube() {
     let mut scene = load("examples/scenes/ex_lighting.toml");
+    // The lesson's axes are unlit lines, not the equation.
+    scene.lines.clear();
     scene.output.width = 120;
     scene.output.height = 120;
     all_models(&mut scene, "cube", 3);

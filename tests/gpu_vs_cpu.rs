@@ -23,10 +23,17 @@ fn gpu_matches_cpu() {
     let mut failures = Vec::new();
     let mut count = 0;
     let mut cases: Vec<(String, Scene)> = Vec::new();
-    for (shape, scene) in examples::ex_lighting::scenes().unwrap() {
+    for (shape, scene) in examples::ex_lighting::scenes(examples::lesson::Style::Lesson).unwrap() {
         cases.push((format!("ex_lighting_{shape}"), scene));
     }
     cases.push(("dice".into(), load("examples/scenes/ex_lighting_texture2.toml")));
+    // ilumina's style: centroid flat, consistent winding, mipmapped (trilinear) textures, sRGB.
+    cases.push((
+        "dice_ilumina".into(),
+        examples::ex_lighting_texture2::scene(examples::lesson::Style::Ilumina).unwrap(),
+    ));
+    let (_, rainbow) = examples::ex_lighting::scenes(examples::lesson::Style::Ilumina).unwrap().remove(4);
+    cases.push(("rainbow_ilumina".into(), rainbow));
     cases.push(("files_all_lights".into(), load("tests/scenes/files_all_lights.toml")));
     cases.push(("sphere".into(), load("tests/scenes/sphere_point.toml")));
     cases.push(("plane_spot".into(), load("tests/scenes/plane_spot.toml")));
@@ -55,8 +62,10 @@ fn gpu_matches_cpu() {
     check(&mut gpu, "files_4_samples", &scene, &mut failures);
     scene.output.samples = 1;
     scene.wireframe = true;
+    check(&mut gpu, "files_wireframe_cull_back", &scene, &mut failures);
+    scene.cull = scene::Cull::None;
     check(&mut gpu, "files_wireframe", &scene, &mut failures);
-    count += 4;
+    count += 5;
     assert!(failures.is_empty(), "{} of {count} differ:\n{}", failures.len(), failures.join("\n"));
 }
 
@@ -68,10 +77,15 @@ fn gpu_draws_the_unlit_axes() {
     scene.output.height = 200;
     scene.lines = scene::axes(1.5);
     let image = gpu.render(&scene).unwrap();
-    for colour in [glam::Vec3::X, glam::Vec3::Y, glam::Vec3::Z] {
-        let count = image.pixels.iter().filter(|&&p| p == colour).count();
-        assert!(count >= 10, "axis {colour}: {count} pixels");
+    // Each axis in its own hue (black at its negative end, full colour at its positive end).
+    for axis in 0..3 {
+        let count = image.pixels.iter().filter(|p| (0..3).all(|k| (k == axis) == (p[k] > 0.0))).count();
+        assert!(count >= 10, "axis {axis}: {count} pixels");
     }
+    // And where the CPU draws them.
+    let cpu = shading_cpu::render(&scene);
+    let comparison = ilumina_tests::compare("gpu_axes", &image.to_rgb8(false), &cpu.to_rgb8(false), 2, 0.995);
+    assert!(comparison.is_ok(), "{comparison:?}");
 }
 
 #[test]

@@ -59,7 +59,14 @@ fn distance_to_nearest(p: (u32, u32), corners: &[(f32, f32)]) -> f32 {
 
 #[test]
 fn flat_faceted_gouraud_smeared_phong_round() {
-    for (name, mut scene) in examples::ex_lighting::scenes().unwrap().into_iter().take(4) {
+    // What the lesson teaches of flat shading, one colour per face, holds for ilumina's flat
+    // shading at the centroid; the lesson's own program colours each triangle by its last
+    // vertex, so its two triangles of a face differ (docs/lesson.md shows both).
+    for (name, mut scene) in
+        examples::ex_lighting::scenes(examples::lesson::Style::Ilumina).unwrap().into_iter().take(4)
+    {
+        // The claims are about the shading: without the lesson's axes crossing the faces.
+        scene.lines.clear();
         scene.output.width = SIZE;
         scene.output.height = SIZE;
         let images: Vec<_> = examples::lesson::in_each_model(&scene, examples::lesson::Backend::Cpu).unwrap();

@@ -19,6 +19,46 @@ pub enum Backend {
     Gpu,
 }
 
+/// How the lesson's examples draw: as the lesson's own programs do, or as ilumina does better.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum Style {
+    /// As the lesson's programs: its vertex and triangle order (flat colour from each
+    /// triangle's last vertex, the rainbow cube's diagonals, the dice's atlas cells), textures
+    /// `GL_LINEAR` without mipmaps, linear output.
+    #[default]
+    Lesson,
+    /// ilumina's: flat shading at the centroid with the face normal, cubes wound
+    /// consistently (back faces skipped), dice faces upright, mipmapped (trilinear)
+    /// textures, sRGB output.
+    Ilumina,
+}
+
+impl Style {
+    /// Turns a lesson scene into this style (nothing changes for [`Style::Lesson`]).
+    pub fn apply(self, scene: &mut Scene) {
+        if self == Style::Lesson {
+            return;
+        }
+        scene.flat_source = scene::FlatSource::Centroid;
+        scene.output.srgb = true;
+        scene.texture_filter = scene::TextureFilter::Trilinear;
+        let lesson_cube = mesh::Mesh { colors: None, ..mesh::lesson::color_normals_cube(glam::Vec3::ONE) };
+        for object in &mut scene.objects {
+            let replacement = if *object.mesh == lesson_cube {
+                mesh::Mesh { colors: None, ..mesh::primitives::cube(glam::Vec3::ONE) }
+            } else if *object.mesh == mesh::lesson::dice() {
+                mesh::primitives::dice()
+            } else if *object.mesh == mesh::lesson::rainbow_normals_cube() {
+                mesh::primitives::rainbow_cube()
+            } else {
+                continue;
+            };
+            object.closed = mesh::is_closed(&replacement) && mesh::signed_volume(&replacement) > 0.0;
+            object.mesh = std::sync::Arc::new(replacement);
+        }
+    }
+}
+
 /// The options every lesson example takes.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ExampleOptions {
@@ -31,6 +71,31 @@ pub struct ExampleOptions {
     /// Draw triangle edges only (the lesson's space key).
     #[arg(long)]
     pub wireframe: bool,
+}
+
+/// The options of the lesson's two examples: the common ones, the axes and the style.
+#[derive(clap::Args, Clone, Debug)]
+pub struct LessonOptions {
+    /// Output folder, backend, wireframe.
+    #[command(flatten)]
+    pub example: ExampleOptions,
+    /// Hide the lesson's axes (its left Ctrl key).
+    #[arg(long)]
+    pub no_axes: bool,
+    /// `lesson`: exactly as the lesson's programs draw; `ilumina`: centroid flat shading,
+    /// consistent winding, mipmapped textures, sRGB.
+    #[arg(long, value_enum, default_value = "lesson")]
+    pub style: Style,
+}
+
+impl LessonOptions {
+    /// Applies the options that change a scene already in its style (wireframe, axes).
+    pub fn apply(&self, scene: &mut Scene) {
+        scene.wireframe |= self.example.wireframe;
+        if self.no_axes {
+            scene.lines.clear();
+        }
+    }
 }
 
 /// Renders `scene` with `backend`.

@@ -3,6 +3,7 @@
 //! options ([`lesson`]) and labelled contact sheets ([`sheet`]).
 
 pub mod ex_lighting;
+pub mod ex_lighting_texture2;
 pub mod lesson;
 pub mod sheet;
 pub mod tradeoff;

@@ -292,17 +292,10 @@ fn image_to_texture(data: &gltf::image::Data) -> Result<Texture, MeshError> {
         Format::R8G8B8A8 => 4,
         other => return Err(MeshError::element("image", format!("pixel format {other:?} is not supported"))),
     };
-    let texels: Vec<Vec3> = data
+    let texels: Vec<[u8; 3]> = data
         .pixels
         .chunks_exact(channels)
-        .map(|p| {
-            let c = |k: usize| p[k.min(channels - 1)] as f32 / 255.0;
-            if channels <= 2 {
-                Vec3::splat(c(0))
-            } else {
-                Vec3::new(c(0), c(1), c(2))
-            }
-        })
+        .map(|p| if channels <= 2 { [p[0]; 3] } else { [p[0], p[1], p[2]] })
         .collect();
     Texture::new(w, h, texels)
 }

@@ -4,7 +4,8 @@
 //! ([`face_normals`], [`flatten`], [`vertex_normals`] with [`Weighting`] uniform, area or
 //! angle, crease splitting and welding in [`smooth_normals`], the [`normal_matrix`]),
 //! winding checks ([`inconsistent_faces`], [`orient_consistently`]), [`primitives`]
-//! (the lesson's cubes and dice, spheres, plane, torus), and loading of OBJ+MTL
+//! (the lesson's cubes and dice, spheres, plane, torus), the [`lesson`]'s own shapes vertex for
+//! vertex, and loading of OBJ+MTL
 //! ([`load_obj`]) and glTF 2.0 ([`load_gltf`], with `KHR_lights_punctual` lights as
 //! [`lighting_math`] lights).
 //!
@@ -25,6 +26,8 @@
 mod accuracy;
 mod error;
 mod gltf_load;
+pub mod input;
+pub mod lesson;
 mod mesh;
 mod normals;
 mod obj;
@@ -37,13 +40,14 @@ use std::path::Path;
 pub use accuracy::{irregular_sphere, normal_error, NormalError, Random};
 pub use error::{Location, MeshError};
 pub use gltf_load::load_gltf;
+pub use input::{Budget, ModelFolder, OverBudget, DEFAULT_MEMORY_BUDGET};
 pub use mesh::{FileMaterial, Mesh, SubMesh};
 pub use normals::{
     face_normal, face_normals, flatten, normal_matrix, smooth_normals, vertex_normals, weld_positions,
     NormalOptions, Weighting,
 };
 pub use obj::{check_obj, load_obj};
-pub use texture::Texture;
+pub use texture::{MipLevel, Texture, MAX_TEXTURE_SIDE};
 pub use winding::{inconsistent_faces, is_closed, orient_consistently, signed_volume, CLOSED_TOLERANCE};
 
 /// What a mesh file gives: the mesh (with sub-meshes and materials), its lights, and

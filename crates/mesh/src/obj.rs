@@ -153,7 +153,7 @@ pub fn load_obj(path: &Path) -> Result<Loaded, MeshError> {
                 .chain(std::iter::once(directory.join(&name)))
                 .collect();
             let found = candidates.iter().find(|c| c.is_file());
-            match found.map(|p| Texture::load(p)) {
+            match found.map(|p| Texture::load(p, &crate::Budget::default())) {
                 Some(Ok(t)) => Some(t),
                 Some(Err(e)) => {
                     warnings.push(format!("material {i} `{}`: {e}; rendering untextured", m.name));

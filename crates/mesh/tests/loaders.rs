@@ -68,7 +68,7 @@ fn gltf_lights_become_lighting_math_lights() {
 fn textures_are_found_and_missing_ones_warn() {
     let cube = load(&asset("obj/textured_cube/cube.obj")).unwrap();
     let texture = cube.mesh.materials.iter().find_map(|m| m.texture.as_ref()).expect("wood.jpeg");
-    assert!(texture.width > 0 && texture.height > 0);
+    assert!(texture.width() > 0 && texture.height() > 0);
     assert!(cube.mesh.uvs.is_some());
     let boxed = load(&asset("gltf/BoxTextured/BoxTextured.glb")).unwrap();
     assert!(boxed.mesh.materials.iter().any(|m| m.texture.is_some()));

@@ -135,8 +135,12 @@ pub struct SceneFile {
     pub flat_source: Option<String>,
     /// `"none"` or `"back"`.
     pub cull: Option<String>,
+    /// `"bilinear"` or `"trilinear"`.
+    pub texture_filter: Option<String>,
     /// Draw triangle edges only.
     pub wireframe: Option<bool>,
+    /// Draw the lesson's axes, this long each way (none by default).
+    pub axes: Option<f32>,
     /// `[output]`.
     pub output: Option<OutputFile>,
     /// `[camera]`.

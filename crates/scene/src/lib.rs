@@ -38,4 +38,6 @@ pub use load::{
     check_budget, framebuffer_bytes, load_scene, load_scene_with, parse_scene, parse_scene_with,
     triangle_bytes, LoadOptions, DEFAULT_MEMORY_BUDGET, MAX_DIMENSION,
 };
-pub use scene::{axes, Camera, Cull, FlatSource, Line, Object, Output, Part, Scene, SceneNeeds, Shading};
+pub use scene::{
+    axes, Camera, Cull, FlatSource, Line, Object, Output, Part, Scene, SceneNeeds, Shading, TextureFilter,
+};

@@ -11,7 +11,9 @@ use lighting_math::{
 use mesh::{Mesh, NormalOptions, Texture, Weighting};
 
 use crate::file::{CameraFile, LightFile, MaterialFile, ObjectFile, OutputFile, ScaleFile, SceneFile};
-use crate::{Camera, Cull, ErrorKind, FlatSource, Object, Output, Part, Scene, SceneError, Shading};
+use crate::{
+    Camera, Cull, ErrorKind, FlatSource, Object, Output, Part, Scene, SceneError, Shading, TextureFilter,
+};
 
 /// The default memory budget for one render: 2 GiB.
 pub const DEFAULT_MEMORY_BUDGET: u64 = 2 << 30;
@@ -247,7 +249,23 @@ fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, SceneError>
             _ => return Err(context.error("cull", format!("`{s}` is not one of \"none\", \"back\""))),
         };
     }
+    if let Some(s) = raw.texture_filter {
+        scene.texture_filter = match s.as_str() {
+            "bilinear" => TextureFilter::Bilinear,
+            "trilinear" => TextureFilter::Trilinear,
+            _ => {
+                return Err(context
+                    .error("texture_filter", format!("`{s}` is not one of \"bilinear\", \"trilinear\"")))
+            }
+        };
+    }
     scene.wireframe = raw.wireframe.unwrap_or(false);
+    if let Some(length) = raw.axes {
+        if !(length.is_finite() && length > 0.0) {
+            return Err(context.error("axes", "the axes' length must be finite and greater than 0"));
+        }
+        scene.lines = crate::axes(length);
+    }
     scene.output = resolve_output(context, raw.output.unwrap_or_default())?;
     // The framebuffer alone first: refuse an absurd size before loading any mesh.
     let budget = context.options.memory_budget;
@@ -428,7 +446,7 @@ fn primitive(context: &Context, key: &str, raw: &ObjectFile) -> Result<Option<Me
         ("sides", raw.sides.is_some()),
     ];
     let allowed: &[&str] = match raw.mesh.as_str() {
-        "cube" | "rainbow-cube" | "dice" => &[],
+        "cube" | "rainbow-cube" | "dice" | "lesson-cube" | "lesson-rainbow-cube" | "lesson-dice" => &[],
         "sphere" => &["segments", "rings"],
         "icosphere" => &["subdivisions"],
         "plane" => &["segments"],
@@ -479,6 +497,9 @@ fn primitive(context: &Context, key: &str, raw: &ObjectFile) -> Result<Option<Me
         "cube" => Mesh { colors: None, ..mesh::primitives::cube(Vec3::ONE) },
         "rainbow-cube" => mesh::primitives::rainbow_cube(),
         "dice" => mesh::primitives::dice(),
+        "lesson-cube" => Mesh { colors: None, ..mesh::lesson::color_normals_cube(Vec3::ONE) },
+        "lesson-rainbow-cube" => mesh::lesson::rainbow_normals_cube(),
+        "lesson-dice" => mesh::lesson::dice(),
         "sphere" => mesh::primitives::sphere(
             count("segments", raw.segments, 32, 3, 4096)?,
             count("rings", raw.rings, 16, 2, 4096)?,
@@ -544,7 +565,8 @@ fn resolve_object(
     // The scene's own texture must be an image (else bad input).
     let scene_texture = match &raw.texture {
         Some(name) => Some(
-            Texture::load(&context.resolve(name)).map_err(|e| context.error(k("texture"), e.to_string()))?,
+            Texture::load(&context.resolve(name), &mesh::Budget::new(context.options.memory_budget))
+                .map_err(|e| context.error(k("texture"), e.to_string()))?,
         ),
         None => None,
     };

@@ -48,6 +48,17 @@ pub enum FlatSource {
     Provoking,
 }
 
+/// How textures are filtered (the lesson's `GL_LINEAR`, or with mipmaps).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum TextureFilter {
+    /// Bilinear in the full-size image, repeat (`GL_LINEAR`, no mipmaps), as the lesson.
+    #[default]
+    Bilinear,
+    /// Trilinear over the mip chain (`GL_LINEAR_MIPMAP_LINEAR`): no aliasing where a texture
+    /// is minified.
+    Trilinear,
+}
+
 /// Which triangles are discarded before rasterization.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Cull {
@@ -190,22 +201,31 @@ pub struct Object {
     pub bounds: (Vec3, Vec3),
 }
 
-/// An unlit line segment (the viewer's axes): drawn in its colour, depth-tested.
+/// An unlit line segment (the lesson's axes): its colour interpolated from one end to the
+/// other, depth-tested, one pixel wide as OpenGL draws lines.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Line {
     /// One end, world space.
     pub start: Vec3,
     /// The other end.
     pub end: Vec3,
-    /// Its colour (linear).
-    pub colour: Vec3,
+    /// The colour at `start` (linear).
+    pub start_color: Vec3,
+    /// The colour at `end` (linear).
+    pub end_color: Vec3,
 }
 
-/// The three axes from the origin, `length` long: x red, y green, z blue (as the lesson's).
+/// The lesson's axes (`createAxis(length)`): x, y and z from `−length` to `length`, black at
+/// the negative end and red, green, blue at the positive end.
 pub fn axes(length: f32) -> Vec<Line> {
-    [(Vec3::X, Vec3::X), (Vec3::Y, Vec3::Y), (Vec3::Z, Vec3::Z)]
+    [Vec3::X, Vec3::Y, Vec3::Z]
         .into_iter()
-        .map(|(direction, colour)| Line { start: Vec3::ZERO, end: direction * length, colour })
+        .map(|direction| Line {
+            start: -direction * length,
+            end: direction * length,
+            start_color: Vec3::ZERO,
+            end_color: direction,
+        })
         .collect()
 }
 
@@ -233,6 +253,8 @@ pub struct Scene {
     pub flat_source: FlatSource,
     /// Back-face culling.
     pub cull: Cull,
+    /// Texture filtering.
+    pub texture_filter: TextureFilter,
     /// Draw edges only.
     pub wireframe: bool,
     /// Image settings.
@@ -243,7 +265,7 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// The objects.
     pub objects: Vec<Object>,
-    /// Unlit lines drawn over the objects, depth-tested (not part of the scene file).
+    /// Unlit lines, depth-tested with the objects (the scene file's `axes`).
     pub lines: Vec<Line>,
     /// Problems that did not stop the load (a missing texture in a mesh file).
     pub warnings: Vec<String>,

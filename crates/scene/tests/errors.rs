@@ -98,7 +98,7 @@ fn missing_files_are_bad_input() {
     let e = error("[[objects]]\nmesh = \"no_such_mesh.obj\"\n");
     assert!(e.contains("objects[0].mesh") && e.contains("no_such_mesh.obj: cannot read"), "{e}");
     let e = error("[[objects]]\nmesh = \"cube\"\ntexture = \"no_such.png\"\n");
-    assert!(e.contains("objects[0].texture") && e.contains("cannot read texture"), "{e}");
+    assert!(e.contains("objects[0].texture") && e.contains("cannot read the texture"), "{e}");
     let e = scene::load_scene(Path::new("/no/such/scene.toml")).unwrap_err();
     assert!(e.to_string().starts_with("/no/such/scene.toml: cannot read the scene file"), "{e}");
 }
@@ -113,7 +113,7 @@ fn paths_resolve_relative_to_the_scene_file() {
     )
     .unwrap();
     assert!(s.objects[0].parts.iter().any(|p| p.texture.is_some()));
-    assert_eq!(s.objects[1].parts[0].texture.as_ref().unwrap().width, 300);
+    assert_eq!(s.objects[1].parts[0].texture.as_ref().unwrap().width(), 300);
     assert!(s.needs().textures);
     // The scene's own texture must be an image.
     let e = parse_scene("[[objects]]\nmesh = \"cube\"\ntexture = \"obj/teapot/teapot.obj\"\n", &file)

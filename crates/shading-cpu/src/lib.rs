@@ -26,6 +26,7 @@
 pub mod clip;
 mod framebuffer;
 pub mod lanes;
+pub mod line;
 pub mod raster;
 pub mod renderer;
 pub mod shade;

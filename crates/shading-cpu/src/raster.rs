@@ -8,6 +8,7 @@
 use glam::Vec3;
 
 use crate::clip::MAX_ATTRIBUTES;
+use crate::line::line_pixels;
 
 /// Sub-pixel precision: 8 bits (1/256 pixel), as GPUs commonly use.
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -57,8 +58,15 @@ pub struct Triangle {
     pub inv_w: [f32; 3],
     /// Per-vertex attributes.
     pub attributes: [[f32; MAX_ATTRIBUTES]; 3],
-    /// `1 / (edge length in pixels · 256²)`, to turn `E_k` into a distance in pixels (wireframe).
-    pub edge_scale: [f32; 3],
+    /// The unsnapped screen positions of the three vertices (wireframe), in this triangle's
+    /// vertex order (see `swapped`).
+    pub screen: [[f32; 2]; 3],
+    /// Whether setup swapped vertices 1 and 2 to make the triangle clockwise on screen: the
+    /// submitted order is then 0, 2, 1.
+    pub swapped: bool,
+    /// Which edges wireframe draws, by bit: 1 for vertex 0 → 1, 2 for 1 → 2, 4 for 2 → 0 of
+    /// the submitted order (an edge made by clipping a triangle into a fan is not drawn).
+    pub edges: u8,
     /// Pixel bounding box: columns `x0..x1`, rows `y0..y1`, clamped to the viewport.
     pub x0: i32,
     /// See `x0`.
@@ -97,11 +105,11 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
     if area == 0 {
         return None;
     }
-    if area > 0 {
-        if cull == CullFace::Back {
-            return None;
-        }
-    } else {
+    if area > 0 && cull == CullFace::Back {
+        return None;
+    }
+    let swapped = area < 0;
+    if swapped {
         if cull == CullFace::Front {
             return None;
         }
@@ -122,7 +130,17 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
     if x0 >= x1 || y0 >= y1 {
         return None;
     }
-    let mut t = Triangle { inv_area: 1.0 / area as f32, x0, x1, y0, y1, ..Triangle::default() };
+    let mut t = Triangle {
+        inv_area: 1.0 / area as f32,
+        x0,
+        x1,
+        y0,
+        y1,
+        screen: v.map(|v| [v.x, v.y]),
+        swapped,
+        edges: 7,
+        ..Triangle::default()
+    };
     // Interpolation planes in f64 from the unsnapped positions, relative to vertex 0; where
     // the unsnapped triangle is (nearly) degenerate or flipped, the snapped one is used.
     let exact = |k: usize| (v[k].x as f64, v[k].y as f64);
@@ -151,8 +169,6 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
         t.edge_a[k] = a;
         t.edge_b[k] = b;
         t.edge_c[k] = if top_left { c } else { c - 1 };
-        let length = ((dx * dx + dy * dy) as f64).sqrt();
-        t.edge_scale[k] = if length > 0.0 { (1.0 / (length * ONE as f64)) as f32 } else { 0.0 };
         let (qi, qj) = (q[i], q[j]);
         // λ_k(d) = ((qj − qi) × (d − qi)) / area, with d relative to vertex 0.
         let (ex, ey) = (qj.0 - qi.0, qj.1 - qi.1);
@@ -293,18 +309,50 @@ impl Triangle {
     /// from the unsnapped vertex positions.
     #[inline(always)]
     pub fn weights_at(&self, x: i32, y: i32) -> [f32; 3] {
-        let dx = x as f32 + 0.5 - self.origin[0];
-        let dy = y as f32 + 0.5 - self.origin[1];
+        self.weights_at_point(x as f32 + 0.5, y as f32 + 0.5)
+    }
+
+    /// Perspective-correct barycentric weights at the screen point `(px, py)`.
+    #[inline(always)]
+    pub fn weights_at_point(&self, px: f32, py: f32) -> [f32; 3] {
+        let dx = px - self.origin[0];
+        let dy = py - self.origin[1];
         let l = [0, 1, 2].map(|k| self.weight_a[k] * dx + self.weight_b[k] * dy + self.weight_c[k]);
         let p = [l[0] * self.inv_w[0], l[1] * self.inv_w[1], l[2] * self.inv_w[2]];
         let s = 1.0 / (p[0] + p[1] + p[2]);
         [p[0] * s, p[1] * s, p[2] * s]
     }
 
+    /// The point of wireframe edge `edge` (0 for vertex 0 → 1 of the submitted order, 1 for
+    /// 1 → 2, 2 for 2 → 0) at pixel `(x, y)`'s centre's major coordinate: where OpenGL
+    /// evaluates a line's fragment, attributes varying along the line only.
+    #[inline]
+    pub fn edge_point(&self, edge: u8, x: i32, y: i32) -> (f32, f32) {
+        let order = if self.swapped { [0, 2, 1] } else { [0, 1, 2] };
+        let (a, b) = (self.screen[order[edge as usize % 3]], self.screen[order[(edge as usize + 1) % 3]]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
+        let point = if dx.abs() >= dy.abs() {
+            (cx, a[1] + (cx - a[0]) / dx * dy)
+        } else {
+            (a[0] + (cy - a[1]) / dy * dx, cy)
+        };
+        if point.0.is_finite() && point.1.is_finite() {
+            point
+        } else {
+            (cx, cy)
+        }
+    }
+
+    /// Weights at [`Triangle::edge_point`].
+    #[inline]
+    pub fn weights_on_edge(&self, edge: u8, x: i32, y: i32) -> [f32; 3] {
+        let (px, py) = self.edge_point(edge, x, y);
+        self.weights_at_point(px, py)
+    }
+
     /// Rasterizes rows `band_start..band_end` into `depth` and `ids` (the band's rows,
     /// `width` pixels each), writing `id` where the triangle is nearer ("less").
-    /// With `wireframe`, only pixels within one pixel inside an edge are covered (a shared
-    /// edge is drawn by both of its triangles, a silhouette edge by one).
     pub fn rasterize(
         &self,
         id: u32,
@@ -313,21 +361,7 @@ impl Triangle {
         width: usize,
         depth: &mut [f32],
         ids: &mut [u32],
-        wireframe: bool,
     ) {
-        if wireframe {
-            let y_start = self.y0.max(band_start);
-            let y_end = self.y1.min(band_end);
-            let dz1 = (self.depth[1] - self.depth[0]) * self.inv_area;
-            let dz2 = (self.depth[2] - self.depth[0]) * self.inv_area;
-            let step = [self.edge_a[0] * ONE, self.edge_a[1] * ONE, self.edge_a[2] * ONE];
-            for y in y_start..y_end {
-                let row = (y - band_start) as usize * width;
-                let e = self.edges_at(self.x0, y);
-                self.rasterize_row_wireframe(id, row, e, step, dz1, dz2, depth, ids);
-            }
-            return;
-        }
         for span in self.spans(band_start, band_end, width) {
             let range = span.first..span.first + span.count;
             depth_test_span(id, span.z_start, span.z_step, &mut depth[range.clone()], &mut ids[range]);
@@ -354,38 +388,47 @@ impl Triangle {
         }
     }
 
-    /// One row of wireframe coverage: inside the triangle and within one pixel of an edge.
+    /// Wireframe: the triangle's edges as OpenGL's one-pixel lines ([`line_pixels`]), in
+    /// submitted order (0 → 1, 1 → 2, 2 → 0), depth interpolated along each, "less"; `edges`
+    /// gets the edge of each pixel drawn (see [`Triangle::weights_on_edge`]).
     #[allow(clippy::too_many_arguments)]
-    fn rasterize_row_wireframe(
+    pub fn rasterize_edges(
         &self,
         id: u32,
-        row: usize,
-        mut e: [i64; 3],
-        step: [i64; 3],
-        dz1: f32,
-        dz2: f32,
+        band_start: i32,
+        band_end: i32,
+        width: usize,
         depth: &mut [f32],
         ids: &mut [u32],
+        edges: &mut [u8],
     ) {
-        for x in self.x0..self.x1 {
-            if (e[0] | e[1] | e[2]) >= 0 {
-                let d = [
-                    e[0] as f32 * self.edge_scale[0],
-                    e[1] as f32 * self.edge_scale[1],
-                    e[2] as f32 * self.edge_scale[2],
-                ];
-                if d[0].min(d[1]).min(d[2]) < 1.0 {
-                    let z = self.depth[0] + e[1] as f32 * dz1 + e[2] as f32 * dz2;
-                    let i = row + x as usize;
-                    if z < depth[i] {
-                        depth[i] = z;
-                        ids[i] = id;
-                    }
-                }
+        // Submitted vertex k is stored at `order[k]`.
+        let order = if self.swapped { [0, 2, 1] } else { [0, 1, 2] };
+        for edge in 0..3 {
+            if self.edges & (1 << edge) == 0 {
+                continue;
             }
-            e[0] += step[0];
-            e[1] += step[1];
-            e[2] += step[2];
+            let (i, j) = (order[edge], order[(edge + 1) % 3]);
+            let point = |k: usize| [self.screen[k][0] as f64, self.screen[k][1] as f64];
+            let (a, b) = (point(i), point(j));
+            // Depth along the edge from its lower end, so that the two triangles sharing an
+            // edge (drawing it in opposite directions) get the same depth bit for bit and the
+            // first one drawn keeps the pixel, as in OpenGL.
+            let major = ((b[0] - a[0]).abs() < (b[1] - a[1]).abs()) as usize;
+            let (low, high) =
+                if (a[major], a[1 - major]) <= (b[major], b[1 - major]) { (i, j) } else { (j, i) };
+            let (from, to) = (self.screen[low][major] as f64, self.screen[high][major] as f64);
+            let (z_low, z_high) = (self.depth[low], self.depth[high]);
+            line_pixels(a, b, width as i32, band_start..band_end, |x, y, _| {
+                let centre = [x, y][major] as f64 + 0.5;
+                let z = z_low + (z_high - z_low) * ((centre - from) / (to - from)) as f32;
+                let index = (y - band_start) as usize * width + x as usize;
+                if z < depth[index] {
+                    depth[index] = z;
+                    ids[index] = id;
+                    edges[index] = edge as u8;
+                }
+            });
         }
     }
 }
@@ -405,7 +448,7 @@ mod tests {
             if let Some(t) = setup(*tri, width, height, CullFace::None) {
                 let mut depth = vec![1.0; count.len()];
                 let mut ids = vec![u32::MAX; count.len()];
-                t.rasterize(0, 0, height as i32, width as usize, &mut depth, &mut ids, false);
+                t.rasterize(0, 0, height as i32, width as usize, &mut depth, &mut ids);
                 for (c, id) in count.iter_mut().zip(&ids) {
                     *c += (*id == 0) as u32;
                 }
@@ -477,7 +520,7 @@ mod tests {
         let t = setup([vertex(1.5, 2.5), vertex(5.5, 2.5), vertex(1.5, 6.5)], 8, 8, CullFace::None).unwrap();
         let mut depth = vec![1.0; 64];
         let mut ids = vec![u32::MAX; 64];
-        t.rasterize(7, 0, 8, 8, &mut depth, &mut ids, false);
+        t.rasterize(7, 0, 8, 8, &mut depth, &mut ids);
         // Top edge y = 2.5 (centres of row 2) is included; left edge x = 1.5 (column 1) too.
         assert_eq!(ids[2 * 8 + 1], 7);
         assert_eq!(ids[2 * 8 + 4], 7);
@@ -495,8 +538,8 @@ mod tests {
         let t = setup(near, 4, 4, CullFace::None).unwrap();
         let mut depth = vec![1.0; 16];
         let mut ids = vec![u32::MAX; 16];
-        t.rasterize(1, 0, 4, 4, &mut depth, &mut ids, false);
-        t.rasterize(2, 0, 4, 4, &mut depth, &mut ids, false); // equal depth: not less
+        t.rasterize(1, 0, 4, 4, &mut depth, &mut ids);
+        t.rasterize(2, 0, 4, 4, &mut depth, &mut ids); // equal depth: not less
         assert_eq!(ids[0], 1);
         assert_eq!(depth[0], 0.25);
     }

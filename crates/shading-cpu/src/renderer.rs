@@ -11,6 +11,7 @@ use scene::{Cull, Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex};
 use crate::lanes::Power;
+use crate::line::line_pixels;
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
 use crate::shade::{model, select_forward_kernel, select_kernel, ShadeInputs};
 use crate::vertex::{triangle_vertices, Lighting, Precision, VertexScratch};
@@ -33,6 +34,8 @@ pub struct Renderer {
     bins: Vec<Vec<u32>>,
     depth: Vec<f32>,
     ids: Vec<u32>,
+    /// Wireframe: which edge of its triangle each pixel belongs to (empty otherwise).
+    edges: Vec<u8>,
     samples: Framebuffer,
     /// The 4-sample frame averaged down, before quantization to 8 bits.
     resolved: Framebuffer,
@@ -224,6 +227,11 @@ impl Renderer {
         let pixels = width as usize * height as usize;
         self.depth.resize(pixels, 1.0);
         self.ids.resize(pixels, u32::MAX);
+        if scene.wireframe {
+            self.edges.resize(pixels, 0);
+        } else {
+            self.edges.clear();
+        }
         let srgb = scene.output.srgb;
         target.resize(pixels, P::from_linear(scene.output.background, srgb));
 
@@ -257,35 +265,45 @@ impl Renderer {
         };
         let row = width as usize;
         let (triangles, bins, wireframe) = (&self.triangles, &self.bins, scene.wireframe);
-        target
-            .par_chunks_mut(row * BAND_ROWS)
-            .zip(self.depth.par_chunks_mut(row * BAND_ROWS))
-            .zip(self.ids.par_chunks_mut(row * BAND_ROWS))
-            .enumerate()
-            .for_each(|(band, ((colours, depth), ids))| {
-                let start = (band * BAND_ROWS) as i32;
-                let end = start + (colours.len() / row) as i32;
-                depth.fill(1.0);
-                if let Some(forward) = forward {
-                    forward(&inputs, &bins[band], start, end, row, depth, colours);
-                    return;
+        let band_rows = row * BAND_ROWS;
+        let shade = |band: usize, colours: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
+            let start = (band * BAND_ROWS) as i32;
+            let end = start + (colours.len() / row) as i32;
+            depth.fill(1.0);
+            if let Some(forward) = forward {
+                forward(&inputs, &bins[band], start, end, row, depth, colours);
+                return;
+            }
+            // Colours need no clear: the shading pass writes every pixel.
+            ids.fill(u32::MAX);
+            let mut columns = (row, 0);
+            for &t in &bins[band] {
+                let triangle = &triangles[t as usize];
+                if wireframe {
+                    triangle.rasterize_edges(t, start, end, row, depth, ids, edges);
+                } else {
+                    triangle.rasterize(t, start, end, row, depth, ids);
                 }
-                // Colours need no clear: the shading pass writes every pixel.
-                ids.fill(u32::MAX);
-                let mut columns = (row, 0);
-                for &t in &bins[band] {
-                    let triangle = &triangles[t as usize];
-                    triangle.rasterize(t, start, end, row, depth, ids, wireframe);
-                    columns = (columns.0.min(triangle.x0 as usize), columns.1.max(triangle.x1 as usize));
-                }
-                kernel(&inputs, start, row, columns, ids, colours);
-            });
+                columns = (columns.0.min(triangle.x0 as usize), columns.1.max(triangle.x1 as usize));
+            }
+            kernel(&inputs, start, row, columns, ids, edges, colours);
+        };
+        let bands = target.par_chunks_mut(band_rows).zip(self.depth.par_chunks_mut(band_rows));
+        let bands = bands.zip(self.ids.par_chunks_mut(band_rows)).enumerate();
+        if wireframe {
+            bands
+                .zip(self.edges.par_chunks_mut(band_rows))
+                .for_each(|((band, ((colours, depth), ids)), edges)| shade(band, colours, depth, ids, edges));
+        } else {
+            bands.for_each(|(band, ((colours, depth), ids))| shade(band, colours, depth, ids, &mut []));
+        }
         draw_lines(&scene.lines, view_projection, width, height, srgb, &mut self.depth, target);
     }
 }
 
-/// Draws unlit lines (clipped to the near plane), one pixel wide, depth-tested against the
-/// triangles ("less"), in submission order.
+/// Draws unlit lines (clipped to the near and far planes) as OpenGL does
+/// ([`line_pixels`]), their colours interpolated perspective-correctly, depth-tested against
+/// the triangles ("less"), in submission order.
 fn draw_lines<P: Pixel>(
     lines: &[scene::Line],
     view_projection: DMat4,
@@ -296,36 +314,49 @@ fn draw_lines<P: Pixel>(
     colours: &mut [P],
 ) {
     for line in lines {
-        let mut a = view_projection * line.start.as_dvec3().extend(1.0);
-        let mut b = view_projection * line.end.as_dvec3().extend(1.0);
-        let (da, db) = (a.z + a.w, b.z + b.w);
-        if da < 0.0 && db < 0.0 {
+        let Some(((a, colour_a), (b, colour_b))) = clip_line(
+            (view_projection * line.start.as_dvec3().extend(1.0), line.start_color),
+            (view_projection * line.end.as_dvec3().extend(1.0), line.end_color),
+        ) else {
             continue;
-        }
-        if da < 0.0 {
-            a += (b - a) * (da / (da - db));
-        } else if db < 0.0 {
-            b += (a - b) * (db / (db - da));
-        }
+        };
         let screen = |p: DVec4| {
             let n = p.truncate() / p.w;
-            ((n.x + 1.0) * 0.5 * width as f64, (1.0 - n.y) * 0.5 * height as f64, n.z * 0.5 + 0.5)
+            ([(n.x + 1.0) * 0.5 * width as f64, (1.0 - n.y) * 0.5 * height as f64], n.z * 0.5 + 0.5)
         };
-        let (pa, pb) = (screen(a), screen(b));
-        let steps = (pb.0 - pa.0).abs().max((pb.1 - pa.1).abs()).ceil().clamp(1.0, 1e5) as usize;
-        for i in 0..=steps {
-            let t = i as f64 / steps as f64;
-            let (x, y, z) = (pa.0 + (pb.0 - pa.0) * t, pa.1 + (pb.1 - pa.1) * t, pa.2 + (pb.2 - pa.2) * t);
-            if x < 0.0 || y < 0.0 || x >= width as f64 || y >= height as f64 || !(0.0..=1.0).contains(&z) {
-                continue;
-            }
+        let ((pa, za), (pb, zb)) = (screen(a), screen(b));
+        let (wa, wb) = (1.0 / a.w, 1.0 / b.w);
+        line_pixels(pa, pb, width as i32, 0..height as i32, |x, y, t| {
+            let z = za + (zb - za) * t;
             let index = y as usize * width as usize + x as usize;
-            if (z as f32) < depth[index] {
+            if (0.0..=1.0).contains(&z) && (z as f32) < depth[index] {
+                // Perspective-correct: interpolate colour / w and 1 / w.
+                let s = t * wb / ((1.0 - t) * wa + t * wb);
                 depth[index] = z as f32;
-                colours[index] = P::from_linear(line.colour, srgb);
+                colours[index] = P::from_linear(colour_a.lerp(colour_b, s as f32), srgb);
             }
+        });
+    }
+}
+
+/// Clips a segment in clip space to the near and far planes, carrying a colour along.
+fn clip_line(mut a: (DVec4, Vec3), mut b: (DVec4, Vec3)) -> Option<((DVec4, Vec3), (DVec4, Vec3))> {
+    for distance in [|p: DVec4| p.z + p.w, |p: DVec4| p.w - p.z] {
+        let (da, db) = (distance(a.0), distance(b.0));
+        if da < 0.0 && db < 0.0 {
+            return None;
+        }
+        let cut = |p: (DVec4, Vec3), q: (DVec4, Vec3), dp: f64, dq: f64| {
+            let t = dp / (dp - dq);
+            (p.0 + (q.0 - p.0) * t, p.1.lerp(q.1, t as f32))
+        };
+        if da < 0.0 {
+            a = cut(a, b, da, db);
+        } else if db < 0.0 {
+            b = cut(b, a, db, da);
         }
     }
+    Some((a, b))
 }
 
 /// Which faces of `object` the frame skips: back faces where the scene culls them; and,
@@ -427,22 +458,25 @@ fn emit(
             attributes: v.attributes,
         }
     };
-    let mut push = |tri: [ScreenVertex; 3]| {
+    let mut push = |tri: [ScreenVertex; 3], edges: u8| {
         if let Some(mut t) = setup(tri, width, height, cull) {
             t.part = part;
             t.flat_colour = flat;
+            t.edges = edges;
             out.push(t);
         }
     };
     match classify(vertices[0].clip, vertices[1].clip, vertices[2].clip) {
         None => {}
-        Some(false) => push([screen(&vertices[0]), screen(&vertices[1]), screen(&vertices[2])]),
+        Some(false) => push([screen(&vertices[0]), screen(&vertices[1]), screen(&vertices[2])], 7),
         Some(true) => {
             let mut polygon = [ClipVertex::default(); 9];
             let n = clip_triangle(vertices, &mut polygon);
-            // A fan keeps the polygon's winding, so culling still sees the original face.
+            // A fan keeps the polygon's winding, so culling still sees the original face. Of
+            // each fan triangle, wireframe draws the edges on the polygon's boundary only.
             for k in 1..n.saturating_sub(1) {
-                push([screen(&polygon[0]), screen(&polygon[k]), screen(&polygon[k + 1])]);
+                let edges = (k == 1) as u8 | 2 | (((k + 2 == n) as u8) << 2);
+                push([screen(&polygon[0]), screen(&polygon[k]), screen(&polygon[k + 1])], edges);
             }
         }
     }

@@ -8,6 +8,8 @@
 
 use glam::{Vec2, Vec3};
 use lighting_math::LightSet;
+use mesh::Texture;
+use scene::TextureFilter;
 
 use crate::lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::raster::Triangle;
@@ -132,6 +134,7 @@ fn uniform_attributes<const MODEL: u8>(t: &Triangle, texture: bool, x: i32, y: i
 fn gathered_attributes<const MODEL: u8>(
     triangles: &[Triangle],
     ids: &[u32],
+    edges: &[u8],
     texture: bool,
     x: i32,
     y: i32,
@@ -147,7 +150,10 @@ fn gathered_attributes<const MODEL: u8>(
             a.colour.set(i, t.flat_colour);
             continue;
         }
-        let w = t.weights_at(x + i as i32, y);
+        let w = match edges.get(i) {
+            Some(&edge) => t.weights_on_edge(edge, x + i as i32, y),
+            None => t.weights_at(x + i as i32, y),
+        };
         match MODEL {
             model::FLAT => a.colour.set(i, t.flat_colour),
             model::GOURAUD => a.colour.set(i, one(t, &w, layout::COLOUR)),
@@ -170,6 +176,19 @@ fn gathered_attributes<const MODEL: u8>(
         a.colour.set(i, a.colour.get(0));
     }
     a
+}
+
+/// The texture at `uv`, pixel `(x, y)` of triangle `t`: bilinear, or trilinear with the level
+/// of detail from the change of `uv` to the next pixel along the row and down the column
+/// (as a GPU's derivatives give it).
+#[inline]
+fn sample_texture(texture: &Texture, trilinear: bool, t: &Triangle, uv: Vec2, x: i32, y: i32) -> Vec3 {
+    if !trilinear {
+        return texture.sample_bilinear(uv);
+    }
+    let uv_at = |x: i32, y: i32| interpolate2(t, &t.weights_at(x, y), layout::UV);
+    let lod = texture.level_of_detail(uv_at(x + 1, y) - uv, uv_at(x, y + 1) - uv);
+    texture.sample_trilinear(uv, lod)
 }
 
 /// Attribute `at..at + 2` at weights `w`.
@@ -200,12 +219,15 @@ fn shade_band_body<
     width: usize,
     columns: (usize, usize),
     ids: &[u32],
+    edges: &[u8],
     pixels: &mut [P],
 ) {
     let background = P::from_linear(inputs.background, inputs.srgb);
     let triangles = inputs.triangles;
+    let wireframe = !edges.is_empty();
     for (row, (ids, pixels)) in ids.chunks_exact(width).zip(pixels.chunks_exact_mut(width)).enumerate() {
         let y = band_start + row as i32;
+        let edges = if wireframe { &edges[row * width..(row + 1) * width] } else { &[] };
         let (first, last) = (columns.0.min(width), columns.1.min(width));
         pixels[..first].fill(background);
         pixels[last.max(first)..].fill(background);
@@ -226,7 +248,8 @@ fn shade_band_body<
                 continue;
             }
             let part_id = triangles[id as usize].part;
-            let mut uniform = true;
+            // Wireframe pixels are evaluated on their edge, each on its own.
+            let mut uniform = !wireframe;
             while end < last && end - start < LANES {
                 let next = ids[end];
                 if next == u32::MAX || (next != id && triangles[next as usize].part != part_id) {
@@ -242,7 +265,8 @@ fn shade_band_body<
             let a = if uniform {
                 uniform_attributes::<MODEL>(&triangles[id as usize], texture.is_some(), x, y)
             } else {
-                gathered_attributes::<MODEL>(triangles, &ids[start..end], texture.is_some(), x, y)
+                let edges = if wireframe { &edges[start..end] } else { &[] };
+                gathered_attributes::<MODEL>(triangles, &ids[start..end], edges, texture.is_some(), x, y)
             };
             let count = end - start;
             let mut lit = a.colour;
@@ -260,8 +284,11 @@ fn shade_band_body<
                 );
             }
             if let Some(texture) = texture {
+                let trilinear = inputs.scene.texture_filter == TextureFilter::Trilinear;
                 for i in 0..count {
-                    let texel = texture.sample_bilinear(Vec2::new(a.uv[0][i], a.uv[1][i]));
+                    let uv = Vec2::new(a.uv[0][i], a.uv[1][i]);
+                    let t = &triangles[if uniform { id } else { ids[start + i] } as usize];
+                    let texel = sample_texture(texture, trilinear, t, uv, x + i as i32, y);
                     lit.set(i, lit.get(i) * texel);
                 }
             }
@@ -389,7 +416,10 @@ pub fn select_forward_kernel<P: Pixel>(model: u8, texture: bool) -> Option<Forwa
 }
 
 /// A shading kernel: one instantiation of the band shader.
-pub type Kernel<P> = fn(&ShadeInputs, i32, usize, (usize, usize), &[u32], &mut [P]);
+/// The arguments: inputs, the band's first row, the width, the columns any triangle reaches,
+/// the band's visibility buffer, its wireframe edges (empty unless wireframe: which edge of
+/// its triangle each pixel belongs to) and its pixels.
+pub type Kernel<P> = fn(&ShadeInputs, i32, usize, (usize, usize), &[u32], &[u8], &mut [P]);
 
 /// The band shader compiled for AVX2 (called only where the CPU has it).
 #[cfg(target_arch = "x86_64")]
@@ -407,10 +437,11 @@ fn shade_band_avx2<
     width: usize,
     columns: (usize, usize),
     ids: &[u32],
+    edges: &[u8],
     pixels: &mut [P],
 ) {
     shade_band_body::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
-        inputs, band_start, width, columns, ids, pixels,
+        inputs, band_start, width, columns, ids, edges, pixels,
     )
 }
 
@@ -429,6 +460,7 @@ pub fn shade_band<
     width: usize,
     columns: (usize, usize),
     ids: &[u32],
+    edges: &[u8],
     pixels: &mut [P],
 ) {
     #[cfg(target_arch = "x86_64")]
@@ -438,12 +470,12 @@ pub fn shade_band<
         #[allow(unsafe_code)]
         unsafe {
             return shade_band_avx2::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
-                inputs, band_start, width, columns, ids, pixels,
+                inputs, band_start, width, columns, ids, edges, pixels,
             );
         }
     }
     shade_band_body::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
-        inputs, band_start, width, columns, ids, pixels,
+        inputs, band_start, width, columns, ids, edges, pixels,
     )
 }
 
@@ -456,6 +488,7 @@ pub fn shade_band_f64<P: Pixel>(
     width: usize,
     _columns: (usize, usize),
     ids: &[u32],
+    edges: &[u8],
     pixels: &mut [P],
 ) {
     let background = P::from_linear(inputs.background, inputs.srgb);
@@ -468,7 +501,15 @@ pub fn shade_band_f64<P: Pixel>(
                 continue;
             }
             let t = &inputs.triangles[id as usize];
-            let (dx, dy) = (x as f64 + 0.5 - t.origin[0] as f64, y as f64 + 0.5 - t.origin[1] as f64);
+            let (px, py) = match edges.get(row * width + x) {
+                // Wireframe: on the edge, as the f32 kernels (in f32 there too).
+                Some(&edge) => {
+                    let (px, py) = t.edge_point(edge, x as i32, y);
+                    (px as f64, py as f64)
+                }
+                None => (x as f64 + 0.5, y as f64 + 0.5),
+            };
+            let (dx, dy) = (px - t.origin[0] as f64, py - t.origin[1] as f64);
             let l = [0, 1, 2]
                 .map(|k| t.weight_a[k] as f64 * dx + t.weight_b[k] as f64 * dy + t.weight_c[k] as f64);
             let p = [0, 1, 2].map(|k| l[k] * t.inv_w[k] as f64);
@@ -506,7 +547,8 @@ pub fn shade_band_f64<P: Pixel>(
                     )
                 };
                 let uv = uv(0) * w[0] + uv(1) * w[1] + uv(2) * w[2];
-                lit *= texture.sample_bilinear(uv.as_vec2());
+                let trilinear = inputs.scene.texture_filter == TextureFilter::Trilinear;
+                lit *= sample_texture(texture, trilinear, t, uv.as_vec2(), x as i32, y);
             }
             *pixel = P::from_linear(lit, inputs.srgb);
         }

@@ -1,5 +1,6 @@
-//! Wireframe mode draws triangle edges only: a subset of the solid render's pixels, lit the
-//! same, and every pixel on a triangle edge of the plane's grid.
+//! Wireframe mode draws triangle edges only, as OpenGL's one-pixel lines: lit as the solid
+//! render is, within half a pixel of the solid's covered area, and every pixel on a triangle
+//! edge of the plane's grid.
 
 use std::path::Path;
 
@@ -16,9 +17,25 @@ fn wireframe_draws_edges_only() {
     let (solid_count, wire_count) = (covered(&solid), covered(&wire));
     assert!(wire_count > 100, "{wire_count}");
     assert!(wire_count * 3 < solid_count, "wireframe {wire_count} vs solid {solid_count}");
-    for (w, s) in wire.pixels.iter().zip(&solid.pixels) {
-        if w.x > 0.5 {
-            assert_eq!(w, s, "a wireframe pixel the solid render does not have");
+    let lit = solid.pixels.iter().copied().find(|p| p.x > 0.5).unwrap();
+    for y in 0..64i32 {
+        for x in 0..64i32 {
+            let w = wire.get(x as u32, y as u32);
+            if w.x > 0.5 {
+                // Ambient only: the same colour everywhere on the plane (to rounding).
+                assert!((w - lit).abs().max_element() < 1e-5, "({x}, {y}): {w} vs {lit}");
+                // A line pixel's centre is within half a pixel of the edge: a neighbour (or
+                // itself) is covered by the solid render.
+                let near = (-1..=1).any(|dy| {
+                    (-1..=1).any(|dx| {
+                        let (nx, ny) = (x + dx, y + dy);
+                        (0..64).contains(&nx)
+                            && (0..64).contains(&ny)
+                            && solid.get(nx as u32, ny as u32).x > 0.5
+                    })
+                });
+                assert!(near, "({x}, {y}) is drawn far from the plane");
+            }
         }
     }
     // The centre column x = 32 lies on the grid's middle edge (x = 0): it is drawn all along.
@@ -34,10 +51,14 @@ fn axes_are_drawn_unlit_and_hidden_behind_surfaces() {
     let mut scene = scene::parse_scene(text, Path::new("axes.toml")).unwrap();
     scene.lines = scene::axes(1.5);
     let image = shading_cpu::render(&scene);
-    let count = |c: glam::Vec3| image.pixels.iter().filter(|&&p| p == c).count();
-    // Each axis leaves the (black, unlit) cube and shows in its exact colour.
-    for colour in [glam::Vec3::X, glam::Vec3::Y, glam::Vec3::Z] {
-        assert!(count(colour) >= 10, "axis {colour} drew {} pixels", count(colour));
+    // Each axis leaves the (black, unlit) cube and shows in its own hue, from black at its
+    // negative end to full colour at its positive end.
+    for axis in 0..3 {
+        let hue = |p: &glam::Vec3| (0..3).all(|k| (k == axis) == (p[k] > 0.0)) && p.max_element() <= 1.0;
+        let count = image.pixels.iter().filter(|p| hue(p)).count();
+        assert!(count >= 10, "axis {axis} drew {count} pixels");
+        let brightest = image.pixels.iter().filter(|p| hue(p)).map(|p| p[axis]).fold(0.0, f32::max);
+        assert!(brightest > 0.6, "axis {axis} never gets bright: {brightest}");
     }
     // Inside the cube the axes are hidden: the centre pixel (the origin) is the cube's.
     let (cx, cy) = (32, 32);

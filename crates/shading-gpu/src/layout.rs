@@ -144,6 +144,8 @@ pub struct GpuFrame {
     pub _pad1: f32,
     /// Points, spots, directionals, unused: the generic pipeline's run-time counts.
     pub counts: [u32; 4],
+    /// The target's width and height in pixels (for one-pixel lines), unused, unused.
+    pub viewport: [f32; 4],
 }
 
 /// WGSL `Object`.
@@ -189,8 +191,32 @@ pub struct GpuVertex {
     pub flat_normal: [f32; 3],
     /// `C` there.
     pub flat_colour: [f32; 3],
-    /// (1,0,0), (0,1,0), (0,0,1): for the wireframe's distance to the edges.
-    pub barycentric: [f32; 3],
+}
+
+/// One wireframe edge (WGSL `EdgeIn`): its start with the triangle's flat source, and its end.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuEdge {
+    /// The start (and the flat source).
+    pub start: GpuVertex,
+    /// The end (its flat fields are unused).
+    pub end: GpuVertex,
+    /// The triangle's third vertex (model space), for culling.
+    pub opposite: [f32; 3],
+}
+
+/// One unlit line (WGSL `LineIn`): ends and their colours.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuLine {
+    /// One end, eye-relative.
+    pub start: [f32; 3],
+    /// Its colour.
+    pub start_colour: [f32; 3],
+    /// The other end.
+    pub end: [f32; 3],
+    /// Its colour.
+    pub end_colour: [f32; 3],
 }
 
 /// WGSL `Case` of `compare.wgsl`.
@@ -222,9 +248,9 @@ mod tests {
         assert_eq!(std::mem::size_of::<GpuMaterial>(), 48);
         assert_eq!(std::mem::size_of::<GpuPositionalLight>(), 80);
         assert_eq!(std::mem::size_of::<GpuDirectionalLight>(), 48);
-        assert_eq!(std::mem::size_of::<GpuFrame>(), 112);
+        assert_eq!(std::mem::size_of::<GpuFrame>(), 128);
         assert_eq!(std::mem::size_of::<GpuObject>(), 160);
-        assert_eq!(std::mem::size_of::<GpuVertex>(), 92);
+        assert_eq!(std::mem::size_of::<GpuVertex>(), 80);
         assert_eq!(std::mem::size_of::<GpuCase>(), 96);
     }
 }

@@ -10,7 +10,9 @@ use scene::{Cull, FlatSource, Scene, Shading};
 use shading_cpu::Framebuffer;
 use wgpu::util::DeviceExt;
 
-use crate::layout::{GpuDirectionalLight, GpuFrame, GpuObject, GpuPositionalLight, GpuVertex};
+use crate::layout::{
+    GpuDirectionalLight, GpuEdge, GpuFrame, GpuLine, GpuObject, GpuPositionalLight, GpuVertex,
+};
 use crate::{shaders, GpuContext, GpuError};
 
 /// What a pipeline is specialised for: the override constants of `render.wgsl`.
@@ -20,7 +22,7 @@ pub struct PipelineKey {
     pub shading: u32,
     /// Whether the part has a texture.
     pub textured: bool,
-    /// Edges only.
+    /// Edges only: the triangles' edges as a line list.
     pub wireframe: bool,
     /// Number of point lights.
     pub points: u32,
@@ -67,7 +69,7 @@ impl PipelineKey {
         vec![
             ("SHADING", self.shading as f64),
             ("TEXTURED", flag(self.textured)),
-            ("WIREFRAME", flag(self.wireframe)),
+            ("CULL_BACK", flag(self.cull_back)),
             ("POINT_COUNT", self.points as f64),
             ("SPOT_COUNT", self.spots as f64),
             ("DIRECTIONAL_COUNT", self.directionals as f64),
@@ -153,6 +155,8 @@ struct GpuPart {
     material: lighting_math::Material,
     vertices: wgpu::Buffer,
     count: u32,
+    /// Wireframe: the line list of the triangles' edges.
+    edges: Option<wgpu::Buffer>,
     object_group: wgpu::BindGroup,
     texture_group: wgpu::BindGroup,
     key: PipelineKey,
@@ -167,7 +171,8 @@ pub struct GpuRenderer {
     pipelines: HashMap<(PipelineKey, wgpu::TextureFormat), wgpu::RenderPipeline>,
     line_pipelines: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
     line_module: wgpu::ShaderModule,
-    sampler: wgpu::Sampler,
+    /// Bilinear (the lesson's `GL_LINEAR`) and trilinear, both repeating.
+    samplers: [wgpu::Sampler; 2],
     white: wgpu::TextureView,
     /// Use one generic pipeline (run-time light counts, every term) instead of specialised ones.
     pub generic: bool,
@@ -197,15 +202,22 @@ impl GpuRenderer {
             bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.object), Some(&layouts.texture)],
             immediate_size: 0,
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("bilinear repeat"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
-        let white = upload_texture(&context, 1, 1, &[255, 255, 255, 255]);
+        let sampler = |label, mipmap_filter| {
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some(label),
+                address_mode_u: wgpu::AddressMode::Repeat,
+                address_mode_v: wgpu::AddressMode::Repeat,
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
+                mipmap_filter,
+                ..Default::default()
+            })
+        };
+        let samplers = [
+            sampler("bilinear repeat", wgpu::MipmapFilterMode::Nearest),
+            sampler("trilinear repeat", wgpu::MipmapFilterMode::Linear),
+        ];
+        let white = upload_texture(&context, [(1, 1, vec![255, 255, 255, 255])]);
         let line_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("lines.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::lines_source().into()),
@@ -218,7 +230,7 @@ impl GpuRenderer {
             pipelines: HashMap::new(),
             line_pipelines: HashMap::new(),
             line_module,
-            sampler,
+            samplers,
             white,
             generic: false,
         }
@@ -246,33 +258,55 @@ impl GpuRenderer {
                 constants: &constants,
                 zero_initialize_workgroup_memory: true,
             };
+            // Wireframe draws each triangle edge as an instance: OpenGL's one-pixel line as
+            // a quad (line_quad.wgsl), the same pixels the CPU draws.
+            let vertex_attributes = wgpu::vertex_attr_array![
+                0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2,
+                4 => Float32x3, 5 => Float32x3, 6 => Float32x3
+            ];
+            // The start's seven fields, the end's first four, then the opposite vertex.
+            let mut edge_attributes = wgpu::vertex_attr_array![
+                0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2,
+                4 => Float32x3, 5 => Float32x3, 6 => Float32x3,
+                7 => Float32x3, 8 => Float32x3, 9 => Float32x3, 10 => Float32x2,
+                11 => Float32x3
+            ];
+            edge_attributes[11].offset = std::mem::offset_of!(GpuEdge, opposite) as u64;
+            let (entry, fragment_entry, layout_of_buffer) = if key.wireframe {
+                let layout = wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<GpuEdge>() as u64,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &edge_attributes,
+                };
+                ("vs_edge", "fs_edge", layout)
+            } else {
+                let layout = wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<GpuVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &vertex_attributes,
+                };
+                ("vs_main", "fs_main", layout)
+            };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("ilumina"),
                 layout: Some(layout),
                 vertex: wgpu::VertexState {
                     module,
-                    entry_point: Some("vs_main"),
+                    entry_point: Some(entry),
                     compilation_options: options.clone(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<GpuVertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &wgpu::vertex_attr_array![
-                            0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x2,
-                            4 => Float32x3, 5 => Float32x3, 6 => Float32x3, 7 => Float32x3
-                        ],
-                    })],
+                    buffers: &[Some(layout_of_buffer)],
                 },
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::TriangleList,
                     front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: key.cull_back.then_some(wgpu::Face::Back),
+                    cull_mode: (key.cull_back && !key.wireframe).then_some(wgpu::Face::Back),
                     ..Default::default()
                 },
                 depth_stencil: depth_less(),
                 multisample: wgpu::MultisampleState::default(),
                 fragment: Some(wgpu::FragmentState {
                     module,
-                    entry_point: Some("fs_main"),
+                    entry_point: Some(fragment_entry),
                     compilation_options: options,
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
@@ -301,16 +335,16 @@ impl GpuRenderer {
                     module,
                     entry_point: Some("vs_line"),
                     compilation_options: Default::default(),
+                    // One instance per line, drawn as a quad (line_quad.wgsl).
                     buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: 24,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                        array_stride: std::mem::size_of::<GpuLine>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &wgpu::vertex_attr_array![
+                            0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32x3
+                        ],
                     })],
                 },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::LineList,
-                    ..Default::default()
-                },
+                primitive: wgpu::PrimitiveState::default(),
                 depth_stencil: depth_less(),
                 multisample: wgpu::MultisampleState::default(),
                 fragment: Some(wgpu::FragmentState {
@@ -412,17 +446,18 @@ impl GpuRenderer {
                     layout: &self.layouts.object,
                     entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
                 });
+                let trilinear = scene.texture_filter == scene::TextureFilter::Trilinear;
                 let texture_view = match &part.texture {
                     Some(t) => {
-                        let rgba: Vec<u8> = t
-                            .texels
-                            .iter()
-                            .flat_map(|c| {
-                                let b = |x: f32| (x * 255.0).round().clamp(0.0, 255.0) as u8;
-                                [b(c.x), b(c.y), b(c.z), 255]
-                            })
-                            .collect();
-                        upload_texture(&self.context, t.width, t.height, &rgba)
+                        let rgba = |level: &mesh::MipLevel| {
+                            let bytes = level.texels.iter().flat_map(|&[r, g, b]| [r, g, b, 255]).collect();
+                            (level.width, level.height, bytes)
+                        };
+                        if trilinear {
+                            upload_texture(&self.context, t.levels().map(rgba))
+                        } else {
+                            upload_texture(&self.context, t.levels().take(1).map(rgba))
+                        }
                     }
                     None => self.white.clone(),
                 };
@@ -436,18 +471,26 @@ impl GpuRenderer {
                         },
                         wgpu::BindGroupEntry {
                             binding: 1,
-                            resource: wgpu::BindingResource::Sampler(&self.sampler),
+                            resource: wgpu::BindingResource::Sampler(&self.samplers[trilinear as usize]),
                         },
                     ],
                 });
                 let key = PipelineKey::for_scene(scene, &summary, part.texture.is_some(), self.generic);
                 self.pipeline(key, COLOUR_FORMAT);
+                let edges = scene.wireframe.then(|| {
+                    self.context.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("edges"),
+                        contents: bytemuck::cast_slice(&wireframe_edges(&vertices)),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    })
+                });
                 parts.push(GpuPart {
                     object_buffer: uniform,
                     model: object.model,
                     material: part.material,
                     vertices: buffer,
                     count: vertices.len() as u32,
+                    edges,
                     object_group,
                     texture_group,
                     key,
@@ -553,14 +596,23 @@ impl GpuRenderer {
             pass.set_pipeline(&self.pipelines[&(part.key, format)]);
             pass.set_bind_group(1, &part.object_group, &[]);
             pass.set_bind_group(2, &part.texture_group, &[]);
-            pass.set_vertex_buffer(0, part.vertices.slice(..));
-            pass.draw(0..part.count, 0..1);
+            match &part.edges {
+                // Three edges per triangle, six vertices (a quad) per edge.
+                Some(edges) => {
+                    pass.set_vertex_buffer(0, edges.slice(..));
+                    pass.draw(0..6, 0..part.count);
+                }
+                None => {
+                    pass.set_vertex_buffer(0, part.vertices.slice(..));
+                    pass.draw(0..part.count, 0..1);
+                }
+            }
         }
         if let Some((buffer, count)) = &prepared.lines {
             pass.set_pipeline(&self.line_pipelines[&format]);
             pass.set_bind_group(0, &prepared.frame_group, &[]);
             pass.set_vertex_buffer(0, buffer.slice(..));
-            pass.draw(0..*count, 0..1);
+            pass.draw(0..6, 0..*count);
         }
     }
 
@@ -607,15 +659,17 @@ impl GpuRenderer {
     }
 }
 
-/// Line vertices (position, colour) relative to the eye.
-fn line_vertices(lines: &[scene::Line], eye: Vec3) -> Vec<[f32; 6]> {
+/// The lines, relative to the eye.
+fn line_vertices(lines: &[scene::Line], eye: Vec3) -> Vec<GpuLine> {
     let eye = eye.as_dvec3();
+    let relative = |p: Vec3| (p.as_dvec3() - eye).as_vec3().to_array();
     lines
         .iter()
-        .flat_map(|l| {
-            let c = l.colour.to_array();
-            let (a, b) = ((l.start.as_dvec3() - eye).as_vec3(), (l.end.as_dvec3() - eye).as_vec3());
-            [[a.x, a.y, a.z, c[0], c[1], c[2]], [b.x, b.y, b.z, c[0], c[1], c[2]]]
+        .map(|l| GpuLine {
+            start: relative(l.start),
+            start_colour: l.start_color.to_array(),
+            end: relative(l.end),
+            end_colour: l.end_color.to_array(),
         })
         .collect()
 }
@@ -660,6 +714,7 @@ fn frame_uniform(scene: &Scene, width: u32, height: u32, summary: &LightSummary)
         eye: [0.0; 3],
         ambient: ambient.to_array(),
         counts: [summary.points as u32, summary.spots as u32, summary.directionals as u32, 0],
+        viewport: [width as f32, height as f32, 0.0, 0.0],
         ..GpuFrame::default()
     }
 }
@@ -753,25 +808,53 @@ pub(crate) fn frame_bind_group_with_buffer(
     (group, uniform, positional)
 }
 
-fn upload_texture(context: &GpuContext, width: u32, height: u32, rgba: &[u8]) -> wgpu::TextureView {
-    context
-        .device
-        .create_texture_with_data(
-            &context.queue,
-            &wgpu::TextureDescriptor {
-                label: Some("surface texture"),
-                size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba8Unorm,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                view_formats: &[],
+/// Uploads a texture's levels (width, height, RGBA8 bytes), largest first: the same texels,
+/// and the same mip chain, the CPU renderer samples.
+fn upload_texture(
+    context: &GpuContext,
+    levels: impl IntoIterator<Item = (u32, u32, Vec<u8>)>,
+) -> wgpu::TextureView {
+    let levels: Vec<(u32, u32, Vec<u8>)> = levels.into_iter().collect();
+    let (width, height, _) = levels[0];
+    let texture = context.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("surface texture"),
+        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        mip_level_count: levels.len() as u32,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    for (level, (w, h, bytes)) in levels.iter().enumerate() {
+        context.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: level as u32,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
             },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            rgba,
-        )
-        .create_view(&Default::default())
+            bytes,
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * w), rows_per_image: Some(*h) },
+            wgpu::Extent3d { width: *w, height: *h, depth_or_array_layers: 1 },
+        );
+    }
+    texture.create_view(&Default::default())
+}
+
+/// The edges of de-indexed triangles in OpenGL's polygon-mode order: 0 → 1, 1 → 2, 2 → 0
+/// of each.
+fn wireframe_edges(vertices: &[GpuVertex]) -> Vec<GpuEdge> {
+    vertices
+        .chunks_exact(3)
+        .flat_map(|t| {
+            [(0, 1, 2), (1, 2, 0), (2, 0, 1)].map(|(i, j, k)| GpuEdge {
+                start: t[i],
+                end: t[j],
+                opposite: t[k].position,
+            })
+        })
+        .collect()
 }
 
 /// One part's triangles as de-indexed vertices, each carrying its triangle's flat source
@@ -801,9 +884,7 @@ fn deindex(object: &scene::Object, part: &scene::Part, flat_source: FlatSource) 
                 (mesh.positions[last], normal(last), colour(last))
             }
         };
-        for (k, &v) in corners.iter().enumerate() {
-            let mut barycentric = [0.0; 3];
-            barycentric[k] = 1.0;
+        for &v in &corners {
             out.push(GpuVertex {
                 position: mesh.positions[v].to_array(),
                 normal: normal(v).to_array(),
@@ -812,7 +893,6 @@ fn deindex(object: &scene::Object, part: &scene::Part, flat_source: FlatSource) 
                 flat_position: flat_position.to_array(),
                 flat_normal: flat_normal.to_array(),
                 flat_colour: flat_colour.to_array(),
-                barycentric,
             });
         }
     }

@@ -11,32 +11,35 @@ pub const COMPARE: &str = include_str!("../../../shaders/compare.wgsl");
 
 /// `shaders/lines.wgsl`: unlit, depth-tested lines (the axes).
 pub const LINES: &str = include_str!("../../../shaders/lines.wgsl");
+/// `shaders/line_quad.wgsl`: one-pixel lines as OpenGL draws them, as quads.
+pub const LINE_QUAD: &str = include_str!("../../../shaders/line_quad.wgsl");
 
 /// Every file of `shaders/` with its path, for validation.
-pub const FILES: [(&str, &str); 5] = [
+pub const FILES: [(&str, &str); 6] = [
     ("shaders/lighting.wgsl", LIGHTING),
     ("shaders/shade.wgsl", SHADE),
     ("shaders/render.wgsl", RENDER),
     ("shaders/compare.wgsl", COMPARE),
     ("shaders/lines.wgsl", LINES),
+    ("shaders/line_quad.wgsl", LINE_QUAD),
 ];
 
 /// The modules wgpu compiles: each a list of files, concatenated in order.
 pub const MODULES: [(&str, &[&str]); 4] = [
     ("lighting", &[LIGHTING]),
-    ("render", &[LIGHTING, SHADE, RENDER]),
+    ("render", &[LIGHTING, SHADE, LINE_QUAD, RENDER]),
     ("compare", &[LIGHTING, SHADE, COMPARE]),
-    ("lines", &[LIGHTING, SHADE, LINES]),
+    ("lines", &[LIGHTING, SHADE, LINE_QUAD, LINES]),
 ];
 
 /// The lines module's source.
 pub fn lines_source() -> String {
-    [LIGHTING, SHADE, LINES].concat()
+    [LIGHTING, SHADE, LINE_QUAD, LINES].concat()
 }
 
 /// The render module's source.
 pub fn render_source() -> String {
-    [LIGHTING, SHADE, RENDER].concat()
+    [LIGHTING, SHADE, LINE_QUAD, RENDER].concat()
 }
 
 /// The compare module's source.

@@ -64,7 +64,6 @@ fn entry_points_and_overrides_are_there() {
         "GENERIC",
         "SHADING",
         "TEXTURED",
-        "WIREFRAME",
     ] {
         assert!(overrides.contains(&name), "override {name} missing: {overrides:?}");
     }

@@ -1,6 +1,9 @@
-//! An interactive viewer with the lesson's keys: 1–5 pick the cube (or an object of a loaded
-//! scene), Q/W/E flat/Gouraud/Phong, arrows orbit the camera, space toggles wireframe, left
-//! Ctrl toggles the (unlit) axes. The title shows the model and the frame time.
+//! An interactive viewer with the lesson's keys, opening as the lesson's `ex_lighting.py` does
+//! (the red cube, flat, axes shown, filled): 1–5 pick the cube (or an object of a loaded
+//! scene), Q/W/E flat/Gouraud/Phong, left and right arrows orbit the camera about the up axis
+//! at 2 radians a second while held (up and down tilt it, an addition), space toggles
+//! wireframe, left Ctrl the (unlit) axes, Escape quits. The title shows the model and the
+//! frame time.
 //!
 //! `viewer [SCENE.toml] [--backend gpu|cpu] [--frames N --screenshot FILE]`: the GPU renderer
 //! (wgpu) draws into the window; without an adapter, or with `--backend cpu`, the CPU renderer
@@ -51,9 +54,33 @@ struct View {
     /// Orbit: rotation about the up axis and elevation, radians.
     azimuth: f32,
     elevation: f32,
+    /// Arrow keys held: left, right, up, down.
+    turning: [bool; 4],
 }
 
+/// How fast the arrows orbit, radians a second: the lesson's `camera_theta ± 2·dt`.
+const ORBIT_SPEED: f32 = 2.0;
+
+/// The arrow keys, in the order of [`View::turning`].
+const ARROWS: [KeyCode; 4] = [KeyCode::ArrowLeft, KeyCode::ArrowRight, KeyCode::ArrowUp, KeyCode::ArrowDown];
+
 impl View {
+    /// The lesson's initial state: the first scene (the red cube), flat, axes shown, filled;
+    /// a scene file keeps its own shading model.
+    fn new(scenes: Vec<(String, Scene)>, from_file: bool) -> Self {
+        let shading = if from_file { scenes[0].1.shading } else { Shading::Flat };
+        Self {
+            shading,
+            scenes,
+            current: 0,
+            wireframe: false,
+            axes: true,
+            azimuth: 0.0,
+            elevation: 0.0,
+            turning: [false; 4],
+        }
+    }
+
     fn scene(&self, width: u32, height: u32) -> Scene {
         let (_, base) = &self.scenes[self.current];
         let mut scene = base.clone();
@@ -61,8 +88,10 @@ impl View {
         scene.wireframe = self.wireframe;
         scene.output.width = width.max(1);
         scene.output.height = height.max(1);
-        if self.axes {
-            scene.lines = scene::axes(1.5);
+        if !self.axes {
+            scene.lines.clear();
+        } else if scene.lines.is_empty() {
+            scene.lines = scene::axes(axes_length(&scene));
         }
         let c = &mut scene.camera;
         let up = c.up.normalize_or_zero();
@@ -82,6 +111,26 @@ impl View {
             if self.wireframe { " — wireframe" } else { "" },
             if self.axes { " — axes" } else { "" }
         )
+    }
+
+    /// Turns the camera for the arrows held during `seconds`. The lesson's left arrow lowers
+    /// its `θ` of the eye `(3 sin θ, 3 cos θ, 2)`: counter-clockwise about +z seen from above.
+    fn advance(&mut self, seconds: f32) {
+        let step = ORBIT_SPEED * seconds;
+        let [left, right, up, down] = self.turning.map(|held| if held { step } else { 0.0 });
+        self.azimuth += left - right;
+        self.elevation = (self.elevation + up - down).clamp(-1.2, 1.2);
+    }
+
+    /// Records an arrow pressed or released; returns whether `code` is an arrow.
+    fn hold(&mut self, code: KeyCode, pressed: bool) -> bool {
+        match ARROWS.iter().position(|&a| a == code) {
+            Some(i) => {
+                self.turning[i] = pressed;
+                true
+            }
+            None => false,
+        }
     }
 
     /// Applies a key; returns whether the scene's geometry or pipelines changed.
@@ -109,26 +158,22 @@ impl View {
             KeyCode::KeyE => self.shading = Shading::Phong,
             KeyCode::Space => self.wireframe = !self.wireframe,
             KeyCode::ControlLeft => self.axes = !self.axes,
-            KeyCode::ArrowLeft => {
-                self.azimuth -= 0.1;
-                return false;
-            }
-            KeyCode::ArrowRight => {
-                self.azimuth += 0.1;
-                return false;
-            }
-            KeyCode::ArrowUp => {
-                self.elevation = (self.elevation + 0.1).min(1.2);
-                return false;
-            }
-            KeyCode::ArrowDown => {
-                self.elevation = (self.elevation - 0.1).max(-1.2);
-                return false;
-            }
             _ => return false,
         }
         true
     }
+}
+
+/// The length of axes for a scene without its own: twice the largest coordinate of its
+/// objects' world bounds, at least the lesson's 4.
+fn axes_length(scene: &Scene) -> f32 {
+    let extent = scene
+        .objects
+        .iter()
+        .flat_map(|o| [o.model.transform_point3(o.bounds.0), o.model.transform_point3(o.bounds.1)])
+        .map(|p| p.abs().max_element())
+        .fold(0.0f32, f32::max);
+    (2.0 * extent).max(4.0)
 }
 
 /// The GPU path: a wgpu surface.
@@ -159,6 +204,8 @@ struct App {
     presenter: Option<Presenter>,
     frames: u64,
     last_frame: Instant,
+    /// When the camera last turned (the arrows turn it by elapsed time).
+    last_turn: Instant,
     frame_time: Duration,
     failure: Option<Failure>,
 }
@@ -222,6 +269,9 @@ impl App {
 
     fn redraw(&mut self, event_loop: &ActiveEventLoop, rebuild: bool) -> Result<(), String> {
         let Some(window) = self.window.clone() else { return Ok(()) };
+        let now = Instant::now();
+        self.view.advance(now.duration_since(self.last_turn).as_secs_f32().min(0.25));
+        self.last_turn = now;
         let size = window.inner_size();
         let scene = self.view.scene(size.width, size.height);
         let start = Instant::now();
@@ -364,9 +414,13 @@ impl ApplicationHandler for App {
                 Ok(())
             }
             WindowEvent::KeyboardInput {
-                event: KeyEvent { physical_key: PhysicalKey::Code(code), state: ElementState::Pressed, .. },
+                event: KeyEvent { physical_key: PhysicalKey::Code(code), state, .. },
                 ..
             } => {
+                let pressed = state == ElementState::Pressed;
+                if self.view.hold(code, pressed) || !pressed {
+                    return;
+                }
                 if code == KeyCode::Escape {
                     event_loop.exit();
                 }
@@ -389,9 +443,10 @@ impl ApplicationHandler for App {
 
 fn scenes(arguments: &Arguments) -> Result<Vec<(String, Scene)>, Failure> {
     match &arguments.scene {
-        None => {
-            Ok(examples::ex_lighting::scenes()?.into_iter().map(|(n, s)| (format!("{n} cube"), s)).collect())
-        }
+        None => Ok(examples::ex_lighting::scenes(examples::lesson::Style::Lesson)?
+            .into_iter()
+            .map(|(n, s)| (format!("{n} cube"), s))
+            .collect()),
         Some(path) => {
             let scene = scene::load_scene(path).map_err(|e| Failure::bad_input(e.to_string()))?;
             let mut list = vec![("all objects".to_string(), scene.clone())];
@@ -412,16 +467,7 @@ fn scenes(arguments: &Arguments) -> Result<Vec<(String, Scene)>, Failure> {
 fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let run = || -> Result<(), Failure> {
-        let list = scenes(&arguments)?;
-        let view = View {
-            shading: list[0].1.shading,
-            scenes: list,
-            current: 0,
-            wireframe: false,
-            axes: false,
-            azimuth: 0.0,
-            elevation: 0.0,
-        };
+        let view = View::new(scenes(&arguments)?, arguments.scene.is_some());
         let event_loop = EventLoop::new().map_err(|e| Failure::other(format!("no display: {e}")))?;
         let mut app = App {
             arguments,
@@ -430,6 +476,7 @@ fn main() -> std::process::ExitCode {
             presenter: None,
             frames: 0,
             last_frame: Instant::now(),
+            last_turn: Instant::now(),
             frame_time: Duration::ZERO,
             failure: None,
         };
@@ -450,17 +497,22 @@ mod tests {
     use super::*;
 
     fn view() -> View {
-        let scenes =
-            examples::ex_lighting::scenes().unwrap().into_iter().map(|(n, s)| (n.to_string(), s)).collect();
-        View {
-            scenes,
-            current: 0,
-            shading: Shading::Phong,
-            wireframe: false,
-            axes: false,
-            azimuth: 0.0,
-            elevation: 0.0,
-        }
+        let scenes = examples::ex_lighting::scenes(examples::lesson::Style::Lesson)
+            .unwrap()
+            .into_iter()
+            .map(|(n, s)| (n.to_string(), s))
+            .collect();
+        View::new(scenes, false)
+    }
+
+    #[test]
+    fn it_opens_as_the_lesson_does() {
+        let v = view();
+        let scene = v.scene(600, 600);
+        assert_eq!(v.scenes[v.current].0, "red");
+        assert_eq!(scene.shading, Shading::Flat);
+        assert!(!scene.wireframe);
+        assert_eq!(scene.lines, scene::axes(4.0));
     }
 
     #[test]
@@ -478,15 +530,22 @@ mod tests {
         assert_eq!(v.scenes[v.current].0, "green");
         v.key(KeyCode::Space);
         assert!(v.scene(10, 10).wireframe);
-        v.key(KeyCode::ControlLeft);
+        // The lesson starts with its axes shown; left Ctrl hides them.
         assert_eq!(v.scene(10, 10).lines.len(), 3);
-        // Arrows orbit: the eye moves but keeps its distance to the target.
+        v.key(KeyCode::ControlLeft);
+        assert!(v.scene(10, 10).lines.is_empty());
+        // The left arrow held for half a second: the lesson's θ − 2·0.5, the eye
+        // (3 sin θ, 3 cos θ, 2) from θ = π/4 to π/4 − 1.
         let before = v.scene(10, 10).camera;
-        assert!(!v.key(KeyCode::ArrowLeft));
-        v.key(KeyCode::ArrowUp);
+        assert!(v.hold(KeyCode::ArrowLeft, true));
+        v.advance(0.5);
+        assert!(v.hold(KeyCode::ArrowLeft, false));
+        v.advance(0.5);
         let after = v.scene(10, 10).camera;
-        assert!((before.eye - after.eye).length() > 0.1);
+        let theta = std::f32::consts::FRAC_PI_4 - 1.0;
+        let lesson = glam::Vec3::new(3.0 * theta.sin(), 3.0 * theta.cos(), 2.0);
+        assert!((after.eye - lesson).length() < 1e-4, "{} vs {lesson}", after.eye);
         assert!(((before.eye - before.target).length() - (after.eye - after.target).length()).abs() < 1e-4);
-        assert!(v.title(1.5, "CPU").contains("green — phong — 1.5 ms"));
+        assert!(v.title(1.5, "CPU").contains("green — phong — 1.5 ms"), "{}", v.title(1.5, "CPU"));
     }
 }
