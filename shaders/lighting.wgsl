@@ -105,13 +105,19 @@ fn spot_factor(cos_theta: f32, cos_cutoff: f32, cos_inner: f32, exponent: f32) -
 }
 
 // Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S, for unit n, l, v; S is zero where n·l <= 0.
+// Each component at most the largest f32: sums and products of finite, non-negative terms
+// that overflow come back finite, so no NaN (0 · ∞) can follow (lighting-math saturates alike).
+fn saturate3(x: vec3<f32>) -> vec3<f32> {
+    return min(x, vec3<f32>(3.40282347e38));
+}
+
 fn direct(m: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, ld: vec3<f32>, ls: vec3<f32>,
           specular: bool, blinn: bool) -> vec3<f32> {
     let n_dot_l = dot(n, l);
     if !(n_dot_l > 0.0) {
         return vec3<f32>(0.0);
     }
-    var result = m.kd * ld * n_dot_l;
+    var result = saturate3(m.kd * ld) * n_dot_l;
     if specular {
         var cosine: f32;
         if blinn {
@@ -120,7 +126,7 @@ fn direct(m: Material, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, ld: vec3<f32>, 
         } else {
             cosine = dot(v, n * (2.0 * n_dot_l) - l);
         }
-        result = result + m.ks * ls * power(max(cosine, 0.0), m.shininess);
+        result = saturate3(result + saturate3(m.ks * ls) * power(max(cosine, 0.0), m.shininess));
     }
     return result;
 }

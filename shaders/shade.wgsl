@@ -45,10 +45,10 @@ fn directional_count() -> u32 {
 // I = C ⊙ (Ka ⊙ ΣLa + Σ f_att · f_spot · (Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S)).
 // A zero or non-finite normal gives ambient only; the eye at p gives v = n.
 fn shade(m: Material, p: vec3<f32>, normal: vec3<f32>, c: vec3<f32>) -> vec3<f32> {
-    let ambient = m.ka * frame.ambient;
+    let ambient = saturate3(m.ka * frame.ambient);
     let n = safe_normalize(normal, vec3<f32>(0.0));
     if all(n == vec3<f32>(0.0)) {
-        return c * ambient;
+        return saturate3(c * ambient);
     }
     let specular = SPECULAR || GENERIC;
     let attenuated = ATTENUATION || GENERIC;
@@ -65,7 +65,7 @@ fn shade(m: Material, p: vec3<f32>, normal: vec3<f32>, c: vec3<f32>) -> vec3<f32
         if attenuated {
             f = attenuation(ld.w, light.kc, light.kl, light.kq);
         }
-        sum = sum + direct(m, n, ld.xyz, v, light.ld, light.ls, specular, BLINN) * f;
+        sum = saturate3(sum + saturate3(direct(m, n, ld.xyz, v, light.ld, light.ls, specular, BLINN) * f));
     }
     let spots = spot_count();
     for (var i = 0u; i < spots; i = i + 1u) {
@@ -77,13 +77,13 @@ fn shade(m: Material, p: vec3<f32>, normal: vec3<f32>, c: vec3<f32>) -> vec3<f32
             if attenuated {
                 f = attenuation(ld.w, light.kc, light.kl, light.kq);
             }
-            sum = sum + direct(m, n, ld.xyz, v, light.ld, light.ls, specular, BLINN) * (f * spot);
+            sum = saturate3(sum + saturate3(direct(m, n, ld.xyz, v, light.ld, light.ls, specular, BLINN) * (f * spot)));
         }
     }
     let suns = directional_count();
     for (var i = 0u; i < suns; i = i + 1u) {
         let light = directionals[i];
-        sum = sum + direct(m, n, -light.direction, v, light.ld, light.ls, specular, BLINN);
+        sum = saturate3(sum + direct(m, n, -light.direction, v, light.ld, light.ls, specular, BLINN));
     }
-    return c * sum;
+    return saturate3(c * sum);
 }

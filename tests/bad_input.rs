@@ -12,7 +12,7 @@ fn scene_error(text: &str, options: &scene::LoadOptions) -> String {
 #[test]
 fn a_directory_is_not_a_scene_file() {
     let e = scene::load_scene(&root().join("tests")).unwrap_err().to_string();
-    assert!(e.contains("cannot read the scene file"), "{e}");
+    assert!(e.contains("is a directory, not a regular file"), "{e}");
 }
 
 #[test]

@@ -45,7 +45,16 @@ fn seeds(name: &str) -> Vec<(PathBuf, Vec<u8>)> {
         .map(|p| r.join("tests/assets/gltf").join(p))
         .collect(),
     };
-    paths.into_iter().filter_map(|p| std::fs::read(&p).ok().map(|b| (p, b))).collect()
+    // The hostile classes (tests/fuzz/seeds): bombs, shared children, sparse accessors,
+    // URIs out of the folder, special files, numbers beyond f32.
+    let hostile: Vec<PathBuf> = std::fs::read_dir(r.join("tests/fuzz/seeds").join(name))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| ["toml", "obj", "gltf", "glb"].iter().any(|e| x == *e)))
+        .collect();
+    paths.into_iter().chain(hostile).filter_map(|p| std::fs::read(&p).ok().map(|b| (p, b))).collect()
 }
 
 const INTERESTING: [&str; 16] = [
@@ -170,22 +179,26 @@ fn mutate(random: &mut Random, data: &mut Vec<u8>, other: &[u8], binary: bool) {
     }
 }
 
+/// Loads one input within the fuzz budget: the hostile seeds' special files live in `work`.
 fn run_one(target: &str, seed_path: &Path, data: &[u8], work: &Path) {
+    let hostile = seed_path.components().any(|c| c.as_os_str() == "seeds");
     match target {
         "scene" => {
             let text = String::from_utf8_lossy(data);
-            let _ = scene::parse_scene(&text, seed_path);
+            let anchor = if hostile { work.join("fuzz.toml") } else { seed_path.to_path_buf() };
+            let options = scene::LoadOptions { memory_budget: 256 << 20 };
+            let _ = scene::parse_scene_with(&text, &anchor, &options);
         }
         "obj" => {
             let path = work.join("fuzz.obj");
             std::fs::write(&path, data).ok();
-            let _ = mesh::load(&path);
+            let _ = mesh::load_with(&path, &ilumina_tests::fuzz_budget());
         }
         _ => {
             let extension = seed_path.extension().and_then(|e| e.to_str()).unwrap_or("glb");
             let path = work.join(format!("fuzz.{extension}"));
             std::fs::write(&path, data).ok();
-            let _ = mesh::load(&path);
+            let _ = mesh::load_with(&path, &ilumina_tests::fuzz_budget());
         }
     }
 }
@@ -212,6 +225,7 @@ fn main() {
             }
         }
     }
+    ilumina_tests::make_special_files(&work);
     let regressions = root().join("tests/fuzz/regressions").join(&name);
     std::fs::create_dir_all(&regressions).unwrap();
     let current = root().join(format!("target/fuzz-{name}-current"));
@@ -235,6 +249,7 @@ fn main() {
         }
         std::fs::write(&current, &data).ok();
         let began = Instant::now();
+        let caught_before = mesh::caught_panics();
         let result = catch_unwind(AssertUnwindSafe(|| run_one(target.name, seed_path, &data, &work)));
         let took = began.elapsed();
         executions += 1;
@@ -242,6 +257,12 @@ fn main() {
             Err(_) => {
                 crashes += 1;
                 Some(format!("panic: {}", last_message.lock().map(|m| m.clone()).unwrap_or_default()))
+            }
+            // A panic inside the gltf crate that the loader caught is a finding too: the
+            // loader should have refused the input before it.
+            Ok(()) if mesh::caught_panics() > caught_before => {
+                crashes += 1;
+                Some("a panic inside the gltf crate, caught by the loader".to_string())
             }
             Ok(()) if took > Duration::from_secs(5) => {
                 slow += 1;

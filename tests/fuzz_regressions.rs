@@ -1,30 +1,63 @@
 //! Replays every file under `tests/fuzz/regressions/` (inputs the fuzzer once found to crash
-//! a loader): each must now load or fail with an error, never panic.
+//! a loader) and every hostile seed under `tests/fuzz/seeds/` (one file per class of attack:
+//! bombs, shared children, sparse accessors, URIs out of the folder, special files): each must
+//! load or fail with an error within the fuzz budget and a few seconds, never panic, and no
+//! panic may happen inside the gltf crate either (not even one the loader catches).
 
-use std::path::Path;
+use std::time::{Duration, Instant};
 
-use ilumina_tests::root;
+use ilumina_tests::{fuzz_budget, make_special_files, root};
 
 #[test]
-fn every_regression_input_loads_or_errors() {
+fn every_regression_input_and_hostile_seed_loads_or_errors() {
+    let work = std::env::temp_dir().join(format!("ilumina-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&work).unwrap();
+    make_special_files(&work);
     let mut replayed = 0;
-    for target in ["scene", "obj", "gltf"] {
-        let dir = root().join("tests/fuzz/regressions").join(target);
-        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
-            let path = entry.path();
-            let bytes = std::fs::read(&path).unwrap();
-            let outcome = std::panic::catch_unwind(|| match target {
-                "scene" => {
-                    scene::parse_scene(&String::from_utf8_lossy(&bytes), &root().join("tests/scenes/x.toml"))
-                        .map(|_| ())
-                        .map_err(|e| e.to_string())
+    for folder in ["regressions", "seeds"] {
+        for target in ["scene", "obj", "gltf"] {
+            let dir = root().join("tests/fuzz").join(folder).join(target);
+            // The files a seed names beside it (bomb.png, bomb.mtl).
+            for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+                let path = entry.path();
+                if path.extension().is_some_and(|e| e == "png" || e == "mtl") {
+                    std::fs::copy(&path, work.join(entry.file_name())).unwrap();
                 }
-                _ => mesh::load(&path).map(|_| ()).map_err(|e| e.to_string()),
-            });
-            assert!(outcome.is_ok(), "{} panics", path.display());
-            replayed += 1;
+            }
+            for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+                let path = entry.path();
+                let Some(extension) = path.extension().and_then(|e| e.to_str()).map(str::to_string) else {
+                    continue;
+                };
+                if !["toml", "obj", "gltf", "glb"].contains(&extension.as_str()) {
+                    continue;
+                }
+                let bytes = std::fs::read(&path).unwrap();
+                let copy = work.join(format!("replay.{extension}"));
+                std::fs::write(&copy, &bytes).unwrap();
+                let caught = mesh::caught_panics();
+                let start = Instant::now();
+                let outcome = std::panic::catch_unwind(|| match target {
+                    "scene" => {
+                        let options = scene::LoadOptions { memory_budget: 256 << 20 };
+                        scene::parse_scene_with(&String::from_utf8_lossy(&bytes), &copy, &options)
+                            .map(|_| ())
+                            .map_err(|e| e.to_string())
+                    }
+                    _ => mesh::load_with(&copy, &fuzz_budget()).map(|_| ()).map_err(|e| e.to_string()),
+                });
+                let name = path.display();
+                assert!(outcome.is_ok(), "{name} panics");
+                assert_eq!(mesh::caught_panics(), caught, "{name}: a panic inside the gltf crate");
+                assert!(start.elapsed() < Duration::from_secs(10), "{name} took {:?}", start.elapsed());
+                if let Ok(Err(message)) = &outcome {
+                    println!("{name}: {message}");
+                }
+                replayed += 1;
+            }
         }
     }
-    println!("replayed {replayed} regression inputs");
-    let _ = Path::new("");
+    std::fs::remove_dir_all(&work).ok();
+    println!("replayed {replayed} inputs");
+    assert!(replayed >= 30, "only {replayed} inputs");
 }

@@ -143,13 +143,6 @@ pub fn save(image: &Framebuffer, dir: &Path, name: &str, srgb: bool) -> Result<P
 pub fn save_rgb(image: &image::RgbImage, dir: &Path, name: &str) -> Result<PathBuf, Failure> {
     std::fs::create_dir_all(dir).map_err(|e| Failure::other(format!("{}: {e}", dir.display())))?;
     let path = dir.join(name);
-    let temporary = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    image
-        .save_with_format(&temporary, image::ImageFormat::Png)
-        .and_then(|()| std::fs::rename(&temporary, &path).map_err(image::ImageError::IoError))
-        .map_err(|e| {
-            std::fs::remove_file(&temporary).ok();
-            Failure::other(format!("{}: cannot write: {e}", path.display()))
-        })?;
+    crate::write_atomically(&path, |writer| image.write_to(writer, image::ImageFormat::Png))?;
     Ok(path)
 }

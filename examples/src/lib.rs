@@ -8,6 +8,7 @@ pub mod lesson;
 pub mod sheet;
 pub mod tradeoff;
 
+use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -30,7 +31,7 @@ pub struct Failure {
 impl Failure {
     /// Prints `error: MESSAGE` on standard error and gives the failure's exit status.
     pub fn report(&self) -> std::process::ExitCode {
-        eprintln!("error: {}", self.message);
+        eprintln!("error: {}", mesh::input::escape_control(&self.message));
         std::process::ExitCode::from(self.code as u8)
     }
 
@@ -45,52 +46,114 @@ impl Failure {
     }
 }
 
-/// Checks that `output` can be written: a known extension, not one of `inputs`.
+/// Checks that `output` can be written: a known extension, not a directory, and none of
+/// `inputs` (compared by canonical path and by file identity, so a symbolic or hard link to
+/// an input is refused too).
 pub fn check_output(output: &Path, inputs: &[PathBuf]) -> Result<ImageFormat, Failure> {
-    let format = ImageFormat::from_path(output).ok_or_else(|| {
-        Failure::bad_input(format!("{}: the output must end in .png or .exr", output.display()))
-    })?;
-    let canonical = |p: &Path| std::fs::canonicalize(p).ok();
-    if let Some(out) = canonical(output) {
-        for input in inputs {
-            if canonical(input).as_ref() == Some(&out) {
-                return Err(Failure::bad_input(format!(
-                    "{}: the output would overwrite an input of the render",
-                    output.display()
-                )));
+    let shown = shown_path(output);
+    let format = ImageFormat::from_path(output)
+        .ok_or_else(|| Failure::bad_input(format!("{shown}: the output must end in .png or .exr")))?;
+    if output.is_dir() {
+        return Err(Failure::bad_input(format!("{shown}: the output is a directory")));
+    }
+    let same = |input: &Path| {
+        let canonical = |p: &Path| std::fs::canonicalize(p).ok();
+        if canonical(output).is_some() && canonical(output) == canonical(input) {
+            return true;
+        }
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            if let (Ok(a), Ok(b)) = (std::fs::metadata(output), std::fs::metadata(input)) {
+                return a.dev() == b.dev() && a.ino() == b.ino();
             }
         }
+        false
+    };
+    if let Some(input) = inputs.iter().find(|input| same(input)) {
+        return Err(Failure::bad_input(format!(
+            "{shown}: the output would overwrite {}, an input of the render",
+            shown_path(input)
+        )));
     }
     Ok(format)
 }
 
-/// Writes `image` to `path` safely: into a temporary file beside it, then renamed over it,
-/// so a failure leaves an existing file untouched.
+/// A path for a message, its control characters escaped.
+pub fn shown_path(path: &Path) -> String {
+    mesh::input::escape_control(&path.display().to_string()).into_owned()
+}
+
+/// Writes `image` to `path` atomically (see [`write_atomically`]).
 pub fn write_image(image: &Framebuffer, path: &Path, format: ImageFormat, srgb: bool) -> Result<(), Failure> {
-    write_replacing(path, |temporary| image.save(temporary, format, srgb))
+    write_atomically(path, |writer| image.write_to(writer, format, srgb))
 }
 
 /// [`write_image`] for an 8-bit image (PNG).
 pub fn write_png8(image: &shading_cpu::Rgba8Framebuffer, path: &Path) -> Result<(), Failure> {
-    write_replacing(path, |temporary| image.to_rgb8().save_with_format(temporary, image::ImageFormat::Png))
+    write_atomically(path, |writer| image.to_rgb8().write_to(writer, image::ImageFormat::Png))
 }
 
-/// Calls `save` on a temporary path beside `path`, then renames it over `path`.
-fn write_replacing(
-    path: &Path,
-    save: impl FnOnce(&Path) -> Result<(), image::ImageError>,
-) -> Result<(), Failure> {
-    let directory = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temporary = directory.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = save(&temporary)
-        .map_err(|e| Failure::other(format!("{}: cannot write: {e}", path.display())))
-        .and_then(|()| {
-            std::fs::rename(&temporary, path)
-                .map_err(|e| Failure::other(format!("{}: cannot replace: {e}", path.display())))
+/// The temporary file being written, removed if the program is interrupted (SIGINT, SIGTERM).
+static IN_FLIGHT: std::sync::Mutex<Option<PathBuf>> = std::sync::Mutex::new(None);
+
+/// Removes the temporary output on SIGINT or SIGTERM before exiting (130), once per process.
+fn clean_up_on_interrupt() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let installed = ctrlc::set_handler(|| {
+            if let Ok(mut slot) = IN_FLIGHT.lock() {
+                if let Some(path) = slot.take() {
+                    std::fs::remove_file(path).ok();
+                }
+            }
+            std::process::exit(130);
         });
-    if result.is_err() {
-        std::fs::remove_file(&temporary).ok();
+        // Another handler may own the signals (an embedding program): then it cleans up.
+        let _ = installed;
+    });
+}
+
+/// Writes a file atomically: `encode` writes into a temporary file created exclusively, with
+/// an unpredictable name, in `path`'s folder; every write, the final flush and `sync_all` are
+/// checked, and only then is it renamed over `path`. On any failure (a full disk) the
+/// temporary file is removed and an existing `path` is left untouched; on SIGINT or SIGTERM
+/// too.
+pub fn write_atomically(
+    path: &Path,
+    encode: impl FnOnce(&mut std::io::BufWriter<&std::fs::File>) -> Result<(), image::ImageError>,
+) -> Result<(), Failure> {
+    use std::io::Write;
+    let shown = shown_path(path);
+    let directory = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    clean_up_on_interrupt();
+    let reason = |e: &dyn std::fmt::Display| mesh::input::escape_control(&e.to_string()).into_owned();
+    let temporary = tempfile::Builder::new()
+        .prefix(".ilumina-")
+        .suffix(".tmp")
+        .permissions(std::fs::Permissions::from_mode(0o644))
+        .tempfile_in(directory)
+        .map_err(|e| Failure::other(format!("{shown}: cannot create a file beside it: {}", reason(&e))))?;
+    if let Ok(mut slot) = IN_FLIGHT.lock() {
+        *slot = Some(temporary.path().to_path_buf());
+    }
+    let written = (|| -> Result<(), String> {
+        let mut writer = std::io::BufWriter::new(temporary.as_file());
+        encode(&mut writer).map_err(|e| reason(&e))?;
+        writer.flush().map_err(|e| reason(&e))?;
+        drop(writer);
+        temporary.as_file().sync_all().map_err(|e| reason(&e))
+    })();
+    let result = match written {
+        Ok(()) => temporary
+            .persist(path)
+            .map(|_| ())
+            .map_err(|e| Failure::other(format!("{shown}: cannot replace it: {}", reason(&e.error)))),
+        // Dropping the temporary file removes it.
+        Err(e) => Err(Failure::other(format!("{shown}: cannot write: {e}; the file is unchanged"))),
+    };
+    if let Ok(mut slot) = IN_FLIGHT.lock() {
+        *slot = None;
     }
     result
 }
@@ -133,9 +196,22 @@ pub fn time_frames(count: usize, mut frame: impl FnMut()) -> FrameTimes {
     FrameTimes { median, min: times[0], max: times[n - 1] }
 }
 
+/// Keeps Mesa's Vulkan device-selection layer (`VK_LAYER_MESA_device_select`, which picks a
+/// default GPU for a display) from probing for a Wayland display the programs do not use: it
+/// prints `error: XDG_RUNTIME_DIR is invalid or not set` where there is none. wgpu chooses
+/// the adapter itself, so headless work needs nothing of the layer. A value the user set is
+/// kept. Called first thing in `main`, before any thread starts.
+pub fn quiet_gpu_probe() {
+    if std::env::var_os("NODEVICE_SELECT").is_none() {
+        // The process is still single-threaded here (the programs call this first).
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+}
+
 /// Runs an example's body: prints `wrote PATH` for each file it wrote, or the failure on
 /// standard error, and maps the result to the exit status of SPEC §4.
 pub fn run_example(body: impl FnOnce() -> Result<Vec<PathBuf>, Failure>) -> std::process::ExitCode {
+    quiet_gpu_probe();
     match body() {
         Ok(written) => {
             for path in &written {
@@ -150,6 +226,7 @@ pub fn run_example(body: impl FnOnce() -> Result<Vec<PathBuf>, Failure>) -> std:
 /// A program's command line, or the exit status to end with: 0 after `--help` or
 /// `--version`, 2 for a usage error (SPEC §4), clap's message printed either way.
 pub fn parse_arguments<A: clap::Parser>() -> Result<A, std::process::ExitCode> {
+    quiet_gpu_probe();
     A::try_parse().map_err(|e| {
         let code = if e.use_stderr() { 2 } else { 0 };
         e.print().ok();

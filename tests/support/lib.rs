@@ -13,6 +13,27 @@ pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// Creates the special files the hostile fuzz seeds name, in `dir`: `zero.{bin,png,mtl,obj}`
+/// (symbolic links to `/dev/zero`) and `fifo.{bin,png,mtl,obj}` (FIFOs nobody writes to).
+pub fn make_special_files(dir: &Path) {
+    for extension in ["bin", "png", "mtl", "obj"] {
+        let zero = dir.join(format!("zero.{extension}"));
+        if std::fs::symlink_metadata(&zero).is_err() {
+            std::os::unix::fs::symlink("/dev/zero", &zero).expect("a link to /dev/zero");
+        }
+        let fifo = dir.join(format!("fifo.{extension}"));
+        if std::fs::symlink_metadata(&fifo).is_err() {
+            let made = std::process::Command::new("mkfifo").arg(&fifo).status().expect("mkfifo");
+            assert!(made.success(), "mkfifo {}", fifo.display());
+        }
+    }
+}
+
+/// The memory budget the fuzzer and its replay load within: 256 MiB, rendering counted.
+pub fn fuzz_budget() -> mesh::Budget {
+    mesh::Budget::new(256 << 20).with_triangle_cost(scene::TRIANGLE_BYTES)
+}
+
 /// Where failing comparisons leave their diff images.
 pub fn failure_dir() -> PathBuf {
     root().join("target/golden-diffs")

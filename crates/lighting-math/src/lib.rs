@@ -49,6 +49,9 @@
 //! - `α` from `0` to `1e6` ([`MAX_SHININESS`]); `d` up to `1e30` and beyond: lengths are
 //!   computed by [`length`] and [`normalize`] without forming an overflowing `d²`, and a zero
 //!   attenuation coefficient is skipped so `0·∞` never appears;
+//! - the sums and products saturate at the largest finite value ([`Vector3::saturate`]): a
+//!   colour of `3e38` lit by several lights, or `Kd ⊙ Ld` beyond `f32::MAX`, gives
+//!   `f32::MAX`, never an infinity, and so never the NaN of `0 · ∞`;
 //! - constructors reject a NaN or infinite number, a negative colour, attenuation coefficients
 //!   below zero or all zero, `shininess < 0`, `cutoff` outside `(0°, 90°]` and `inner > cutoff`
 //!   with a [`ParameterError`] naming the parameter.

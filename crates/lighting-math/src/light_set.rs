@@ -108,7 +108,7 @@ impl<V: Vector3> LightSet<V> {
         self.directionals.clear();
         self.spots.clear();
         for light in lights {
-            self.la += light.la();
+            self.la = (self.la + light.la()).saturate();
             match light {
                 Light::Ambient(_) => {}
                 Light::Point(p) => self.points.push(p),
@@ -121,7 +121,7 @@ impl<V: Vector3> LightSet<V> {
     /// `Ka ⊙ Σ La`.
     #[inline]
     pub fn ambient(&self, material: &Material<V>) -> V {
-        material.ka * self.la
+        (material.ka * self.la).saturate()
     }
 
     /// The equation with terms chosen at compile time.
@@ -140,9 +140,9 @@ impl<V: Vector3> LightSet<V> {
         eye: V,
         color: V,
     ) -> V {
-        let ambient = material.ka * self.la;
+        let ambient = (material.ka * self.la).saturate();
         let Some(n) = normalize(normal) else {
-            return color * ambient;
+            return (color * ambient).saturate();
         };
         let v = if SPECULAR { crate::direction_to_eye(eye, point, n) } else { n };
         let mut sum = ambient;
@@ -150,21 +150,25 @@ impl<V: Vector3> LightSet<V> {
         for light in &self.points {
             let (l, d) = direction_to_light(light.position, point, n);
             let f = if ATTENUATION { attenuation(d, &light.attenuation) } else { one };
-            sum += direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls) * f;
+            sum = (sum
+                + (direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls) * f).saturate())
+            .saturate();
         }
         for light in &self.directionals {
             let l = -light.direction;
-            sum += direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls);
+            sum = (sum + direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls)).saturate();
         }
         for light in &self.spots {
             let (l, d) = direction_to_light(light.position, point, n);
             let spot = spot_factor(-l.dot(light.direction), &light.cone);
             if spot > V::Scalar::ZERO {
                 let f = if ATTENUATION { attenuation(d, &light.attenuation) } else { one };
-                sum += direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls) * (f * spot);
+                let contribution =
+                    direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls) * (f * spot);
+                sum = (sum + contribution.saturate()).saturate();
             }
         }
-        color * sum
+        (color * sum).saturate()
     }
 
     /// [`LightSet::shade_with`] with the terms picked at run time from `summary` and `model`.
@@ -207,7 +211,7 @@ fn direct<V: Vector3, const SPECULAR: bool, const BLINN: bool>(
     if !(n_dot_l > zero) {
         return V::ZERO;
     }
-    let diffuse = material.kd * ld * n_dot_l;
+    let diffuse = (material.kd * ld).saturate() * n_dot_l;
     if !SPECULAR {
         return diffuse;
     }
@@ -219,5 +223,5 @@ fn direct<V: Vector3, const SPECULAR: bool, const BLINN: bool>(
     } else {
         v.dot(n * (V::Scalar::TWO * n_dot_l) - l)
     };
-    diffuse + material.ks * ls * power(cosine.max(zero), material.shininess)
+    (diffuse + (material.ks * ls).saturate() * power(cosine.max(zero), material.shininess)).saturate()
 }

@@ -27,6 +27,8 @@ pub trait Real:
     const ONE: Self;
     /// `2`.
     const TWO: Self;
+    /// The largest finite value.
+    const MAX: Self;
     /// Largest squared length for which the direct `sqrt(v·v)` is exact enough.
     const SAFE_MAX_SQUARED: Self;
     /// Smallest squared length for which the direct `sqrt(v·v)` is exact enough.
@@ -69,6 +71,7 @@ macro_rules! impl_real {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
             const TWO: Self = 2.0;
+            const MAX: Self = <$t>::MAX;
             const SAFE_MAX_SQUARED: Self = $max2;
             const SAFE_MIN_SQUARED: Self = $min2;
             #[inline]
@@ -204,6 +207,13 @@ pub trait Vector3:
         let [x, y, z] = self.to_array();
         Self::new(x.max(low), y.max(low), z.max(low))
     }
+    /// Each component at most the largest finite value: a sum or product of finite
+    /// non-negative terms that overflowed comes back finite, so `0 · it` stays `0`.
+    fn saturate(self) -> Self {
+        let [x, y, z] = self.to_array();
+        let m = Self::Scalar::MAX;
+        Self::new(x.min(m), y.min(m), z.min(m))
+    }
 }
 
 macro_rules! impl_vector3 {
@@ -231,6 +241,10 @@ macro_rules! impl_vector3 {
             #[inline]
             fn is_finite(self) -> bool {
                 <$v>::is_finite(self)
+            }
+            #[inline]
+            fn saturate(self) -> Self {
+                self.min(<$v>::splat(<$s>::MAX))
             }
         }
     };

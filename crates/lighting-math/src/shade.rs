@@ -10,9 +10,9 @@ use crate::{
 pub fn ambient_term<V: Vector3>(material: &Material<V>, lights: &[Light<V>]) -> V {
     let mut la = V::ZERO;
     for light in lights {
-        la += light.la();
+        la = (la + light.la()).saturate();
     }
-    material.ka * la
+    (material.ka * la).saturate()
 }
 
 /// `f_att · f_spot · (Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S)` for one light, at `point`
@@ -43,9 +43,11 @@ pub fn light_contribution<V: Vector3>(
             (l, attenuation(d, &s.attenuation) * spot, s.ld, s.ls)
         }
     };
-    (diffuse(normal, to_light, material.kd, ld)
+    ((diffuse(normal, to_light, material.kd, ld)
         + specular(model, normal, to_light, to_eye, material.ks, ls, material.shininess))
-        * factor
+    .saturate()
+        * factor)
+        .saturate()
 }
 
 /// The lit colour `I` of [the equation](crate#the-lighting-equation) at `point`.
@@ -72,14 +74,15 @@ pub fn shade<V: Vector3>(
 ) -> V {
     let ambient = ambient_term(material, lights);
     let Some(normal) = normalize(normal) else {
-        return color * ambient;
+        return (color * ambient).saturate();
     };
     let to_eye = direction_to_eye(eye, point, normal);
     let mut sum = ambient;
     for light in lights {
-        sum += light_contribution(light, material, model, point, normal, to_eye);
+        // Saturating: finite input gives a finite colour (see "Defined at the extremes").
+        sum = (sum + light_contribution(light, material, model, point, normal, to_eye)).saturate();
     }
-    color * sum
+    (color * sum).saturate()
 }
 
 /// Where `shade` treats a point as unlit apart from ambient: helper for renderers

@@ -85,7 +85,7 @@ pub fn spot_factor<S: Real>(cos_theta: S, cone: &SpotCone<S>) -> S {
 /// ```
 #[inline]
 pub fn diffuse<V: Vector3>(normal: V, to_light: V, kd: V, ld: V) -> V {
-    kd * ld * normal.dot(to_light).max(V::Scalar::ZERO)
+    (kd * ld).saturate() * normal.dot(to_light).max(V::Scalar::ZERO)
 }
 
 /// `r = 2(n·l)n − l`: the mirror reflection of `l` about `n`.
@@ -148,7 +148,7 @@ pub fn specular<V: Vector3>(
     ls: V,
     shininess: V::Scalar,
 ) -> V {
-    ks * ls * specular_factor(model, normal, to_light, to_eye, shininess)
+    (ks * ls).saturate() * specular_factor(model, normal, to_light, to_eye, shininess)
 }
 
 /// `(l, d)` for a light at `light_position` seen from `point`: `l = normalize(P − p)`,

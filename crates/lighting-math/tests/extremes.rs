@@ -281,3 +281,36 @@ fn spot_edges_hard_and_soft() {
     // soft edge (inner 30°): at 44.7° the ramp is nearly 0.
     assert!(at(spot(30.0), 0.99) < 0.05);
 }
+
+#[test]
+fn huge_finite_input_saturates_instead_of_overflowing() {
+    let big = Vec3::splat(3e38);
+    let material = Material::new(big, big, big, 1.0).unwrap();
+    let light = |x: f32| -> Light {
+        PointLight::new(Vec3::new(x, 0.0, 5.0), big, big, big, Attenuation::new(1.0, 0.0, 0.0).unwrap())
+            .unwrap()
+            .into()
+    };
+    let mut lights = vec![AmbientLight::new(big).unwrap().into()];
+    lights.extend((0..4).map(|i| light(i as f32)));
+    for (point, normal, color) in [
+        (Vec3::ZERO, Vec3::Z, big),
+        (Vec3::ZERO, Vec3::Z, Vec3::ZERO),
+        // A light in the tangent plane (n·l = 0) with Kd ⊙ Ld = ∞ would make 0 · ∞.
+        (Vec3::new(0.0, 0.0, 5.0), Vec3::X, Vec3::ONE),
+        (Vec3::ZERO, Vec3::ZERO, big),
+    ] {
+        for model in [SpecularModel::Phong, SpecularModel::BlinnPhong] {
+            let i = shade(&material, &lights, model, point, normal, Vec3::new(0.0, 1.0, 10.0), color);
+            assert!(i.is_finite(), "{i} at {point} {normal} {color}");
+            let set = LightSet::new(&lights);
+            let summary = LightSummary::of(&lights, &[material]);
+            let j = set.shade(&summary, model, &material, point, normal, Vec3::new(0.0, 1.0, 10.0), color);
+            assert!(j.is_finite(), "{j}");
+        }
+    }
+    // Saturated: the largest finite value where the exact sum is larger.
+    let i =
+        shade(&material, &lights, SpecularModel::Phong, Vec3::ZERO, Vec3::Z, Vec3::new(0.0, 1.0, 10.0), big);
+    assert_eq!(i, Vec3::splat(f32::MAX));
+}

@@ -50,19 +50,22 @@ impl MeshError {
     }
 }
 
+/// Control characters (terminal escapes, NUL) a file name or file content put in a message
+/// are written escaped (`\u{1b}`).
 impl fmt::Display for MeshError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let escape = crate::input::escape_control;
         if let Some(file) = &self.file {
-            write!(f, "{}", file.display())?;
+            write!(f, "{}", escape(&file.display().to_string()))?;
             match &self.location {
                 Location::File => write!(f, ": ")?,
                 Location::Line(line) => write!(f, ":{line}: ")?,
-                Location::Element(element) => write!(f, ": {element}: ")?,
+                Location::Element(element) => write!(f, ": {}: ", escape(element))?,
             }
         } else if let Location::Element(element) = &self.location {
-            write!(f, "{element}: ")?;
+            write!(f, "{}: ", escape(element))?;
         }
-        write!(f, "{}", self.message)
+        write!(f, "{}", escape(&self.message))
     }
 }
 

@@ -15,15 +15,31 @@
 //! | light `range` | ignored (the lesson's attenuation has no cut-off; a warning says so) |
 //!
 //! Positions and directions of lights come from their node's world transform.
+//!
+//! # Reading a file written by an attacker
+//!
+//! Buffers and images are read by this loader, not by the gltf crate: a URI must be a
+//! `data:` URI or a path inside the file's own folder ([`ModelFolder`]); every accessor read
+//! is checked first (its type, its view and stride inside its buffer, a sparse accessor's
+//! parts) and its memory counted in the [`Budget`] before it is read; the node hierarchy must
+//! be the strict trees glTF requires (a node reached twice, through two parents or a cycle,
+//! is an error naming it, so shared children cannot multiply the work); and image sizes are
+//! counted before they are decoded.
 
-use std::path::Path;
+use std::cell::Cell;
+use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Vec2, Vec3};
+use gltf::accessor::{DataType, Dimensions};
 use gltf::khr_lights_punctual::Kind;
 use gltf::mesh::Mode;
 use lighting_math::{Attenuation, DirectionalLight, Light, PointLight, SpotLight};
 
+use crate::input::{escape_control, read_input, Budget, ModelFolder};
 use crate::{FileMaterial, Loaded, Mesh, MeshError, NormalOptions, SubMesh, Texture};
+
+/// The memory parsing the JSON takes, per byte of it (a generous estimate of serde's tree).
+const JSON_BYTES_PER_BYTE: u64 = 16;
 
 fn gltf_error(path: &Path, error: gltf::Error) -> MeshError {
     match error {
@@ -31,17 +47,8 @@ fn gltf_error(path: &Path, error: gltf::Error) -> MeshError {
             let parts: Vec<String> = list.iter().map(|(p, e)| format!("{p}: {e}")).collect();
             MeshError::file(path, format!("invalid glTF: {}", parts.join("; ")))
         }
-        gltf::Error::Io(e) => MeshError::file(path, format!("cannot read a referenced file: {e}")),
         gltf::Error::Deserialize(e) => MeshError::line(path, e.line(), format!("JSON error: {e}")),
         gltf::Error::Binary(e) => MeshError::file(path, format!("not a valid GLB: {e:?}")),
-        gltf::Error::BufferLength { buffer, expected, actual } => MeshError {
-            file: Some(path.to_path_buf()),
-            location: crate::Location::Element(format!("buffers[{buffer}]")),
-            message: format!("holds {actual} bytes but byteLength is {expected}"),
-        },
-        gltf::Error::MissingBlob => {
-            MeshError::file(path, "the GLB has no binary chunk but a buffer needs it")
-        }
         other => MeshError::file(path, other.to_string()),
     }
 }
@@ -82,44 +89,267 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
     Ok(())
 }
 
-/// Loads a `.gltf` or `.glb` file: every mesh of the default scene (or of all root nodes)
-/// with its node transform baked in, its materials and its punctual lights.
-pub fn load_gltf(path: &Path) -> Result<Loaded, MeshError> {
-    let bytes = std::fs::read(path).map_err(|e| MeshError::file(path, format!("cannot read: {e}")))?;
-    precheck(path, &bytes)?;
-    // Belt and braces: a panic inside the gltf crate on some other malformed input becomes an
-    // error naming the file (the fuzzer's regression files keep the known ones checked).
-    std::panic::catch_unwind(|| load_gltf_bytes(path, &bytes))
-        .unwrap_or_else(|_| Err(MeshError::file(path, "the glTF parser failed on this malformed file")))
+thread_local! {
+    /// Whether this thread is inside the gltf crate under `catch_unwind` (its panic is
+    /// reported as an error, not printed).
+    static CATCHING: Cell<bool> = const { Cell::new(false) };
 }
 
-fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
-    let gltf::Gltf { document, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| gltf_error(path, e))?;
-    let base = path.parent();
+/// Installs, once, a panic hook that stays silent for panics [`load_gltf_with`] catches and
+/// passes every other panic to the hook before it.
+fn silence_caught_panics() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !CATCHING.with(Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+}
+
+/// How many panics inside the gltf crate [`load_gltf_with`] has caught (and turned into
+/// errors) in this process: the fuzzer counts each as a finding.
+pub fn caught_panics() -> usize {
+    CAUGHT.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+static CAUGHT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// Loads a `.gltf` or `.glb` file within the default budget.
+pub fn load_gltf(path: &Path) -> Result<Loaded, MeshError> {
+    load_gltf_with(path, &Budget::default())
+}
+
+/// Loads a `.gltf` or `.glb` file within `budget`: every mesh of the default scene (or of
+/// all root nodes) with its node transform baked in, its materials and its punctual lights.
+pub fn load_gltf_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> {
+    let bytes = read_input(path, budget, "glTF file")?;
+    let length = bytes.len() as u64;
+    precheck(path, &bytes)?;
+    let parsing = json_of(&bytes).map_or(0, |j| j.len() as u64).saturating_mul(JSON_BYTES_PER_BYTE);
+    budget.reserve_for(path, parsing, "parsing its JSON")?;
+    // Belt and braces: a panic inside the gltf crate on some other malformed input becomes an
+    // error naming the file, and prints nothing (the fuzzer's regression files keep the known
+    // ones checked).
+    silence_caught_panics();
+    CATCHING.with(|c| c.set(true));
+    let result =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load_gltf_bytes(path, bytes, budget)));
+    CATCHING.with(|c| c.set(false));
+    budget.release(parsing);
+    budget.release(length);
+    result.unwrap_or_else(|_| {
+        CAUGHT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        Err(MeshError::file(path, "the glTF parser failed on this malformed file"))
+    })
+}
+
+/// A URI of the file, percent-decoded, resolved inside its folder (or a `data:` URI decoded)
+/// and read within the budget.
+fn read_uri(
+    folder: &ModelFolder,
+    element: &str,
+    uri: &str,
+    budget: &Budget,
+    files: &mut Vec<PathBuf>,
+) -> Result<Vec<u8>, String> {
+    if let Some(data) = uri.strip_prefix("data:") {
+        let (header, payload) = data.split_once(',').ok_or("is a `data:` URI without a comma")?;
+        if !header.ends_with(";base64") {
+            return Err("is a `data:` URI that is not base64".into());
+        }
+        budget
+            .reserve(payload.len() as u64 / 4 * 3 + 3, format!("{element}'s data"))
+            .map_err(|e| e.to_string())?;
+        return base64::decode(payload).map_err(|e| format!("is a `data:` URI with bad base64: {e}"));
+    }
+    let decoded = percent_encoding::percent_decode_str(uri)
+        .decode_utf8()
+        .map_err(|_| "is not valid UTF-8 once percent-decoded".to_string())?;
+    let file =
+        folder.resolve(&decoded).map_err(|reason| format!("`{}` {reason}", escape_control(&decoded)))?;
+    let bytes = read_input(&file, budget, "referenced file").map_err(|e| e.to_string())?;
+    files.push(file);
+    Ok(bytes)
+}
+
+/// Every buffer's bytes: the GLB's binary chunk, a `data:` URI, or a file in the folder, each
+/// at least its `byteLength` long.
+fn load_buffers(
+    path: &Path,
+    folder: &ModelFolder,
+    document: &gltf::Document,
+    mut blob: Option<Vec<u8>>,
+    budget: &Budget,
+    files: &mut Vec<PathBuf>,
+) -> Result<Vec<Vec<u8>>, MeshError> {
+    let mut buffers = Vec::new();
+    for buffer in document.buffers() {
+        let element = format!("buffers[{}]", buffer.index());
+        let error = |message: String| MeshError::element(element.clone(), message).in_file(path);
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => blob
+                .take()
+                .ok_or_else(|| error("the GLB has no binary chunk but this buffer needs it".into()))?,
+            gltf::buffer::Source::Uri(uri) => {
+                read_uri(folder, &element, uri, budget, files).map_err(|m| error(format!("uri {m}")))?
+            }
+        };
+        if data.len() < buffer.length() {
+            return Err(error(format!("its data is shorter than its byteLength ({})", buffer.length())));
+        }
+        buffers.push(data);
+    }
+    Ok(buffers)
+}
+
+/// The encoded bytes of an image: a buffer view (inside its buffer) or a URI.
+fn image_bytes<'a>(
+    folder: &ModelFolder,
+    image: &gltf::Image,
+    buffers: &'a [Vec<u8>],
+    budget: &Budget,
+    files: &mut Vec<PathBuf>,
+) -> Result<std::borrow::Cow<'a, [u8]>, String> {
+    match image.source() {
+        gltf::image::Source::View { view, .. } => {
+            let range = view_range(&view, buffers).ok_or("its bufferView lies outside its buffer")?;
+            Ok(std::borrow::Cow::Borrowed(&buffers[view.buffer().index()][range]))
+        }
+        gltf::image::Source::Uri { uri, .. } => {
+            let element = format!("images[{}]", image.index());
+            read_uri(folder, &element, uri, budget, files)
+                .map(std::borrow::Cow::Owned)
+                .map_err(|m| format!("uri {m}"))
+        }
+    }
+}
+
+/// The byte range of a buffer view in its buffer, if it lies inside it.
+fn view_range(view: &gltf::buffer::View, buffers: &[Vec<u8>]) -> Option<std::ops::Range<usize>> {
+    let buffer = buffers.get(view.buffer().index())?;
+    let end = view.offset().checked_add(view.length())?;
+    (end <= buffer.len()).then_some(view.offset()..end)
+}
+
+/// What a semantic may hold (glTF 2.0 §3.7.2.1), for the accessor check.
+#[derive(Clone, Copy)]
+enum Expect {
+    /// `VEC3` of `FLOAT`.
+    FloatVec3,
+    /// `VEC2` of `FLOAT`, normalized `UNSIGNED_BYTE` or `UNSIGNED_SHORT`.
+    TexCoord,
+    /// `VEC3` or `VEC4` of `FLOAT`, normalized `UNSIGNED_BYTE` or `UNSIGNED_SHORT`.
+    Colour,
+    /// `SCALAR` of `UNSIGNED_BYTE`, `UNSIGNED_SHORT` or `UNSIGNED_INT`.
+    Index,
+}
+
+/// Checks an accessor before the gltf crate reads it (its reader assumes all of this and
+/// panics or overflows otherwise) and counts what reading it will allocate: `out_bytes` per
+/// element of the converted output.
+fn check_accessor(
+    accessor: &gltf::Accessor,
+    name: &str,
+    expect: Expect,
+    out_bytes: u64,
+    buffers: &[Vec<u8>],
+    budget: &Budget,
+) -> Result<(), String> {
+    let what = format!("accessors[{}] ({name})", accessor.index());
+    let (kind, dimensions) = (accessor.data_type(), accessor.dimensions());
+    let normalized_small = matches!(kind, DataType::U8 | DataType::U16) && accessor.normalized();
+    let type_ok = match expect {
+        Expect::FloatVec3 => kind == DataType::F32 && dimensions == Dimensions::Vec3,
+        Expect::TexCoord => (kind == DataType::F32 || normalized_small) && dimensions == Dimensions::Vec2,
+        Expect::Colour => {
+            (kind == DataType::F32 || normalized_small)
+                && matches!(dimensions, Dimensions::Vec3 | Dimensions::Vec4)
+        }
+        Expect::Index => {
+            matches!(kind, DataType::U8 | DataType::U16 | DataType::U32) && dimensions == Dimensions::Scalar
+        }
+    };
+    if !type_ok {
+        return Err(format!("{what} has components {kind:?} × {dimensions:?}, which {name} cannot be"));
+    }
+    let count = accessor.count();
+    if count == 0 {
+        return Err(format!("{what} has count 0"));
+    }
+    let size = accessor.size();
+    let fits = |view: &gltf::buffer::View, offset: usize, count: usize, size: usize, label: &str| {
+        let range = view_range(view, buffers)
+            .ok_or_else(|| format!("{what}: the bufferView of its {label} lies outside its buffer"))?;
+        let stride = view.stride().unwrap_or(size);
+        if stride < size {
+            return Err(format!(
+                "{what}: byteStride {stride} is less than its {label}'s element size {size}"
+            ));
+        }
+        let end = stride
+            .checked_mul(count - 1)
+            .and_then(|s| s.checked_add(offset))
+            .and_then(|s| s.checked_add(size))
+            .filter(|&end| end <= range.len());
+        match end {
+            Some(_) => Ok(()),
+            None => Err(format!("{what}: its {label} lies outside its bufferView")),
+        }
+    };
+    if let Some(view) = accessor.view() {
+        fits(&view, accessor.offset(), count, size, "elements")?;
+    } else if accessor.sparse().is_none() {
+        return Err(format!("{what} has neither a bufferView nor sparse values"));
+    }
+    if let Some(sparse) = accessor.sparse() {
+        let n = sparse.count();
+        if n == 0 || n > count {
+            return Err(format!("{what}: its sparse count {n} is not in 1..={count}"));
+        }
+        let indices = sparse.indices();
+        fits(&indices.view(), indices.offset(), n, indices.index_type().size(), "sparse indices")?;
+        let values = sparse.values();
+        fits(&values.view(), values.offset(), n, size, "sparse values")?;
+    }
+    // The memory reading it takes (the values read, and the mesh they go into), before
+    // anything is read: a sparse accessor without a view is `count` elements all the same.
+    budget
+        .reserve(out_bytes.saturating_mul(count as u64).saturating_mul(2), format!("reading {what}"))
+        .map_err(|e| e.to_string())
+}
+
+fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loaded, MeshError> {
+    let gltf::Gltf { document, blob } = gltf::Gltf::from_slice(&bytes).map_err(|e| gltf_error(path, e))?;
+    drop(bytes);
+    let folder = ModelFolder::of(path);
     let document = &document;
-    let buffers = gltf::import_buffers(document, base, blob).map_err(|e| gltf_error(path, e))?;
+    let mut files = vec![path.to_path_buf()];
+    let buffers = load_buffers(path, &folder, document, blob, budget, &mut files)?;
     let mut warnings = Vec::new();
 
     // Images: decode each; an unreadable one is a warning (the material renders untextured).
-    let textures: Vec<Option<Texture>> = document
-        .images()
-        .map(|image| {
-            let decoded = gltf::image::Data::from_source(image.source(), base, &buffers)
-                .map_err(|e| e.to_string())
-                .and_then(|data| image_to_texture(&data).map_err(|e| e.to_string()));
+    let mut textures: Vec<Option<Texture>> = Vec::new();
+    for image in document.images() {
+        let decoded = image_bytes(&folder, &image, &buffers, budget, &mut files)
+            .and_then(|data| Texture::decode(&data, budget).map_err(|e| e.message));
+        textures.push(
             decoded
                 .map_err(|e| {
                     warnings.push(format!(
-                        "{}: images[{}]: {e}; rendering untextured",
+                        "{}: images[{}]: {}; rendering untextured",
                         path.display(),
-                        image.index()
+                        image.index(),
+                        escape_control(&e)
                     ))
                 })
-                .ok()
-        })
-        .collect();
+                .ok(),
+        );
+    }
 
-    let mut loaded = Loaded { mesh: Mesh::default(), lights: Vec::new(), warnings };
+    let mut loaded = Loaded { mesh: Mesh::default(), lights: Vec::new(), warnings, files: Vec::new() };
     // Material slots: glTF materials by index, plus one for the default material.
     let mut material_slot: std::collections::HashMap<Option<usize>, usize> = Default::default();
 
@@ -129,13 +359,22 @@ fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
     };
     let mut stack: Vec<(gltf::Node, Mat4, usize)> =
         roots.into_iter().map(|n| (n, Mat4::IDENTITY, 0)).collect();
+    // glTF's hierarchy is a disjoint union of strict trees: each node is reached once.
+    let mut visited = vec![false; document.nodes().len()];
     while let Some((node, parent, depth)) = stack.pop() {
+        let element = || format!("nodes[{}]", node.index());
         if depth > 64 {
-            return Err(MeshError::element(
-                format!("nodes[{}]", node.index()),
-                "node hierarchy deeper than 64",
-            )
-            .in_file(path));
+            return Err(MeshError::element(element(), "node hierarchy deeper than 64").in_file(path));
+        }
+        match visited.get_mut(node.index()) {
+            Some(seen) if !*seen => *seen = true,
+            _ => {
+                return Err(MeshError::element(
+                    element(),
+                    "is reached twice (a child of two nodes, a root that is also a child, or a cycle): glTF nodes form trees",
+                )
+                .in_file(path))
+            }
         }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         if let Some(light) = node.light() {
@@ -147,8 +386,9 @@ fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
         if let Some(mesh) = node.mesh() {
             for primitive in mesh.primitives() {
                 let element = format!("meshes[{}].primitives[{}]", mesh.index(), primitive.index());
-                let Some(mut part) = read_primitive(&primitive, &buffers, &element, &mut loaded.warnings)
-                    .map_err(|e| e.in_file(path))?
+                let Some(mut part) =
+                    read_primitive(&primitive, &buffers, &element, budget, &mut loaded.warnings)
+                        .map_err(|e| e.in_file(path))?
                 else {
                     continue;
                 };
@@ -165,12 +405,9 @@ fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
                     loaded.mesh.materials.len() - 1
                 });
                 let start = loaded.mesh.indices.len();
-                let mut single = part;
-                single.submeshes.clear();
-                single.materials.clear();
                 let base_vertex = loaded.mesh.positions.len() as u32;
-                loaded.mesh.append_vertices(&single);
-                loaded.mesh.indices.extend(single.indices.iter().map(|i| i + base_vertex));
+                loaded.mesh.append_vertices(&part);
+                loaded.mesh.indices.extend(part.indices.iter().map(|i| i + base_vertex));
                 loaded.mesh.submeshes.push(SubMesh {
                     name: mesh.name().unwrap_or("").to_string(),
                     indices: start..loaded.mesh.indices.len(),
@@ -186,74 +423,100 @@ fn load_gltf_bytes(path: &Path, bytes: &[u8]) -> Result<Loaded, MeshError> {
         return Err(MeshError::file(path, "no triangles and no lights in the scene"));
     }
     loaded.mesh.validate().map_err(|e| e.in_file(path))?;
+    loaded.files = files;
     Ok(loaded)
 }
 
 fn read_primitive(
     primitive: &gltf::Primitive,
-    buffers: &[gltf::buffer::Data],
+    buffers: &[Vec<u8>],
     element: &str,
+    budget: &Budget,
     warnings: &mut Vec<String>,
 ) -> Result<Option<Mesh>, MeshError> {
-    let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-    let error = |what: &str| MeshError::element(element, what.to_string());
+    let error = |what: String| MeshError::element(element, what);
     let Some(position_accessor) = primitive.get(&gltf::Semantic::Positions) else {
-        return Err(error("has no POSITION attribute"));
+        return Err(error("has no POSITION attribute".into()));
     };
+    // Every accessor this primitive reads, checked (and counted) before any is read.
+    check_accessor(&position_accessor, "POSITION", Expect::FloatVec3, 12, buffers, budget).map_err(error)?;
+    let n = position_accessor.count();
+    let attributes = [
+        (gltf::Semantic::Normals, "NORMAL", Expect::FloatVec3, 12),
+        (gltf::Semantic::TexCoords(0), "TEXCOORD_0", Expect::TexCoord, 8),
+        (gltf::Semantic::Colors(0), "COLOR_0", Expect::Colour, 12),
+    ];
+    for (semantic, name, expect, bytes) in &attributes {
+        if let Some(accessor) = primitive.get(semantic) {
+            check_accessor(&accessor, name, *expect, *bytes, buffers, budget).map_err(error)?;
+            if accessor.count() != n {
+                return Err(error(format!(
+                    "accessors[{}] ({name}) has {} entries for {n} positions",
+                    accessor.index(),
+                    accessor.count()
+                )));
+            }
+        }
+    }
+    let corners = match primitive.indices() {
+        Some(accessor) => {
+            check_accessor(&accessor, "indices", Expect::Index, 4, buffers, budget).map_err(error)?;
+            accessor.count()
+        }
+        None => {
+            budget.reserve(n as u64 * 4, format!("{element}'s indices")).map_err(|e| error(e.to_string()))?;
+            n
+        }
+    };
+    // Rendering its triangles (at most one per corner, for a strip or a fan).
+    let triangles = corners as u64;
+    budget
+        .reserve(triangles.saturating_mul(budget.triangle_cost()), format!("rendering {element}'s triangles"))
+        .map_err(|e| error(e.to_string()))?;
+    let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d[..]));
+    let unreadable = |name: &str, index: usize| error(format!("accessors[{index}] ({name}) cannot be read"));
     let positions: Vec<Vec3> = reader
         .read_positions()
-        .ok_or_else(|| {
-            error(&format!("accessors[{}] (POSITION) lies outside its buffer", position_accessor.index()))
-        })?
+        .ok_or_else(|| unreadable("POSITION", position_accessor.index()))?
         .map(Vec3::from_array)
         .collect();
-    let n = positions.len();
-    if n != position_accessor.count() {
-        return Err(error(&format!(
+    if positions.len() != n {
+        return Err(error(format!(
             "accessors[{}] (POSITION) is shorter than its count",
             position_accessor.index()
         )));
     }
-    // An attribute the primitive declares must be readable in full: a `None` from the reader
-    // means its accessor lies outside its buffer.
-    let declared = |semantic: gltf::Semantic, name: &str, read: Option<usize>| -> Result<(), MeshError> {
-        match (primitive.get(&semantic), read) {
-            (None, _) => Ok(()),
-            (Some(accessor), None) => {
-                Err(error(&format!("accessors[{}] ({name}) lies outside its buffer", accessor.index())))
-            }
-            (Some(accessor), Some(len)) if len != accessor.count() || len != n => Err(error(&format!(
-                "accessors[{}] ({name}) has {len} entries for {n} positions",
-                accessor.index()
-            ))),
-            _ => Ok(()),
-        }
-    };
     let normals: Option<Vec<Vec3>> = reader.read_normals().map(|it| it.map(Vec3::from_array).collect());
-    declared(gltf::Semantic::Normals, "NORMAL", normals.as_ref().map(Vec::len))?;
     let uvs: Option<Vec<Vec2>> =
         reader.read_tex_coords(0).map(|t| t.into_f32().map(Vec2::from_array).collect());
-    declared(gltf::Semantic::TexCoords(0), "TEXCOORD_0", uvs.as_ref().map(Vec::len))?;
     let colors: Option<Vec<Vec3>> =
         reader.read_colors(0).map(|c| c.into_rgb_f32().map(Vec3::from_array).collect());
-    declared(gltf::Semantic::Colors(0), "COLOR_0", colors.as_ref().map(Vec::len))?;
+    for (semantic, name, read) in [
+        (gltf::Semantic::Normals, "NORMAL", normals.as_ref().map(Vec::len)),
+        (gltf::Semantic::TexCoords(0), "TEXCOORD_0", uvs.as_ref().map(Vec::len)),
+        (gltf::Semantic::Colors(0), "COLOR_0", colors.as_ref().map(Vec::len)),
+    ] {
+        if let Some(accessor) = primitive.get(&semantic) {
+            if read != Some(n) {
+                return Err(unreadable(name, accessor.index()));
+            }
+        }
+    }
     let sequence: Vec<u32> = match reader.read_indices() {
         Some(indices) => indices.into_u32().collect(),
-        None if primitive.indices().is_some() => {
-            return Err(error("its indices accessor lies outside its buffer"))
-        }
+        None if primitive.indices().is_some() => return Err(error("its indices cannot be read".into())),
         None => (0..n as u32).collect(),
     };
     if let Some(accessor) = primitive.indices() {
         if sequence.len() != accessor.count() {
-            return Err(error(&format!(
+            return Err(error(format!(
                 "accessors[{}] (indices) is shorter than its count",
                 accessor.index()
             )));
         }
     }
     if let Some(bad) = sequence.iter().position(|&i| i as usize >= n) {
-        return Err(error(&format!("index {bad} refers to vertex {} of {n}", sequence[bad])));
+        return Err(error(format!("index {bad} refers to vertex {} of {n}", sequence[bad])));
     }
     let indices: Vec<u32> = match primitive.mode() {
         Mode::Triangles => sequence.chunks_exact(3).flatten().copied().collect(),
@@ -280,24 +543,6 @@ fn read_primitive(
         mesh = crate::smooth_normals(&mesh, &NormalOptions::default());
     }
     Ok(Some(mesh))
-}
-
-fn image_to_texture(data: &gltf::image::Data) -> Result<Texture, MeshError> {
-    use gltf::image::Format;
-    let (w, h) = (data.width, data.height);
-    let channels = match data.format {
-        Format::R8 => 1,
-        Format::R8G8 => 2,
-        Format::R8G8B8 => 3,
-        Format::R8G8B8A8 => 4,
-        other => return Err(MeshError::element("image", format!("pixel format {other:?} is not supported"))),
-    };
-    let texels: Vec<[u8; 3]> = data
-        .pixels
-        .chunks_exact(channels)
-        .map(|p| if channels <= 2 { [p[0]; 3] } else { [p[0], p[1], p[2]] })
-        .collect();
-    Texture::new(w, h, texels)
 }
 
 fn convert_material(material: &gltf::Material, textures: &[Option<Texture>]) -> FileMaterial {

@@ -26,6 +26,9 @@ pub const DEFAULT_MEMORY_BUDGET: u64 = 2 << 30;
 pub struct Budget {
     limit: u64,
     used: AtomicU64,
+    /// Bytes each loaded triangle will take beyond the mesh (to render it), counted by the
+    /// loaders as soon as they know how many triangles a file holds.
+    triangle_cost: u64,
 }
 
 impl Default for Budget {
@@ -36,7 +39,7 @@ impl Default for Budget {
 
 impl Clone for Budget {
     fn clone(&self) -> Self {
-        Self { limit: self.limit, used: AtomicU64::new(self.used()) }
+        Self { limit: self.limit, used: AtomicU64::new(self.used()), triangle_cost: self.triangle_cost }
     }
 }
 
@@ -56,7 +59,7 @@ pub struct OverBudget {
 impl fmt::Display for OverBudget {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} needs about {}, ", self.what, mebibytes(self.needed))?;
-        if self.used > 0 {
+        if self.used >= self.limit / 100 && self.used > 0 {
             write!(f, "{} with what is already loaded, ", mebibytes(self.used.saturating_add(self.needed)))?;
         }
         write!(f, "over the memory budget of {}", mebibytes(self.limit))
@@ -65,19 +68,34 @@ impl fmt::Display for OverBudget {
 
 impl std::error::Error for OverBudget {}
 
-/// `n` bytes in MiB, for messages (fractions below 1 MiB shown as such).
+/// `n` bytes for messages: in MiB, KiB below one MiB, bytes below one KiB.
 pub fn mebibytes(bytes: u64) -> String {
-    if bytes < 1 << 20 {
-        format!("{:.2} MiB", bytes as f64 / (1u64 << 20) as f64)
-    } else {
+    if bytes >= 1 << 20 {
         format!("{} MiB", bytes >> 20)
+    } else if bytes >= 1 << 10 {
+        format!("{} KiB", bytes >> 10)
+    } else {
+        format!("{bytes} bytes")
     }
 }
 
 impl Budget {
     /// A budget of `limit` bytes.
     pub fn new(limit: u64) -> Self {
-        Self { limit, used: AtomicU64::new(0) }
+        Self { limit, used: AtomicU64::new(0), triangle_cost: 0 }
+    }
+
+    /// The same budget, with `bytes` more counted for every triangle a loader reads (what a
+    /// renderer will need for it), so that a file with too many triangles is refused before
+    /// it is parsed.
+    pub fn with_triangle_cost(mut self, bytes: u64) -> Self {
+        self.triangle_cost = bytes;
+        self
+    }
+
+    /// The bytes counted per triangle besides the mesh (see [`Budget::with_triangle_cost`]).
+    pub fn triangle_cost(&self) -> u64 {
+        self.triangle_cost
     }
 
     /// The budget in bytes.

@@ -39,14 +39,14 @@ use std::path::Path;
 
 pub use accuracy::{irregular_sphere, normal_error, NormalError, Random};
 pub use error::{Location, MeshError};
-pub use gltf_load::load_gltf;
+pub use gltf_load::{caught_panics, load_gltf, load_gltf_with};
 pub use input::{Budget, ModelFolder, OverBudget, DEFAULT_MEMORY_BUDGET};
 pub use mesh::{FileMaterial, Mesh, SubMesh};
 pub use normals::{
     face_normal, face_normals, flatten, normal_matrix, smooth_normals, vertex_normals, weld_positions,
     NormalOptions, Weighting,
 };
-pub use obj::{check_obj, load_obj};
+pub use obj::{check_obj, load_obj, load_obj_with, ObjSummary, OBJ_BYTES_PER_CORNER};
 pub use texture::{MipLevel, Texture, MAX_TEXTURE_SIDE};
 pub use winding::{inconsistent_faces, is_closed, orient_consistently, signed_volume, CLOSED_TOLERANCE};
 
@@ -60,14 +60,22 @@ pub struct Loaded {
     pub lights: Vec<lighting_math::Light>,
     /// Problems that did not stop the load.
     pub warnings: Vec<String>,
+    /// Every file the load read: the mesh file, its material libraries, buffers and textures.
+    pub files: Vec<std::path::PathBuf>,
 }
 
-/// Loads a mesh file by its extension: `.obj`, `.gltf` or `.glb`.
+/// Loads a mesh file by its extension: `.obj`, `.gltf` or `.glb`, within the default
+/// memory budget.
 pub fn load(path: &Path) -> Result<Loaded, MeshError> {
+    load_with(path, &Budget::default())
+}
+
+/// [`load`] within `budget`, which counts everything the load allocates (see [`input`]).
+pub fn load_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> {
     let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match extension.as_deref() {
-        Some("obj") => load_obj(path),
-        Some("gltf") | Some("glb") => load_gltf(path),
+        Some("obj") => load_obj_with(path, budget),
+        Some("gltf") | Some("glb") => load_gltf_with(path, budget),
         _ => Err(MeshError::file(path, "unknown mesh format (expected .obj, .gltf or .glb)")),
     }
 }

@@ -68,6 +68,16 @@ impl Mesh {
         Some(self.positions.iter().fold((first, first), |(low, high), &p| (low.min(p), high.max(p))))
     }
 
+    /// The memory its arrays take, in bytes (for the [memory budget](crate::Budget)).
+    pub fn bytes(&self) -> u64 {
+        let n = self.positions.len() as u64;
+        let per_vertex = 12
+            + 12 * self.normals.is_some() as u64
+            + 8 * self.uvs.is_some() as u64
+            + 12 * self.colors.is_some() as u64;
+        n * per_vertex + 4 * self.indices.len() as u64
+    }
+
     /// Number of vertices.
     pub fn vertex_count(&self) -> usize {
         self.positions.len()

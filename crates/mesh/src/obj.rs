@@ -1,169 +1,316 @@
 //! OBJ + MTL loading (through `tobj`): triangulated, one index per vertex, MTL materials
 //! and `map_Kd` textures, sub-meshes per object, normals computed where absent.
 //!
-//! Before `tobj` parses the file, [`check_obj`] scans it line by line, so that a malformed
-//! file is reported with its line number (tobj's own errors name no line).
+//! Before `tobj` parses the file, [`check_obj`] scans it line by line with tobj's own rules,
+//! so that a malformed file is reported with its line number (tobj's own errors name no
+//! line), and counts the triangles so that the [`Budget`] refuses a file too large before
+//! tobj allocates for it. Should tobj still refuse the file, the line is found by parsing
+//! ever shorter prefixes (a bisection), so every error names its line. The library and
+//! texture names the file gives are resolved by the [`ModelFolder`]: nothing outside the
+//! OBJ's own folder is read.
 
 use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};
 
+use crate::input::{escape_control, read_input, Budget, ModelFolder};
 use crate::{FileMaterial, Loaded, Mesh, MeshError, NormalOptions, SubMesh, Texture, Weighting};
 
-/// Parses `n` finite floats after the keyword; `minimum` are required.
-fn floats(fields: &[&str], minimum: usize, what: &str) -> Result<Vec<f32>, String> {
+/// Parses the numbers after the keyword: at least `minimum`, at most `maximum`, finite.
+fn floats(fields: &[&str], minimum: usize, maximum: usize, what: &str) -> Result<Vec<f32>, String> {
     if fields.len() < minimum {
         return Err(format!("`{what}` needs {minimum} numbers, found {}", fields.len()));
+    }
+    if fields.len() > maximum {
+        return Err(format!("`{what}` takes at most {maximum} numbers, found {}", fields.len()));
     }
     fields
         .iter()
         .map(|f| match f.parse::<f32>() {
             Ok(x) if x.is_finite() => Ok(x),
-            Ok(_) => Err(format!("`{what}` has a non-finite number `{f}`")),
-            Err(_) => Err(format!("`{what}` has `{f}`, which is not a number")),
+            Ok(_) => match f.parse::<f64>() {
+                Ok(x) if x.is_finite() => {
+                    Err(format!("`{what}` has `{f}`, beyond the range of a 32-bit float (±3.4e38)"))
+                }
+                _ => Err(format!("`{what}` has a non-finite number `{f}`")),
+            },
+            Err(_) => Err(format!("`{what}` has `{}`, which is not a number", escape_control(f))),
         })
         .collect()
 }
 
-/// Checks an OBJ text line by line: numbers parse and are finite, every face has at least
-/// three vertices and every index refers to an existing `v`/`vt`/`vn`. Returns the `mtllib`
-/// names it found.
-pub fn check_obj(path: &Path, text: &str) -> Result<Vec<String>, MeshError> {
-    // First pass: count the elements (OBJ allows references forward in the file).
-    let (mut v, mut vt, mut vn) = (0i64, 0i64, 0i64);
-    for line in text.lines() {
-        match line.split_whitespace().next() {
-            Some("v") => v += 1,
-            Some("vt") => vt += 1,
-            Some("vn") => vn += 1,
-            _ => {}
-        }
+/// What [`check_obj`] finds: the material libraries by line, the counts the budget needs, and
+/// the text as tobj should read it.
+#[derive(Clone, Debug, Default)]
+pub struct ObjSummary {
+    /// `(line, name)` of each `mtllib`.
+    pub libraries: Vec<(usize, String)>,
+    /// Face corners (each a vertex tobj may create).
+    pub corners: u64,
+    /// Triangles after fan triangulation.
+    pub triangles: u64,
+    /// The text with comments removed (tobj takes a `#` after a vertex for a fourth number).
+    pub text: String,
+}
+
+/// The most memory loading an OBJ takes per face corner, besides its text: tobj's face list
+/// and index map, a vertex with every attribute, our copy, the normals computed where the
+/// file has none (measured: a 6-million-corner fan peaks below 270).
+pub const OBJ_BYTES_PER_CORNER: u64 = 300;
+
+impl ObjSummary {
+    /// The most memory loading the file can take besides its text, in bytes.
+    pub fn bytes(&self) -> u64 {
+        self.corners.saturating_mul(OBJ_BYTES_PER_CORNER)
     }
-    let mut libraries = Vec::new();
-    let (mut v_seen, mut vt_seen, mut vn_seen) = (0i64, 0i64, 0i64);
+}
+
+/// Checks an OBJ text line by line with tobj's rules: numbers parse and are finite (`v` 3, 4
+/// or 6 of them, `vt` 2 or 3, `vn` 3), every face has at least three vertices, every index
+/// refers to a `v`/`vt`/`vn` that comes before it, and either every `v` or none has a colour.
+pub fn check_obj(path: &Path, text: &str) -> Result<ObjSummary, MeshError> {
+    let mut summary = ObjSummary { text: String::with_capacity(text.len()), ..ObjSummary::default() };
+    let (mut v, mut vt, mut vn) = (0i64, 0i64, 0i64);
+    let mut coloured: Option<(bool, usize)> = None;
     for (number, raw) in text.lines().enumerate() {
         let line_no = number + 1;
         let line = raw.split('#').next().unwrap_or("");
+        summary.text.push_str(line);
+        summary.text.push('\n');
         let fields: Vec<&str> = line.split_whitespace().collect();
         let Some((&keyword, rest)) = fields.split_first() else { continue };
         let error = |message: String| MeshError::line(path, line_no, message);
         match keyword {
             "v" => {
-                floats(rest, 3, "v").map_err(error)?;
-                v_seen += 1;
+                let numbers = floats(rest, 3, 6, "v").map_err(error)?;
+                if numbers.len() == 5 {
+                    return Err(error(
+                        "`v` takes 3 numbers, 4 (with w) or 6 (with a colour), found 5".into(),
+                    ));
+                }
+                if numbers.len() == 4 && numbers[3] == 0.0 {
+                    return Err(error("`v` has w = 0".into()));
+                }
+                let has_colour = numbers.len() == 6;
+                match coloured {
+                    None => coloured = Some((has_colour, line_no)),
+                    Some((first, first_line)) if first != has_colour => {
+                        return Err(error(format!(
+                            "this `v` {} a colour but the one on line {first_line} {}: all or none must",
+                            if has_colour { "has" } else { "has no" },
+                            if first { "has" } else { "has not" }
+                        )))
+                    }
+                    _ => {}
+                }
+                v += 1;
             }
             "vt" => {
-                floats(rest, 1, "vt").map_err(error)?;
-                vt_seen += 1;
+                floats(rest, 2, 3, "vt").map_err(error)?;
+                vt += 1;
             }
             "vn" => {
-                floats(rest, 3, "vn").map_err(error)?;
-                vn_seen += 1;
+                floats(rest, 3, 3, "vn").map_err(error)?;
+                vn += 1;
             }
-            "f" => {
-                if rest.len() < 3 {
-                    return Err(error(format!("a face needs at least 3 vertices, found {}", rest.len())));
+            "f" | "l" => {
+                let least = if keyword == "f" { 3 } else { 2 };
+                if rest.len() < least {
+                    return Err(error(format!(
+                        "{} needs at least {least} vertices, found {}",
+                        if keyword == "f" { "a face" } else { "a line" },
+                        rest.len()
+                    )));
                 }
                 for corner in rest {
                     let parts: Vec<&str> = corner.split('/').collect();
                     if parts.len() > 3 || parts[0].is_empty() {
                         return Err(error(format!(
-                            "`{corner}` is not a face vertex (v, v/vt, v//vn or v/vt/vn)"
+                            "`{}` is not a face vertex (v, v/vt, v//vn or v/vt/vn)",
+                            escape_control(corner)
                         )));
                     }
-                    let limits = [("v", v, v_seen), ("vt", vt, vt_seen), ("vn", vn, vn_seen)];
+                    let seen = [("v", v), ("vt", vt), ("vn", vn)];
                     for (k, part) in parts.iter().enumerate() {
                         if part.is_empty() {
                             continue;
                         }
-                        let (name, total, seen) = limits[k];
-                        let index: i64 = part
-                            .parse()
-                            .map_err(|_| error(format!("`{part}` in `{corner}` is not an index")))?;
-                        let resolved = if index < 0 { seen + index } else { index - 1 };
-                        if index == 0 || resolved < 0 || resolved >= total {
+                        let (name, before) = seen[k];
+                        let index: i64 = part.parse().map_err(|_| {
+                            error(format!(
+                                "`{}` in `{}` is not an index",
+                                escape_control(part),
+                                escape_control(corner)
+                            ))
+                        })?;
+                        let resolved = if index < 0 { before + index } else { index - 1 };
+                        if index == 0 || resolved < 0 || resolved >= before {
                             return Err(error(format!(
-                                "{name} index {index} is out of range (the file has {total} `{name}` lines)"
+                                "{name} index {index} is out of range (the file has {before} `{name}` lines before this one)"
                             )));
                         }
                     }
                 }
+                if keyword == "f" {
+                    summary.corners += rest.len() as u64;
+                    summary.triangles += rest.len() as u64 - 2;
+                }
             }
+            "usemtl" if rest.is_empty() => return Err(error("`usemtl` needs a material name".into())),
             "mtllib" => {
                 let name = line.trim_start()[keyword.len()..].trim();
-                if !name.is_empty() {
-                    libraries.push(name.to_string());
+                if name.is_empty() {
+                    return Err(error("`mtllib` needs a file name".into()));
                 }
+                summary.libraries.push((line_no, name.to_string()));
             }
             _ => {}
         }
     }
-    Ok(libraries)
+    Ok(summary)
 }
+
+/// The 1-based line at which `parse` first fails on the prefixes of `text` (tobj stops at its
+/// first bad line, so failing is monotonic in the prefix): a bisection over line ends.
+fn failing_line(text: &str, parse: impl Fn(&str) -> bool) -> Option<usize> {
+    let ends: Vec<usize> =
+        text.match_indices('\n').map(|(i, _)| i + 1).chain(std::iter::once(text.len())).collect();
+    if parse(text) {
+        return None;
+    }
+    let (mut low, mut high) = (0usize, ends.len() - 1);
+    // Invariant: the prefix through line `high` fails; through line `low - 1` it does not.
+    while low < high {
+        let middle = (low + high) / 2;
+        if parse(&text[..ends[middle]]) {
+            low = middle + 1;
+        } else {
+            high = middle;
+        }
+    }
+    Some(high + 1)
+}
+
+const TOBJ_OPTIONS: tobj::LoadOptions =
+    tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
 
 /// A texture path from an MTL file made usable: `\` to `/`, a leading `./` or `.\` dropped.
-fn clean_texture_name(name: &str) -> PathBuf {
+fn clean_texture_name(name: &str) -> String {
     let unified = name.trim().replace('\\', "/");
-    let trimmed = unified.trim_start_matches("./");
-    PathBuf::from(trimmed)
+    unified.trim_start_matches("./").to_string()
 }
 
-/// Loads an OBJ file (and its MTL libraries and `map_Kd` textures).
-///
-/// Missing MTL files or textures are warnings in [`Loaded::warnings`]; a malformed OBJ
-/// is an error naming the file and line.
+/// Loads an OBJ file (and its MTL libraries and `map_Kd` textures) within the default budget.
 pub fn load_obj(path: &Path) -> Result<Loaded, MeshError> {
-    let bytes = std::fs::read(path).map_err(|e| MeshError::file(path, format!("cannot read: {e}")))?;
-    let text = String::from_utf8_lossy(&bytes);
-    let libraries = check_obj(path, &text)?;
-    let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let options =
-        tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
-    let missing_libraries = std::cell::RefCell::new(Vec::new());
-    let mut reader = std::io::Cursor::new(text.as_bytes());
-    let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl| {
-        let mtl_path = directory.join(mtl);
-        match std::fs::read(&mtl_path) {
-            Ok(bytes) => tobj::load_mtl_buf(&mut std::io::Cursor::new(bytes)),
+    load_obj_with(path, &Budget::default())
+}
+
+/// Loads an OBJ file within `budget`.
+///
+/// A material library or texture outside the OBJ's folder is refused (an error for a
+/// library, a warning for a texture); a missing one is a warning in [`Loaded::warnings`] and
+/// the load goes on without it. A malformed OBJ is an error naming the file and line.
+pub fn load_obj_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> {
+    let bytes = read_input(path, budget, "OBJ file")?;
+    let length = bytes.len() as u64;
+    let text = String::from_utf8_lossy(&bytes).into_owned();
+    drop(bytes);
+    let summary = check_obj(path, &text)?;
+    drop(text);
+    let working = summary.bytes();
+    let rendering = summary.triangles.saturating_mul(budget.triangle_cost());
+    budget.reserve_for(
+        path,
+        working.saturating_add(rendering),
+        format!("loading and rendering its {} triangles", summary.triangles),
+    )?;
+    let loaded = parse(path, &summary, budget);
+    budget.release(working);
+    budget.release(length);
+    let loaded = loaded?;
+    budget.reserve_for(path, loaded.mesh.bytes(), "the mesh")?;
+    Ok(loaded)
+}
+
+fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, MeshError> {
+    let folder = ModelFolder::of(path);
+    let mut files = vec![path.to_path_buf()];
+    // Every library must lie inside the OBJ's folder: refused before anything is read.
+    let mut libraries = Vec::new();
+    for (line, name) in &summary.libraries {
+        let resolved = folder.resolve(name).map_err(|reason| {
+            MeshError::line(path, *line, format!("mtllib `{}` {reason}", escape_control(name)))
+        })?;
+        libraries.push((name.clone(), resolved));
+    }
+    // tobj's material callback is a `Fn`: what it finds goes through cells.
+    let library_files = std::cell::RefCell::new(Vec::new());
+    let library_warnings = std::cell::RefCell::new(Vec::new());
+    let mut reader = std::io::Cursor::new(summary.text.as_bytes());
+    let (models, materials) = tobj::load_obj_buf(&mut reader, &TOBJ_OPTIONS, |mtl| {
+        let name = mtl.to_string_lossy();
+        let Some((_, resolved)) = libraries.iter().find(|(n, _)| *n == name) else {
+            return Ok((Vec::new(), Default::default()));
+        };
+        match read_input(resolved, budget, "material library") {
+            Ok(bytes) => {
+                library_files.borrow_mut().push(resolved.clone());
+                let length = bytes.len() as u64;
+                let text = String::from_utf8_lossy(&bytes).into_owned();
+                let result = tobj::load_mtl_buf(&mut std::io::Cursor::new(text.as_bytes()));
+                if let Err(e) = &result {
+                    let line = failing_line(&text, |t| {
+                        tobj::load_mtl_buf(&mut std::io::Cursor::new(t.as_bytes())).is_ok()
+                    });
+                    let at = line.map_or(String::new(), |l| format!(":{l}"));
+                    library_warnings
+                        .borrow_mut()
+                        .push(format!("{}{at}: {e}; its materials are not used", resolved.display()));
+                }
+                budget.release(length);
+                result.or_else(|_| Ok((Vec::new(), Default::default())))
+            }
             Err(e) => {
-                missing_libraries
-                    .borrow_mut()
-                    .push(format!("{}: cannot read material library: {e}", mtl_path.display()));
+                library_warnings.borrow_mut().push(format!("{e}; rendering without its materials"));
                 Ok((Vec::new(), Default::default()))
             }
         }
     })
-    .map_err(|e| MeshError::file(path, format!("OBJ parse error: {e}")))?;
-    let mut warnings = missing_libraries.into_inner();
+    .map_err(|e| {
+        let line = failing_line(&summary.text, |t| {
+            tobj::load_obj_buf(&mut std::io::Cursor::new(t.as_bytes()), &TOBJ_OPTIONS, |_| {
+                Ok((Vec::new(), Default::default()))
+            })
+            .is_ok()
+        });
+        match line {
+            Some(line) => MeshError::line(path, line, format!("OBJ parse error: {e}")),
+            None => MeshError::file(path, format!("OBJ parse error: {e}")),
+        }
+    })?;
+    files.extend(library_files.into_inner());
+    let mut warnings = library_warnings.into_inner();
     let materials = materials.unwrap_or_else(|e| {
         warnings.push(format!("{}: material library: {e}", path.display()));
         Vec::new()
     });
 
     let mut mesh = Mesh::default();
-    for (i, m) in materials.iter().enumerate() {
-        let material = convert_material(m)
-            .map_err(|e| MeshError::element(format!("material `{}`", m.name), e.to_string()).in_file(path))?;
+    for m in &materials {
+        let material = convert_material(m).map_err(|e| {
+            MeshError::element(format!("material `{}`", escape_control(&m.name)), e.to_string()).in_file(path)
+        })?;
         let texture = m.diffuse_texture.as_ref().and_then(|name| {
-            let name = clean_texture_name(name);
-            // map_Kd is relative to the MTL file; try each library's folder, then the OBJ's.
-            let candidates: Vec<PathBuf> = libraries
-                .iter()
-                .filter_map(|lib| directory.join(lib).parent().map(|d| d.join(&name)))
-                .chain(std::iter::once(directory.join(&name)))
-                .collect();
-            let found = candidates.iter().find(|c| c.is_file());
-            match found.map(|p| Texture::load(p, &crate::Budget::default())) {
-                Some(Ok(t)) => Some(t),
-                Some(Err(e)) => {
-                    warnings.push(format!("material {i} `{}`: {e}; rendering untextured", m.name));
-                    None
+            let texture = find_texture(&folder, &libraries, name, budget);
+            match texture {
+                Ok((t, file)) => {
+                    files.push(file);
+                    Some(t)
                 }
-                None => {
+                Err(problem) => {
                     warnings.push(format!(
-                        "material `{}`: texture `{}` not found; rendering untextured",
-                        m.name,
-                        name.display()
+                        "material `{}`: {problem}; rendering untextured",
+                        escape_control(&m.name)
                     ));
                     None
                 }
@@ -199,7 +346,43 @@ pub fn load_obj(path: &Path) -> Result<Loaded, MeshError> {
         return Err(MeshError::file(path, "no triangles (no `f` lines with 3 or more vertices)"));
     }
     mesh.validate().map_err(|e| e.in_file(path))?;
-    Ok(Loaded { mesh, lights: Vec::new(), warnings })
+    Ok(Loaded { mesh, lights: Vec::new(), warnings, files })
+}
+
+/// A `map_Kd` texture: relative to its material library's folder, then to the OBJ's, inside
+/// the OBJ's folder. The error says why none was used.
+fn find_texture(
+    folder: &ModelFolder,
+    libraries: &[(String, PathBuf)],
+    name: &str,
+    budget: &Budget,
+) -> Result<(Texture, PathBuf), String> {
+    let name = clean_texture_name(name);
+    let shown = escape_control(&name).into_owned();
+    let candidates: Vec<String> = libraries
+        .iter()
+        .filter_map(|(library, _)| {
+            let dir = Path::new(library).parent()?.to_str()?;
+            (!dir.is_empty()).then(|| format!("{dir}/{name}"))
+        })
+        .chain(std::iter::once(name.clone()))
+        .collect();
+    let mut refused = None;
+    for candidate in &candidates {
+        match folder.resolve(candidate) {
+            Ok(path) if path.is_file() => {
+                return Texture::load(&path, budget)
+                    .map(|t| (t, path))
+                    .map_err(|e| format!("texture `{shown}`: {e}"))
+            }
+            Ok(_) => {}
+            Err(reason) => refused = Some(reason),
+        }
+    }
+    Err(match refused {
+        Some(reason) => format!("texture `{shown}` {reason}"),
+        None => format!("texture `{shown}` not found"),
+    })
 }
 
 fn convert_model(model: &tobj::Model) -> Mesh {
@@ -234,7 +417,7 @@ fn convert_material(m: &tobj::Material) -> Result<lighting_math::Material, light
 mod tests {
     use super::*;
 
-    fn check(text: &str) -> Result<Vec<String>, MeshError> {
+    fn check(text: &str) -> Result<ObjSummary, MeshError> {
         check_obj(Path::new("test.obj"), text)
     }
 
@@ -242,7 +425,16 @@ mod tests {
     fn index_out_of_range_names_the_line() {
         let e = check("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").unwrap_err();
         assert_eq!(e.location, crate::Location::Line(4));
-        assert_eq!(e.to_string(), "test.obj:4: v index 4 is out of range (the file has 3 `v` lines)");
+        assert_eq!(
+            e.to_string(),
+            "test.obj:4: v index 4 is out of range (the file has 3 `v` lines before this one)"
+        );
+    }
+
+    #[test]
+    fn forward_references_are_refused_as_tobj_does() {
+        let e = check("v 0 0 0\nf 1 2 3\nv 1 0 0\nv 0 1 0\n").unwrap_err();
+        assert_eq!(e.location, crate::Location::Line(2));
     }
 
     #[test]
@@ -252,8 +444,13 @@ mod tests {
         assert!(e.message.contains("not a number"), "{e}");
         let e = check("v 0 0 nan\n").unwrap_err();
         assert!(e.message.contains("non-finite"), "{e}");
-        let e = check("v 0 0\n").unwrap_err();
-        assert!(e.message.contains("needs 3 numbers"), "{e}");
+        let e = check("v 0 0 1e308\n").unwrap_err();
+        assert!(e.message.contains("beyond the range of a 32-bit float"), "{e}");
+        assert!(check("v 0 0\n").unwrap_err().message.contains("needs 3 numbers"));
+        assert!(check("v 0 0 0 1 1\n").unwrap_err().message.contains("found 5"));
+        assert!(check("v 0 0 0 0\n").unwrap_err().message.contains("w = 0"));
+        assert!(check("vt 0.5\n").unwrap_err().message.contains("needs 2 numbers"));
+        assert!(check("v 0 0 0 1 0 0\nv 1 0 0\n").unwrap_err().message.contains("all or none"));
     }
 
     #[test]
@@ -262,18 +459,33 @@ mod tests {
         assert!(check("v 0 0 0\nf 1/2/3/4 1 1\n").is_err());
         assert!(check("v 0 0 0\nf 0 1 1\n").is_err());
         assert!(check("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2 3\n").unwrap_err().message.contains("vn index 1"));
+        assert!(check("usemtl\n").unwrap_err().message.contains("material name"));
     }
 
     #[test]
-    fn negative_indices_and_comments() {
-        let libs = check("# c\nmtllib my lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0 # tail\nf -3 -2 -1\n").unwrap();
-        assert_eq!(libs, vec!["my lib.mtl".to_string()]);
+    fn negative_indices_comments_and_counts() {
+        let summary =
+            check("# c\nmtllib my lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0 # tail\nf -3 -2 -1\n").unwrap();
+        assert_eq!(summary.libraries, vec![(2, "my lib.mtl".to_string())]);
+        assert_eq!((summary.corners, summary.triangles), (3, 1));
+        // tobj reads the text without its comments.
+        assert!(!summary.text.contains('#'));
         assert!(check("v 0 0 0\nf -2 -1 -1\n").is_err());
+        let fan = check("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3 4\n").unwrap();
+        assert_eq!((fan.corners, fan.triangles), (4, 2));
+    }
+
+    #[test]
+    fn the_failing_line_is_found_by_bisection() {
+        let text = "a\nb\nc\nBAD\nd\n";
+        assert_eq!(failing_line(text, |t| !t.contains("BAD")), Some(4));
+        assert_eq!(failing_line(text, |_| true), None);
+        assert_eq!(failing_line("BAD", |t| !t.contains("BAD")), Some(1));
     }
 
     #[test]
     fn texture_names_are_cleaned() {
-        assert_eq!(clean_texture_name(".\\textures\\wood.png"), PathBuf::from("textures/wood.png"));
-        assert_eq!(clean_texture_name("  this has spaces.jpg "), PathBuf::from("this has spaces.jpg"));
+        assert_eq!(clean_texture_name(".\\textures\\wood.png"), "textures/wood.png");
+        assert_eq!(clean_texture_name("  this has spaces.jpg "), "this has spaces.jpg");
     }
 }

@@ -40,16 +40,19 @@ impl SceneError {
     }
 }
 
+/// Control characters (terminal escapes, NUL) in the file name or the message are written
+/// escaped (`\u{1b}`).
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
+        let escape = mesh::input::escape_control;
+        write!(f, "{}", escape(&self.file.display().to_string()))?;
         if let Some((line, column)) = self.position {
             write!(f, ":{line}:{column}")?;
         }
         if let Some(key) = &self.key {
-            write!(f, ": {key}")?;
+            write!(f, ": {}", escape(key))?;
         }
-        write!(f, ": {}", self.message)
+        write!(f, ": {}", escape(&self.message))
     }
 }
 

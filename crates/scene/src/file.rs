@@ -1,4 +1,7 @@
 //! The scene file as written (SPEC §3): every key optional unless marked, unknown keys rejected.
+//!
+//! Numbers are read as f64 and narrowed to f32 by the loader, so that a value beyond f32's
+//! range (`1e308`) is reported as such rather than as an infinity.
 
 use serde::Deserialize;
 
@@ -11,7 +14,7 @@ pub struct OutputFile {
     /// Image height in pixels (600).
     pub height: Option<u32>,
     /// Clear colour ([0.85, 0.85, 0.85]).
-    pub background: Option<[f32; 3]>,
+    pub background: Option<[f64; 3]>,
     /// Encode with the sRGB transfer function (false).
     pub srgb: Option<bool>,
     /// Samples per pixel, 1 or 4 (1).
@@ -23,17 +26,17 @@ pub struct OutputFile {
 #[serde(deny_unknown_fields)]
 pub struct CameraFile {
     /// Eye position ([0, 0, 5]).
-    pub eye: Option<[f32; 3]>,
+    pub eye: Option<[f64; 3]>,
     /// Looked-at point ([0, 0, 0]).
-    pub target: Option<[f32; 3]>,
+    pub target: Option<[f64; 3]>,
     /// Up vector ([0, 1, 0]).
-    pub up: Option<[f32; 3]>,
+    pub up: Option<[f64; 3]>,
     /// Vertical field of view in degrees (45).
-    pub fov_y: Option<f32>,
+    pub fov_y: Option<f64>,
     /// Near plane distance (0.1).
-    pub near: Option<f32>,
+    pub near: Option<f64>,
     /// Far plane distance (100).
-    pub far: Option<f32>,
+    pub far: Option<f64>,
 }
 
 /// One `[[lights]]` table; which keys apply depends on `type`.
@@ -44,25 +47,25 @@ pub struct LightFile {
     #[serde(rename = "type")]
     pub kind: String,
     /// `La` of an ambient light.
-    pub color: Option<[f32; 3]>,
+    pub color: Option<[f64; 3]>,
     /// Position (point and spot; required there).
-    pub position: Option<[f32; 3]>,
+    pub position: Option<[f64; 3]>,
     /// Direction the light travels (directional and spot; required there).
-    pub direction: Option<[f32; 3]>,
+    pub direction: Option<[f64; 3]>,
     /// `La` of a point, directional or spot light.
-    pub ambient: Option<[f32; 3]>,
+    pub ambient: Option<[f64; 3]>,
     /// `Ld`.
-    pub diffuse: Option<[f32; 3]>,
+    pub diffuse: Option<[f64; 3]>,
     /// `Ls`.
-    pub specular: Option<[f32; 3]>,
+    pub specular: Option<[f64; 3]>,
     /// `[kc, kl, kq]`.
-    pub attenuation: Option<[f32; 3]>,
+    pub attenuation: Option<[f64; 3]>,
     /// Outer half-angle in degrees (spot; required).
-    pub cutoff: Option<f32>,
+    pub cutoff: Option<f64>,
     /// Inner half-angle in degrees (spot; default `cutoff`).
-    pub inner: Option<f32>,
+    pub inner: Option<f64>,
     /// Spot falloff exponent (0).
-    pub exponent: Option<f32>,
+    pub exponent: Option<f64>,
 }
 
 /// `[objects.material]`.
@@ -70,13 +73,13 @@ pub struct LightFile {
 #[serde(deny_unknown_fields)]
 pub struct MaterialFile {
     /// `Ka`.
-    pub ambient: Option<[f32; 3]>,
+    pub ambient: Option<[f64; 3]>,
     /// `Kd`.
-    pub diffuse: Option<[f32; 3]>,
+    pub diffuse: Option<[f64; 3]>,
     /// `Ks`.
-    pub specular: Option<[f32; 3]>,
+    pub specular: Option<[f64; 3]>,
     /// `α`.
-    pub shininess: Option<f32>,
+    pub shininess: Option<f64>,
 }
 
 /// `scale = 1.0` or `scale = [sx, sy, sz]`.
@@ -84,9 +87,9 @@ pub struct MaterialFile {
 #[serde(untagged)]
 pub enum ScaleFile {
     /// The same factor on every axis.
-    Uniform(f32),
+    Uniform(f64),
     /// One factor per axis.
-    PerAxis([f32; 3]),
+    PerAxis([f64; 3]),
 }
 
 /// One `[[objects]]` table.
@@ -96,15 +99,15 @@ pub struct ObjectFile {
     /// A primitive name or a path to `.obj`, `.gltf`, `.glb` (required).
     pub mesh: String,
     /// `C` where the mesh has no vertex colours ([1, 1, 1]).
-    pub color: Option<[f32; 3]>,
+    pub color: Option<[f64; 3]>,
     /// An image multiplying the lit colour.
     pub texture: Option<String>,
     /// `"file"`, `"flat"`, `"uniform"`, `"area"` or `"angle"`.
     pub normals: Option<String>,
     /// Translation ([0, 0, 0]).
-    pub translate: Option<[f32; 3]>,
+    pub translate: Option<[f64; 3]>,
     /// Axis x, y, z and angle in degrees ([0, 0, 1, 0]).
-    pub rotate: Option<[f32; 4]>,
+    pub rotate: Option<[f64; 4]>,
     /// Scale (1).
     pub scale: Option<ScaleFile>,
     /// Material overrides.
@@ -116,9 +119,9 @@ pub struct ObjectFile {
     /// Icosphere: subdivisions.
     pub subdivisions: Option<u32>,
     /// Torus: distance from the axis to the tube's centre (1).
-    pub major_radius: Option<f32>,
+    pub major_radius: Option<f64>,
     /// Torus: tube radius (0.25).
-    pub minor_radius: Option<f32>,
+    pub minor_radius: Option<f64>,
     /// Torus: segments around the tube (24).
     pub sides: Option<u32>,
 }
@@ -140,7 +143,7 @@ pub struct SceneFile {
     /// Draw triangle edges only.
     pub wireframe: Option<bool>,
     /// Draw the lesson's axes, this long each way (none by default).
-    pub axes: Option<f32>,
+    pub axes: Option<f64>,
     /// `[output]`.
     pub output: Option<OutputFile>,
     /// `[camera]`.

@@ -36,7 +36,8 @@ mod scene;
 pub use error::{ErrorKind, SceneError};
 pub use load::{
     check_budget, framebuffer_bytes, load_scene, load_scene_with, parse_scene, parse_scene_with,
-    triangle_bytes, LoadOptions, DEFAULT_MEMORY_BUDGET, MAX_DIMENSION,
+    triangle_bytes, LoadOptions, SizeError, DEFAULT_MEMORY_BUDGET, MAX_DIMENSION, TOML_BYTES_PER_BYTE,
+    TRIANGLE_BYTES,
 };
 pub use scene::{
     axes, Camera, Cull, FlatSource, Line, Object, Output, Part, Scene, SceneNeeds, Shading, TextureFilter,

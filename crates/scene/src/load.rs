@@ -8,7 +8,7 @@ use glam::{Mat4, Quat, Vec3};
 use lighting_math::{
     AmbientLight, Attenuation, DirectionalLight, Light, Material, PointLight, SpecularModel, SpotLight,
 };
-use mesh::{Mesh, NormalOptions, Texture, Weighting};
+use mesh::{Budget, Mesh, NormalOptions, Texture, Weighting};
 
 use crate::file::{CameraFile, LightFile, MaterialFile, ObjectFile, OutputFile, ScaleFile, SceneFile};
 use crate::{
@@ -16,10 +16,14 @@ use crate::{
 };
 
 /// The default memory budget for one render: 2 GiB.
-pub const DEFAULT_MEMORY_BUDGET: u64 = 2 << 30;
+pub const DEFAULT_MEMORY_BUDGET: u64 = mesh::DEFAULT_MEMORY_BUDGET;
 
 /// The largest width or height accepted, whatever the budget.
 pub const MAX_DIMENSION: u32 = 32_768;
+
+/// The memory parsing a scene file takes, per byte of its text (serde's TOML tree and the
+/// tables it is read into: a 50 MB file of lights peaks at 37 times its size).
+pub const TOML_BYTES_PER_BYTE: u64 = 40;
 
 /// The memory a render of `width × height` at `samples` per pixel needs, in bytes: the
 /// float colour buffer, depth and triangle ids at the sample resolution, and the output.
@@ -28,36 +32,94 @@ pub fn framebuffer_bytes(width: u32, height: u32, samples: u32) -> u64 {
     pixels * samples as u64 * (12 + 4 + 4) + pixels * 12
 }
 
-/// The memory triangles need while rendering, in bytes (about 200 per triangle).
+/// The most memory one triangle takes to render, in bytes: the CPU renderer's set-up
+/// triangle (336 bytes) twice (its per-chunk list and the frame's), its vertices' transformed
+/// positions and normals, and its bins.
+pub const TRIANGLE_BYTES: u64 = 750;
+
+/// The memory triangles need while rendering, in bytes ([`TRIANGLE_BYTES`] each).
 pub fn triangle_bytes(triangles: u64) -> u64 {
-    triangles * 200
+    triangles.saturating_mul(TRIANGLE_BYTES)
 }
 
-/// Checks a render of this size against a memory budget.
+/// Why a render of some size cannot be made within the memory budget.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SizeError {
+    /// A side of 0 pixels.
+    NoPixels {
+        /// The width asked for.
+        width: u32,
+        /// The height asked for.
+        height: u32,
+    },
+    /// A side larger than [`MAX_DIMENSION`].
+    TooLarge {
+        /// The width asked for.
+        width: u32,
+        /// The height asked for.
+        height: u32,
+        /// The bytes it would need.
+        needed: u64,
+        /// The budget.
+        budget: u64,
+    },
+    /// More memory than the budget.
+    OverBudget {
+        /// The width asked for.
+        width: u32,
+        /// The height asked for.
+        height: u32,
+        /// Samples per pixel.
+        samples: u32,
+        /// Triangles in the scene.
+        triangles: u64,
+        /// The bytes it would need.
+        needed: u64,
+        /// The budget.
+        budget: u64,
+    },
+}
+
+impl std::fmt::Display for SizeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            SizeError::NoPixels { width, height } => write!(f, "size {width}x{height} has no pixels"),
+            SizeError::TooLarge { width, height, needed, budget } => write!(
+                f,
+                "size {width}x{height} exceeds the largest side of {MAX_DIMENSION} pixels (it would need about {} MiB of memory; the budget is {} MiB)",
+                needed >> 20,
+                budget >> 20
+            ),
+            SizeError::OverBudget { width, height, samples, triangles, needed, budget } => write!(
+                f,
+                "a {width}x{height} render at {samples} sample(s) with {triangles} triangles needs about {} MiB, over the memory budget of {} MiB",
+                needed >> 20,
+                budget >> 20
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SizeError {}
+
+/// Checks a render of this size, with `triangles` and `other` bytes (textures) besides,
+/// against a memory budget.
 pub fn check_budget(
     width: u32,
     height: u32,
     samples: u32,
     triangles: u64,
     budget: u64,
-) -> Result<(), String> {
+) -> Result<(), SizeError> {
     if width == 0 || height == 0 {
-        return Err(format!("size {width}x{height} has no pixels"));
+        return Err(SizeError::NoPixels { width, height });
     }
-    let need = framebuffer_bytes(width, height, samples) + triangle_bytes(triangles);
+    let needed = framebuffer_bytes(width, height, samples).saturating_add(triangle_bytes(triangles));
     if width > MAX_DIMENSION || height > MAX_DIMENSION {
-        return Err(format!(
-            "size {width}x{height} exceeds the largest side of {MAX_DIMENSION} pixels (it would need about {} MiB of memory; the budget is {} MiB)",
-            need >> 20,
-            budget >> 20
-        ));
+        return Err(SizeError::TooLarge { width, height, needed, budget });
     }
-    if need > budget {
-        return Err(format!(
-            "a {width}x{height} render at {samples} sample(s) with {triangles} triangles needs about {} MiB, over the memory budget of {} MiB",
-            need >> 20,
-            budget >> 20
-        ));
+    if needed > budget {
+        return Err(SizeError::OverBudget { width, height, samples, triangles, needed, budget });
     }
     Ok(())
 }
@@ -65,9 +127,11 @@ pub fn check_budget(
 /// How a scene is loaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LoadOptions {
-    /// The most memory a render of the scene may need, in bytes (framebuffer at the sample
-    /// resolution, depth, triangle ids, and about 200 bytes per triangle). A scene over it is
-    /// refused with the estimate in the message, before anything large is allocated.
+    /// The most memory loading and rendering the scene may take, in bytes: a running total
+    /// ([`mesh::Budget`]) of the file's text while it is parsed, the framebuffer at the
+    /// sample resolution, depth and triangle ids, every mesh and texture as it is read, and
+    /// [`TRIANGLE_BYTES`] per triangle to render. What would exceed it is refused, with the
+    /// estimate in the message, before it is allocated.
     pub memory_budget: u64,
 }
 
@@ -80,7 +144,9 @@ impl Default for LoadOptions {
 struct Context<'a> {
     file: &'a Path,
     directory: PathBuf,
-    options: LoadOptions,
+    budget: Budget,
+    /// Every file read so far.
+    inputs: std::cell::RefCell<Vec<PathBuf>>,
 }
 
 impl Context<'_> {
@@ -88,19 +154,30 @@ impl Context<'_> {
         SceneError::at(self.file, key, message)
     }
 
-    fn finite<const N: usize>(&self, key: &str, value: [f32; N]) -> Result<[f32; N], SceneError> {
-        if value.iter().all(|x| x.is_finite()) {
-            Ok(value)
-        } else {
-            Err(self.error(key, "must be finite (got NaN or infinity)"))
+    /// Numbers narrowed to f32: NaN, infinities and values beyond f32's range are errors
+    /// that say which.
+    fn finite<const N: usize>(&self, key: &str, value: [f64; N]) -> Result<[f32; N], SceneError> {
+        let mut out = [0.0f32; N];
+        for (o, &x) in out.iter_mut().zip(&value) {
+            if x.is_nan() {
+                return Err(self.error(key, "must be finite (got NaN)"));
+            }
+            if x.is_infinite() {
+                return Err(self.error(key, "must be finite (got infinity)"));
+            }
+            if x.abs() > f32::MAX as f64 {
+                return Err(self.error(key, format!("{x:e} is beyond the range of a 32-bit float (±3.4e38)")));
+            }
+            *o = x as f32;
         }
+        Ok(out)
     }
 
-    fn vector(&self, key: &str, value: Option<[f32; 3]>, default: Vec3) -> Result<Vec3, SceneError> {
+    fn vector(&self, key: &str, value: Option<[f64; 3]>, default: Vec3) -> Result<Vec3, SceneError> {
         value.map(|v| self.finite(key, v).map(Vec3::from_array)).unwrap_or(Ok(default))
     }
 
-    fn colour(&self, key: &str, value: Option<[f32; 3]>, default: Vec3) -> Result<Vec3, SceneError> {
+    fn colour(&self, key: &str, value: Option<[f64; 3]>, default: Vec3) -> Result<Vec3, SceneError> {
         let c = self.vector(key, value, default)?;
         if c.min_element() < 0.0 {
             return Err(self.error(key, "a colour must not be negative"));
@@ -108,17 +185,20 @@ impl Context<'_> {
         Ok(c)
     }
 
-    fn scalar(&self, key: &str, value: Option<f32>, default: f32) -> Result<f32, SceneError> {
-        let v = value.unwrap_or(default);
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(self.error(key, "must be finite (got NaN or infinity)"))
+    fn scalar(&self, key: &str, value: Option<f64>, default: f32) -> Result<f32, SceneError> {
+        match value {
+            Some(v) => self.finite(key, [v]).map(|[x]| x),
+            None => Ok(default),
         }
     }
 
     fn resolve(&self, relative: &str) -> PathBuf {
         self.directory.join(relative)
+    }
+
+    /// Counts `bytes` for `what` at `key`, or refuses them (bad input: over the budget).
+    fn reserve(&self, key: &str, bytes: u64, what: impl std::fmt::Display) -> Result<(), SceneError> {
+        self.budget.reserve(bytes, what).map_err(|e| self.error(key, e.to_string()))
     }
 }
 
@@ -129,7 +209,27 @@ pub fn parse_scene(text: &str, file: &Path) -> Result<Scene, SceneError> {
 
 /// [`parse_scene`] with options (the memory budget).
 pub fn parse_scene_with(text: &str, file: &Path, options: &LoadOptions) -> Result<Scene, SceneError> {
-    let raw: SceneFile = toml::from_str(text).map_err(|e| {
+    parse_within(text, file, budget_of(options))
+}
+
+/// The budget a load draws from: the options' limit, with each triangle's rendering counted
+/// as the loaders read it.
+fn budget_of(options: &LoadOptions) -> Budget {
+    Budget::new(options.memory_budget).with_triangle_cost(TRIANGLE_BYTES)
+}
+
+fn parse_within(text: &str, file: &Path, budget: Budget) -> Result<Scene, SceneError> {
+    let parsing = (text.len() as u64).saturating_mul(TOML_BYTES_PER_BYTE);
+    budget.reserve(parsing, "parsing the scene file").map_err(|e| SceneError {
+        file: file.to_path_buf(),
+        key: None,
+        position: None,
+        message: e.to_string(),
+        kind: ErrorKind::BadInput,
+    })?;
+    let raw: Result<SceneFile, _> = toml::from_str(text);
+    budget.release(parsing);
+    let raw = raw.map_err(|e| {
         let position = e.span().map(|span| line_column(text, span.start));
         let message = e.message().to_string();
         // serde's messages name the key for unknown fields and wrong types; give the path too.
@@ -137,8 +237,10 @@ pub fn parse_scene_with(text: &str, file: &Path, options: &LoadOptions) -> Resul
         SceneError { file: file.to_path_buf(), key, position, message, kind: ErrorKind::BadInput }
     })?;
     let directory = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let context = Context { file, directory, options: *options };
-    resolve_scene(&context, raw)
+    let context = Context { file, directory, budget, inputs: Default::default() };
+    let mut scene = resolve_scene(&context, raw)?;
+    scene.inputs.extend(context.inputs.into_inner());
+    Ok(scene)
 }
 
 /// Loads a scene file (and the meshes and textures it names, relative to it).
@@ -146,17 +248,34 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     load_scene_with(path, &LoadOptions::default())
 }
 
-/// [`load_scene`] with options (the memory budget).
+/// [`load_scene`] with options (the memory budget). The scene file must be a regular file
+/// (not a FIFO or a device), read no further than the budget allows.
 pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+    let budget = budget_of(options);
+    let bytes = mesh::input::read_input(path, &budget, "scene file").map_err(|e| SceneError {
         file: path.to_path_buf(),
         key: None,
         position: None,
-        message: format!("cannot read the scene file: {e}"),
+        message: e.message,
         kind: ErrorKind::BadInput,
     })?;
-    let mut scene = parse_scene_with(&text, path, options)?;
+    let length = bytes.len() as u64;
+    let text = String::from_utf8(bytes).map_err(|e| SceneError {
+        file: path.to_path_buf(),
+        key: None,
+        position: None,
+        message: format!(
+            "the scene file is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ),
+        kind: ErrorKind::BadInput,
+    })?;
+    let result = parse_within(&text, path, budget);
+    drop(text);
+    let mut scene = result?;
+    let _ = length;
     scene.source = Some(path.to_path_buf());
+    scene.inputs.insert(0, path.to_path_buf());
     Ok(scene)
 }
 
@@ -261,16 +380,18 @@ fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, SceneError>
     }
     scene.wireframe = raw.wireframe.unwrap_or(false);
     if let Some(length) = raw.axes {
-        if !(length.is_finite() && length > 0.0) {
+        let length = context.scalar("axes", Some(length), 0.0)?;
+        if !(length > 0.0) {
             return Err(context.error("axes", "the axes' length must be finite and greater than 0"));
         }
         scene.lines = crate::axes(length);
     }
     scene.output = resolve_output(context, raw.output.unwrap_or_default())?;
-    // The framebuffer alone first: refuse an absurd size before loading any mesh.
-    let budget = context.options.memory_budget;
-    check_budget(scene.output.width, scene.output.height, scene.output.samples, 0, budget)
-        .map_err(|message| context.error("output", message))?;
+    // The framebuffer first: refuse an absurd size before loading any mesh.
+    let (o, limit) = (&scene.output, context.budget.limit());
+    check_budget(o.width, o.height, o.samples, 0, limit)
+        .map_err(|e| context.error("output", e.to_string()))?;
+    context.reserve("output", framebuffer_bytes(o.width, o.height, o.samples), "the framebuffer")?;
     scene.camera = resolve_camera(context, raw.camera.unwrap_or_default())?;
     for (i, light) in raw.lights.iter().enumerate() {
         scene.lights.push(resolve_light(context, &format!("lights[{i}]"), light)?);
@@ -282,9 +403,6 @@ fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, SceneError>
         scene.lights.extend(lights);
         scene.warnings.extend(warnings);
     }
-    let triangles = scene.triangle_count() as u64;
-    check_budget(scene.output.width, scene.output.height, scene.output.samples, triangles, budget)
-        .map_err(|message| context.error("objects", message))?;
     Ok(scene)
 }
 
@@ -384,7 +502,7 @@ fn resolve_light(context: &Context, key: &str, raw: &LightFile) -> Result<Light,
             return Err(context.error(k(name), format!("is not a key of a {kind} light")));
         }
     }
-    let require = |name: &str, value: Option<[f32; 3]>| {
+    let require = |name: &str, value: Option<[f64; 3]>| {
         value.ok_or_else(|| context.error(k(name), format!("is required for a {kind} light")))
     };
     // Map lighting-math's parameter names back to the scene's keys.
@@ -480,18 +598,11 @@ fn primitive(context: &Context, key: &str, raw: &ObjectFile) -> Result<Option<Me
         "icosphere" => 20 * 4u64.pow(raw.subdivisions.unwrap_or(3).min(8)),
         _ => 12,
     };
-    if triangle_bytes(triangles) > context.options.memory_budget {
-        let key = if raw.mesh == "icosphere" { "subdivisions" } else { "segments" };
-        return Err(context.error(
-            k(key),
-            format!(
-                "the {} would have {triangles} triangles, about {} MiB, over the memory budget of {} MiB",
-                raw.mesh,
-                triangle_bytes(triangles) >> 20,
-                context.options.memory_budget >> 20
-            ),
-        ));
-    }
+    // The mesh (about 100 bytes a triangle: a vertex per two, with every attribute), and its
+    // triangles to render.
+    let key = if raw.mesh == "icosphere" { "subdivisions" } else { "segments" };
+    let bytes = triangles.saturating_mul(100).saturating_add(triangle_bytes(triangles));
+    context.reserve(&k(key), bytes, format!("the {} of {triangles} triangles", raw.mesh))?;
     Ok(Some(match raw.mesh.as_str() {
         // Without vertex colours, so that the object's `color` is its C.
         "cube" => Mesh { colors: None, ..mesh::primitives::cube(Vec3::ONE) },
@@ -533,25 +644,8 @@ fn resolve_object(
         Some(mesh) => (mesh, Vec::new()),
         None => {
             let path = context.resolve(&raw.mesh);
-            // A mesh file holds at most one triangle per 6 bytes (16-bit glTF indices), so its
-            // size bounds what rendering it could need: refuse it before reading it.
-            if let Ok(metadata) = std::fs::metadata(&path) {
-                let most = triangle_bytes(metadata.len() / 6);
-                if most > context.options.memory_budget {
-                    return Err(context.error(
-                        k("mesh"),
-                        format!(
-                            "{} is {} MiB: up to {} triangles, about {} MiB to render, over the memory budget of {} MiB",
-                            path.display(),
-                            metadata.len() >> 20,
-                            metadata.len() / 6,
-                            most >> 20,
-                            context.options.memory_budget >> 20
-                        ),
-                    ));
-                }
-            }
-            let loaded = mesh::load(&path).map_err(|e| SceneError {
+            // The loader counts what it reads and allocates in the budget as it goes.
+            let loaded = mesh::load_with(&path, &context.budget).map_err(|e| SceneError {
                 file: context.file.to_path_buf(),
                 key: Some(k("mesh")),
                 position: None,
@@ -559,15 +653,19 @@ fn resolve_object(
                 kind: ErrorKind::BadInput,
             })?;
             warnings.extend(loaded.warnings);
+            context.inputs.borrow_mut().extend(loaded.files);
             (loaded.mesh, loaded.lights)
         }
     };
     // The scene's own texture must be an image (else bad input).
     let scene_texture = match &raw.texture {
-        Some(name) => Some(
-            Texture::load(&context.resolve(name), &mesh::Budget::new(context.options.memory_budget))
-                .map_err(|e| context.error(k("texture"), e.to_string()))?,
-        ),
+        Some(name) => {
+            let path = context.resolve(name);
+            let texture = Texture::load(&path, &context.budget)
+                .map_err(|e| context.error(k("texture"), e.to_string()))?;
+            context.inputs.borrow_mut().push(path);
+            Some(texture)
+        }
         None => None,
     };
     let normals = raw.normals.as_deref().unwrap_or("file");

@@ -269,6 +269,9 @@ pub struct Scene {
     pub lines: Vec<Line>,
     /// Problems that did not stop the load (a missing texture in a mesh file).
     pub warnings: Vec<String>,
+    /// Every file the load read: the scene file, meshes, material libraries, buffers,
+    /// textures (an output must be none of them).
+    pub inputs: Vec<PathBuf>,
 }
 
 impl Scene {

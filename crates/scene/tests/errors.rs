@@ -61,7 +61,7 @@ fn out_of_domain_numbers_name_the_field() {
         (format!("{POINT}attenuation = [0.0, 0.0, 0.0]\n"), "lights[0].attenuation: coefficients must not all be zero"),
         (format!("{POINT}attenuation = [1.0, -0.1, 0.0]\n"), "lights[0].attenuation: coefficients must not be negative"),
         (format!("{POINT}diffuse = [1.0, -1.0, 0.0]\n"), "lights[0].diffuse: a colour must not be negative"),
-        (format!("{POINT}specular = [nan, 0.0, 0.0]\n"), "lights[0].specular: must be finite (got NaN or infinity)"),
+        (format!("{POINT}specular = [nan, 0.0, 0.0]\n"), "lights[0].specular: must be finite (got NaN)"),
         ("[[lights]]\ntype = \"point\"\nposition = [inf, 0.0, 0.0]\n".to_string(), "lights[0].position: must be finite"),
         ("[[lights]]\ntype = \"spot\"\nposition = [0.0, 0.0, 1.0]\ndirection = [0.0, 0.0, -1.0]\ncutoff = 95.0\n".to_string(), "lights[0].cutoff: must be in (0°, 90°]"),
         ("[[lights]]\ntype = \"spot\"\nposition = [0.0, 0.0, 1.0]\ndirection = [0.0, 0.0, -1.0]\ncutoff = 0.0\n".to_string(), "lights[0].cutoff: must be in (0°, 90°]"),

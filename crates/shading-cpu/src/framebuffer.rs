@@ -216,12 +216,25 @@ impl Framebuffer {
     /// Writes the image in `format` to `path` (directly: callers that must not clobber a
     /// file on failure write beside it and rename, as the `render` command does).
     pub fn save(&self, path: &Path, format: ImageFormat, srgb: bool) -> Result<(), image::ImageError> {
+        let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        self.write_to(&mut file, format, srgb)?;
+        std::io::Write::flush(&mut file)?;
+        Ok(())
+    }
+
+    /// Encodes the image in `format` into `writer`.
+    pub fn write_to<W: std::io::Write + std::io::Seek>(
+        &self,
+        writer: &mut W,
+        format: ImageFormat,
+        srgb: bool,
+    ) -> Result<(), image::ImageError> {
         match format {
-            ImageFormat::Png => self.to_rgb8(srgb).save_with_format(path, image::ImageFormat::Png),
+            ImageFormat::Png => self.to_rgb8(srgb).write_to(writer, image::ImageFormat::Png),
             ImageFormat::Exr => {
                 let floats: Vec<f32> = self.pixels.iter().flat_map(|p| p.to_array()).collect();
                 let image = image::Rgb32FImage::from_raw(self.width, self.height, floats).unwrap_or_default();
-                image.save_with_format(path, image::ImageFormat::OpenExr)
+                image.write_to(writer, image::ImageFormat::OpenExr)
             }
         }
     }

@@ -11,7 +11,7 @@
 //! give exactly lighting-math's answer.
 
 use glam::Vec3;
-use lighting_math::{LightSet, Material, ATTENUATION_FLOOR};
+use lighting_math::{LightSet, Material, Vector3, ATTENUATION_FLOOR};
 
 /// Pixels shaded together.
 pub const LANES: usize = 8;
@@ -183,9 +183,11 @@ fn add_direct<const SPECULAR: bool, const BLINN: bool>(
             g += ks_ls.y * s;
             b += ks_ls.z * s;
         }
-        sum.x[i] += r * f;
-        sum.y[i] += g * f;
-        sum.z[i] += b * f;
+        // Saturating, as lighting-math: finite terms never make an infinity or a NaN.
+        let m = f32::MAX;
+        sum.x[i] = (sum.x[i] + (r.min(m) * f).min(m)).min(m);
+        sum.y[i] = (sum.y[i] + (g.min(m) * f).min(m)).min(m);
+        sum.z[i] = (sum.z[i] + (b.min(m) * f).min(m)).min(m);
     }
 }
 
@@ -235,7 +237,7 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
         }
         normalize(&mut v, &mut exceptional);
     }
-    let ambient = material.ka * lights.la;
+    let ambient = lights.ambient(material);
     let mut sum = Vec3Lanes { x: [ambient.x; LANES], y: [ambient.y; LANES], z: [ambient.z; LANES] };
     let to_light = |position: Vec3, exceptional: &mut [bool; LANES]| {
         let mut l = Vec3Lanes::default();
@@ -250,7 +252,7 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
     for light in &lights.points {
         let (l, d) = to_light(light.position, &mut exceptional);
         let f = if ATTENUATION { Some(attenuation(&d, &light.attenuation)) } else { None };
-        let (kd_ld, ks_ls) = (material.kd * light.ld, material.ks * light.ls);
+        let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
         add_direct::<SPECULAR, BLINN>(
             &mut sum,
             &n,
@@ -269,7 +271,7 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
             y: [-light.direction.y; LANES],
             z: [-light.direction.z; LANES],
         };
-        let (kd_ld, ks_ls) = (material.kd * light.ld, material.ks * light.ls);
+        let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
         add_direct::<SPECULAR, BLINN>(&mut sum, &n, &l, &v, kd_ld, ks_ls, power, None, &mut exceptional);
     }
     for light in &lights.spots {
@@ -295,7 +297,7 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
             let spot = if c >= cone.cos_cutoff { ramp * falloff[i] } else { 0.0 };
             factor[i] = if spot > 0.0 { factor[i] * spot } else { 0.0 };
         }
-        let (kd_ld, ks_ls) = (material.kd * light.ld, material.ks * light.ls);
+        let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
         add_direct::<SPECULAR, BLINN>(
             &mut sum,
             &n,
@@ -309,9 +311,9 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
         );
     }
     for i in 0..count {
-        out.x[i] = c.x[i] * sum.x[i];
-        out.y[i] = c.y[i] * sum.y[i];
-        out.z[i] = c.z[i] * sum.z[i];
+        out.x[i] = (c.x[i] * sum.x[i]).min(f32::MAX);
+        out.y[i] = (c.y[i] * sum.y[i]).min(f32::MAX);
+        out.z[i] = (c.z[i] * sum.z[i]).min(f32::MAX);
         if exceptional[i] {
             let exact = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
                 material,

@@ -9,9 +9,25 @@ pub enum GpuError {
     NoAdapter(String),
     /// The adapter refused a device.
     Device(String),
+    /// The scene needs more than one of the adapter's limits allows.
+    Limit {
+        /// What needs it (`objects[0] (…)'s texture`).
+        what: String,
+        /// The limit's name in `wgpu::Limits`.
+        limit: &'static str,
+        /// The value needed.
+        needed: u64,
+        /// The adapter's limit.
+        allowed: u64,
+    },
+    /// The adapter lacks a capability the renderer needs.
+    Unsupported(String),
     /// Anything else wgpu reported (a validation error, a lost device, a failed readback).
     Other(String),
 }
+
+/// The advice every GPU failure of the command line ends with.
+const CPU_HINT: &str = "use --backend cpu";
 
 impl fmt::Display for GpuError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -20,13 +36,31 @@ impl fmt::Display for GpuError {
                 f,
                 "no GPU adapter found; use --backend cpu, or install a Vulkan driver (e.g. `apt-get install mesa-vulkan-drivers` for lavapipe) [{detail}]"
             ),
-            GpuError::Device(detail) => write!(f, "the GPU adapter refused a device: {detail}"),
+            GpuError::Device(detail) => write!(f, "the GPU adapter refused a device: {detail}; {CPU_HINT}"),
+            GpuError::Limit { what, limit, needed, allowed } => write!(
+                f,
+                "{what} needs {needed}, over the GPU adapter's {limit} of {allowed}; {CPU_HINT}"
+            ),
+            GpuError::Unsupported(detail) => write!(f, "the GPU adapter cannot render this: {detail}; {CPU_HINT}"),
             GpuError::Other(detail) => write!(f, "GPU error: {detail}"),
         }
     }
 }
 
 impl std::error::Error for GpuError {}
+
+/// Checks `needed` against an adapter limit.
+pub fn check_limit(
+    what: impl FnOnce() -> String,
+    limit: &'static str,
+    needed: u64,
+    allowed: u64,
+) -> Result<(), GpuError> {
+    if needed > allowed {
+        return Err(GpuError::Limit { what: what(), limit, needed, allowed });
+    }
+    Ok(())
+}
 
 /// An adapter with its device and queue.
 pub struct GpuContext {
@@ -38,6 +72,8 @@ pub struct GpuContext {
     pub device: wgpu::Device,
     /// Its queue.
     pub queue: wgpu::Queue,
+    /// Validation errors wgpu reported outside an error scope (instead of panicking).
+    errors: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
 }
 
 impl GpuContext {
@@ -81,12 +117,56 @@ impl GpuContext {
             ..Default::default()
         }))
         .map_err(|e| GpuError::Device(e.to_string()))?;
-        Ok(Self { instance, adapter, device, queue })
+        // wgpu panics on an uncaptured validation error by default: collect them instead, so
+        // that a failure becomes an error the caller reports.
+        let errors = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let sink = errors.clone();
+        device.on_uncaptured_error(std::sync::Arc::new(move |error: wgpu::Error| {
+            if let Ok(mut list) = sink.lock() {
+                list.push(error.to_string());
+            }
+        }));
+        Ok(Self { instance, adapter, device, queue, errors })
+    }
+
+    /// The first validation error wgpu reported since the last call, as a [`GpuError`].
+    pub fn take_error(&self) -> Result<(), GpuError> {
+        let mut list =
+            self.errors.lock().map_err(|_| GpuError::Other("the error list is poisoned".into()))?;
+        let first = list.drain(..).next();
+        match first {
+            Some(first) => Err(GpuError::Other(first)),
+            None => Ok(()),
+        }
+    }
+
+    /// Whether the adapter can render to `format` (GL adapters cannot render to
+    /// `Rgba32Float`, for one).
+    pub fn can_render_to(&self, format: wgpu::TextureFormat) -> bool {
+        self.adapter
+            .get_texture_format_features(format)
+            .allowed_usages
+            .contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
     }
 
     /// The adapter's name and backend, for messages.
     pub fn describe(&self) -> String {
         let info = self.adapter.get_info();
         format!("{} ({:?})", info.name, info.backend)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limits_are_reported_with_the_cpu_hint() {
+        assert!(check_limit(|| "x".into(), "max_buffer_size", 10, 10).is_ok());
+        let e = check_limit(|| "objects[0]'s vertices".into(), "max_buffer_size", 11, 10).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "objects[0]'s vertices needs 11, over the GPU adapter's max_buffer_size of 10; use --backend cpu"
+        );
     }
 }

@@ -31,7 +31,7 @@ mod renderer;
 pub mod shaders;
 
 pub use compare::ShadeCase;
-pub use context::{GpuContext, GpuError};
+pub use context::{check_limit, GpuContext, GpuError};
 pub use renderer::{GpuRenderer, GpuScene, PipelineKey, COLOUR_FORMAT, DEPTH_FORMAT};
 
 /// The environment variable that turns "skipped: no adapter" into a test failure (CI sets it).

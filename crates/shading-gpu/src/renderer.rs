@@ -10,6 +10,7 @@ use scene::{Cull, FlatSource, Scene, Shading};
 use shading_cpu::Framebuffer;
 use wgpu::util::DeviceExt;
 
+use crate::context::check_limit;
 use crate::layout::{
     GpuDirectionalLight, GpuEdge, GpuFrame, GpuLine, GpuObject, GpuPositionalLight, GpuVertex,
 };
@@ -186,7 +187,14 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 impl GpuRenderer {
     /// Finds an adapter and builds the renderer; [`GpuError::NoAdapter`] where there is none.
     pub fn new() -> Result<Self, GpuError> {
-        Ok(Self::with_context(GpuContext::new()?))
+        let context = GpuContext::new()?;
+        if !context.can_render_to(COLOUR_FORMAT) {
+            return Err(GpuError::Unsupported(format!(
+                "{} cannot render to {COLOUR_FORMAT:?}, the linear float target",
+                context.describe()
+            )));
+        }
+        Ok(Self::with_context(context))
     }
 
     /// Builds the renderer on an existing context (a windowed program's).
@@ -394,15 +402,29 @@ impl GpuRenderer {
         let supersample = scene.output.samples >= 4;
         let factor = if supersample { 2 } else { 1 };
         let (width, height) = (scene.output.width * factor, scene.output.height * factor);
-        let max = self.context.device.limits().max_texture_dimension_2d;
-        if width > max || height > max {
-            return Err(GpuError::Other(format!(
-                "{width}x{height} exceeds the adapter's largest texture ({max})"
-            )));
-        }
+        // Every limit is checked before anything is created: wgpu would fail validation.
+        let limits = self.context.device.limits();
+        let texture_side = limits.max_texture_dimension_2d as u64;
+        check_limit(
+            || format!("a {width}x{height} render target"),
+            "max_texture_dimension_2d",
+            width.max(height) as u64,
+            texture_side,
+        )?;
         let summary = scene.needs().lights;
         // Camera-relative, as the CPU renderer: see `relative_lights` and `relative_model`.
         let (positional, directional, _) = light_buffers(&relative_lights(scene));
+        for (what, bytes) in [
+            ("point and spot lights", std::mem::size_of_val(positional.as_slice())),
+            ("directional lights", std::mem::size_of_val(directional.as_slice())),
+        ] {
+            check_limit(
+                || format!("the scene's {what}"),
+                "max_storage_buffer_binding_size",
+                bytes as u64,
+                limits.max_storage_buffer_binding_size,
+            )?;
+        }
         let frame = frame_uniform(scene, width, height, &summary);
         let (frame_group, frame_buffer, positional_buffer) = frame_bind_group_with_buffer(
             &self.context.device,
@@ -426,6 +448,22 @@ impl GpuRenderer {
                 let vertices = deindex(object, part, scene.flat_source);
                 if vertices.is_empty() {
                     continue;
+                }
+                let buffer_bytes = std::mem::size_of_val(vertices.as_slice()) as u64
+                    * if scene.wireframe { 1 + std::mem::size_of::<GpuEdge>() as u64 / 80 } else { 1 };
+                check_limit(
+                    || format!("{}'s vertices", object.name),
+                    "max_buffer_size",
+                    buffer_bytes,
+                    limits.max_buffer_size,
+                )?;
+                if let Some(t) = &part.texture {
+                    check_limit(
+                        || format!("{}'s {}x{} texture", object.name, t.width(), t.height()),
+                        "max_texture_dimension_2d",
+                        t.width().max(t.height()) as u64,
+                        texture_side,
+                    )?;
                 }
                 let device = &self.context.device;
                 let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -529,6 +567,7 @@ impl GpuRenderer {
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
+        self.context.take_error()?;
         Ok(GpuScene {
             width,
             height,
@@ -640,6 +679,7 @@ impl GpuRenderer {
         );
         self.context.queue.submit([encoder.finish()]);
         let floats = read_buffer(&self.context, &prepared.readback)?;
+        self.context.take_error()?;
         let row_floats = prepared.padded_row as usize / 4;
         let mut image = Framebuffer::new(prepared.width, prepared.height, Vec3::ZERO);
         for y in 0..prepared.height as usize {
@@ -745,7 +785,7 @@ pub(crate) fn light_buffers(lights: &[Light]) -> (Vec<GpuPositionalLight>, Vec<G
     let mut directional = Vec::new();
     let mut ambient = Vec3::ZERO;
     for light in lights {
-        ambient += light.la();
+        ambient = lighting_math::Vector3::saturate(ambient + light.la());
         match light {
             Light::Ambient(_) => {}
             Light::Point(p) => points.push(GpuPositionalLight::from(p)),

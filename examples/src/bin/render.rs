@@ -121,7 +121,7 @@ fn apply_flags(scene: &mut Scene, arguments: &Arguments) -> Result<(), Failure> 
         o.height,
         o.samples,
         scene.triangle_count() as u64,
-        arguments.memory_budget << 20,
+        arguments.memory_budget.saturating_mul(1 << 20),
     )
     .map_err(|m| Failure::bad_input(format!("--size: {m}")))
 }
@@ -139,13 +139,12 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     let mut scene =
         scene::load_scene_with(&arguments.scene, &options).map_err(|e| Failure::bad_input(e.to_string()))?;
     for warning in &scene.warnings {
-        eprintln!("warning: {warning}");
+        eprintln!("warning: {}", mesh::input::escape_control(warning));
     }
     apply_flags(&mut scene, arguments)?;
-    // The output must not be any file the scene read (meshes and textures too).
-    inputs.extend(
-        scene.objects.iter().flat_map(|o| o.parts.iter().filter_map(|p| p.texture.as_ref()?.source.clone())),
-    );
+    // The output must not be any file the scene read: meshes, material libraries, buffers,
+    // textures.
+    inputs.extend(scene.inputs.iter().cloned());
     if let Some(output) = &arguments.output {
         check_output(output, &inputs)?;
     }
