@@ -5,7 +5,7 @@ use scene::Shading;
 use shading_cpu::Renderer;
 
 fn bits(image: &shading_cpu::Framebuffer) -> Vec<u32> {
-    image.pixels.iter().flat_map(|p| p.to_array().map(f32::to_bits)).collect()
+    image.pixels().iter().flat_map(|p| p.to_array().map(f32::to_bits)).collect()
 }
 
 #[test]

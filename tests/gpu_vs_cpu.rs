@@ -79,7 +79,7 @@ fn gpu_draws_the_unlit_axes() {
     let image = gpu.render(&scene).unwrap();
     // Each axis in its own hue (black at its negative end, full colour at its positive end).
     for axis in 0..3 {
-        let count = image.pixels.iter().filter(|p| (0..3).all(|k| (k == axis) == (p[k] > 0.0))).count();
+        let count = image.pixels().iter().filter(|p| (0..3).all(|k| (k == axis) == (p[k] > 0.0))).count();
         assert!(count >= 10, "axis {axis}: {count} pixels");
     }
     // And where the CPU draws them.

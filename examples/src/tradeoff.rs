@@ -473,7 +473,7 @@ pub fn mesh_reference(scene: &Scene) -> Reference {
             let (mut sum, mut all) = (DVec3::ZERO, true);
             for j in 0..grid {
                 for i in 0..grid {
-                    let p = image.pixels[(y * grid + j) * big.output.width as usize + x * grid + i];
+                    let p = image.pixels()[(y * grid + j) * big.output.width as usize + x * grid + i];
                     all &= p.min_element() >= 0.0;
                     sum += p.as_dvec3();
                 }
@@ -487,11 +487,15 @@ pub fn mesh_reference(scene: &Scene) -> Reference {
 
 /// The errors of `image` (rendered with background [`UNCOVERED`]) against `reference`.
 pub fn errors(image: &Framebuffer, reference: &Reference) -> Errors {
-    assert_eq!((image.width, image.height), (reference.width, reference.height), "image and reference sizes");
+    assert_eq!(
+        (image.width(), image.height()),
+        (reference.width, reference.height),
+        "image and reference sizes"
+    );
     let clamp = |c: DVec3| c.clamp(DVec3::ZERO, DVec3::ONE);
     let mut per_pixel = Vec::new();
     let mut squares = 0.0;
-    for ((p, r), &full) in image.pixels.iter().zip(&reference.colour).zip(&reference.full) {
+    for ((p, r), &full) in image.pixels().iter().zip(&reference.colour).zip(&reference.full) {
         if !full || !(p.min_element() >= 0.0) {
             continue;
         }
@@ -913,11 +917,12 @@ mod tests {
             colour: vec![DVec3::splat(0.5); 4],
             full: vec![true, true, true, false],
         };
-        let image = Framebuffer {
-            width: 4,
-            height: 1,
-            pixels: vec![Vec3::splat(0.5), Vec3::splat(0.51), Vec3::splat(UNCOVERED), Vec3::ONE],
-        };
+        let image = Framebuffer::from_pixels(
+            4,
+            1,
+            vec![Vec3::splat(0.5), Vec3::splat(0.51), Vec3::splat(UNCOVERED), Vec3::ONE],
+        )
+        .unwrap();
         let e = errors(&image, &reference);
         assert_eq!(e.pixels, 2);
         assert!((e.max - 0.01).abs() < 1e-6);

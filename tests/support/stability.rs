@@ -254,7 +254,7 @@ pub fn math_f32(case: &Case) -> Vec3 {
 
 /// The lights of `case` shifted by the eye in f64, then rounded (as the renderers do).
 pub fn relative_lights(case: &Case) -> Vec<Light> {
-    case.lights.iter().map(|l| shading_cpu::renderer::relative_to(&l.convert(), case.eye)).collect()
+    case.lights.iter().map(|l| l.convert::<glam::Vec3>().relative_to(case.eye)).collect()
 }
 
 /// shading-cpu's per-pixel kernel on camera-relative inputs.

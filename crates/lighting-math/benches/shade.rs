@@ -6,7 +6,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use glam::{DVec3, Vec3};
-use lighting_math::*;
+use ilumina_lighting_math::*;
 
 fn lights<V: Vector3>(count: usize) -> Vec<Light<V>> {
     (0..count)

@@ -2,7 +2,7 @@
 //! the worst ratio to the documented bound `(1 + α)·(1 + |I|)` (run with `--release`).
 
 use glam::{DVec3, Vec3};
-use lighting_math::*;
+use ilumina_lighting_math::*;
 
 /// A small deterministic generator (xorshift64*), so the figure is reproducible.
 struct Random(u64);

@@ -14,7 +14,7 @@ pub fn clamp_colour<V: Vector3>(colour: V) -> V {
 /// `floor(255·clamp(c, 0, 1) + 0.5)`: one channel to 8 bits, as the contract stores it.
 ///
 /// ```
-/// use lighting_math::quantize_8bit;
+/// use ilumina_lighting_math::quantize_8bit;
 /// assert_eq!(quantize_8bit(0.5_f32), 128); // 127.5 + 0.5 = 128
 /// assert_eq!(quantize_8bit(2.0_f32), 255);
 /// assert_eq!(quantize_8bit(-1.0_f64), 0);
@@ -30,8 +30,8 @@ pub fn quantize_8bit<S: Real>(channel: S) -> u8 {
 /// The sRGB transfer function (linear → encoded), for one channel in `[0, 1]`.
 ///
 /// ```
-/// assert_eq!(lighting_math::srgb_encode(0.0_f64), 0.0);
-/// assert!((lighting_math::srgb_encode(0.5_f64) - 0.735356983).abs() < 1e-8);
+/// assert_eq!(ilumina_lighting_math::srgb_encode(0.0_f64), 0.0);
+/// assert!((ilumina_lighting_math::srgb_encode(0.5_f64) - 0.735356983).abs() < 1e-8);
 /// ```
 #[inline]
 pub fn srgb_encode<S: Real>(linear: S) -> S {

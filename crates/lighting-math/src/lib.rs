@@ -68,7 +68,7 @@
 //!
 //! ```
 //! use glam::Vec3;
-//! use lighting_math::*;
+//! use ilumina_lighting_math::*;
 //! let light = PointLight::new(Vec3::new(-5.0, -5.0, 5.0), Vec3::ONE, Vec3::ONE, Vec3::ONE,
 //!     Attenuation::new(0.0001, 0.03, 0.01)?)?;
 //! let material = Material::new(Vec3::splat(0.2), Vec3::new(0.9, 0.5, 0.5), Vec3::ONE, 100.0)?;
@@ -76,7 +76,7 @@
 //! // The centre of the top face (z = +0.5).
 //! let i = shade(&material, &[light.into()], SpecularModel::Phong, Vec3::new(0.0, 0.0, 0.5), Vec3::Z, eye, Vec3::ONE);
 //! assert!(i.x > i.y && i.is_finite());
-//! # Ok::<(), lighting_math::ParameterError>(())
+//! # Ok::<(), ilumina_lighting_math::ParameterError>(())
 //! ```
 //!
 //! ## Features

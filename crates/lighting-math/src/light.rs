@@ -23,8 +23,8 @@ impl<S: Real> Attenuation<S> {
     /// Builds coefficients, rejecting NaN, negative values and all zeros.
     ///
     /// ```
-    /// let lesson = lighting_math::Attenuation::new(0.0001_f32, 0.03, 0.01).unwrap();
-    /// assert!(lighting_math::Attenuation::new(0.0_f32, 0.0, 0.0).is_err());
+    /// let lesson = ilumina_lighting_math::Attenuation::new(0.0001_f32, 0.03, 0.01).unwrap();
+    /// assert!(ilumina_lighting_math::Attenuation::new(0.0_f32, 0.0, 0.0).is_err());
     /// # let _ = lesson;
     /// ```
     pub fn new(kc: S, kl: S, kq: S) -> Result<Self, ParameterError> {
@@ -100,7 +100,7 @@ impl<V: Vector3> PointLight<V> {
     ///
     /// ```
     /// use glam::Vec3;
-    /// use lighting_math::{Attenuation, PointLight};
+    /// use ilumina_lighting_math::{Attenuation, PointLight};
     /// let lesson = PointLight::new(Vec3::new(-5.0, -5.0, 5.0), Vec3::ONE, Vec3::ONE, Vec3::ONE,
     ///     Attenuation::new(0.0001, 0.03, 0.01).unwrap()).unwrap();
     /// assert_eq!(lesson.position.x, -5.0);
@@ -268,6 +268,38 @@ impl<V: Vector3> Light<V> {
             Light::Point(l) => l.ls,
             Light::Directional(l) => l.ls,
             Light::Spot(l) => l.ls,
+        }
+    }
+
+    /// The light moved into the frame centred on `origin`: a point or spot light's position
+    /// minus `origin`, formed in f64 and rounded once, so that a renderer shading relative to
+    /// the eye (far from the world origin) keeps the light's position exact. Directions and
+    /// colours are unchanged.
+    ///
+    /// ```
+    /// use glam::{DVec3, Vec3};
+    /// use ilumina_lighting_math::{Attenuation, Light, PointLight};
+    /// let light: Light = PointLight::new(Vec3::new(1e7, 0.0, 1.0), Vec3::ZERO, Vec3::ONE, Vec3::ONE,
+    ///     Attenuation::default()).unwrap().into();
+    /// let Light::Point(moved) = light.relative_to(DVec3::new(1e7, 0.0, 0.0)) else { unreachable!() };
+    /// assert_eq!(moved.position, Vec3::Z);
+    /// ```
+    pub fn relative_to(&self, origin: glam::DVec3) -> Light<V> {
+        let shift = |p: V| -> V {
+            let [x, y, z] = p.to_array().map(Real::to_f64);
+            let moved = glam::DVec3::new(x, y, z) - origin;
+            V::new(V::Scalar::from_f64(moved.x), V::Scalar::from_f64(moved.y), V::Scalar::from_f64(moved.z))
+        };
+        match *self {
+            Light::Point(mut p) => {
+                p.position = shift(p.position);
+                Light::Point(p)
+            }
+            Light::Spot(mut s) => {
+                s.position = shift(s.position);
+                Light::Spot(s)
+            }
+            other => other,
         }
     }
 

@@ -30,7 +30,7 @@ impl LightSummary {
     ///
     /// ```
     /// use glam::Vec3;
-    /// use lighting_math::{AmbientLight, Light, LightSummary, Material};
+    /// use ilumina_lighting_math::{AmbientLight, Light, LightSummary, Material};
     /// let lights = [Light::Ambient(AmbientLight::new(Vec3::ONE).unwrap())];
     /// let summary = LightSummary::of(&lights, &[Material::default()]);
     /// assert!(!summary.specular && summary.spots == 0 && !summary.any_direct());

@@ -27,7 +27,7 @@ impl<V: Vector3> Material<V> {
     ///
     /// ```
     /// use glam::Vec3;
-    /// use lighting_math::Material;
+    /// use ilumina_lighting_math::Material;
     /// let m = Material::new(Vec3::splat(0.2), Vec3::new(0.9, 0.5, 0.5), Vec3::ONE, 100.0).unwrap();
     /// assert_eq!(m.shininess, 100.0);
     /// assert_eq!(Material::new(Vec3::ONE, Vec3::ONE, Vec3::ONE, -1.0).unwrap_err().parameter, "shininess");

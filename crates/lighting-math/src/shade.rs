@@ -57,7 +57,7 @@ pub fn light_contribution<V: Vector3>(
 ///
 /// ```
 /// use glam::Vec3;
-/// use lighting_math::{shade, AmbientLight, Light, Material, SpecularModel};
+/// use ilumina_lighting_math::{shade, AmbientLight, Light, Material, SpecularModel};
 /// let material = Material::new(Vec3::splat(0.5), Vec3::ONE, Vec3::ZERO, 1.0).unwrap();
 /// let lights = [Light::Ambient(AmbientLight::new(Vec3::splat(0.2)).unwrap())];
 /// let i = shade(&material, &lights, SpecularModel::Phong, Vec3::ZERO, Vec3::Z, Vec3::Z * 5.0, Vec3::ONE);

@@ -12,7 +12,7 @@ pub const ATTENUATION_FLOOR: f64 = 1.0e-6;
 /// skipped (so `0·∞` never appears) and an infinite denominator gives `0`.
 ///
 /// ```
-/// use lighting_math::{attenuation, Attenuation};
+/// use ilumina_lighting_math::{attenuation, Attenuation};
 /// let k = Attenuation::new(1.0_f64, 0.5, 0.25).unwrap();
 /// // 1 / (1 + 0.5·2 + 0.25·4) = 1/3
 /// assert!((attenuation(2.0, &k) - 1.0 / 3.0).abs() < 1e-15);
@@ -36,9 +36,9 @@ pub fn attenuation<S: Real>(distance: S, k: &Attenuation<S>) -> S {
 /// `x^α` as the contract defines it: `x^0 = 1` for every `x ≥ 0` (also `0^0`), and `0` for `x ≤ 0`, `α > 0`.
 ///
 /// ```
-/// assert_eq!(lighting_math::power(0.0_f32, 0.0), 1.0);
-/// assert_eq!(lighting_math::power(0.0_f32, 1e-6), 0.0);
-/// assert_eq!(lighting_math::power(0.5_f64, 2.0), 0.25);
+/// assert_eq!(ilumina_lighting_math::power(0.0_f32, 0.0), 1.0);
+/// assert_eq!(ilumina_lighting_math::power(0.0_f32, 1e-6), 0.0);
+/// assert_eq!(ilumina_lighting_math::power(0.5_f64, 2.0), 0.25);
 /// ```
 #[inline]
 pub fn power<S: Real>(x: S, exponent: S) -> S {
@@ -58,7 +58,7 @@ pub fn power<S: Real>(x: S, exponent: S) -> S {
 /// when `inner = cutoff` (a hard edge).
 ///
 /// ```
-/// use lighting_math::{spot_factor, SpotCone};
+/// use ilumina_lighting_math::{spot_factor, SpotCone};
 /// let hard = SpotCone::from_degrees(30.0_f64, 30.0, 0.0).unwrap();
 /// assert_eq!(spot_factor(1.0, &hard), 1.0);
 /// assert_eq!(spot_factor((31.0_f64).to_radians().cos(), &hard), 0.0);
@@ -80,7 +80,7 @@ pub fn spot_factor<S: Real>(cos_theta: S, cone: &SpotCone<S>) -> S {
 ///
 /// ```
 /// use glam::Vec3;
-/// let d = lighting_math::diffuse(Vec3::Z, Vec3::Z, Vec3::new(0.9, 0.5, 0.5), Vec3::ONE);
+/// let d = ilumina_lighting_math::diffuse(Vec3::Z, Vec3::Z, Vec3::new(0.9, 0.5, 0.5), Vec3::ONE);
 /// assert_eq!(d, Vec3::new(0.9, 0.5, 0.5));
 /// ```
 #[inline]
@@ -133,7 +133,7 @@ pub fn specular_factor<V: Vector3>(
 ///
 /// ```
 /// use glam::Vec3;
-/// use lighting_math::{specular, SpecularModel};
+/// use ilumina_lighting_math::{specular, SpecularModel};
 /// // Light and eye both along the normal: r = n, v·r = 1, S = 1.
 /// let s = specular(SpecularModel::Phong, Vec3::Z, Vec3::Z, Vec3::Z, Vec3::ONE, Vec3::ONE, 100.0);
 /// assert_eq!(s, Vec3::ONE);

@@ -10,8 +10,8 @@ use crate::{Real, Vector3};
 /// ```
 /// use glam::Vec3;
 /// // 1e30² overflows f32, the length does not:
-/// assert_eq!(lighting_math::length(Vec3::new(1e30, 0.0, 0.0)), 1e30);
-/// assert_eq!(lighting_math::length(Vec3::new(3e-30, 4e-30, 0.0)), 5e-30);
+/// assert_eq!(ilumina_lighting_math::length(Vec3::new(1e30, 0.0, 0.0)), 1e30);
+/// assert_eq!(ilumina_lighting_math::length(Vec3::new(3e-30, 4e-30, 0.0)), 5e-30);
 /// ```
 #[inline]
 pub fn length<V: Vector3>(v: V) -> V::Scalar {
@@ -33,9 +33,9 @@ pub fn length<V: Vector3>(v: V) -> V::Scalar {
 ///
 /// ```
 /// use glam::Vec3;
-/// let n = lighting_math::normalize(Vec3::new(0.0, 0.0, 1e-30)).unwrap();
+/// let n = ilumina_lighting_math::normalize(Vec3::new(0.0, 0.0, 1e-30)).unwrap();
 /// assert_eq!(n, Vec3::Z);
-/// assert!(lighting_math::normalize(Vec3::ZERO).is_none());
+/// assert!(ilumina_lighting_math::normalize(Vec3::ZERO).is_none());
 /// ```
 #[inline]
 pub fn normalize<V: Vector3>(v: V) -> Option<V> {

@@ -1,7 +1,7 @@
 //! Each item of SPEC §1 "Defined at the extremes", in f32 and f64.
 
 use glam::{DVec3, Vec3};
-use lighting_math::*;
+use ilumina_lighting_math::*;
 
 fn material() -> Material<Vec3> {
     Material::new(Vec3::splat(0.2), Vec3::new(0.9, 0.5, 0.5), Vec3::ONE, 100.0).unwrap()

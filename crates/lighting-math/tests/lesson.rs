@@ -4,7 +4,7 @@
 
 use approx::assert_relative_eq;
 use glam::DVec3;
-use lighting_math::*;
+use ilumina_lighting_math::*;
 
 fn lesson() -> (Material<DVec3>, Light<DVec3>, DVec3) {
     let material = Material::new(DVec3::splat(0.2), DVec3::new(0.9, 0.5, 0.5), DVec3::ONE, 100.0).unwrap();

@@ -2,7 +2,7 @@
 //! non-negativity, the f32-vs-f64 bound, and monotonicity.
 
 use glam::{DVec3, Vec3};
-use lighting_math::*;
+use ilumina_lighting_math::*;
 use proptest::prelude::*;
 
 fn colour() -> impl Strategy<Value = DVec3> {

@@ -11,16 +11,16 @@ fn bunny_path() -> std::path::PathBuf {
 
 fn benches(c: &mut Criterion) {
     let path = bunny_path();
-    let loaded = mesh::load(&path).unwrap();
+    let loaded = ilumina_mesh::load(&path).unwrap();
     let triangles = loaded.mesh.triangle_count() as u64;
     let mut group = c.benchmark_group("bunny");
     group.throughput(Throughput::Elements(triangles));
-    group.bench_function("load_obj", |b| b.iter(|| mesh::load(&path).unwrap()));
+    group.bench_function("load_obj", |b| b.iter(|| ilumina_mesh::load(&path).unwrap()));
     group.bench_function("angle_weighted_normals", |b| {
-        b.iter(|| mesh::vertex_normals(&loaded.mesh, mesh::Weighting::Angle))
+        b.iter(|| ilumina_mesh::vertex_normals(&loaded.mesh, ilumina_mesh::Weighting::Angle))
     });
     group.bench_function("smooth_normals_welded", |b| {
-        b.iter(|| mesh::smooth_normals(&loaded.mesh, &mesh::NormalOptions::default()))
+        b.iter(|| ilumina_mesh::smooth_normals(&loaded.mesh, &ilumina_mesh::NormalOptions::default()))
     });
     group.finish();
 }

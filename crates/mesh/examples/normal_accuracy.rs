@@ -4,7 +4,7 @@
 //! `cargo run --release -p mesh --example normal_accuracy`
 
 use glam::Vec3;
-use mesh::{normal_error, primitives, smooth_normals, Mesh, NormalOptions, Weighting};
+use ilumina_mesh::{normal_error, primitives, smooth_normals, Mesh, NormalOptions, Weighting};
 
 /// A named mesh and its analytic normal.
 type Case = (&'static str, Mesh, Box<dyn Fn(Vec3) -> Vec3>);
@@ -15,7 +15,7 @@ fn main() {
         ("icosphere (3 subdivisions)", primitives::icosphere(3), Box::new(|p| p)),
         (
             "irregular sphere (icosphere 3, 3 rounds of fan splits)",
-            mesh::irregular_sphere(7, 3),
+            ilumina_mesh::irregular_sphere(7, 3),
             Box::new(|p| p),
         ),
         (
@@ -37,7 +37,7 @@ fn main() {
     }
     // The irregular sphere's original 642 icosphere vertices alone: angle weighting is
     // invariant under in-plane splits, so it gives the icosphere's own figures there.
-    let irregular = mesh::irregular_sphere(7, 3);
+    let irregular = ilumina_mesh::irregular_sphere(7, 3);
     let mut row = String::from("| irregular sphere, its 642 original vertices only | 10316 |");
     for weighting in Weighting::ALL {
         let smooth = smooth_normals(&irregular, &NormalOptions { weighting, ..NormalOptions::default() });

@@ -67,7 +67,9 @@ fn json_of(bytes: &[u8]) -> Option<&[u8]> {
 /// panicking): every primitive's `POSITION` accessor must exist.
 fn precheck(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
     let Some(json) = json_of(bytes) else { return Ok(()) };
-    let Ok(value) = serde_json::from_slice::<serde_json::Value>(json) else { return Ok(()) };
+    // As lenient as gltf-json, which skips what it ignores without checking its UTF-8.
+    let text = String::from_utf8_lossy(json);
+    let Ok(value) = serde_json::from_str::<serde_json::Value>(&text) else { return Ok(()) };
     let accessors = value.get("accessors").and_then(|a| a.as_array()).map_or(0, Vec::len);
     let meshes = value.get("meshes").and_then(|m| m.as_array()).cloned().unwrap_or_default();
     for (m, mesh) in meshes.iter().enumerate() {
@@ -333,6 +335,23 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
     // Images: decode each; an unreadable one is a warning (the material renders untextured).
     let mut textures: Vec<Option<Texture>> = Vec::new();
     for image in document.images() {
+        // gltf's `Image::source` unwraps these: an image with a bufferView must give its
+        // mimeType, one without must give a uri.
+        let json = &document.as_json().images[image.index()];
+        let missing = match (&json.buffer_view, &json.mime_type, &json.uri) {
+            (Some(_), None, _) => Some("has a bufferView but no mimeType"),
+            (None, _, None) => Some("has neither a uri nor a bufferView"),
+            _ => None,
+        };
+        if let Some(problem) = missing {
+            warnings.push(format!(
+                "{}: images[{}]: {problem}; rendering untextured",
+                path.display(),
+                image.index()
+            ));
+            textures.push(None);
+            continue;
+        }
         let decoded = image_bytes(&folder, &image, &buffers, budget, &mut files)
             .and_then(|data| Texture::decode(&data, budget).map_err(|e| e.message));
         textures.push(

@@ -16,10 +16,10 @@
 //! (glTF: mesh, primitive, accessor) instead of panicking.
 //!
 //! ```
-//! let sphere = mesh::primitives::sphere(32, 16);
+//! let sphere = ilumina_mesh::primitives::sphere(32, 16);
 //! // Averaged over welded positions (the seam and the poles join), angle-weighted:
-//! let smooth = mesh::smooth_normals(&sphere, &mesh::NormalOptions::default());
-//! let error = mesh::normal_error(&smooth.positions, smooth.normals.as_ref().unwrap(), |p| p);
+//! let smooth = ilumina_mesh::smooth_normals(&sphere, &ilumina_mesh::NormalOptions::default());
+//! let error = ilumina_mesh::normal_error(&smooth.positions, smooth.normals.as_ref().unwrap(), |p| p);
 //! assert!(error.max_degrees < 1.0);
 //! ```
 

@@ -12,8 +12,8 @@ use crate::Mesh;
 ///
 /// ```
 /// use glam::Vec3;
-/// assert_eq!(mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::Y), Vec3::Z);
-/// assert_eq!(mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 2.0), Vec3::ZERO);
+/// assert_eq!(ilumina_mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::Y), Vec3::Z);
+/// assert_eq!(ilumina_mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 2.0), Vec3::ZERO);
 /// ```
 #[inline]
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
@@ -278,7 +278,7 @@ pub fn flatten(mesh: &Mesh) -> Mesh {
 /// ```
 /// use glam::{Mat4, Vec3};
 /// // A plane y = x stretched ×2 along x: its normal (1, −1, 0)/√2 becomes ∝ (1, −2, 0).
-/// let m = mesh::normal_matrix(Mat4::from_scale(Vec3::new(2.0, 1.0, 1.0)));
+/// let m = ilumina_mesh::normal_matrix(Mat4::from_scale(Vec3::new(2.0, 1.0, 1.0)));
 /// let n = (m * Vec3::new(1.0, -1.0, 0.0)).normalize();
 /// assert!((n - Vec3::new(1.0, -2.0, 0.0).normalize()).length() < 1e-6);
 /// ```

@@ -43,8 +43,8 @@ fn adjacency(mesh: &Mesh) -> Vec<Vec<(usize, bool)>> {
 /// (empty for a consistently wound mesh).
 ///
 /// ```
-/// let cube = mesh::primitives::cube(glam::Vec3::ONE);
-/// assert!(mesh::inconsistent_faces(&cube).is_empty());
+/// let cube = ilumina_mesh::primitives::cube(glam::Vec3::ONE);
+/// assert!(ilumina_mesh::inconsistent_faces(&cube).is_empty());
 /// ```
 pub fn inconsistent_faces(mesh: &Mesh) -> Vec<usize> {
     let flips = orientation_flips(mesh);
@@ -100,8 +100,8 @@ pub const CLOSED_TOLERANCE: f32 = 1.0e-6;
 ///
 /// ```
 /// use glam::Vec3;
-/// assert!(mesh::is_closed(&mesh::primitives::cube(Vec3::ONE)));
-/// assert!(!mesh::is_closed(&mesh::primitives::plane(1)));
+/// assert!(ilumina_mesh::is_closed(&ilumina_mesh::primitives::cube(Vec3::ONE)));
+/// assert!(!ilumina_mesh::is_closed(&ilumina_mesh::primitives::plane(1)));
 /// ```
 pub fn is_closed(mesh: &Mesh) -> bool {
     if !mesh.positions.iter().all(|p| p.is_finite()) {

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use mesh::{load, Location};
+use ilumina_mesh::{load, Location};
 
 fn asset(relative: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets").join(relative)
@@ -93,7 +93,7 @@ fn obj_vt_is_flipped_so_v_zero_is_the_top_row() {
     std::fs::remove_dir_all(dir).ok();
 }
 
-fn error_of(relative: &str) -> mesh::MeshError {
+fn error_of(relative: &str) -> ilumina_mesh::MeshError {
     match load(&asset(relative)) {
         Ok(_) => panic!("{relative} loaded but is broken"),
         Err(e) => {

@@ -11,7 +11,7 @@
 //! quantities are those of [`lighting_math`'s equation](lighting_math#the-lighting-equation).
 //!
 //! ```
-//! let scene = scene::parse_scene(r#"
+//! let scene = ilumina_scene::parse_scene(r#"
 //!     shading = "gouraud"
 //!     [[lights]]
 //!     type = "point"
@@ -20,20 +20,22 @@
 //!     [[objects]]
 //!     mesh = "cube"
 //! "#, std::path::Path::new("inline.toml")).unwrap();
-//! assert_eq!(scene.shading, scene::Shading::Gouraud);
+//! assert_eq!(scene.shading, ilumina_scene::Shading::Gouraud);
 //! assert_eq!(scene.needs().lights.points, 1);
 //!
-//! let error = scene::parse_scene("[[lights]]\ntype = \"point\"\nposition = [0.0, 0.0, 1.0]\nattenuation = [0.0, 0.0, 0.0]\n",
+//! let error = ilumina_scene::parse_scene("[[lights]]\ntype = \"point\"\nposition = [0.0, 0.0, 1.0]\nattenuation = [0.0, 0.0, 0.0]\n",
 //!     std::path::Path::new("bad.toml")).unwrap_err();
 //! assert_eq!(error.to_string(), "bad.toml: lights[0].attenuation: coefficients must not all be zero");
 //! ```
 
 mod error;
 pub mod file;
+mod framebuffer;
 mod load;
 mod scene;
 
 pub use error::{ErrorKind, SceneError};
+pub use framebuffer::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 pub use load::{
     check_budget, framebuffer_bytes, load_scene, load_scene_with, parse_scene, parse_scene_with,
     triangle_bytes, LoadOptions, SizeError, DEFAULT_MEMORY_BUDGET, MAX_DIMENSION, TOML_BYTES_PER_BYTE,

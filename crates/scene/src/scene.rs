@@ -128,7 +128,7 @@ impl Camera {
     /// on the near plane and its unit direction, in world space, in f64.
     ///
     /// ```
-    /// let camera = scene::Camera::default(); // at (0, 0, 5), looking at the origin
+    /// let camera = ilumina_scene::Camera::default(); // at (0, 0, 5), looking at the origin
     /// let (_, direction) = camera.ray(64, 64, 32.0, 32.0);
     /// assert!((direction - glam::DVec3::NEG_Z).length() < 1e-12);
     /// ```

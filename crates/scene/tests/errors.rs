@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use scene::{parse_scene, Shading};
+use ilumina_scene::{parse_scene, Shading};
 
 fn error(text: &str) -> String {
     match parse_scene(text, Path::new("scene.toml")) {
@@ -99,7 +99,7 @@ fn missing_files_are_bad_input() {
     assert!(e.contains("objects[0].mesh") && e.contains("no_such_mesh.obj: cannot read"), "{e}");
     let e = error("[[objects]]\nmesh = \"cube\"\ntexture = \"no_such.png\"\n");
     assert!(e.contains("objects[0].texture") && e.contains("cannot read the texture"), "{e}");
-    let e = scene::load_scene(Path::new("/no/such/scene.toml")).unwrap_err();
+    let e = ilumina_scene::load_scene(Path::new("/no/such/scene.toml")).unwrap_err();
     assert!(e.to_string().starts_with("/no/such/scene.toml: cannot read the scene file"), "{e}");
 }
 

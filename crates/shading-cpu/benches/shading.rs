@@ -17,8 +17,8 @@ fn sphere(segments: u32) -> scene::Scene {
 }
 
 fn benches(c: &mut Criterion) {
-    let mut renderer = shading_cpu::Renderer::new();
-    let mut image = shading_cpu::Framebuffer::default();
+    let mut renderer = ilumina_shading_cpu::Renderer::new();
+    let mut image = ilumina_shading_cpu::Framebuffer::default();
     for shading in Shading::ALL {
         let mut group = c.benchmark_group(format!("shading_{}", shading.name()));
         for segments in [16u32, 64, 256] {

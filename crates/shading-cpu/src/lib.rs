@@ -18,20 +18,21 @@
 //! ```
 //! let scene = scene::parse_scene("[output]\nwidth = 64\nheight = 64\n[[lights]]\ntype = \"point\"\nposition = [0.0, 0.0, 5.0]\n[[objects]]\nmesh = \"sphere\"\n",
 //!     std::path::Path::new("inline.toml")).unwrap();
-//! let image = shading_cpu::render(&scene);
-//! assert_eq!((image.width, image.height), (64, 64));
+//! let image = ilumina_shading_cpu::render(&scene);
+//! assert_eq!((image.width(), image.height()), (64, 64));
 //! assert_ne!(image.get(32, 32), scene.output.background); // the sphere covers the centre
 //! ```
 
 pub mod clip;
-mod framebuffer;
 pub mod lanes;
 pub mod line;
+mod pixel;
 pub mod raster;
 pub mod renderer;
 pub mod shade;
 pub mod vertex;
 
-pub use framebuffer::{Framebuffer, ImageFormat, Pixel, Rgba8Framebuffer};
+pub use pixel::Pixel;
 pub use renderer::{render, Renderer, BAND_ROWS};
+pub use scene::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 pub use vertex::Precision;

@@ -5,7 +5,7 @@
 //! pixels, so the image is bit-identical for any number of threads.
 
 use glam::{DMat4, DVec4, Vec3};
-use lighting_math::{Light, LightSet, SpecularModel};
+use lighting_math::{LightSet, SpecularModel};
 use rayon::prelude::*;
 use scene::{Cull, Scene, Shading};
 
@@ -83,11 +83,10 @@ impl Renderer {
         // With one sample per pixel the frame renders straight into `out`; with four, into
         // the renderer's own buffer at twice the size, then averaged down.
         let mut samples = if factor == 2 { std::mem::take(&mut self.samples) } else { std::mem::take(out) };
-        samples.width = width;
-        samples.height = height;
+        let target = samples.resize(width, height, scene.output.background);
         match &pool {
-            Some(pool) => pool.install(|| self.frame(scene, width, height, &mut samples.pixels)),
-            None => self.frame(scene, width, height, &mut samples.pixels),
+            Some(pool) => pool.install(|| self.frame(scene, width, height, target)),
+            None => self.frame(scene, width, height, target),
         }
         self.pool = pool;
         if factor == 2 {
@@ -104,27 +103,28 @@ impl Renderer {
     /// the memory traffic. With 4 samples per pixel the average is taken in float first.
     pub fn render_rgba8_into(&mut self, scene: &Scene, out: &mut Rgba8Framebuffer) {
         let (width, height) = (scene.output.width, scene.output.height);
-        out.width = width;
-        out.height = height;
+        let srgb = scene.output.srgb;
         if scene.output.samples >= 4 {
             let mut resolved = std::mem::take(&mut self.resolved);
             self.render_into(scene, &mut resolved);
-            out.pixels.clear();
-            out.pixels.extend(resolved.pixels.iter().map(|&c| <[u8; 4]>::from_linear(c, scene.output.srgb)));
+            let pixels = out.resize(width, height, [0, 0, 0, 255]);
+            for (pixel, &c) in pixels.iter_mut().zip(resolved.pixels()) {
+                *pixel = <[u8; 4]>::from_linear(c, srgb);
+            }
             self.resolved = resolved;
             return;
         }
         let pool = self.pool.take();
-        let mut pixels = std::mem::take(&mut out.pixels);
+        let target = out.resize(width, height, <[u8; 4]>::from_linear(scene.output.background, srgb));
         match &pool {
-            Some(pool) => pool.install(|| self.frame(scene, width, height, &mut pixels)),
-            None => self.frame(scene, width, height, &mut pixels),
+            Some(pool) => pool.install(|| self.frame(scene, width, height, target)),
+            None => self.frame(scene, width, height, target),
         }
         self.pool = pool;
-        out.pixels = pixels;
     }
 
-    fn frame<P: Pixel>(&mut self, scene: &Scene, width: u32, height: u32, target: &mut Vec<P>) {
+    /// Renders one frame into `target` (`width × height` pixels).
+    fn frame<P: Pixel>(&mut self, scene: &Scene, width: u32, height: u32, target: &mut [P]) {
         let camera = &scene.camera;
         let view = camera.view_f64();
         let view_projection = camera.projection_f64(width, height) * view;
@@ -133,7 +133,7 @@ impl Renderer {
         let origin = camera.eye.as_dvec3();
         // No allocation here once the renderer has seen the scene: the light set and the part
         // table keep their capacity between frames.
-        self.lights.rebuild(scene.lights.iter().map(|l| relative_to(l, origin)));
+        self.lights.rebuild(scene.lights.iter().map(|l| l.relative_to(origin)));
         let needs = scene.needs();
         self.parts.clear();
         self.powers.clear();
@@ -142,7 +142,8 @@ impl Renderer {
             self.powers.extend(object.parts.iter().map(|p| Power::new(p.material.shininess)));
         }
         if self.precision == Precision::F64 {
-            self.lights64.rebuild(scene.lights.iter().map(|l| relative_to_f64(l, origin)));
+            self.lights64
+                .rebuild(scene.lights.iter().map(|l| l.convert::<glam::DVec3>().relative_to(origin)));
         }
         let lights = &self.lights;
         let lighting = Lighting {
@@ -233,7 +234,6 @@ impl Renderer {
             self.edges.clear();
         }
         let srgb = scene.output.srgb;
-        target.resize(pixels, P::from_linear(scene.output.background, srgb));
 
         let shading_model = match scene.shading {
             Shading::Flat => model::FLAT,
@@ -407,33 +407,6 @@ pub fn culling(scene: &Scene, object: &scene::Object, view: DMat4) -> CullFace {
         CullFace::Back
     } else {
         CullFace::Front
-    }
-}
-
-/// [`relative_to`] in f64, kept in f64.
-pub fn relative_to_f64(light: &Light, origin: glam::DVec3) -> Light<glam::DVec3> {
-    let mut light: Light<glam::DVec3> = light.convert();
-    match &mut light {
-        Light::Point(p) => p.position -= origin,
-        Light::Spot(s) => s.position -= origin,
-        _ => {}
-    }
-    light
-}
-
-/// A light moved into the frame centred on `origin` (positions shifted in f64).
-pub fn relative_to(light: &Light, origin: glam::DVec3) -> Light {
-    let shift = |p: Vec3| (p.as_dvec3() - origin).as_vec3();
-    match *light {
-        Light::Point(mut p) => {
-            p.position = shift(p.position);
-            Light::Point(p)
-        }
-        Light::Spot(mut s) => {
-            s.position = shift(s.position);
-            Light::Spot(s)
-        }
-        other => other,
     }
 }
 

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use shading_cpu::{Framebuffer, Renderer, Rgba8Framebuffer};
+use ilumina_shading_cpu::{Framebuffer, Renderer, Rgba8Framebuffer};
 
 fn scene(body: &str) -> scene::Scene {
     let text = format!(
@@ -32,7 +32,7 @@ fn float_then_quantized(scene: &scene::Scene) -> Vec<u8> {
 fn eight_bit(scene: &scene::Scene) -> Vec<u8> {
     let mut image = Rgba8Framebuffer::default();
     Renderer::new().render_rgba8_into(scene, &mut image);
-    assert_eq!((image.width, image.height), (scene.output.width, scene.output.height));
+    assert_eq!((image.width(), image.height()), (scene.output.width, scene.output.height));
     image.to_rgb8().into_raw()
 }
 
@@ -80,7 +80,7 @@ fn hidden_face_difference(s: &scene::Scene) -> usize {
     let mut all = Renderer::new();
     all.draw_hidden_faces = true;
     let drawn = all.render(s);
-    culled.pixels.iter().zip(&drawn.pixels).filter(|(a, b)| a != b).count()
+    culled.pixels().iter().zip(drawn.pixels()).filter(|(a, b)| a != b).count()
 }
 
 #[test]
@@ -106,8 +106,8 @@ fn skipping_hidden_back_faces_changes_nothing_visible() {
 
 #[test]
 fn culling_applies_only_where_it_is_safe() {
-    use shading_cpu::raster::CullFace;
-    use shading_cpu::renderer::culling;
+    use ilumina_shading_cpu::raster::CullFace;
+    use ilumina_shading_cpu::renderer::culling;
     let s = scene(&format!("[camera]\neye = [0.0, 0.5, 4.0]\n{OBJECTS}"));
     let view = s.camera.view_f64();
     // The sphere is closed, the torus closed and mirrored (scale y < 0), the plane open.

@@ -23,10 +23,10 @@ fn grazing_plane(filter: &str) -> scene::Scene {
 
 /// The spread of the far half of the plane (rows near the horizon): the mean absolute
 /// difference between horizontal neighbours.
-fn far_noise(image: &shading_cpu::Framebuffer) -> f32 {
+fn far_noise(image: &ilumina_shading_cpu::Framebuffer) -> f32 {
     let (mut sum, mut n) = (0.0, 0);
     for y in 20..32 {
-        for x in 1..image.width {
+        for x in 1..image.width() {
             let (a, b) = (image.get(x - 1, y), image.get(x, y));
             if a != image.get(0, 0) && b != image.get(0, 0) {
                 sum += (a.x - b.x).abs();
@@ -40,8 +40,8 @@ fn far_noise(image: &shading_cpu::Framebuffer) -> f32 {
 
 #[test]
 fn trilinear_filtering_removes_the_aliasing_bilinear_shows() {
-    let bilinear = shading_cpu::render(&grazing_plane("bilinear"));
-    let trilinear = shading_cpu::render(&grazing_plane("trilinear"));
+    let bilinear = ilumina_shading_cpu::render(&grazing_plane("bilinear"));
+    let trilinear = ilumina_shading_cpu::render(&grazing_plane("trilinear"));
     let (b, t) = (far_noise(&bilinear), far_noise(&trilinear));
     println!("far-plane neighbour difference: bilinear {b:.3}, trilinear {t:.3}");
     // Minified 2-texel checks alias to near-random black and white with bilinear; with

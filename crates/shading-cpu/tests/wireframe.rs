@@ -10,14 +10,15 @@ fn wireframe_draws_edges_only() {
                 [[lights]]\ntype = \"ambient\"\ncolor = [1.0, 1.0, 1.0]\n[[objects]]\nmesh = \"plane\"\nsegments = 2\n\
                 [objects.material]\nambient = [1.0, 1.0, 1.0]\n";
     let mut scene = scene::parse_scene(text, Path::new("wire.toml")).unwrap();
-    let solid = shading_cpu::render(&scene);
+    let solid = ilumina_shading_cpu::render(&scene);
     scene.wireframe = true;
-    let wire = shading_cpu::render(&scene);
-    let covered = |image: &shading_cpu::Framebuffer| image.pixels.iter().filter(|p| p.x > 0.5).count();
+    let wire = ilumina_shading_cpu::render(&scene);
+    let covered =
+        |image: &ilumina_shading_cpu::Framebuffer| image.pixels().iter().filter(|p| p.x > 0.5).count();
     let (solid_count, wire_count) = (covered(&solid), covered(&wire));
     assert!(wire_count > 100, "{wire_count}");
     assert!(wire_count * 3 < solid_count, "wireframe {wire_count} vs solid {solid_count}");
-    let lit = solid.pixels.iter().copied().find(|p| p.x > 0.5).unwrap();
+    let lit = solid.pixels().iter().copied().find(|p| p.x > 0.5).unwrap();
     for y in 0..64i32 {
         for x in 0..64i32 {
             let w = wire.get(x as u32, y as u32);
@@ -50,14 +51,14 @@ fn axes_are_drawn_unlit_and_hidden_behind_surfaces() {
                 [[objects]]\nmesh = \"cube\"\nscale = 0.5\n[objects.material]\nambient = [0.0, 0.0, 0.0]\n";
     let mut scene = scene::parse_scene(text, Path::new("axes.toml")).unwrap();
     scene.lines = scene::axes(1.5);
-    let image = shading_cpu::render(&scene);
+    let image = ilumina_shading_cpu::render(&scene);
     // Each axis leaves the (black, unlit) cube and shows in its own hue, from black at its
     // negative end to full colour at its positive end.
     for axis in 0..3 {
         let hue = |p: &glam::Vec3| (0..3).all(|k| (k == axis) == (p[k] > 0.0)) && p.max_element() <= 1.0;
-        let count = image.pixels.iter().filter(|p| hue(p)).count();
+        let count = image.pixels().iter().filter(|p| hue(p)).count();
         assert!(count >= 10, "axis {axis} drew {count} pixels");
-        let brightest = image.pixels.iter().filter(|p| hue(p)).map(|p| p[axis]).fold(0.0, f32::max);
+        let brightest = image.pixels().iter().filter(|p| hue(p)).map(|p| p[axis]).fold(0.0, f32::max);
         assert!(brightest > 0.6, "axis {axis} never gets bright: {brightest}");
     }
     // Inside the cube the axes are hidden: the centre pixel (the origin) is the cube's.

@@ -1,7 +1,7 @@
 //! # shading-gpu
 //!
 //! A wgpu renderer for ilumina scenes: the same scenes, shading models and lighting as
-//! `shading-cpu`, and the same [`shading_cpu::Framebuffer`] out. The WGSL lives in the
+//! `shading-cpu` (which it does not depend on), and the same [`scene::Framebuffer`] out. The WGSL lives in the
 //! workspace's `shaders/` folder: `lighting.wgsl` implements the terms of
 //! [lighting-math's equation](lighting_math#the-lighting-equation) with its behaviour at the
 //! extremes (WGSL's `pow(0, 0)` and `normalize(vec3(0))` are guarded), `shade.wgsl` the sum
@@ -15,7 +15,7 @@
 //!
 //! ```no_run
 //! let scene = scene::load_scene("examples/scenes/ex_lighting.toml".as_ref()).unwrap();
-//! let mut gpu = shading_gpu::GpuRenderer::new().expect("a GPU adapter");
+//! let mut gpu = ilumina_shading_gpu::GpuRenderer::new().expect("a GPU adapter");
 //! let image = gpu.render(&scene).unwrap();
 //! # let _ = image;
 //! ```

@@ -6,8 +6,8 @@ use std::collections::HashMap;
 
 use glam::{Mat4, Vec3};
 use lighting_math::{Light, LightSummary, SpecularModel};
+use scene::Framebuffer;
 use scene::{Cull, FlatSource, Scene, Shading};
-use shading_cpu::Framebuffer;
 use wgpu::util::DeviceExt;
 
 use crate::context::check_limit;
@@ -682,11 +682,11 @@ impl GpuRenderer {
         self.context.take_error()?;
         let row_floats = prepared.padded_row as usize / 4;
         let mut image = Framebuffer::new(prepared.width, prepared.height, Vec3::ZERO);
+        let pixels = image.pixels_mut();
         for y in 0..prepared.height as usize {
             for x in 0..prepared.width as usize {
                 let i = y * row_floats + 4 * x;
-                image.pixels[y * prepared.width as usize + x] =
-                    Vec3::new(floats[i], floats[i + 1], floats[i + 2]);
+                pixels[y * prepared.width as usize + x] = Vec3::new(floats[i], floats[i + 1], floats[i + 2]);
             }
         }
         Ok(if prepared.supersample { image.downsample_2x2() } else { image })
@@ -717,7 +717,7 @@ fn line_vertices(lines: &[scene::Line], eye: Vec3) -> Vec<GpuLine> {
 /// The scene's lights shifted so that the eye is the origin (as the CPU renderer shades).
 fn relative_lights(scene: &Scene) -> Vec<Light> {
     let origin = scene.camera.eye.as_dvec3();
-    scene.lights.iter().map(|l| shading_cpu::renderer::relative_to(l, origin)).collect()
+    scene.lights.iter().map(|l| l.relative_to(origin)).collect()
 }
 
 /// `T(−eye) · M`, computed in f64: the model matrix in the eye-centred frame.

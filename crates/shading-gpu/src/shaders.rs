@@ -1,18 +1,18 @@
 //! The WGSL sources of `shaders/`, and the modules composed from them.
 
 /// `shaders/lighting.wgsl`: the equation's terms (no bindings).
-pub const LIGHTING: &str = include_str!("../../../shaders/lighting.wgsl");
+pub const LIGHTING: &str = include_str!("../shaders/lighting.wgsl");
 /// `shaders/shade.wgsl`: the whole equation over the bound lights.
-pub const SHADE: &str = include_str!("../../../shaders/shade.wgsl");
+pub const SHADE: &str = include_str!("../shaders/shade.wgsl");
 /// `shaders/render.wgsl`: the vertex and fragment stages.
-pub const RENDER: &str = include_str!("../../../shaders/render.wgsl");
+pub const RENDER: &str = include_str!("../shaders/render.wgsl");
 /// `shaders/compare.wgsl`: a compute entry point evaluating `shade` for test cases.
-pub const COMPARE: &str = include_str!("../../../shaders/compare.wgsl");
+pub const COMPARE: &str = include_str!("../shaders/compare.wgsl");
 
 /// `shaders/lines.wgsl`: unlit, depth-tested lines (the axes).
-pub const LINES: &str = include_str!("../../../shaders/lines.wgsl");
+pub const LINES: &str = include_str!("../shaders/lines.wgsl");
 /// `shaders/line_quad.wgsl`: one-pixel lines as OpenGL draws them, as quads.
-pub const LINE_QUAD: &str = include_str!("../../../shaders/line_quad.wgsl");
+pub const LINE_QUAD: &str = include_str!("../shaders/line_quad.wgsl");
 
 /// Every file of `shaders/` with its path, for validation.
 pub const FILES: [(&str, &str); 6] = [

@@ -2,11 +2,11 @@
 //! and extreme inputs. Measured bound (printed): see the crate README.
 
 use glam::Vec3;
+use ilumina_shading_gpu::ShadeCase;
 use lighting_math::{
     shade, AmbientLight, Attenuation, DirectionalLight, Light, Material, PointLight, SpecularModel, SpotLight,
 };
 use mesh::Random;
-use shading_gpu::ShadeCase;
 
 fn vector(random: &mut Random, low: f32, high: f32) -> Vec3 {
     Vec3::new(
@@ -105,7 +105,7 @@ fn cases(random: &mut Random, lights: &[Light], count: usize) -> Vec<ShadeCase> 
 
 #[test]
 fn wgsl_shade_matches_lighting_math() {
-    let Some(gpu) = shading_gpu::renderer_for_tests() else { return };
+    let Some(gpu) = ilumina_shading_gpu::renderer_for_tests() else { return };
     let mut random = Random(0x5eed_1234);
     let (mut total, mut worst, mut worst_relative) = (0usize, 0.0f32, 0.0f32);
     for round in 0..12 {

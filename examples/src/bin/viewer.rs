@@ -304,11 +304,11 @@ impl App {
             }
             Some(Presenter::Cpu(cpu)) => {
                 cpu.renderer.render_into(&scene, &mut cpu.image);
-                let (w, h) = (cpu.image.width, cpu.image.height);
+                let (w, h) = (cpu.image.width(), cpu.image.height());
                 if let (Some(nw), Some(nh)) = (NonZeroU32::new(w), NonZeroU32::new(h)) {
                     cpu.surface.resize(nw, nh).map_err(|e| e.to_string())?;
                     let mut buffer = cpu.surface.buffer_mut().map_err(|e| e.to_string())?;
-                    for (pixel, colour) in buffer.iter_mut().zip(&cpu.image.pixels) {
+                    for (pixel, colour) in buffer.iter_mut().zip(cpu.image.pixels()) {
                         let [r, g, b] = colour.to_array().map(|c| lighting_math::quantize_8bit(c) as u32);
                         *pixel = (r << 16) | (g << 8) | b;
                     }
