@@ -9,6 +9,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ORACLE="${1:-../shared/tools/gl-oracle}"
 FRAMES="${2:-30}"
 export LP_NUM_THREADS=2
+# The oracle needs Mesa's OSMesa (libosmesa6): its setup.sh installs it on a fresh machine.
+if ! dpkg -s libosmesa6 >/dev/null 2>&1; then
+    bash "$ORACLE/setup.sh" >/dev/null || { echo "bench: $ORACLE/setup.sh failed (run it as root)" >&2; exit 1; }
+fi
 cargo build -q --release -p examples --bin render --bin oracle_scene
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT

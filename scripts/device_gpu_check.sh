@@ -8,6 +8,6 @@ log="${OUT:-/tmp}/gpu_check.log"
 {
     nvidia-smi -L 2>/dev/null || true
     export ILUMINA_REQUIRE_GPU=1
-    cargo test -q --release -p shading-gpu -p ilumina-tests --test gpu_vs_cpu 2>&1 | tail -20
+    cargo test -q --release -p ilumina-shading-gpu -p ilumina-tests --test gpu_vs_cpu 2>&1 | tail -20
     bash scripts/bench_gpu.sh 20 3840x2160
 } 2>&1 | tee "$log"

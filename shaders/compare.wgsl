@@ -7,7 +7,7 @@ struct Case {
     _pad0: f32,
     normal: vec3<f32>,
     _pad1: f32,
-    colour: vec3<f32>,
+    color: vec3<f32>,
     _pad2: f32,
 }
 
@@ -21,5 +21,5 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let c = cases[i];
-    results[i] = vec4<f32>(shade(c.material, c.point, c.normal, c.colour), 1.0);
+    results[i] = vec4<f32>(shade(c.material, c.point, c.normal, c.color), 1.0);
 }

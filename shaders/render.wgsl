@@ -27,22 +27,22 @@ struct Object {
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) colour: vec3<f32>,
+    @location(2) color: vec3<f32>,
     @location(3) uv: vec2<f32>,
     @location(4) flat_position: vec3<f32>,
     @location(5) flat_normal: vec3<f32>,
-    @location(6) flat_colour: vec3<f32>,
+    @location(6) flat_color: vec3<f32>,
 }
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) colour: vec3<f32>,
+    @location(2) color: vec3<f32>,
     @location(3) uv: vec2<f32>,
-    // Gouraud: the lit colour, interpolated perspective-correctly.
+    // Gouraud: the lit color, interpolated perspective-correctly.
     @location(4) lit: vec3<f32>,
-    // Flat: the lit colour, the same at all three vertices.
+    // Flat: the lit color, the same at all three vertices.
     @location(5) @interpolate(flat) flat_lit: vec3<f32>,
 }
 
@@ -60,23 +60,23 @@ fn world_normal(n: vec3<f32>) -> vec3<f32> {
 }
 
 // The vertex stage of one vertex: clip position, world position and normal, and the lit
-// colour of the per-vertex models.
+// color of the per-vertex models.
 fn vertex(v: VertexIn) -> VertexOut {
     var out: VertexOut;
     let world = to_world(v.position);
     out.clip = frame.view_projection * vec4<f32>(world, 1.0);
     out.world = world;
     out.normal = world_normal(v.normal);
-    out.colour = v.colour;
+    out.color = v.color;
     out.uv = v.uv;
     out.lit = vec3<f32>(0.0);
     out.flat_lit = vec3<f32>(0.0);
     if SHADING == 1u {
-        out.lit = shade(object.material, world, out.normal, v.colour);
+        out.lit = shade(object.material, world, out.normal, v.color);
     }
     if SHADING == 0u {
         // The face normal comes un-normalized (its direction is all that matters).
-        out.flat_lit = shade(object.material, to_world(v.flat_position), normal_matrix() * v.flat_normal, v.flat_colour);
+        out.flat_lit = shade(object.material, to_world(v.flat_position), normal_matrix() * v.flat_normal, v.flat_color);
     }
     return out;
 }
@@ -86,11 +86,11 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return vertex(v);
 }
 
-// The lit colour of a fragment, in every model.
-fn surface(world: vec3<f32>, normal: vec3<f32>, colour: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>) -> vec3<f32> {
+// The lit color of a fragment, in every model.
+fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>) -> vec3<f32> {
     var lit: vec3<f32>;
     if SHADING == 2u {
-        lit = shade(object.material, world, normal, colour);
+        lit = shade(object.material, world, normal, color);
     } else if SHADING == 1u {
         lit = lit_vertex;
     } else {
@@ -104,7 +104,7 @@ fn surface(world: vec3<f32>, normal: vec3<f32>, colour: vec3<f32>, uv: vec2<f32>
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(surface(in.world, in.normal, in.colour, in.uv, in.lit, in.flat_lit), 1.0);
+    return vec4<f32>(surface(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit), 1.0);
 }
 
 // Wireframe: one instance per triangle edge, its two ends (the flat source is the
@@ -112,14 +112,14 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 struct EdgeIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) colour: vec3<f32>,
+    @location(2) color: vec3<f32>,
     @location(3) uv: vec2<f32>,
     @location(4) flat_position: vec3<f32>,
     @location(5) flat_normal: vec3<f32>,
-    @location(6) flat_colour: vec3<f32>,
+    @location(6) flat_color: vec3<f32>,
     @location(7) end_position: vec3<f32>,
     @location(8) end_normal: vec3<f32>,
-    @location(9) end_colour: vec3<f32>,
+    @location(9) end_color: vec3<f32>,
     @location(10) end_uv: vec2<f32>,
     @location(11) opposite: vec3<f32>,
 }
@@ -128,7 +128,7 @@ struct EdgeOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) colour: vec3<f32>,
+    @location(2) color: vec3<f32>,
     @location(3) uv: vec2<f32>,
     @location(4) lit: vec3<f32>,
     @location(5) @interpolate(flat) flat_lit: vec3<f32>,
@@ -139,8 +139,8 @@ struct EdgeOut {
 
 @vertex
 fn vs_edge(@builtin(vertex_index) index: u32, e: EdgeIn) -> EdgeOut {
-    let a = vertex(VertexIn(e.position, e.normal, e.colour, e.uv, e.flat_position, e.flat_normal, e.flat_colour));
-    let b = vertex(VertexIn(e.end_position, e.end_normal, e.end_colour, e.end_uv, e.flat_position, e.flat_normal, e.flat_colour));
+    let a = vertex(VertexIn(e.position, e.normal, e.color, e.uv, e.flat_position, e.flat_normal, e.flat_color));
+    let b = vertex(VertexIn(e.end_position, e.end_normal, e.end_color, e.end_uv, e.flat_position, e.flat_normal, e.flat_color));
     var corner = line_corner(a.clip, b.clip, index);
     // A back face (clockwise seen from the eye, which is the origin of the frame) draws none
     // of its edges: the same test as the screen's winding, wherever the triangle is clipped.
@@ -152,7 +152,7 @@ fn vs_edge(@builtin(vertex_index) index: u32, e: EdgeIn) -> EdgeOut {
     out.clip = corner.clip;
     out.world = mix(a.world, b.world, corner.s);
     out.normal = mix(a.normal, b.normal, corner.s);
-    out.colour = mix(a.colour, b.colour, corner.s);
+    out.color = mix(a.color, b.color, corner.s);
     out.uv = mix(a.uv, b.uv, corner.s);
     out.lit = mix(a.lit, b.lit, corner.s);
     out.flat_lit = a.flat_lit;
@@ -162,14 +162,14 @@ fn vs_edge(@builtin(vertex_index) index: u32, e: EdgeIn) -> EdgeOut {
 }
 
 struct EdgeFragment {
-    @location(0) colour: vec4<f32>,
+    @location(0) color: vec4<f32>,
     @builtin(frag_depth) depth: f32,
 }
 
 @fragment
 fn fs_edge(in: EdgeOut) -> EdgeFragment {
     var out: EdgeFragment;
-    out.colour = vec4<f32>(surface(in.world, in.normal, in.colour, in.uv, in.lit, in.flat_lit), 1.0);
+    out.color = vec4<f32>(surface(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit), 1.0);
     out.depth = clamp(edge_depth(in.clip.xy, in.ends, in.major), 0.0, 1.0);
     return out;
 }

@@ -6,10 +6,11 @@
 
 use glam::DVec3;
 use ilumina_tests::{cast, load, pixel_ray, Hit};
+use lighting_math::SurfacePoint;
 use lighting_math::{convert, Light, Material};
 use scene::{FlatSource, Scene, Shading};
 
-/// The f64 reference colour of a hit under `scene.shading`.
+/// The f64 reference color of a hit under `scene.shading`.
 fn reference(scene: &Scene, hit: &Hit) -> DVec3 {
     let object = &scene.objects[hit.object];
     let mesh = &object.mesh;
@@ -23,12 +24,13 @@ fn reference(scene: &Scene, hit: &Hit) -> DVec3 {
     let position = |v: usize| model.transform_point3(mesh.positions[v].as_dvec3());
     let normal =
         |v: usize| (normal_matrix * mesh.normals.as_ref().unwrap()[v].as_dvec3()).normalize_or_zero();
-    let colour = |v: usize| mesh.colors.as_ref().map_or(object.color, |c| c[v]).as_dvec3();
-    let shade =
-        |p: DVec3, n: DVec3, c: DVec3| lighting_math::shade(&material, &lights, scene.specular, p, n, eye, c);
+    let color = |v: usize| mesh.colors.as_ref().map_or(object.color, |c| c[v]).as_dvec3();
+    let shade = |p: DVec3, n: DVec3, c: DVec3| {
+        lighting_math::shade(&material, &lights, scene.specular, SurfacePoint::new(p, n, c), eye)
+    };
     let w = hit.weights;
     let mix = |f: &dyn Fn(usize) -> DVec3| f(corners[0]) * w[0] + f(corners[1]) * w[1] + f(corners[2]) * w[2];
-    // A texture multiplies the lit colour in every model, sampled at the interpolated uv.
+    // A texture multiplies the lit color in every model, sampled at the interpolated uv.
     let texel = match (&part.texture, &mesh.uvs) {
         (Some(texture), Some(uvs)) => {
             let uv = uvs[corners[0]].as_dvec2() * w[0]
@@ -40,10 +42,10 @@ fn reference(scene: &Scene, hit: &Hit) -> DVec3 {
     };
     texel
         * match (scene.shading, scene.flat_source) {
-            (Shading::Phong, _) => shade(mix(&position), mix(&normal), mix(&colour)),
-            (Shading::Gouraud, _) => mix(&|v| shade(position(v), normal(v), colour(v))),
+            (Shading::Phong, _) => shade(mix(&position), mix(&normal), mix(&color)),
+            (Shading::Gouraud, _) => mix(&|v| shade(position(v), normal(v), color(v))),
             (Shading::Flat, FlatSource::Provoking) => {
-                shade(position(corners[2]), normal(corners[2]), colour(corners[2]))
+                shade(position(corners[2]), normal(corners[2]), color(corners[2]))
             }
             (Shading::Flat, FlatSource::Centroid) => {
                 let [a, b, c] = corners.map(position);
@@ -51,7 +53,7 @@ fn reference(scene: &Scene, hit: &Hit) -> DVec3 {
                 if n.dot(normal(corners[0]) + normal(corners[1]) + normal(corners[2])) < 0.0 {
                     n = -n;
                 }
-                let mean = (colour(corners[0]) + colour(corners[1]) + colour(corners[2])) / 3.0;
+                let mean = (color(corners[0]) + color(corners[1]) + color(corners[2])) / 3.0;
                 shade((a + b + c) / 3.0, n, mean)
             }
         }
@@ -192,7 +194,7 @@ fn the_lessons_cube() {
 }
 
 #[test]
-fn rainbow_cube_vertex_colours() {
+fn rainbow_cube_vertex_colors() {
     let mut scene = load("tests/scenes/rainbow_cube.toml");
     scene.output.width = 100;
     scene.output.height = 100;

@@ -3,6 +3,7 @@
 //! same rasterization rules. ≥ 99.5% of pixels within 2/255, or a diff image is written.
 
 use ilumina_tests::{compare, load, root};
+use scene::Choice;
 use scene::{FlatSource, Shading};
 
 #[test]

@@ -3,6 +3,7 @@
 //! 2/255, or a diff image is written. Skips loudly without an adapter (CI requires one).
 
 use ilumina_tests::{compare, load};
+use scene::Choice;
 use scene::{FlatSource, Scene, Shading};
 
 fn check(gpu: &mut shading_gpu::GpuRenderer, name: &str, scene: &Scene, failures: &mut Vec<String>) {
@@ -77,7 +78,7 @@ fn gpu_draws_the_unlit_axes() {
     scene.output.height = 200;
     scene.lines = scene::axes(1.5);
     let image = gpu.render(&scene).unwrap();
-    // Each axis in its own hue (black at its negative end, full colour at its positive end).
+    // Each axis in its own hue (black at its negative end, full color at its positive end).
     for axis in 0..3 {
         let count = image.pixels().iter().filter(|p| (0..3).all(|k| (k == axis) == (p[k] > 0.0))).count();
         assert!(count >= 10, "axis {axis}: {count} pixels");

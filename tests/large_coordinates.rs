@@ -4,6 +4,7 @@
 //! so every input of the shifted scene is exact in f32 and only the renderers' arithmetic differs.
 
 use ilumina_tests::compare;
+use scene::Choice;
 use scene::Shading;
 
 fn scene_at(offset: f32) -> scene::Scene {

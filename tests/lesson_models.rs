@@ -1,7 +1,7 @@
 //! The three columns of the lesson's sheet differ where the lesson says they should, on the
-//! top face of each colour cube (where the highlight is):
-//! - flat is faceted: one colour over the whole face;
-//! - Gouraud smears the highlight: interpolating vertex colours puts the brightest pixel at a
+//! top face of each color cube (where the highlight is):
+//! - flat is faceted: one color over the whole face;
+//! - Gouraud smears the highlight: interpolating vertex colors puts the brightest pixel at a
 //!   vertex of the face;
 //! - Phong's highlight is round: its brightest pixel lies inside the face, far from corners;
 //! - and each model differs measurably from the other two.
@@ -13,7 +13,7 @@ use scene::{Scene, Shading};
 const SIZE: u32 = 240;
 
 /// Top-face pixels (hit triangle with a +z face normal, away from edges) and their brightness
-/// (largest channel, so that every cube colour counts alike).
+/// (largest channel, so that every cube color counts alike).
 fn top_face(scene: &Scene, image: &shading_cpu::Framebuffer) -> Vec<((u32, u32), f32)> {
     let mut pixels = Vec::new();
     let mesh = &scene.objects[0].mesh;
@@ -59,8 +59,8 @@ fn distance_to_nearest(p: (u32, u32), corners: &[(f32, f32)]) -> f32 {
 
 #[test]
 fn flat_faceted_gouraud_smeared_phong_round() {
-    // What the lesson teaches of flat shading, one colour per face, holds for ilumina's flat
-    // shading at the centroid; the lesson's own program colours each triangle by its last
+    // What the lesson teaches of flat shading, one color per face, holds for ilumina's flat
+    // shading at the centroid; the lesson's own program colors each triangle by its last
     // vertex, so its two triangles of a face differ (docs/lesson.md shows both).
     for (name, mut scene) in
         examples::ex_lighting::scenes(examples::lesson::Style::Ilumina).unwrap().into_iter().take(4)
@@ -75,7 +75,7 @@ fn flat_faceted_gouraud_smeared_phong_round() {
         let (flat, gouraud, phong) = (&faces[0], &faces[1], &faces[2]);
         assert_eq!(images[0].0, Shading::Flat);
         assert!(flat.len() > 500, "{name}: top face has {} pixels", flat.len());
-        // Flat: one colour over the face (two triangles, each constant; the face is planar).
+        // Flat: one color over the face (two triangles, each constant; the face is planar).
         let (low, high) = flat.iter().fold((f32::MAX, f32::MIN), |(l, h), p| (l.min(p.1), h.max(p.1)));
         assert!(high - low < 1e-5, "{name}: flat face varies by {}", high - low);
         // Gouraud: the brightest pixel sits at a vertex of the face (within 3 px).

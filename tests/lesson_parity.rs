@@ -15,6 +15,7 @@ use std::process::Command;
 
 use examples::lesson::Style;
 use ilumina_tests::{compare, root};
+use scene::Choice;
 use scene::{Scene, Shading};
 
 /// The lesson's keys for the three models, in our order.

@@ -1,4 +1,4 @@
-//! The lesson's `ex_lighting.py`: the red, green, blue and yellow colour-normals cubes and the
+//! The lesson's `ex_lighting.py`: the red, green, blue and yellow color-normals cubes and the
 //! rainbow cube (keys 1–5), each in flat, Gouraud and Phong (keys Q, W, E).
 
 use std::sync::Arc;
@@ -17,15 +17,15 @@ pub const SHAPES: [&str; 5] = ["red", "green", "blue", "yellow", "rainbow"];
 pub fn scenes(style: Style) -> Result<Vec<(&'static str, Scene)>, Failure> {
     let mut base = crate::lesson::load_example_scene("ex_lighting.toml")?;
     style.apply(&mut base);
-    let colours = [Vec3::X, Vec3::Y, Vec3::Z, Vec3::new(1.0, 1.0, 0.0)];
+    let colors = [Vec3::X, Vec3::Y, Vec3::Z, Vec3::new(1.0, 1.0, 0.0)];
     Ok(SHAPES
         .iter()
         .enumerate()
         .map(|(i, &name)| {
             let mut scene = base.clone();
             let object = &mut scene.objects[0];
-            if let Some(&colour) = colours.get(i) {
-                object.color = colour;
+            if let Some(&color) = colors.get(i) {
+                object.color = color;
             } else {
                 object.mesh = Arc::new(match style {
                     Style::Lesson => mesh::lesson::rainbow_normals_cube(),

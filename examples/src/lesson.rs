@@ -7,22 +7,13 @@ use clap::ValueEnum;
 use scene::{Scene, Shading};
 use shading_cpu::{Framebuffer, ImageFormat};
 
+pub use crate::Backend;
 use crate::{write_image, Failure};
-
-/// Which renderer the examples use.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
-pub enum Backend {
-    /// The software rasterizer (shading-cpu).
-    #[default]
-    Cpu,
-    /// The wgpu renderer (shading-gpu).
-    Gpu,
-}
 
 /// How the lesson's examples draw: as the lesson's own programs do, or as ilumina does better.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
 pub enum Style {
-    /// As the lesson's programs: its vertex and triangle order (flat colour from each
+    /// As the lesson's programs: its vertex and triangle order (flat color from each
     /// triangle's last vertex, the rainbow cube's diagonals, the dice's atlas cells), textures
     /// `GL_LINEAR` without mipmaps, linear output.
     #[default]

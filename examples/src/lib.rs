@@ -14,6 +14,40 @@ use std::time::Instant;
 
 use shading_cpu::{Framebuffer, ImageFormat};
 
+/// Which renderer a program uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Backend {
+    /// The software rasterizer (shading-cpu).
+    #[default]
+    Cpu,
+    /// The wgpu renderer (shading-gpu).
+    Gpu,
+}
+
+impl Backend {
+    /// `cpu` or `gpu`, as the command lines and the trade-off CSV spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Cpu => "cpu",
+            Backend::Gpu => "gpu",
+        }
+    }
+}
+
+impl std::fmt::Display for Backend {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The font of the contact sheets and the trade-off chart (DejaVu Sans, `fonts/LICENSE`).
+pub static FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+
+/// Parses a [`scene::Choice`] (`flat`, `blinn-phong`, …) for clap, listing the spellings.
+pub fn parse_choice<T: scene::Choice>(text: &str) -> Result<T, String> {
+    T::parse(text).ok_or_else(|| format!("`{text}` is not one of {}", T::spellings()))
+}
+
 /// Exit status for bad input (SPEC §4).
 pub const EXIT_BAD_INPUT: i32 = 2;
 /// Exit status for any other failure (SPEC §4).

@@ -4,10 +4,10 @@
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use image::{Rgb, RgbImage};
 
-static FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+use crate::FONT;
 
-/// Draws `text` with its top-left corner at `(x, y)`, `size` pixels tall, blending `colour`.
-pub fn draw_text(image: &mut RgbImage, text: &str, x: f32, y: f32, size: f32, colour: [u8; 3]) {
+/// Draws `text` with its top-left corner at `(x, y)`, `size` pixels tall, blending `color`.
+pub fn draw_text(image: &mut RgbImage, text: &str, x: f32, y: f32, size: f32, color: [u8; 3]) {
     let Ok(font) = FontRef::try_from_slice(FONT) else { return };
     let scaled = font.as_scaled(PxScale::from(size));
     let mut caret = x;
@@ -28,7 +28,7 @@ pub fn draw_text(image: &mut RgbImage, text: &str, x: f32, y: f32, size: f32, co
                 if px >= 0 && py >= 0 && (px as u32) < image.width() && (py as u32) < image.height() {
                     let p = image.get_pixel_mut(px as u32, py as u32);
                     for k in 0..3 {
-                        p[k] = (p[k] as f32 * (1.0 - coverage) + colour[k] as f32 * coverage).round() as u8;
+                        p[k] = (p[k] as f32 * (1.0 - coverage) + color[k] as f32 * coverage).round() as u8;
                     }
                 }
             });

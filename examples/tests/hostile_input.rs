@@ -92,7 +92,7 @@ fn scene_with(dir: &Path, mesh: &str, extra: &str) -> PathBuf {
 }
 
 /// A PNG with the given header and raw (filtered) data, CRCs correct.
-fn png(width: u32, height: u32, colour_type: u8, data: &[u8]) -> Vec<u8> {
+fn png(width: u32, height: u32, color_type: u8, data: &[u8]) -> Vec<u8> {
     fn crc(bytes: &[u8]) -> u32 {
         let mut c = 0xffff_ffffu32;
         for &b in bytes {
@@ -113,7 +113,7 @@ fn png(width: u32, height: u32, colour_type: u8, data: &[u8]) -> Vec<u8> {
     };
     let mut header = width.to_be_bytes().to_vec();
     header.extend_from_slice(&height.to_be_bytes());
-    header.extend_from_slice(&[8, colour_type, 0, 0, 0]);
+    header.extend_from_slice(&[8, color_type, 0, 0, 0]);
     // Stored (uncompressed) deflate blocks: no compressor needed.
     let mut zlib = vec![0x78, 0x01];
     let blocks: Vec<&[u8]> = data.chunks(65_535).collect();
@@ -188,7 +188,7 @@ fn a_decompression_bomb_texture_is_refused_before_decoding() {
     scene_with(&dir, "tri.obj", "");
     let outcome = render(&dir, &["scene.toml", "-o", "out.png", "--memory-budget", "50"]);
     expect(&outcome, 0, "rendering untextured", 50);
-    // And as a glTF's base colour image (embedded in a buffer view): a warning too.
+    // And as a glTF's base color image (embedded in a buffer view): a warning too.
     let bomb = std::fs::read(dir.join("bomb.png")).unwrap();
     std::fs::write(dir.join("image.bin"), &bomb).unwrap();
     let text = gltf(|g| {
@@ -543,7 +543,7 @@ fn messages_name_lines_say_what_is_wrong_and_escape_control_characters() {
             "v 0 0 0\nf 1 2 3\nv 1 0 0\nv 0 1 0\n",
             "tri.obj:2: v index 2 is out of range (the file has 1 `v` lines before this one)",
         ),
-        ("v 0 0 0 1 1\n", "tri.obj:1: `v` takes 3 numbers, 4 (with w) or 6 (with a colour), found 5"),
+        ("v 0 0 0 1 1\n", "tri.obj:1: `v` takes 3 numbers, 4 (with w) or 6 (with a color), found 5"),
         ("v 0 0 0\nvt 0.5\n", "tri.obj:2: `vt` needs 2 numbers, found 1"),
         ("v 0 0 1e308\n", "tri.obj:1: `v` has `1e308`, beyond the range of a 32-bit float"),
         (

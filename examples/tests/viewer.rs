@@ -1,5 +1,5 @@
 //! The viewer opens a real window under Xvfb (on lavapipe in CI), renders frames and saves the
-//! last one: the screenshot must show more than the clear colour.
+//! last one: the screenshot must show more than the clear color.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -29,11 +29,11 @@ fn run_viewer(args: &[&str], screenshot: &std::path::Path) -> (bool, String) {
     (true, text)
 }
 
-fn assert_not_just_the_clear_colour(path: &std::path::Path) {
+fn assert_not_just_the_clear_color(path: &std::path::Path) {
     let image = image::open(path).unwrap().to_rgb8();
     let clear = image.get_pixel(0, 0);
     let different = image.pixels().filter(|p| *p != clear).count();
-    assert!(different > 1000, "{}: only {different} pixels differ from the clear colour", path.display());
+    assert!(different > 1000, "{}: only {different} pixels differ from the clear color", path.display());
 }
 
 #[test]
@@ -46,10 +46,10 @@ fn viewer_window_renders_on_the_gpu_and_on_the_cpu() {
         return;
     }
     assert!(text.contains("after 4 frames"), "{text}");
-    assert_not_just_the_clear_colour(&gpu);
+    assert_not_just_the_clear_color(&gpu);
     let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/ex_lighting_texture2.toml");
     let cpu = dir.join("cpu.png");
     run_viewer(&[scene, "--backend", "cpu"], &cpu);
-    assert_not_just_the_clear_colour(&cpu);
+    assert_not_just_the_clear_color(&cpu);
     std::fs::remove_dir_all(dir).ok();
 }

@@ -8,11 +8,12 @@
 //! - shading-gpu's WGSL `shade` (a compute shader), on the same camera-relative inputs.
 //!
 //! The inputs are rounded to f32 where an implementation holds them in f32 (as a scene does),
-//! so an error includes that rounding. The error of a colour is its largest channel
+//! so an error includes that rounding. The error of a color is its largest channel
 //! difference, absolute where the expected channel is at most 1 and relative above (the
 //! `kc = 0` case at the light reaches 1e6).
 
 use glam::{DVec3, Vec3};
+use lighting_math::SurfacePoint;
 use lighting_math::{
     AmbientLight, Attenuation, DirectionalLight, Light, Material, PointLight, SpecularModel, SpotCone,
     SpotLight,
@@ -37,7 +38,7 @@ pub struct Case {
     /// `n` (any length).
     pub normal: DVec3,
     /// `C`.
-    pub colour: DVec3,
+    pub color: DVec3,
 }
 
 /// A case's expected value and the three measured errors.
@@ -85,7 +86,7 @@ fn generic(name: &str, offset: DVec3, shininess: f64) -> Case {
         eye: offset + DVec3::new(0.5, 1.0, 4.0),
         point: offset + DVec3::new(0.1, 0.2, 0.3),
         normal: DVec3::new(1.0, 2.0, 3.0).normalize(),
-        colour: DVec3::new(1.0, 0.9, 0.8),
+        color: DVec3::new(1.0, 0.9, 0.8),
     }
 }
 
@@ -110,7 +111,7 @@ pub fn highlight_edge(shininess: f64) -> Case {
         eye: p + v * 4.0,
         point: p,
         normal: n,
-        colour: DVec3::ONE,
+        color: DVec3::ONE,
     }
 }
 
@@ -231,10 +232,8 @@ pub fn expected(case: &Case) -> DVec3 {
         &case.material,
         &case.lights,
         case.specular,
-        case.point,
-        case.normal,
+        SurfacePoint::new(case.point, case.normal, case.color),
         case.eye,
-        case.colour,
     )
 }
 
@@ -245,10 +244,8 @@ pub fn math_f32(case: &Case) -> Vec3 {
         &case.material.convert(),
         &lights,
         case.specular,
-        case.point.as_vec3(),
-        case.normal.as_vec3(),
+        SurfacePoint::new(case.point.as_vec3(), case.normal.as_vec3(), case.color.as_vec3()),
         case.eye.as_vec3(),
-        case.colour.as_vec3(),
     )
 }
 
@@ -263,7 +260,7 @@ pub fn cpu(case: &Case) -> Vec3 {
     let material: Material = case.material.convert();
     let point = (case.point - case.eye).as_vec3();
     let splat = |v: Vec3| Vec3Lanes { x: [v.x; LANES], y: [v.y; LANES], z: [v.z; LANES] };
-    let (p, n, c) = (splat(point), splat(case.normal.as_vec3()), splat(case.colour.as_vec3()));
+    let (p, n, c) = (splat(point), splat(case.normal.as_vec3()), splat(case.color.as_vec3()));
     let mut out = Vec3Lanes::default();
     let power = Power::new(material.shininess);
     match case.specular {
@@ -301,7 +298,7 @@ pub fn gpu(gpu: &shading_gpu::GpuRenderer, cases: &[Case]) -> Result<Vec<Vec3>, 
             material: case.material.convert(),
             point: (case.point - case.eye).as_vec3(),
             normal: case.normal.as_vec3(),
-            colour: case.colour.as_vec3(),
+            color: case.color.as_vec3(),
         };
         out.extend(gpu.evaluate(&relative_lights(case), Vec3::ZERO, case.specular, &[shade_case])?);
     }

@@ -15,9 +15,7 @@ fn lights<V: Vector3>(count: usize) -> Vec<Light<V>> {
             let angle = i as f64 * 0.7;
             PointLight::new(
                 V::new(s(5.0 * angle.cos()), s(5.0 * angle.sin()), s(4.0)),
-                V::ZERO,
-                V::splat(s(0.3)),
-                V::ZERO,
+                LightColors { ambient: V::ZERO, diffuse: V::splat(s(0.3)), specular: V::ZERO },
                 Attenuation::NONE,
             )
             .unwrap()
@@ -53,7 +51,13 @@ fn run<V: Vector3>(c: &mut Criterion, precision: &str) {
             b.iter(|| {
                 let mut sum = V::ZERO;
                 for &(p, n) in &samples {
-                    sum += shade(&material, black_box(&lights), SpecularModel::Phong, p, n, eye, V::ONE);
+                    sum += shade(
+                        &material,
+                        black_box(&lights),
+                        SpecularModel::Phong,
+                        SurfacePoint::new(p, n, V::ONE),
+                        eye,
+                    );
                 }
                 sum
             })
@@ -62,7 +66,11 @@ fn run<V: Vector3>(c: &mut Criterion, precision: &str) {
             b.iter(|| {
                 let mut sum = V::ZERO;
                 for &(p, n) in &samples {
-                    sum += black_box(&set).shade_with::<false, false, false>(&material, p, n, eye, V::ONE);
+                    sum += black_box(&set).shade_with::<false, false, false>(
+                        &material,
+                        SurfacePoint::new(p, n, V::ONE),
+                        eye,
+                    );
                 }
                 sum
             })

@@ -55,9 +55,11 @@ fn main() {
         let light: Light<Vec3> = Light::from(
             PointLight::new(
                 random.vector(-100.0, 100.0),
-                DVec3::ZERO,
-                random.vector(0.0, 10.0),
-                random.vector(0.0, 10.0),
+                LightColors {
+                    ambient: DVec3::ZERO,
+                    diffuse: random.vector(0.0, 10.0),
+                    specular: random.vector(0.0, 10.0),
+                },
                 k,
             )
             .unwrap(),
@@ -66,9 +68,11 @@ fn main() {
         let sun: Light<Vec3> = Light::from(
             DirectionalLight::new(
                 random.vector(-1.0, 1.0),
-                DVec3::ZERO,
-                random.vector(0.0, 10.0),
-                random.vector(0.0, 10.0),
+                LightColors {
+                    ambient: DVec3::ZERO,
+                    diffuse: random.vector(0.0, 10.0),
+                    specular: random.vector(0.0, 10.0),
+                },
             )
             .unwrap(),
         )
@@ -80,10 +84,15 @@ fn main() {
         );
         for model in [SpecularModel::Phong, SpecularModel::BlinnPhong] {
             let lights = [light, sun];
-            let got: DVec3 = convert(shade(&m, &lights, model, p, n, e, Vec3::ONE));
+            let got: DVec3 = convert(shade(&m, &lights, model, SurfacePoint::new(p, n, Vec3::ONE), e));
             let lights64: Vec<Light<DVec3>> = lights.iter().map(Light::convert).collect();
-            let reference =
-                shade(&m.convert(), &lights64, model, convert(p), convert(n), convert(e), DVec3::ONE);
+            let reference = shade(
+                &m.convert(),
+                &lights64,
+                model,
+                SurfacePoint::new(convert(p), convert(n), DVec3::ONE),
+                convert(e),
+            );
             for c in 0..3 {
                 let ratio = (got[c] - reference[c]).abs() / ((1.0 + alpha) * (1.0 + reference[c].abs()));
                 worst[band] = worst[band].max(ratio);

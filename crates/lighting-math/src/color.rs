@@ -1,11 +1,11 @@
-//! Colour output helpers: clamping, the contract's 8-bit quantisation, sRGB.
+//! Color output helpers: clamping, the contract's 8-bit quantisation, sRGB.
 
 use crate::{Real, Vector3};
 
 /// Clamps each channel into `[0, 1]`; NaN becomes `0`.
 #[inline]
-pub fn clamp_colour<V: Vector3>(colour: V) -> V {
-    let [r, g, b] = colour.to_array();
+pub fn clamp_color<V: Vector3>(color: V) -> V {
+    let [r, g, b] = color.to_array();
     let one = V::Scalar::ONE;
     let zero = V::Scalar::ZERO;
     V::new(r.clamp_to(zero, one), g.clamp_to(zero, one), b.clamp_to(zero, one))
@@ -83,8 +83,8 @@ mod tests {
     }
 
     #[test]
-    fn clamp_colour_handles_nan() {
-        let c = clamp_colour(glam::Vec3::new(f32::NAN, 2.0, -1.0));
+    fn clamp_color_handles_nan() {
+        let c = clamp_color(glam::Vec3::new(f32::NAN, 2.0, -1.0));
         assert_eq!(c, glam::Vec3::new(0.0, 1.0, 0.0));
     }
 }

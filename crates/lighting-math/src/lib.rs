@@ -11,8 +11,8 @@
 //! ## The lighting equation
 //!
 //! At a surface point `p` with unit normal `n`, seen from the eye `e`, with material
-//! (`Ka`, `Kd`, `Ks`, shininess `α`) and surface colour `C` (vertex colour, texture sample
-//! or the object's colour; `(1,1,1)` when none):
+//! (`Ka`, `Kd`, `Ks`, shininess `α`) and surface color `C` (vertex color, texture sample
+//! or the object's color; `(1,1,1)` when none):
 //!
 //! ```text
 //! I = C ⊙ ( Σ_lights Ka ⊙ La
@@ -40,7 +40,7 @@
 //!
 //! ## Defined at the extremes
 //!
-//! Every function returns a finite colour for every finite input in the domain:
+//! Every function returns a finite color for every finite input in the domain:
 //!
 //! - a zero or non-finite normal gives ambient only ([`shade`]);
 //! - `d = 0` (the light exactly at `p`) gives `l = n`; the denominator of `f_att` is never
@@ -50,15 +50,15 @@
 //!   computed by [`length`] and [`normalize`] without forming an overflowing `d²`, and a zero
 //!   attenuation coefficient is skipped so `0·∞` never appears;
 //! - the sums and products saturate at the largest finite value ([`Vector3::saturate`]): a
-//!   colour of `3e38` lit by several lights, or `Kd ⊙ Ld` beyond `f32::MAX`, gives
+//!   color of `3e38` lit by several lights, or `Kd ⊙ Ld` beyond `f32::MAX`, gives
 //!   `f32::MAX`, never an infinity, and so never the NaN of `0 · ∞`;
-//! - constructors reject a NaN or infinite number, a negative colour, attenuation coefficients
+//! - constructors reject a NaN or infinite number, a negative color, attenuation coefficients
 //!   below zero or all zero, `shininess < 0`, `cutoff` outside `(0°, 90°]` and `inner > cutoff`
 //!   with a [`ParameterError`] naming the parameter.
 //!
 //! ## The domain the tests cover, and the f32 bound
 //!
-//! The property tests draw colours in `[0, 10]`, positions in `[−100, 100]³`, attenuation
+//! The property tests draw colors in `[0, 10]`, positions in `[−100, 100]³`, attenuation
 //! coefficients in `[0, 10]`, shininess in `[0, 1e6]` and cutoffs in `(0°, 90°]`. Over it the
 //! `f32` result stays within `|I₃₂ − I₆₄| ≤ 2e-4 · (1 + α) · (1 + |I₆₄|)` channel by channel
 //! (the `(1 + α)` is the condition number of `x^α`: an `f32` rounding of `v·r` is amplified
@@ -69,12 +69,16 @@
 //! ```
 //! use glam::Vec3;
 //! use ilumina_lighting_math::*;
-//! let light = PointLight::new(Vec3::new(-5.0, -5.0, 5.0), Vec3::ONE, Vec3::ONE, Vec3::ONE,
-//!     Attenuation::new(0.0001, 0.03, 0.01)?)?;
+//! let light = PointLight::new(
+//!     Vec3::new(-5.0, -5.0, 5.0),
+//!     LightColors::all(Vec3::ONE),
+//!     Attenuation::new(0.0001, 0.03, 0.01)?,
+//! )?;
 //! let material = Material::new(Vec3::splat(0.2), Vec3::new(0.9, 0.5, 0.5), Vec3::ONE, 100.0)?;
 //! let eye = Vec3::new(3.0 * std::f32::consts::FRAC_PI_4.sin(), 3.0 * std::f32::consts::FRAC_PI_4.cos(), 2.0);
 //! // The centre of the top face (z = +0.5).
-//! let i = shade(&material, &[light.into()], SpecularModel::Phong, Vec3::new(0.0, 0.0, 0.5), Vec3::Z, eye, Vec3::ONE);
+//! let top = SurfacePoint::new(Vec3::new(0.0, 0.0, 0.5), Vec3::Z, Vec3::ONE);
+//! let i = shade(&material, &[light.into()], SpecularModel::Phong, top, eye);
 //! assert!(i.x > i.y && i.is_finite());
 //! # Ok::<(), ilumina_lighting_math::ParameterError>(())
 //! ```
@@ -97,15 +101,25 @@ mod shade;
 mod terms;
 mod vector;
 
-pub use color::{clamp_colour, quantize_8bit, srgb_decode, srgb_encode};
-pub use error::ParameterError;
-pub use light::{AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotCone, SpotLight};
-pub use light_set::{LightSet, LightSummary};
+pub use color::{clamp_color, quantize_8bit, srgb_decode, srgb_encode};
+pub use error::{Parameter, ParameterError};
+pub use light::{
+    AmbientLight, Attenuation, DirectionalLight, Light, LightColors, PointLight, SpotCone, SpotLight,
+};
+pub use light_set::{LightSet, LightSummary, Terms};
 pub use material::{Material, MAX_SHININESS};
 pub use real::{convert, Real, Vector3};
-pub use shade::{ambient_term, is_degenerate_normal, light_contribution, shade};
+pub use shade::{ambient_term, is_degenerate_normal, light_contribution, shade, SurfacePoint};
+
+/// glam, whose vectors the whole API takes: depend on this crate alone and use `glam` from it.
+pub use glam;
 pub use terms::{
     attenuation, diffuse, direction_to_eye, direction_to_light, power, reflect, specular, specular_factor,
     spot_factor, SpecularModel, ATTENUATION_FLOOR,
 };
 pub use vector::{length, normalize, normalize_and_length};
+
+/// The README's examples, compiled and run as doctests (the README is the package's front page).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -1,6 +1,6 @@
 //! The four light types of the lesson: ambient, point, directional and spot.
 
-use crate::error::{check_colour, check_finite, ParameterError};
+use crate::error::{check_color, check_finite, Parameter, ParameterError};
 use crate::{normalize, Real, Vector3};
 
 /// The attenuation coefficients `[kc, kl, kq]` of `1 / (kc + kl·d + kq·d²)`.
@@ -37,13 +37,13 @@ impl<S: Real> Attenuation<S> {
     pub fn validate(&self) -> Result<(), ParameterError> {
         let all = [self.kc, self.kl, self.kq];
         if all.iter().any(|k| !k.is_finite()) {
-            return Err(ParameterError::new("attenuation", "must be finite (got NaN or infinity)"));
+            return Err(ParameterError::new(Parameter::Attenuation, "must be finite (got NaN or infinity)"));
         }
         if all.iter().any(|&k| k < S::ZERO) {
-            return Err(ParameterError::new("attenuation", "coefficients must not be negative"));
+            return Err(ParameterError::new(Parameter::Attenuation, "coefficients must not be negative"));
         }
         if all.iter().all(|&k| k == S::ZERO) {
-            return Err(ParameterError::new("attenuation", "coefficients must not all be zero"));
+            return Err(ParameterError::new(Parameter::Attenuation, "coefficients must not all be zero"));
         }
         Ok(())
     }
@@ -66,6 +66,46 @@ impl<S: Real> Default for Attenuation<S> {
     }
 }
 
+/// A light's three colors, named: `La` (ambient), `Ld` (diffuse), `Ls` (specular).
+///
+/// The default is the scene file's: no ambient, white diffuse and specular.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightColors<V: Vector3 = glam::Vec3> {
+    /// `La`: the light's own ambient color (never attenuated).
+    pub ambient: V,
+    /// `Ld`.
+    pub diffuse: V,
+    /// `Ls`.
+    pub specular: V,
+}
+
+impl<V: Vector3> Default for LightColors<V> {
+    fn default() -> Self {
+        Self { ambient: V::ZERO, diffuse: V::ONE, specular: V::ONE }
+    }
+}
+
+impl<V: Vector3> LightColors<V> {
+    /// The same color in all three.
+    pub fn all(color: V) -> Self {
+        Self { ambient: color, diffuse: color, specular: color }
+    }
+
+    /// `color` as `Ld` and `Ls`, no ambient.
+    pub fn direct(color: V) -> Self {
+        Self { ambient: V::ZERO, diffuse: color, specular: color }
+    }
+
+    /// Checks the three: finite and never negative.
+    fn checked(self) -> Result<Self, ParameterError> {
+        Ok(Self {
+            ambient: check_color(self.ambient, Parameter::La)?,
+            diffuse: check_color(self.diffuse, Parameter::Ld)?,
+            specular: check_color(self.specular, Parameter::Ls)?,
+        })
+    }
+}
+
 /// Ambient light: adds `Ka ⊙ La` everywhere, never attenuated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AmbientLight<V: Vector3 = glam::Vec3> {
@@ -76,7 +116,7 @@ pub struct AmbientLight<V: Vector3 = glam::Vec3> {
 impl<V: Vector3> AmbientLight<V> {
     /// Builds an ambient light, rejecting a negative or non-finite `la`.
     pub fn new(la: V) -> Result<Self, ParameterError> {
-        Ok(Self { la: check_colour(la, "la")? })
+        Ok(Self { la: check_color(la, Parameter::La)? })
     }
 }
 
@@ -85,11 +125,11 @@ impl<V: Vector3> AmbientLight<V> {
 pub struct PointLight<V: Vector3 = glam::Vec3> {
     /// `P`: where the light is, in world space.
     pub position: V,
-    /// `La`: this light's ambient colour (never attenuated).
+    /// `La`: this light's ambient color (never attenuated).
     pub la: V,
-    /// `Ld`: diffuse colour.
+    /// `Ld`: diffuse color.
     pub ld: V,
-    /// `Ls`: specular colour.
+    /// `Ls`: specular color.
     pub ls: V,
     /// `kc`, `kl`, `kq`.
     pub attenuation: Attenuation<V::Scalar>,
@@ -100,24 +140,27 @@ impl<V: Vector3> PointLight<V> {
     ///
     /// ```
     /// use glam::Vec3;
-    /// use ilumina_lighting_math::{Attenuation, PointLight};
-    /// let lesson = PointLight::new(Vec3::new(-5.0, -5.0, 5.0), Vec3::ONE, Vec3::ONE, Vec3::ONE,
-    ///     Attenuation::new(0.0001, 0.03, 0.01).unwrap()).unwrap();
+    /// use ilumina_lighting_math::{Attenuation, LightColors, PointLight};
+    /// let lesson = PointLight::new(
+    ///     Vec3::new(-5.0, -5.0, 5.0),
+    ///     LightColors::all(Vec3::ONE),
+    ///     Attenuation::new(0.0001, 0.03, 0.01).unwrap(),
+    /// )
+    /// .unwrap();
     /// assert_eq!(lesson.position.x, -5.0);
     /// ```
     pub fn new(
         position: V,
-        la: V,
-        ld: V,
-        ls: V,
+        colors: LightColors<V>,
         attenuation: Attenuation<V::Scalar>,
     ) -> Result<Self, ParameterError> {
         attenuation.validate()?;
+        let colors = colors.checked()?;
         Ok(Self {
-            position: check_finite(position, "position")?,
-            la: check_colour(la, "la")?,
-            ld: check_colour(ld, "ld")?,
-            ls: check_colour(ls, "ls")?,
+            position: check_finite(position, Parameter::Position)?,
+            la: colors.ambient,
+            ld: colors.diffuse,
+            ls: colors.specular,
             attenuation,
         })
     }
@@ -138,12 +181,13 @@ pub struct DirectionalLight<V: Vector3 = glam::Vec3> {
 
 impl<V: Vector3> DirectionalLight<V> {
     /// Builds a directional light; `direction` is normalized and must not be zero.
-    pub fn new(direction: V, la: V, ld: V, ls: V) -> Result<Self, ParameterError> {
+    pub fn new(direction: V, colors: LightColors<V>) -> Result<Self, ParameterError> {
+        let colors = colors.checked()?;
         Ok(Self {
             direction: unit_direction(direction)?,
-            la: check_colour(la, "la")?,
-            ld: check_colour(ld, "ld")?,
-            ls: check_colour(ls, "ls")?,
+            la: colors.ambient,
+            ld: colors.diffuse,
+            ls: colors.specular,
         })
     }
 }
@@ -165,16 +209,16 @@ impl<S: Real> SpotCone<S> {
     pub fn from_degrees(cutoff: S, inner: S, exponent: S) -> Result<Self, ParameterError> {
         let ninety = S::from_f64(90.0);
         if !(cutoff.is_finite() && cutoff > S::ZERO && cutoff <= ninety) {
-            return Err(ParameterError::new("cutoff", "must be in (0°, 90°]"));
+            return Err(ParameterError::new(Parameter::Cutoff, "must be in (0°, 90°]"));
         }
         if !inner.is_finite() || !(inner > S::ZERO) {
-            return Err(ParameterError::new("inner", "must be in (0°, cutoff]"));
+            return Err(ParameterError::new(Parameter::Inner, "must be in (0°, cutoff]"));
         }
         if inner > cutoff {
-            return Err(ParameterError::new("inner", "must not be larger than cutoff"));
+            return Err(ParameterError::new(Parameter::Inner, "must not be larger than cutoff"));
         }
         if !exponent.is_finite() || exponent < S::ZERO {
-            return Err(ParameterError::new("exponent", "must be finite and not negative"));
+            return Err(ParameterError::new(Parameter::Exponent, "must be finite and not negative"));
         }
         let radians = |degrees: S| degrees * S::from_f64(core::f64::consts::PI / 180.0);
         Ok(Self { cos_cutoff: radians(cutoff).cos(), cos_inner: radians(inner).cos(), exponent })
@@ -207,34 +251,46 @@ pub struct SpotLight<V: Vector3 = glam::Vec3> {
 }
 
 impl<V: Vector3> SpotLight<V> {
-    /// Builds a spot light; angles in degrees (`0 < inner ≤ cutoff ≤ 90`).
+    /// Builds a spot light at `position` pointing along `direction`, with its `cone`
+    /// ([`SpotCone::from_degrees`]).
+    ///
+    /// ```
+    /// use glam::Vec3;
+    /// use ilumina_lighting_math::{Attenuation, LightColors, SpotCone, SpotLight};
+    /// let torch = SpotLight::new(
+    ///     Vec3::new(0.0, 0.0, 3.0),
+    ///     Vec3::NEG_Z,
+    ///     LightColors::direct(Vec3::ONE),
+    ///     Attenuation::NONE,
+    ///     SpotCone::from_degrees(30.0, 20.0, 2.0).unwrap(),
+    /// )
+    /// .unwrap();
+    /// assert_eq!(torch.direction, Vec3::NEG_Z);
+    /// ```
     pub fn new(
         position: V,
         direction: V,
-        la: V,
-        ld: V,
-        ls: V,
+        colors: LightColors<V>,
         attenuation: Attenuation<V::Scalar>,
-        cutoff_degrees: V::Scalar,
-        inner_degrees: V::Scalar,
-        exponent: V::Scalar,
+        cone: SpotCone<V::Scalar>,
     ) -> Result<Self, ParameterError> {
         attenuation.validate()?;
+        let colors = colors.checked()?;
         Ok(Self {
-            position: check_finite(position, "position")?,
+            position: check_finite(position, Parameter::Position)?,
             direction: unit_direction(direction)?,
-            la: check_colour(la, "la")?,
-            ld: check_colour(ld, "ld")?,
-            ls: check_colour(ls, "ls")?,
+            la: colors.ambient,
+            ld: colors.diffuse,
+            ls: colors.specular,
             attenuation,
-            cone: SpotCone::from_degrees(cutoff_degrees, inner_degrees, exponent)?,
+            cone,
         })
     }
 }
 
 fn unit_direction<V: Vector3>(direction: V) -> Result<V, ParameterError> {
-    check_finite(direction, "direction")?;
-    normalize(direction).ok_or(ParameterError::new("direction", "must not be the zero vector"))
+    check_finite(direction, Parameter::Direction)?;
+    normalize(direction).ok_or(ParameterError::new(Parameter::Direction, "must not be the zero vector"))
 }
 
 /// Any of the four light types.
@@ -251,7 +307,7 @@ pub enum Light<V: Vector3 = glam::Vec3> {
 }
 
 impl<V: Vector3> Light<V> {
-    /// `La` of the light (its ambient colour).
+    /// `La` of the light (its ambient color).
     pub fn la(&self) -> V {
         match self {
             Light::Ambient(l) => l.la,
@@ -274,13 +330,15 @@ impl<V: Vector3> Light<V> {
     /// The light moved into the frame centred on `origin`: a point or spot light's position
     /// minus `origin`, formed in f64 and rounded once, so that a renderer shading relative to
     /// the eye (far from the world origin) keeps the light's position exact. Directions and
-    /// colours are unchanged.
+    /// colors are unchanged.
     ///
     /// ```
     /// use glam::{DVec3, Vec3};
-    /// use ilumina_lighting_math::{Attenuation, Light, PointLight};
-    /// let light: Light = PointLight::new(Vec3::new(1e7, 0.0, 1.0), Vec3::ZERO, Vec3::ONE, Vec3::ONE,
-    ///     Attenuation::default()).unwrap().into();
+    /// use ilumina_lighting_math::{Attenuation, Light, LightColors, PointLight};
+    /// let light: Light =
+    ///     PointLight::new(Vec3::new(1e7, 0.0, 1.0), LightColors::default(), Attenuation::default())
+    ///         .unwrap()
+    ///         .into();
     /// let Light::Point(moved) = light.relative_to(DVec3::new(1e7, 0.0, 0.0)) else { unreachable!() };
     /// assert_eq!(moved.position, Vec3::Z);
     /// ```
@@ -290,16 +348,28 @@ impl<V: Vector3> Light<V> {
             let moved = glam::DVec3::new(x, y, z) - origin;
             V::new(V::Scalar::from_f64(moved.x), V::Scalar::from_f64(moved.y), V::Scalar::from_f64(moved.z))
         };
+        self.map_geometry(shift, |d| d)
+    }
+
+    /// The light with its position mapped by `position` and its direction by `direction`
+    /// (for a model matrix, say); colors, attenuation and the cone are unchanged, and an
+    /// ambient light is returned as it is.
+    pub fn map_geometry(&self, position: impl Fn(V) -> V, direction: impl Fn(V) -> V) -> Light<V> {
         match *self {
             Light::Point(mut p) => {
-                p.position = shift(p.position);
+                p.position = position(p.position);
                 Light::Point(p)
             }
             Light::Spot(mut s) => {
-                s.position = shift(s.position);
+                s.position = position(s.position);
+                s.direction = direction(s.direction);
                 Light::Spot(s)
             }
-            other => other,
+            Light::Directional(mut d) => {
+                d.direction = direction(d.direction);
+                Light::Directional(d)
+            }
+            ambient => ambient,
         }
     }
 

@@ -5,8 +5,37 @@ use alloc::vec::Vec;
 
 use crate::{
     attenuation, direction_to_light, normalize, power, spot_factor, DirectionalLight, Light, Material,
-    PointLight, Real, SpecularModel, SpotLight, Vector3,
+    PointLight, Real, SpecularModel, SpotLight, SurfacePoint, Vector3,
 };
+
+/// The terms of the equation a renderer compiles in (its specialisation): the specular
+/// term, attenuation, and Blinn-Phong instead of Phong. [`LightSet::shade_with`], the CPU
+/// renderer's kernels and the GPU's pipelines are chosen by it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Terms {
+    /// Whether the specular term is evaluated.
+    pub specular: bool,
+    /// Whether attenuation is evaluated.
+    pub attenuation: bool,
+    /// Blinn-Phong (`n·h`) instead of Phong (`v·r`).
+    pub blinn: bool,
+}
+
+impl Terms {
+    /// What a scene of this light summary needs, with the specular `model`.
+    pub fn of(summary: &LightSummary, model: SpecularModel) -> Self {
+        Self {
+            specular: summary.specular,
+            attenuation: summary.attenuation,
+            blinn: model == SpecularModel::BlinnPhong,
+        }
+    }
+
+    /// Every term (a generic renderer's), with the specular `model`.
+    pub fn all(model: SpecularModel) -> Self {
+        Self { specular: true, attenuation: true, blinn: model == SpecularModel::BlinnPhong }
+    }
+}
 
 /// What a light set and its materials need: renderers pick a kernel with it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -76,7 +105,7 @@ impl LightSummary {
     }
 }
 
-/// Lights sorted by type, with the ambient colours summed: the form renderers shade with.
+/// Lights sorted by type, with the ambient colors summed: the form renderers shade with.
 ///
 /// [`LightSet::shade_with`] is [`shade`](crate::shade) with the specular and attenuation
 /// terms switched at compile time, and gives the same value (tested).
@@ -135,11 +164,10 @@ impl<V: Vector3> LightSet<V> {
     pub fn shade_with<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
         &self,
         material: &Material<V>,
-        point: V,
-        normal: V,
+        surface: SurfacePoint<V>,
         eye: V,
-        color: V,
     ) -> V {
+        let SurfacePoint { position: point, normal, color } = surface;
         let ambient = (material.ka * self.la).saturate();
         let Some(n) = normalize(normal) else {
             return (color * ambient).saturate();
@@ -171,27 +199,15 @@ impl<V: Vector3> LightSet<V> {
         (color * sum).saturate()
     }
 
-    /// [`LightSet::shade_with`] with the terms picked at run time from `summary` and `model`.
-    pub fn shade(
-        &self,
-        summary: &LightSummary,
-        model: SpecularModel,
-        material: &Material<V>,
-        point: V,
-        normal: V,
-        eye: V,
-        color: V,
-    ) -> V {
-        let blinn = model == SpecularModel::BlinnPhong;
-        match (summary.specular, summary.attenuation, blinn) {
-            (false, false, _) => self.shade_with::<false, false, false>(material, point, normal, eye, color),
-            (false, true, _) => self.shade_with::<false, true, false>(material, point, normal, eye, color),
-            (true, false, false) => {
-                self.shade_with::<true, false, false>(material, point, normal, eye, color)
-            }
-            (true, true, false) => self.shade_with::<true, true, false>(material, point, normal, eye, color),
-            (true, false, true) => self.shade_with::<true, false, true>(material, point, normal, eye, color),
-            (true, true, true) => self.shade_with::<true, true, true>(material, point, normal, eye, color),
+    /// [`LightSet::shade_with`] with the terms picked at run time.
+    pub fn shade(&self, terms: Terms, material: &Material<V>, surface: SurfacePoint<V>, eye: V) -> V {
+        match (terms.specular, terms.attenuation, terms.blinn) {
+            (false, false, _) => self.shade_with::<false, false, false>(material, surface, eye),
+            (false, true, _) => self.shade_with::<false, true, false>(material, surface, eye),
+            (true, false, false) => self.shade_with::<true, false, false>(material, surface, eye),
+            (true, true, false) => self.shade_with::<true, true, false>(material, surface, eye),
+            (true, false, true) => self.shade_with::<true, false, true>(material, surface, eye),
+            (true, true, true) => self.shade_with::<true, true, true>(material, surface, eye),
         }
     }
 }

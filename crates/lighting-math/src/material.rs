@@ -1,6 +1,6 @@
 //! The material: the reflection coefficients `Ka`, `Kd`, `Ks` and the shininess `α`.
 
-use crate::error::{check_colour, ParameterError};
+use crate::error::{check_color, Parameter, ParameterError};
 use crate::{Real, Vector3};
 
 /// A Phong material: `ka`, `kd`, `ks` (per R, G, B) and `shininess` (`α`).
@@ -30,7 +30,7 @@ impl<V: Vector3> Material<V> {
     /// use ilumina_lighting_math::Material;
     /// let m = Material::new(Vec3::splat(0.2), Vec3::new(0.9, 0.5, 0.5), Vec3::ONE, 100.0).unwrap();
     /// assert_eq!(m.shininess, 100.0);
-    /// assert_eq!(Material::new(Vec3::ONE, Vec3::ONE, Vec3::ONE, -1.0).unwrap_err().parameter, "shininess");
+    /// assert_eq!(Material::new(Vec3::ONE, Vec3::ONE, Vec3::ONE, -1.0).unwrap_err().parameter, ilumina_lighting_math::Parameter::Shininess);
     /// ```
     pub fn new(ka: V, kd: V, ks: V, shininess: V::Scalar) -> Result<Self, ParameterError> {
         let material = Self { ka, kd, ks, shininess };
@@ -40,17 +40,17 @@ impl<V: Vector3> Material<V> {
 
     /// Checks every field against the domain; [`Material::new`] calls it.
     pub fn validate(&self) -> Result<(), ParameterError> {
-        check_colour(self.ka, "ka")?;
-        check_colour(self.kd, "kd")?;
-        check_colour(self.ks, "ks")?;
+        check_color(self.ka, Parameter::Ka)?;
+        check_color(self.kd, Parameter::Kd)?;
+        check_color(self.ks, Parameter::Ks)?;
         if !self.shininess.is_finite() {
-            return Err(ParameterError::new("shininess", "must be finite (got NaN or infinity)"));
+            return Err(ParameterError::new(Parameter::Shininess, "must be finite (got NaN or infinity)"));
         }
         if self.shininess < V::Scalar::ZERO {
-            return Err(ParameterError::new("shininess", "must not be negative"));
+            return Err(ParameterError::new(Parameter::Shininess, "must not be negative"));
         }
         if self.shininess > V::Scalar::from_f64(MAX_SHININESS) {
-            return Err(ParameterError::new("shininess", "must be at most 1e6"));
+            return Err(ParameterError::new(Parameter::Shininess, "must be at most 1e6"));
         }
         Ok(())
     }

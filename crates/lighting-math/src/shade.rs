@@ -50,28 +50,45 @@ pub fn light_contribution<V: Vector3>(
         .saturate()
 }
 
-/// The lit colour `I` of [the equation](crate#the-lighting-equation) at `point`.
-///
-/// `normal` need not be unit length (it is normalized; a zero or non-finite normal
-/// gives ambient only), `eye` is the eye position `e`, `color` is `C`.
+/// A point of a surface being lit: where it is, which way it faces (any length: it is
+/// normalized; a zero or non-finite normal gives ambient only) and its color `C`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint<V: Vector3 = glam::Vec3> {
+    /// `p`.
+    pub position: V,
+    /// `n`, any length.
+    pub normal: V,
+    /// `C`: the vertex color, texture sample or object color (`(1, 1, 1)` when none).
+    pub color: V,
+}
+
+impl<V: Vector3> SurfacePoint<V> {
+    /// The point at `position` facing `normal`, of color `color`.
+    pub fn new(position: V, normal: V, color: V) -> Self {
+        Self { position, normal, color }
+    }
+}
+
+/// The lit color `I` of [the equation](crate#the-lighting-equation) at `surface`, seen
+/// from the eye position `eye`.
 ///
 /// ```
 /// use glam::Vec3;
-/// use ilumina_lighting_math::{shade, AmbientLight, Light, Material, SpecularModel};
+/// use ilumina_lighting_math::{shade, AmbientLight, Light, Material, SpecularModel, SurfacePoint};
 /// let material = Material::new(Vec3::splat(0.5), Vec3::ONE, Vec3::ZERO, 1.0).unwrap();
 /// let lights = [Light::Ambient(AmbientLight::new(Vec3::splat(0.2)).unwrap())];
-/// let i = shade(&material, &lights, SpecularModel::Phong, Vec3::ZERO, Vec3::Z, Vec3::Z * 5.0, Vec3::ONE);
+/// let surface = SurfacePoint::new(Vec3::ZERO, Vec3::Z, Vec3::ONE);
+/// let i = shade(&material, &lights, SpecularModel::Phong, surface, Vec3::Z * 5.0);
 /// assert_eq!(i, Vec3::splat(0.1));
 /// ```
 pub fn shade<V: Vector3>(
     material: &Material<V>,
     lights: &[Light<V>],
     model: SpecularModel,
-    point: V,
-    normal: V,
+    surface: SurfacePoint<V>,
     eye: V,
-    color: V,
 ) -> V {
+    let SurfacePoint { position: point, normal, color } = surface;
     let ambient = ambient_term(material, lights);
     let Some(normal) = normalize(normal) else {
         return (color * ambient).saturate();
@@ -79,7 +96,7 @@ pub fn shade<V: Vector3>(
     let to_eye = direction_to_eye(eye, point, normal);
     let mut sum = ambient;
     for light in lights {
-        // Saturating: finite input gives a finite colour (see "Defined at the extremes").
+        // Saturating: finite input gives a finite color (see "Defined at the extremes").
         sum = (sum + light_contribution(light, material, model, point, normal, to_eye)).saturate();
     }
     (color * sum).saturate()

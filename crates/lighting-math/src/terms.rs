@@ -104,6 +104,25 @@ pub enum SpecularModel {
     BlinnPhong,
 }
 
+impl SpecularModel {
+    /// Both, the lesson's first.
+    pub const ALL: [SpecularModel; 2] = [SpecularModel::Phong, SpecularModel::BlinnPhong];
+
+    /// The name a scene file and a command line use: `phong`, `blinn-phong`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            SpecularModel::Phong => "phong",
+            SpecularModel::BlinnPhong => "blinn-phong",
+        }
+    }
+}
+
+impl core::fmt::Display for SpecularModel {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The specular factor `S` (without `Ks ⊙ Ls`), for unit `n`, `l`, `v`: zero where `n·l ≤ 0`.
 ///
 /// With Blinn-Phong and `l = −v` the half vector is undefined and `n·h` is taken as `0`.
@@ -237,11 +256,11 @@ mod tests {
 
     #[test]
     fn spot_cone_validation_names_the_parameter() {
-        assert_eq!(SpotCone::from_degrees(0.0_f32, 0.0, 0.0).unwrap_err().parameter, "cutoff");
-        assert_eq!(SpotCone::from_degrees(91.0_f32, 10.0, 0.0).unwrap_err().parameter, "cutoff");
-        assert_eq!(SpotCone::from_degrees(f32::NAN, 10.0, 0.0).unwrap_err().parameter, "cutoff");
-        assert_eq!(SpotCone::from_degrees(30.0_f32, 31.0, 0.0).unwrap_err().parameter, "inner");
-        assert_eq!(SpotCone::from_degrees(30.0_f32, 20.0, -1.0).unwrap_err().parameter, "exponent");
+        assert_eq!(SpotCone::from_degrees(0.0_f32, 0.0, 0.0).unwrap_err().parameter.name(), "cutoff");
+        assert_eq!(SpotCone::from_degrees(91.0_f32, 10.0, 0.0).unwrap_err().parameter.name(), "cutoff");
+        assert_eq!(SpotCone::from_degrees(f32::NAN, 10.0, 0.0).unwrap_err().parameter.name(), "cutoff");
+        assert_eq!(SpotCone::from_degrees(30.0_f32, 31.0, 0.0).unwrap_err().parameter.name(), "inner");
+        assert_eq!(SpotCone::from_degrees(30.0_f32, 20.0, -1.0).unwrap_err().parameter.name(), "exponent");
     }
 
     #[test]

@@ -10,9 +10,7 @@ fn lesson() -> (Material<DVec3>, Light<DVec3>, DVec3) {
     let material = Material::new(DVec3::splat(0.2), DVec3::new(0.9, 0.5, 0.5), DVec3::ONE, 100.0).unwrap();
     let light = PointLight::new(
         DVec3::new(-5.0, -5.0, 5.0),
-        DVec3::ONE,
-        DVec3::ONE,
-        DVec3::ONE,
+        LightColors { ambient: DVec3::ONE, diffuse: DVec3::ONE, specular: DVec3::ONE },
         Attenuation::new(0.0001, 0.03, 0.01).unwrap(),
     )
     .unwrap();
@@ -45,7 +43,7 @@ fn top_face_centre() {
     // I = 0.2 + 1.048168·(Kd·0.536895 + 0.587151)
     //   R: 0.2 + 1.048168·(0.483206 + 0.587151) = 1.321912900
     //   G, B: 0.2 + 1.048168·(0.268447 + 0.587151) = 1.096810509
-    let i = shade(&material, &[light], SpecularModel::Phong, p, n, eye, DVec3::ONE);
+    let i = shade(&material, &[light], SpecularModel::Phong, SurfacePoint::new(p, n, DVec3::ONE), eye);
     assert_relative_eq!(
         i,
         DVec3::new(1.321_912_899_751, 1.096_810_508_720, 1.096_810_508_720),
@@ -61,10 +59,8 @@ fn face_turned_away_is_ambient_only() {
         &material,
         &[light],
         SpecularModel::Phong,
-        DVec3::new(0.5, 0.0, 0.0),
-        DVec3::X,
+        SurfacePoint::new(DVec3::new(0.5, 0.0, 0.0), DVec3::X, DVec3::ONE),
         eye,
-        DVec3::ONE,
     );
     assert_relative_eq!(i, DVec3::splat(0.2), max_relative = 1e-15);
 }
@@ -78,10 +74,8 @@ fn side_faces_lit_without_highlight() {
         &material,
         &[light],
         SpecularModel::Phong,
-        DVec3::new(0.0, -0.5, 0.0),
-        -DVec3::Y,
+        SurfacePoint::new(DVec3::new(0.0, -0.5, 0.0), -DVec3::Y, DVec3::ONE),
         eye,
-        DVec3::ONE,
     );
     assert_relative_eq!(
         i,
@@ -93,10 +87,8 @@ fn side_faces_lit_without_highlight() {
         &material,
         &[light],
         SpecularModel::Phong,
-        DVec3::new(-0.5, 0.25, 0.25),
-        -DVec3::X,
+        SurfacePoint::new(DVec3::new(-0.5, 0.25, 0.25), -DVec3::X, DVec3::ONE),
         eye,
-        DVec3::ONE,
     );
     assert_relative_eq!(
         i,
@@ -109,15 +101,14 @@ fn side_faces_lit_without_highlight() {
 fn f32_agrees_with_f64_on_the_lesson() {
     let (material, light, eye) = lesson();
     let p = DVec3::new(0.0, 0.0, 0.5);
-    let i64 = shade(&material, &[light], SpecularModel::Phong, p, DVec3::Z, eye, DVec3::ONE);
+    let i64 =
+        shade(&material, &[light], SpecularModel::Phong, SurfacePoint::new(p, DVec3::Z, DVec3::ONE), eye);
     let i32 = shade(
         &material.convert::<glam::Vec3>(),
         &[light.convert()],
         SpecularModel::Phong,
-        convert(p),
-        glam::Vec3::Z,
+        SurfacePoint::new(convert(p), glam::Vec3::Z, glam::Vec3::ONE),
         convert(eye),
-        glam::Vec3::ONE,
     );
     let back: DVec3 = convert(i32);
     assert_relative_eq!(back, i64, max_relative = 1e-5);
@@ -134,8 +125,14 @@ fn light_set_matches_shade() {
         (DVec3::new(0.0, -0.5, 0.0), -DVec3::Y),
         (DVec3::new(0.5, 0.1, -0.2), DVec3::X),
     ] {
-        let reference = shade(&material, &[light], SpecularModel::Phong, p, n, eye, DVec3::ONE);
-        let fast = set.shade(&summary, SpecularModel::Phong, &material, p, n, eye, DVec3::ONE);
+        let reference =
+            shade(&material, &[light], SpecularModel::Phong, SurfacePoint::new(p, n, DVec3::ONE), eye);
+        let fast = set.shade(
+            Terms::of(&summary, SpecularModel::Phong),
+            &material,
+            SurfacePoint::new(p, n, DVec3::ONE),
+            eye,
+        );
         assert_relative_eq!(fast, reference, max_relative = 1e-14);
     }
 }

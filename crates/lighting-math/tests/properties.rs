@@ -5,7 +5,7 @@ use glam::{DVec3, Vec3};
 use ilumina_lighting_math::*;
 use proptest::prelude::*;
 
-fn colour() -> impl Strategy<Value = DVec3> {
+fn color() -> impl Strategy<Value = DVec3> {
     (0.0..10.0_f64, 0.0..10.0_f64, 0.0..10.0_f64).prop_map(|(r, g, b)| DVec3::new(r, g, b))
 }
 fn position() -> impl Strategy<Value = DVec3> {
@@ -27,25 +27,26 @@ fn attenuation_coefficients() -> impl Strategy<Value = Attenuation<f64>> {
     })
 }
 fn material() -> impl Strategy<Value = Material<DVec3>> {
-    (colour(), colour(), colour(), shininess())
-        .prop_map(|(ka, kd, ks, a)| Material::new(ka, kd, ks, a).unwrap())
+    (color(), color(), color(), shininess()).prop_map(|(ka, kd, ks, a)| Material::new(ka, kd, ks, a).unwrap())
 }
 fn light() -> impl Strategy<Value = Light<DVec3>> {
     prop_oneof![
-        colour().prop_map(|la| AmbientLight::new(la).unwrap().into()),
-        (position(), colour(), colour(), colour(), attenuation_coefficients())
-            .prop_map(|(p, la, ld, ls, k)| PointLight::new(p, la, ld, ls, k).unwrap().into()),
-        (direction(), colour(), colour(), colour()).prop_map(|(d, la, ld, ls)| DirectionalLight::new(
-            d, la, ld, ls
+        color().prop_map(|la| AmbientLight::new(la).unwrap().into()),
+        (position(), color(), color(), color(), attenuation_coefficients()).prop_map(|(p, la, ld, ls, k)| {
+            PointLight::new(p, LightColors { ambient: la, diffuse: ld, specular: ls }, k).unwrap().into()
+        }),
+        (direction(), color(), color(), color()).prop_map(|(d, la, ld, ls)| DirectionalLight::new(
+            d,
+            LightColors { ambient: la, diffuse: ld, specular: ls }
         )
         .unwrap()
         .into()),
         (
             position(),
             direction(),
-            colour(),
-            colour(),
-            colour(),
+            color(),
+            color(),
+            color(),
             attenuation_coefficients(),
             0.01..90.0_f64,
             0.0..1.0_f64,
@@ -53,7 +54,15 @@ fn light() -> impl Strategy<Value = Light<DVec3>> {
         )
             .prop_map(|(p, d, la, ld, ls, k, cutoff, inner_share, e)| {
                 let inner = (cutoff * inner_share).max(0.005);
-                SpotLight::new(p, d, la, ld, ls, k, cutoff, inner, e).unwrap().into()
+                SpotLight::new(
+                    p,
+                    d,
+                    LightColors { ambient: la, diffuse: ld, specular: ls },
+                    k,
+                    SpotCone::from_degrees(cutoff, inner, e).unwrap(),
+                )
+                .unwrap()
+                .into()
             }),
     ]
 }
@@ -72,14 +81,14 @@ proptest! {
     #[test]
     fn shade_is_finite_and_non_negative(
         m in material(), lights in proptest::collection::vec(light(), 0..6),
-        p in position(), n in position(), e in position(), c in colour(), model in model(),
+        p in position(), n in position(), e in position(), c in color(), model in model(),
     ) {
-        let i = shade(&m, &lights, model, p, n, e, c);
+        let i = shade(&m, &lights, model, SurfacePoint::new(p, n, c), e);
         prop_assert!(i.is_finite(), "{i:?}");
         prop_assert!(i.min_element() >= 0.0, "{i:?}");
         let m32 = m.convert::<Vec3>();
         let l32: Vec<Light<Vec3>> = lights.iter().map(Light::convert).collect();
-        let i32 = shade(&m32, &l32, model, convert(p), convert(n), convert(e), convert(c));
+        let i32 = shade(&m32, &l32, model, SurfacePoint::new(convert(p), convert(n), convert(c)), convert(e));
         prop_assert!(i32.is_finite(), "{i32:?}");
         prop_assert!(i32.min_element() >= 0.0, "{i32:?}");
     }
@@ -91,7 +100,7 @@ proptest! {
     ) {
         // Keep the points apart from the lights and eye so that directions are well defined
         // in f32 (at 1e-7 distances the direction itself is only known to f32 precision).
-        let i64 = shade(&m, &lights, model, p, n, e, DVec3::ONE);
+        let i64 = shade(&m, &lights, model, SurfacePoint::new(p, n, DVec3::ONE), e);
         let m32 = m.convert::<Vec3>();
         let l32: Vec<Light<Vec3>> = lights.iter().map(Light::convert).collect();
         // Use the f32-rounded inputs for the reference too: the bound is on the arithmetic.
@@ -100,8 +109,8 @@ proptest! {
         let e32: Vec3 = convert(e);
         let m64r = m32.convert::<DVec3>();
         let l64r: Vec<Light<DVec3>> = l32.iter().map(Light::convert).collect();
-        let reference = shade(&m64r, &l64r, model, convert(p32), convert(n32), convert(e32), DVec3::ONE);
-        let i32 = shade(&m32, &l32, model, p32, n32, e32, Vec3::ONE);
+        let reference = shade(&m64r, &l64r, model, SurfacePoint::new(convert(p32), convert(n32), DVec3::ONE), convert(e32));
+        let i32 = shade(&m32, &l32, model, SurfacePoint::new(p32, n32, Vec3::ONE), e32);
         let got: DVec3 = convert(i32);
         for k in 0..3 {
             let bound = f32_bound(m.shininess, reference[k]);
@@ -134,11 +143,11 @@ proptest! {
     #[test]
     fn light_set_equals_shade(
         m in material(), lights in proptest::collection::vec(light(), 0..6),
-        p in position(), n in position(), e in position(), c in colour(), model in model(),
+        p in position(), n in position(), e in position(), c in color(), model in model(),
     ) {
-        let reference = shade(&m, &lights, model, p, n, e, c);
+        let reference = shade(&m, &lights, model, SurfacePoint::new(p, n, c), e);
         let summary = LightSummary::of(&lights, &[m]);
-        let fast = LightSet::new(&lights).shade(&summary, model, &m, p, n, e, c);
+        let fast = LightSet::new(&lights).shade(Terms::of(&summary, model), &m, SurfacePoint::new(p, n, c), e);
         for k in 0..3 {
             prop_assert!((fast[k] - reference[k]).abs() <= 1e-9 * (1.0 + reference[k].abs()), "{fast:?} vs {reference:?}");
         }

@@ -1,7 +1,7 @@
 //! Prints the normal-accuracy table of the crate README: mean and max angle (degrees)
 //! between each weighting scheme's vertex normals and the analytic normals.
 //!
-//! `cargo run --release -p mesh --example normal_accuracy`
+//! `cargo run --release -p ilumina-mesh --example normal_accuracy`
 
 use glam::Vec3;
 use ilumina_mesh::{normal_error, primitives, smooth_normals, Mesh, NormalOptions, Weighting};

@@ -1,15 +1,15 @@
 //! glTF 2.0 loading (`.gltf` with external or base64 buffers, `.glb`): node transforms,
-//! indexed or not, normals (computed where absent), base colour and its texture, and
+//! indexed or not, normals (computed where absent), base color and its texture, and
 //! `KHR_lights_punctual` lights.
 //!
 //! # How glTF maps onto the lesson's model
 //!
 //! | glTF | ilumina |
 //! |---|---|
-//! | `pbrMetallicRoughness.baseColorFactor` (rgb) | `Kd`, and `Ka = Kd` (ambient light tints the base colour) |
-//! | `baseColorTexture` | the texture, multiplying the lit colour |
+//! | `pbrMetallicRoughness.baseColorFactor` (rgb) | `Kd`, and `Ka = Kd` (ambient light tints the base color) |
+//! | `baseColorTexture` | the texture, multiplying the lit color |
 //! | roughness `r`, metallic `m` | `Ks = 0.04 + 0.96·m` grey scaled by `(1 − r)`, `α = 2/max(r, 0.05)⁴ − 2` (the usual Blinn-Phong equivalent of a GGX lobe), clamped to `[1, 1e6]` |
-//! | point light, intensity `I` (cd), colour `c` | `PointLight` with `Ld = Ls = c·I`, `La = 0`, attenuation `(kc, kl, kq) = (1, 0, 1)`: inverse-square, with `kc = 1` keeping it finite at the light |
+//! | point light, intensity `I` (cd), color `c` | `PointLight` with `Ld = Ls = c·I`, `La = 0`, attenuation `(kc, kl, kq) = (1, 0, 1)`: inverse-square, with `kc = 1` keeping it finite at the light |
 //! | spot light, `innerConeAngle`, `outerConeAngle` (rad) | `SpotLight` with `cutoff = outer`, `inner = max(inner, 0.01°)` in degrees (clamped to `cutoff`), exponent 0, attenuation as a point light |
 //! | directional light, intensity `I` (lux) | `DirectionalLight` with `Ld = Ls = c·I`, direction the node's `−z` |
 //! | light `range` | ignored (the lesson's attenuation has no cut-off; a warning says so) |
@@ -37,6 +37,7 @@ use lighting_math::{Attenuation, DirectionalLight, Light, PointLight, SpotLight}
 
 use crate::input::{escape_control, read_input, Budget, ModelFolder};
 use crate::{FileMaterial, Loaded, Mesh, MeshError, NormalOptions, SubMesh, Texture};
+use lighting_math::{LightColors, SpotCone};
 
 /// The memory parsing the JSON takes, per byte of it (a generous estimate of serde's tree).
 const JSON_BYTES_PER_BYTE: u64 = 16;
@@ -244,7 +245,7 @@ enum Expect {
     /// `VEC2` of `FLOAT`, normalized `UNSIGNED_BYTE` or `UNSIGNED_SHORT`.
     TexCoord,
     /// `VEC3` or `VEC4` of `FLOAT`, normalized `UNSIGNED_BYTE` or `UNSIGNED_SHORT`.
-    Colour,
+    Color,
     /// `SCALAR` of `UNSIGNED_BYTE`, `UNSIGNED_SHORT` or `UNSIGNED_INT`.
     Index,
 }
@@ -266,7 +267,7 @@ fn check_accessor(
     let type_ok = match expect {
         Expect::FloatVec3 => kind == DataType::F32 && dimensions == Dimensions::Vec3,
         Expect::TexCoord => (kind == DataType::F32 || normalized_small) && dimensions == Dimensions::Vec2,
-        Expect::Colour => {
+        Expect::Color => {
             (kind == DataType::F32 || normalized_small)
                 && matches!(dimensions, Dimensions::Vec3 | Dimensions::Vec4)
         }
@@ -463,7 +464,7 @@ fn read_primitive(
     let attributes = [
         (gltf::Semantic::Normals, "NORMAL", Expect::FloatVec3, 12),
         (gltf::Semantic::TexCoords(0), "TEXCOORD_0", Expect::TexCoord, 8),
-        (gltf::Semantic::Colors(0), "COLOR_0", Expect::Colour, 12),
+        (gltf::Semantic::Colors(0), "COLOR_0", Expect::Color, 12),
     ];
     for (semantic, name, expect, bytes) in &attributes {
         if let Some(accessor) = primitive.get(semantic) {
@@ -587,7 +588,7 @@ fn convert_light(
     world: Mat4,
     warnings: &mut Vec<String>,
 ) -> Result<Light, lighting_math::ParameterError> {
-    let colour = Vec3::from_array(light.color()) * light.intensity();
+    let color = Vec3::from_array(light.color()) * light.intensity();
     if light.range().is_some() {
         warnings.push(format!("light {}: `range` is ignored", light.index()));
     }
@@ -595,21 +596,26 @@ fn convert_light(
     let direction = world.transform_vector3(Vec3::NEG_Z);
     let inverse_square = Attenuation::new(1.0, 0.0, 1.0)?;
     Ok(match light.kind() {
-        Kind::Point => PointLight::new(position, Vec3::ZERO, colour, colour, inverse_square)?.into(),
-        Kind::Directional => DirectionalLight::new(direction, Vec3::ZERO, colour, colour)?.into(),
+        Kind::Point => PointLight::new(
+            position,
+            LightColors { ambient: Vec3::ZERO, diffuse: color, specular: color },
+            inverse_square,
+        )?
+        .into(),
+        Kind::Directional => DirectionalLight::new(
+            direction,
+            LightColors { ambient: Vec3::ZERO, diffuse: color, specular: color },
+        )?
+        .into(),
         Kind::Spot { inner_cone_angle, outer_cone_angle } => {
             let cutoff = outer_cone_angle.to_degrees().clamp(0.01, 90.0);
             let inner = inner_cone_angle.to_degrees().clamp(0.01, cutoff);
             SpotLight::new(
                 position,
                 direction,
-                Vec3::ZERO,
-                colour,
-                colour,
+                LightColors { ambient: Vec3::ZERO, diffuse: color, specular: color },
                 inverse_square,
-                cutoff,
-                inner,
-                0.0,
+                SpotCone::from_degrees(cutoff, inner, 0.0)?,
             )?
             .into()
         }

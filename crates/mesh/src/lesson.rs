@@ -1,13 +1,13 @@
-//! The lesson's own shapes, vertex for vertex and triangle for triangle: the colour-normals
+//! The lesson's own shapes, vertex for vertex and triangle for triangle: the color-normals
 //! cube and the rainbow-normals cube of `grafica/basic_shapes.py`, and the dice of
 //! `ex_lighting_texture2.py`.
 //!
 //! They differ from [`primitives::cube`](crate::primitives::cube),
 //! [`primitives::rainbow_cube`](crate::primitives::rainbow_cube) and
 //! [`primitives::dice`](crate::primitives::dice) in ways a picture shows:
-//! - the vertex order of each triangle, which decides the colour of a flat-shaded triangle
+//! - the vertex order of each triangle, which decides the color of a flat-shaded triangle
 //!   taken from its last (provoking) vertex, as OpenGL's `flat` does;
-//! - the diagonal each side face of the rainbow cube is split along (its colours are
+//! - the diagonal each side face of the rainbow cube is split along (its colors are
 //!   interpolated across that diagonal);
 //! - the orientation of each dice face's atlas cell;
 //! - the winding of the rainbow cube: its Z− face (triangles 4, 5, 6 and 6, 7, 4) is wound
@@ -49,7 +49,7 @@ fn face_vertices() -> (Vec<Vec3>, Vec<Vec3>) {
 }
 
 /// `createColorNormalsCube(r, g, b)`: the unit cube centred at the origin, 24 vertices with
-/// per-face normals, every vertex of colour `color`.
+/// per-face normals, every vertex of color `color`.
 pub fn color_normals_cube(color: Vec3) -> Mesh {
     let (positions, normals) = face_vertices();
     Mesh {
@@ -62,7 +62,7 @@ pub fn color_normals_cube(color: Vec3) -> Mesh {
 }
 
 /// `createRainbowNormalsCube()`: 8 shared corners, each with the normal along its diagonal
-/// (`±0.57735027` per axis, the lesson's rounding of 1/√3) and the lesson's colour.
+/// (`±0.57735027` per axis, the lesson's rounding of 1/√3) and the lesson's color.
 pub fn rainbow_normals_cube() -> Mesh {
     let sq3 = 0.577_350_27;
     let corners: [([f32; 3], [f32; 3]); 8] = [

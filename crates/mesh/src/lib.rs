@@ -43,8 +43,8 @@ pub use gltf_load::{caught_panics, load_gltf, load_gltf_with};
 pub use input::{Budget, ModelFolder, OverBudget, DEFAULT_MEMORY_BUDGET};
 pub use mesh::{FileMaterial, Mesh, SubMesh};
 pub use normals::{
-    face_normal, face_normals, flatten, normal_matrix, smooth_normals, vertex_normals, weld_positions,
-    NormalOptions, Weighting,
+    centroid_face, face_normal, face_normals, flatten, normal_matrix, smooth_normals, vertex_normals,
+    weld_positions, NormalOptions, Weighting,
 };
 pub use obj::{check_obj, load_obj, load_obj_with, ObjSummary, OBJ_BYTES_PER_CORNER};
 pub use texture::{MipLevel, Texture, MAX_TEXTURE_SIDE};
@@ -79,3 +79,8 @@ pub fn load_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> {
         _ => Err(MeshError::file(path, "unknown mesh format (expected .obj, .gltf or .glb)")),
     }
 }
+
+/// The README's examples, compiled and run as doctests (the README is the package's front page).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

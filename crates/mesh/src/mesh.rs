@@ -1,4 +1,4 @@
-//! The triangle mesh: positions, optional normals, uvs and vertex colours, `u32` indices,
+//! The triangle mesh: positions, optional normals, uvs and vertex colors, `u32` indices,
 //! and sub-meshes with a material each.
 
 use std::ops::Range;
@@ -14,7 +14,7 @@ pub struct FileMaterial {
     pub name: String,
     /// `Ka`, `Kd`, `Ks`, `α` (see [`lighting_math::Material`]).
     pub material: lighting_math::Material,
-    /// The diffuse (base colour) texture, decoded, if the file names one that could be read.
+    /// The diffuse (base color) texture, decoded, if the file names one that could be read.
     pub texture: Option<Texture>,
 }
 
@@ -41,7 +41,7 @@ pub struct Mesh {
     pub normals: Option<Vec<Vec3>>,
     /// Texture coordinates, `v = 0` at the image's top row.
     pub uvs: Option<Vec<Vec2>>,
-    /// Linear RGB vertex colours.
+    /// Linear RGB vertex colors.
     pub colors: Option<Vec<Vec3>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
@@ -179,7 +179,7 @@ impl Mesh {
     }
 
     /// Appends `other`'s vertices and their attributes (a missing attribute is filled: zero
-    /// normals and uvs, white colours), leaving indices, sub-meshes and materials alone.
+    /// normals and uvs, white colors), leaving indices, sub-meshes and materials alone.
     pub(crate) fn append_vertices(&mut self, other: &Mesh) {
         let (n_self, n_other) = (self.positions.len(), other.positions.len());
         fn merge<T: Clone>(a: &mut Option<Vec<T>>, b: &Option<Vec<T>>, n_a: usize, n_b: usize, fill: T) {

@@ -20,6 +20,29 @@ pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     lighting_math::normalize((b - a).cross(c - a)).unwrap_or(Vec3::ZERO)
 }
 
+/// Where flat shading at the centroid lights triangle `corners` (SPEC §2): its centroid and
+/// its face normal `(b − a) × (c − a)` (not normalized), turned to agree with the sum of
+/// the vertex normals where the mesh has them (a triangle wound against its normals still
+/// faces the way they do).
+///
+/// ```
+/// use glam::Vec3;
+/// // Wound clockwise seen from +z, but its vertex normals say +z.
+/// let (centroid, normal) = ilumina_mesh::centroid_face([Vec3::ZERO, Vec3::Y, Vec3::X], Some([Vec3::Z; 3]));
+/// assert_eq!((centroid, normal), (Vec3::new(1.0 / 3.0, 1.0 / 3.0, 0.0), Vec3::Z));
+/// ```
+#[inline]
+pub fn centroid_face(corners: [Vec3; 3], normals: Option<[Vec3; 3]>) -> (Vec3, Vec3) {
+    let [a, b, c] = corners;
+    let mut normal = (b - a).cross(c - a);
+    if let Some([na, nb, nc]) = normals {
+        if normal.dot(na + nb + nc) < 0.0 {
+            normal = -normal;
+        }
+    }
+    ((a + b + c) / 3.0, normal)
+}
+
 /// The unit normal of every triangle (zero for degenerate ones, never NaN).
 pub fn face_normals(mesh: &Mesh) -> Vec<Vec3> {
     (0..mesh.triangle_count())

@@ -67,11 +67,11 @@ impl ObjSummary {
 
 /// Checks an OBJ text line by line with tobj's rules: numbers parse and are finite (`v` 3, 4
 /// or 6 of them, `vt` 2 or 3, `vn` 3), every face has at least three vertices, every index
-/// refers to a `v`/`vt`/`vn` that comes before it, and either every `v` or none has a colour.
+/// refers to a `v`/`vt`/`vn` that comes before it, and either every `v` or none has a color.
 pub fn check_obj(path: &Path, text: &str) -> Result<ObjSummary, MeshError> {
     let mut summary = ObjSummary { text: String::with_capacity(text.len()), ..ObjSummary::default() };
     let (mut v, mut vt, mut vn) = (0i64, 0i64, 0i64);
-    let mut coloured: Option<(bool, usize)> = None;
+    let mut colored: Option<(bool, usize)> = None;
     for (number, raw) in text.lines().enumerate() {
         let line_no = number + 1;
         let line = raw.split('#').next().unwrap_or("");
@@ -84,20 +84,18 @@ pub fn check_obj(path: &Path, text: &str) -> Result<ObjSummary, MeshError> {
             "v" => {
                 let numbers = floats(rest, 3, 6, "v").map_err(error)?;
                 if numbers.len() == 5 {
-                    return Err(error(
-                        "`v` takes 3 numbers, 4 (with w) or 6 (with a colour), found 5".into(),
-                    ));
+                    return Err(error("`v` takes 3 numbers, 4 (with w) or 6 (with a color), found 5".into()));
                 }
                 if numbers.len() == 4 && numbers[3] == 0.0 {
                     return Err(error("`v` has w = 0".into()));
                 }
-                let has_colour = numbers.len() == 6;
-                match coloured {
-                    None => coloured = Some((has_colour, line_no)),
-                    Some((first, first_line)) if first != has_colour => {
+                let has_color = numbers.len() == 6;
+                match colored {
+                    None => colored = Some((has_color, line_no)),
+                    Some((first, first_line)) if first != has_color => {
                         return Err(error(format!(
-                            "this `v` {} a colour but the one on line {first_line} {}: all or none must",
-                            if has_colour { "has" } else { "has no" },
+                            "this `v` {} a color but the one on line {first_line} {}: all or none must",
+                            if has_color { "has" } else { "has no" },
                             if first { "has" } else { "has not" }
                         )))
                     }

@@ -38,8 +38,8 @@ fn cube_with(uv_of: impl Fn(usize, usize) -> Vec2) -> Mesh {
     mesh
 }
 
-/// The lesson's colour-normals cube: unit cube centred at the origin, 24 vertices,
-/// per-face normals, one vertex colour.
+/// The lesson's color-normals cube: unit cube centred at the origin, 24 vertices,
+/// per-face normals, one vertex color.
 pub fn cube(color: Vec3) -> Mesh {
     let mut mesh =
         cube_with(|_, k| [Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::ZERO][k]);
@@ -48,7 +48,7 @@ pub fn cube(color: Vec3) -> Mesh {
 }
 
 /// The lesson's rainbow cube: 8 shared corners whose normals point along the corner
-/// diagonals (±1/√3 each), coloured (−,−,+) red, (+,−,+) green, (+,+,+) blue, (−,+,+) white,
+/// diagonals (±1/√3 each), colored (−,−,+) red, (+,−,+) green, (+,+,+) blue, (−,+,+) white,
 /// (−,−,−) yellow, (+,−,−) cyan, (+,+,−) magenta, (−,+,−) white.
 pub fn rainbow_cube() -> Mesh {
     let corners = [

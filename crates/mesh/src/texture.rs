@@ -106,7 +106,7 @@ impl Texture {
         })
     }
 
-    /// Builds a texture from linear colours in `[0, 1]`, rounded to 8 bits.
+    /// Builds a texture from linear colors in `[0, 1]`, rounded to 8 bits.
     pub fn from_linear(width: u32, height: u32, colors: &[Vec3]) -> Result<Self, MeshError> {
         let byte = |x: f32| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
         Self::new(width, height, colors.iter().map(|c| [byte(c.x), byte(c.y), byte(c.z)]).collect())

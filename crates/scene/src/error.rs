@@ -38,6 +38,17 @@ impl SceneError {
             kind: ErrorKind::BadInput,
         }
     }
+
+    /// Bad input in `file` as a whole (no key): unreadable, not UTF-8, over the budget.
+    pub fn in_file(file: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        Self {
+            file: file.into(),
+            key: None,
+            position: None,
+            message: message.into(),
+            kind: ErrorKind::BadInput,
+        }
+    }
 }
 
 /// Control characters (terminal escapes, NUL) in the file name or the message are written

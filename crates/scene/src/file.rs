@@ -13,7 +13,7 @@ pub struct OutputFile {
     pub width: Option<u32>,
     /// Image height in pixels (600).
     pub height: Option<u32>,
-    /// Clear colour ([0.85, 0.85, 0.85]).
+    /// Clear color ([0.85, 0.85, 0.85]).
     pub background: Option<[f64; 3]>,
     /// Encode with the sRGB transfer function (false).
     pub srgb: Option<bool>,
@@ -98,9 +98,9 @@ pub enum ScaleFile {
 pub struct ObjectFile {
     /// A primitive name or a path to `.obj`, `.gltf`, `.glb` (required).
     pub mesh: String,
-    /// `C` where the mesh has no vertex colours ([1, 1, 1]).
+    /// `C` where the mesh has no vertex colors ([1, 1, 1]).
     pub color: Option<[f64; 3]>,
-    /// An image multiplying the lit colour.
+    /// An image multiplying the lit color.
     pub texture: Option<String>,
     /// `"file"`, `"flat"`, `"uniform"`, `"area"` or `"angle"`.
     pub normals: Option<String>,

@@ -2,7 +2,7 @@
 //!
 //! ilumina's scene file (TOML, SPEC §3) and the loaded [`Scene`] that both renderers share:
 //! camera, output, lights (as [`lighting_math`] lights), objects (a primitive or an
-//! OBJ/glTF file, with transform, colour, texture, normals mode and material overrides),
+//! OBJ/glTF file, with transform, color, texture, normals mode and material overrides),
 //! and the shading, specular, flat-source and culling switches.
 //!
 //! Every rule is enforced at load with a [`SceneError`] that names the file and the key path
@@ -28,19 +28,34 @@
 //! assert_eq!(error.to_string(), "bad.toml: lights[0].attenuation: coefficients must not all be zero");
 //! ```
 
+mod budget;
+mod choices;
+mod context;
 mod error;
 pub mod file;
 mod framebuffer;
 mod load;
+mod resolve;
 mod scene;
+mod syntax;
 
+pub use budget::{
+    check_budget, framebuffer_bytes, triangle_bytes, SizeError, DEFAULT_MEMORY_BUDGET, MAX_DIMENSION,
+    TOML_BYTES_PER_BYTE, TRIANGLE_BYTES,
+};
+pub use choices::Choice;
 pub use error::{ErrorKind, SceneError};
 pub use framebuffer::{Framebuffer, ImageFormat, Rgba8Framebuffer};
-pub use load::{
-    check_budget, framebuffer_bytes, load_scene, load_scene_with, parse_scene, parse_scene_with,
-    triangle_bytes, LoadOptions, SizeError, DEFAULT_MEMORY_BUDGET, MAX_DIMENSION, TOML_BYTES_PER_BYTE,
-    TRIANGLE_BYTES,
-};
+pub use load::{load_scene, load_scene_with, parse_scene, parse_scene_with, LoadOptions};
 pub use scene::{
-    axes, Camera, Cull, FlatSource, Line, Object, Output, Part, Scene, SceneNeeds, Shading, TextureFilter,
+    axes, Camera, Cull, FlatSource, Line, Normals, Object, Output, Part, Scene, SceneNeeds, Shading,
+    TextureFilter,
 };
+/// The crates whose types a scene holds (lights and materials; meshes and textures),
+/// re-exported so that their versions always match.
+pub use {lighting_math, mesh};
+
+/// The README's examples, compiled and run as doctests (the README is the package's front page).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -9,33 +9,20 @@ use mesh::{Mesh, Texture};
 
 /// The shading model (SPEC §2).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[repr(u8)]
 pub enum Shading {
-    /// One lit colour per triangle.
-    Flat,
-    /// The equation at each vertex, the colour interpolated.
-    Gouraud,
+    /// One lit color per triangle.
+    Flat = 0,
+    /// The equation at each vertex, the color interpolated.
+    Gouraud = 1,
     /// The normal interpolated, the equation at every pixel.
     #[default]
-    Phong,
+    Phong = 2,
 }
 
 impl Shading {
     /// All three, in the lesson's order.
     pub const ALL: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
-
-    /// The scene-file spelling.
-    pub fn name(self) -> &'static str {
-        match self {
-            Shading::Flat => "flat",
-            Shading::Gouraud => "gouraud",
-            Shading::Phong => "phong",
-        }
-    }
-
-    /// Parses the scene-file spelling.
-    pub fn parse(text: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|s| s.name() == text)
-    }
 }
 
 /// Where flat shading evaluates the equation (SPEC §2).
@@ -59,6 +46,18 @@ pub enum TextureFilter {
     Trilinear,
 }
 
+/// Where an object's normals come from (the `normals` key).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Normals {
+    /// The file's own, or angle-weighted vertex normals where it has none.
+    #[default]
+    File,
+    /// Each triangle's face normal (the mesh split so no vertex is shared).
+    Flat,
+    /// Vertex normals averaged with a weighting.
+    Weighted(mesh::Weighting),
+}
+
 /// Which triangles are discarded before rasterization.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Cull {
@@ -76,7 +75,7 @@ pub struct Output {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// Clear colour (linear).
+    /// Clear color (linear).
     pub background: Vec3,
     /// Encode PNGs with the sRGB transfer function.
     pub srgb: bool,
@@ -181,7 +180,7 @@ pub struct Part {
     pub texture: Option<Texture>,
 }
 
-/// An object: a mesh in model space, its model matrix, colour and parts.
+/// An object: a mesh in model space, its model matrix, color and parts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
     /// `objects[i]` and the mesh name, for messages.
@@ -190,7 +189,7 @@ pub struct Object {
     pub mesh: Arc<Mesh>,
     /// `M = T · R · S`.
     pub model: Mat4,
-    /// `C` where the mesh has no vertex colours.
+    /// `C` where the mesh has no vertex colors.
     pub color: Vec3,
     /// Triangle ranges with their material and texture.
     pub parts: Vec<Part>,
@@ -201,7 +200,7 @@ pub struct Object {
     pub bounds: (Vec3, Vec3),
 }
 
-/// An unlit line segment (the lesson's axes): its colour interpolated from one end to the
+/// An unlit line segment (the lesson's axes): its color interpolated from one end to the
 /// other, depth-tested, one pixel wide as OpenGL draws lines.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Line {
@@ -209,9 +208,9 @@ pub struct Line {
     pub start: Vec3,
     /// The other end.
     pub end: Vec3,
-    /// The colour at `start` (linear).
+    /// The color at `start` (linear).
     pub start_color: Vec3,
-    /// The colour at `end` (linear).
+    /// The color at `end` (linear).
     pub end_color: Vec3,
 }
 
@@ -229,14 +228,14 @@ pub fn axes(length: f32) -> Vec<Line> {
         .collect()
 }
 
-/// What a scene needs of a renderer: the light summary plus textures and vertex colours.
+/// What a scene needs of a renderer: the light summary plus textures and vertex colors.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SceneNeeds {
     /// Light types, specular, attenuation.
     pub lights: LightSummary,
     /// Whether any part has a texture.
     pub textures: bool,
-    /// Whether any mesh has vertex colours.
+    /// Whether any mesh has vertex colors.
     pub vertex_colors: bool,
 }
 

@@ -3,6 +3,7 @@
 #![allow(missing_docs)] // criterion_group! generates an undocumented function
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use scene::Choice;
 use scene::Shading;
 
 fn sphere(segments: u32) -> scene::Scene {

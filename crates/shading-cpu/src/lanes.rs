@@ -1,7 +1,7 @@
 //! The lighting equation over [`LANES`] pixels at once, in structure-of-arrays form.
 //!
 //! This is [`LightSet::shade_with`] rewritten lane by lane so that the compiler turns each
-//! loop over lanes into SIMD instructions (SSE2 always, AVX2 where [`crate::shade`] detects
+//! loop over lanes into SIMD instructions (SSE2 always, AVX2 where the shading pass detects
 //! it at run time): no branch depends on a lane, a light's type is its loop, and the
 //! specular power is [`Power`], chosen once per material. The equation is
 //! [lighting-math's](lighting_math#the-lighting-equation); a lane whose vectors leave the
@@ -11,6 +11,7 @@
 //! give exactly lighting-math's answer.
 
 use glam::Vec3;
+use lighting_math::SurfacePoint;
 use lighting_math::{LightSet, Material, Vector3, ATTENUATION_FLOOR};
 
 /// Pixels shaded together.
@@ -211,7 +212,7 @@ fn attenuation(distance: &Lanes, k: &lighting_math::Attenuation) -> Lanes {
 }
 
 /// Shades `count` lanes (`count ≤ LANES`): writes `C ⊙ (ambient + Σ direct)` for point `p`,
-/// normal `n` (any length) and surface colour `c` into `out`, with the eye at `eye`.
+/// normal `n` (any length) and surface color `c` into `out`, with the eye at `eye`.
 /// `power` must be `Power::new(material.shininess)`.
 #[inline(always)]
 pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
@@ -317,10 +318,8 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
         if exceptional[i] {
             let exact = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
                 material,
-                p.get(i),
-                normal.get(i),
+                SurfacePoint::new(p.get(i), normal.get(i), c.get(i)),
                 eye,
-                c.get(i),
             );
             out.set(i, exact);
         }
@@ -397,10 +396,8 @@ mod tests {
             for i in 0..LANES {
                 let expected = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
                     &material,
-                    p.get(i),
-                    n.get(i),
+                    SurfacePoint::new(p.get(i), n.get(i), c.get(i)),
                     eye,
-                    c.get(i),
                 );
                 let got = out.get(i);
                 let tolerance = 2e-6 * (1.0 + shininess) * (1.0 + expected.abs().max_element());

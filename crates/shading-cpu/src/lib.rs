@@ -4,13 +4,13 @@
 //! [documented there](lighting_math#the-lighting-equation)), with the three shading models of
 //! SPEC §2: flat (centroid or provoking vertex), Gouraud and Phong.
 //!
-//! The pipeline, one module per stage: [`vertex`] (world transform with the normal matrix,
-//! per-vertex or per-face lighting), [`clip`] (near, far and guard-band clipping in
-//! homogeneous coordinates), [`raster`] (24.8 fixed-point edge functions, pixel centres at
-//! +0.5, top-left fill rule, depth "less"), [`shade`] (one kernel per combination of model,
+//! The pipeline, one private module per stage (the sources under `src/` are the reference): `vertex` (world transform with the normal matrix,
+//! per-vertex or per-face lighting), `clip` (near, far and guard-band clipping in
+//! homogeneous coordinates), `raster` (24.8 fixed-point edge functions, pixel centres at
+//! +0.5, top-left fill rule, depth "less"), `shade` (one kernel per combination of model,
 //! texture, specular, attenuation and Blinn-Phong, chosen from what the scene needs: Phong
 //! and textures through a visibility buffer, flat and Gouraud as they rasterize), [`lanes`]
-//! (the equation over 8 pixels at once, SSE2 or AVX2), and [`renderer`] (bands of rows in
+//! (the equation over 8 pixels at once, SSE2 or AVX2), and `renderer` (bands of rows in
 //! parallel with rayon, bit-identical for any thread count; the hidden back faces of closed
 //! meshes skipped). The target is linear f32 ([`Framebuffer`]) or 8-bit
 //! ([`Rgba8Framebuffer`]). All interpolation is perspective-correct.
@@ -23,16 +23,28 @@
 //! assert_ne!(image.get(32, 32), scene.output.background); // the sphere covers the centre
 //! ```
 
-pub mod clip;
+pub(crate) mod clip;
+mod cull;
 pub mod lanes;
-pub mod line;
+pub(crate) mod line;
 mod pixel;
-pub mod raster;
-pub mod renderer;
-pub mod shade;
-pub mod vertex;
+pub(crate) mod raster;
+pub(crate) mod renderer;
+mod setup;
+pub(crate) mod shade;
+mod simd;
+pub(crate) mod vertex;
 
 pub use pixel::Pixel;
 pub use renderer::{render, Renderer, BAND_ROWS};
 pub use scene::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 pub use vertex::Precision;
+
+/// The scene crate this renderer reads (ilumina-scene), re-exported so that a user needs one
+/// dependency and both agree on its version.
+pub use scene;
+
+/// The README's examples, compiled and run as doctests (the README is the package's front page).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -10,8 +10,15 @@
 //! drawn when `b` lies outside its diamond and the segment crossed the centre line inside it
 //! before ending; lines that share an end never both draw it. Along the line, attributes are
 //! interpolated by the major coordinate (`x` for a line flatter than 45°), as Mesa does.
+//!
+//! [`draw_lines`] draws the scene's lines with it: clipped to the near and far planes, depth-tested
+//! against the triangles, colors interpolated perspective-correctly.
 
 use std::ops::Range;
+
+use glam::{DMat4, DVec4, Vec3};
+
+use crate::Pixel;
 
 /// Calls `pixel(column, row, t)` for every pixel the segment `a → b` covers, within columns
 /// `0..width` and rows `rows`; `t` is the screen-space position along the segment (0 at `a`,
@@ -82,6 +89,64 @@ pub fn line_pixels(
         }
         cell += step;
     }
+}
+
+/// Draws unlit lines (clipped to the near and far planes) as OpenGL does
+/// ([`line_pixels`]), their colors interpolated perspective-correctly, depth-tested against
+/// the triangles ("less"), in submission order.
+pub(crate) fn draw_lines<P: Pixel>(
+    lines: &[scene::Line],
+    view_projection: DMat4,
+    width: u32,
+    height: u32,
+    srgb: bool,
+    depth: &mut [f32],
+    colors: &mut [P],
+) {
+    for line in lines {
+        let Some(((a, color_a), (b, color_b))) = clip_line(
+            (view_projection * line.start.as_dvec3().extend(1.0), line.start_color),
+            (view_projection * line.end.as_dvec3().extend(1.0), line.end_color),
+        ) else {
+            continue;
+        };
+        let screen = |p: DVec4| {
+            let n = p.truncate() / p.w;
+            ([(n.x + 1.0) * 0.5 * width as f64, (1.0 - n.y) * 0.5 * height as f64], n.z * 0.5 + 0.5)
+        };
+        let ((pa, za), (pb, zb)) = (screen(a), screen(b));
+        let (wa, wb) = (1.0 / a.w, 1.0 / b.w);
+        line_pixels(pa, pb, width as i32, 0..height as i32, |x, y, t| {
+            let z = za + (zb - za) * t;
+            let index = y as usize * width as usize + x as usize;
+            if (0.0..=1.0).contains(&z) && (z as f32) < depth[index] {
+                // Perspective-correct: interpolate color / w and 1 / w.
+                let s = t * wb / ((1.0 - t) * wa + t * wb);
+                depth[index] = z as f32;
+                colors[index] = P::from_linear(color_a.lerp(color_b, s as f32), srgb);
+            }
+        });
+    }
+}
+
+/// Clips a segment in clip space to the near and far planes, carrying a color along.
+fn clip_line(mut a: (DVec4, Vec3), mut b: (DVec4, Vec3)) -> Option<((DVec4, Vec3), (DVec4, Vec3))> {
+    for distance in [|p: DVec4| p.z + p.w, |p: DVec4| p.w - p.z] {
+        let (da, db) = (distance(a.0), distance(b.0));
+        if da < 0.0 && db < 0.0 {
+            return None;
+        }
+        let cut = |p: (DVec4, Vec3), q: (DVec4, Vec3), dp: f64, dq: f64| {
+            let t = dp / (dp - dq);
+            (p.0 + (q.0 - p.0) * t, p.1.lerp(q.1, t as f32))
+        };
+        if da < 0.0 {
+            a = cut(a, b, da, db);
+        } else if db < 0.0 {
+            b = cut(b, a, db, da);
+        }
+    }
+    Some((a, b))
 }
 
 #[cfg(test)]

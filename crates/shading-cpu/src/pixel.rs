@@ -8,7 +8,7 @@ use crate::lanes::{Mask, Vec3Lanes, LANES};
 
 /// A pixel type the renderer writes: linear float ([`Vec3`]) or 8-bit RGBA (`[u8; 4]`).
 pub trait Pixel: Copy + Send + Sync + 'static {
-    /// The pixel for linear colour `c` (`srgb`: encode it, for 8-bit targets).
+    /// The pixel for linear color `c` (`srgb`: encode it, for 8-bit targets).
     fn from_linear(c: Vec3, srgb: bool) -> Self;
     /// Stores the first `out.len()` (at most [`LANES`]) lanes of `lanes`.
     fn store(lanes: &Vec3Lanes, srgb: bool, out: &mut [Self]);

@@ -77,8 +77,8 @@ pub struct Triangle {
     pub y1: i32,
     /// Index of the part (material, texture) the triangle belongs to.
     pub part: u32,
-    /// The lit colour of a flat-shaded triangle.
-    pub flat_colour: Vec3,
+    /// The lit color of a flat-shaded triangle.
+    pub flat_color: Vec3,
 }
 
 /// Which faces [`setup`] drops.
@@ -274,26 +274,10 @@ fn depth_test_span_body(id: u32, z_start: f32, z_step: f32, depth: &mut [f32], i
     }
 }
 
-/// [`depth_test_span_body`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn depth_test_span_avx2(id: u32, z_start: f32, z_step: f32, depth: &mut [f32], ids: &mut [u32]) {
-    depth_test_span_body(id, z_start, z_step, depth, ids)
-}
-
-/// [`depth_test_span_body`], with AVX2 where the CPU has it.
-#[inline]
-fn depth_test_span(id: u32, z_start: f32, z_step: f32, depth: &mut [f32], ids: &mut [u32]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the only requirement of a `target_feature` function is that the CPU has
-        // the feature, checked just above.
-        #[allow(unsafe_code)]
-        unsafe {
-            return depth_test_span_avx2(id, z_start, z_step, depth, ids);
-        }
-    }
-    depth_test_span_body(id, z_start, z_step, depth, ids)
+crate::with_avx2! {
+    /// [`depth_test_span_body`], with AVX2 where the CPU has it.
+    #[inline]
+    fn depth_test_span[][](id: u32, z_start: f32, z_step: f32, depth: &mut [f32], ids: &mut [u32]) => depth_test_span_body
 }
 
 impl Triangle {

@@ -1,4 +1,4 @@
-//! The pixel-shading pass: one lit colour per covered pixel of the visibility buffer,
+//! The pixel-shading pass: one lit color per covered pixel of the visibility buffer,
 //! with kernels specialised (const generics) to what the scene needs.
 //!
 //! Each row is walked as runs of pixels covered by the same triangle; a run is shaded
@@ -9,12 +9,14 @@
 use glam::{Vec2, Vec3};
 use lighting_math::LightSet;
 use mesh::Texture;
-use scene::TextureFilter;
+
+use scene::{Shading, TextureFilter};
 
 use crate::lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::raster::Triangle;
 use crate::vertex::{layout, Precision};
 use crate::Pixel;
+use lighting_math::{SurfacePoint, Terms};
 
 /// Everything the shading pass of one frame reads.
 pub struct ShadeInputs<'a> {
@@ -36,20 +38,22 @@ pub struct ShadeInputs<'a> {
     pub specular: lighting_math::SpecularModel,
     /// The eye position.
     pub eye: Vec3,
-    /// The clear colour, written where no triangle covers a pixel.
+    /// The clear color, written where no triangle covers a pixel.
     pub background: Vec3,
     /// Whether 8-bit targets are sRGB-encoded.
     pub srgb: bool,
 }
 
-/// Which model a kernel implements.
+/// The kernels' `MODEL` parameter: a [`Shading`] as the `u8` const generics take (stable Rust
+/// has no enum const parameters).
 pub mod model {
-    /// Flat: the triangle's colour.
-    pub const FLAT: u8 = 0;
-    /// Gouraud: the interpolated vertex colour.
-    pub const GOURAUD: u8 = 1;
-    /// Phong: the equation per pixel.
-    pub const PHONG: u8 = 2;
+    use scene::Shading;
+    /// [`Shading::Flat`]: the triangle's color.
+    pub const FLAT: u8 = Shading::Flat as u8;
+    /// [`Shading::Gouraud`]: the interpolated vertex color.
+    pub const GOURAUD: u8 = Shading::Gouraud as u8;
+    /// [`Shading::Phong`]: the equation per pixel.
+    pub const PHONG: u8 = Shading::Phong as u8;
 }
 
 /// The perspective-correct weights of lanes `x..x + LANES` of row `y` (as
@@ -89,12 +93,12 @@ fn interpolate3(t: &Triangle, w: &[Lanes; 3], at: usize) -> Vec3Lanes {
 struct Attributes {
     position: Vec3Lanes,
     normal: Vec3Lanes,
-    /// Phong: the surface colour; Gouraud and flat: the lit colour.
-    colour: Vec3Lanes,
+    /// Phong: the surface color; Gouraud and flat: the lit color.
+    color: Vec3Lanes,
     uv: [Lanes; 2],
 }
 
-/// A colour in every lane.
+/// A color in every lane.
 #[inline(always)]
 fn splat(c: Vec3) -> Vec3Lanes {
     Vec3Lanes { x: [c.x; LANES], y: [c.y; LANES], z: [c.z; LANES] }
@@ -106,17 +110,17 @@ fn splat(c: Vec3) -> Vec3Lanes {
 fn uniform_attributes<const MODEL: u8>(t: &Triangle, texture: bool, x: i32, y: i32) -> Attributes {
     let mut a = Attributes::default();
     if MODEL == model::FLAT && !texture {
-        a.colour = splat(t.flat_colour);
+        a.color = splat(t.flat_color);
         return a;
     }
     let w = weights_lanes(t, x, y);
     match MODEL {
-        model::FLAT => a.colour = splat(t.flat_colour),
-        model::GOURAUD => a.colour = interpolate3(t, &w, layout::COLOUR),
+        model::FLAT => a.color = splat(t.flat_color),
+        model::GOURAUD => a.color = interpolate3(t, &w, layout::COLOR),
         _ => {
             a.position = interpolate3(t, &w, layout::POSITION);
             a.normal = interpolate3(t, &w, layout::NORMAL);
-            a.colour = interpolate3(t, &w, layout::COLOUR);
+            a.color = interpolate3(t, &w, layout::COLOR);
         }
     }
     if texture {
@@ -147,7 +151,7 @@ fn gathered_attributes<const MODEL: u8>(
     for (i, &id) in ids.iter().enumerate() {
         let t = &triangles[id as usize];
         if MODEL == model::FLAT && !texture {
-            a.colour.set(i, t.flat_colour);
+            a.color.set(i, t.flat_color);
             continue;
         }
         let w = match edges.get(i) {
@@ -155,12 +159,12 @@ fn gathered_attributes<const MODEL: u8>(
             None => t.weights_at(x + i as i32, y),
         };
         match MODEL {
-            model::FLAT => a.colour.set(i, t.flat_colour),
-            model::GOURAUD => a.colour.set(i, one(t, &w, layout::COLOUR)),
+            model::FLAT => a.color.set(i, t.flat_color),
+            model::GOURAUD => a.color.set(i, one(t, &w, layout::COLOR)),
             _ => {
                 a.position.set(i, one(t, &w, layout::POSITION));
                 a.normal.set(i, one(t, &w, layout::NORMAL));
-                a.colour.set(i, one(t, &w, layout::COLOUR));
+                a.color.set(i, one(t, &w, layout::COLOR));
             }
         }
         if texture {
@@ -173,7 +177,7 @@ fn gathered_attributes<const MODEL: u8>(
     for i in ids.len()..LANES {
         a.position.set(i, a.position.get(0));
         a.normal.set(i, a.normal.get(0));
-        a.colour.set(i, a.colour.get(0));
+        a.color.set(i, a.color.get(0));
     }
     a
 }
@@ -269,7 +273,7 @@ fn shade_band_body<
                 gathered_attributes::<MODEL>(triangles, &ids[start..end], edges, texture.is_some(), x, y)
             };
             let count = end - start;
-            let mut lit = a.colour;
+            let mut lit = a.color;
             if MODEL == model::PHONG {
                 shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
                     inputs.lights,
@@ -278,7 +282,7 @@ fn shade_band_body<
                     inputs.eye,
                     &a.position,
                     &a.normal,
-                    &a.colour,
+                    &a.color,
                     count,
                     &mut lit,
                 );
@@ -315,7 +319,7 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
     pixels.fill(P::from_linear(inputs.background, inputs.srgb));
     for &id in bin {
         let t = &inputs.triangles[id as usize];
-        let flat = splat(t.flat_colour);
+        let flat = splat(t.flat_color);
         for span in t.spans(band_start, band_end, width) {
             for k in (0..span.count).step_by(LANES) {
                 let first = span.first + k;
@@ -334,12 +338,12 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
                 if mask.iter().fold(0, |any, &m| any | m) == 0 {
                     continue;
                 }
-                let colour = if MODEL == model::FLAT {
+                let color = if MODEL == model::FLAT {
                     flat
                 } else {
-                    interpolate3(t, &weights_lanes(t, span.x + k as i32, span.y), layout::COLOUR)
+                    interpolate3(t, &weights_lanes(t, span.x + k as i32, span.y), layout::COLOR)
                 };
-                P::store_masked(&colour, inputs.srgb, &mask, &mut pixels[first..first + n]);
+                P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + n]);
             }
         }
     }
@@ -361,44 +365,20 @@ fn depth_test_lanes(z_start: f32, z_step: f32, k: usize, depth: &mut [f32; LANES
     }
 }
 
-/// `forward_band_body` compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn forward_band_avx2<P: Pixel, const MODEL: u8>(
-    inputs: &ShadeInputs,
-    bin: &[u32],
-    band_start: i32,
-    band_end: i32,
-    width: usize,
-    depth: &mut [f32],
-    pixels: &mut [P],
-) {
-    forward_band_body::<P, MODEL>(inputs, bin, band_start, band_end, width, depth, pixels)
-}
-
-/// Rasterizes and shades one band in one pass, with AVX2 where the CPU has it: each
-/// triangle of `bin` is depth-tested and shaded span by span as it is rasterized (flat and
-/// untextured Gouraud), giving the image the deferred pass gives.
-#[inline(never)]
-pub fn forward_band<P: Pixel, const MODEL: u8>(
-    inputs: &ShadeInputs,
-    bin: &[u32],
-    band_start: i32,
-    band_end: i32,
-    width: usize,
-    depth: &mut [f32],
-    pixels: &mut [P],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the only requirement of a `target_feature` function is that the CPU has
-        // the feature, checked just above.
-        #[allow(unsafe_code)]
-        unsafe {
-            return forward_band_avx2::<P, MODEL>(inputs, bin, band_start, band_end, width, depth, pixels);
-        }
-    }
-    forward_band_body::<P, MODEL>(inputs, bin, band_start, band_end, width, depth, pixels)
+crate::with_avx2! {
+    /// Rasterizes and shades one band in one pass, with AVX2 where the CPU has it: each
+    /// triangle of `bin` is depth-tested and shaded span by span as it is rasterized (flat and
+    /// untextured Gouraud), giving the image the deferred pass gives.
+    #[inline(never)]
+    pub fn forward_band[P: Pixel, const MODEL: u8][P, MODEL](
+        inputs: &ShadeInputs,
+        bin: &[u32],
+        band_start: i32,
+        band_end: i32,
+        width: usize,
+        depth: &mut [f32],
+        pixels: &mut [P],
+    ) => forward_band_body
 }
 
 /// A forward kernel: one instantiation of [`forward_band`].
@@ -407,10 +387,10 @@ pub type ForwardKernel<P> = fn(&ShadeInputs, &[u32], i32, i32, usize, &mut [f32]
 /// The forward kernel for `model`, where the model has one: flat and Gouraud without a
 /// texture (a per-pixel model, or a texture fetch, is cheaper shaded once per pixel after
 /// visibility is known).
-pub fn select_forward_kernel<P: Pixel>(model: u8, texture: bool) -> Option<ForwardKernel<P>> {
-    match (model, texture) {
-        (model::FLAT, false) => Some(forward_band::<P, { model::FLAT }>),
-        (model::GOURAUD, false) => Some(forward_band::<P, { model::GOURAUD }>),
+pub fn select_forward_kernel<P: Pixel>(shading: Shading, texture: bool) -> Option<ForwardKernel<P>> {
+    match (shading, texture) {
+        (Shading::Flat, false) => Some(forward_band::<P, { model::FLAT }>),
+        (Shading::Gouraud, false) => Some(forward_band::<P, { model::GOURAUD }>),
         _ => None,
     }
 }
@@ -421,62 +401,25 @@ pub fn select_forward_kernel<P: Pixel>(model: u8, texture: bool) -> Option<Forwa
 /// its triangle each pixel belongs to) and its pixels.
 pub type Kernel<P> = fn(&ShadeInputs, i32, usize, (usize, usize), &[u32], &[u8], &mut [P]);
 
-/// The band shader compiled for AVX2 (called only where the CPU has it).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn shade_band_avx2<
-    P: Pixel,
-    const MODEL: u8,
-    const TEXTURE: bool,
-    const SPECULAR: bool,
-    const ATTENUATION: bool,
-    const BLINN: bool,
->(
-    inputs: &ShadeInputs,
-    band_start: i32,
-    width: usize,
-    columns: (usize, usize),
-    ids: &[u32],
-    edges: &[u8],
-    pixels: &mut [P],
-) {
-    shade_band_body::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
-        inputs, band_start, width, columns, ids, edges, pixels,
-    )
-}
-
-/// Shades one band (see [`Kernel`]), with AVX2 where the CPU has it.
-#[inline(never)]
-pub fn shade_band<
-    P: Pixel,
-    const MODEL: u8,
-    const TEXTURE: bool,
-    const SPECULAR: bool,
-    const ATTENUATION: bool,
-    const BLINN: bool,
->(
-    inputs: &ShadeInputs,
-    band_start: i32,
-    width: usize,
-    columns: (usize, usize),
-    ids: &[u32],
-    edges: &[u8],
-    pixels: &mut [P],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the only requirement of a `target_feature` function is that the CPU has
-        // the feature, checked just above.
-        #[allow(unsafe_code)]
-        unsafe {
-            return shade_band_avx2::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
-                inputs, band_start, width, columns, ids, edges, pixels,
-            );
-        }
-    }
-    shade_band_body::<P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN>(
-        inputs, band_start, width, columns, ids, edges, pixels,
-    )
+crate::with_avx2! {
+    /// Shades one band (see [`Kernel`]), with AVX2 where the CPU has it.
+    #[inline(never)]
+    pub fn shade_band[
+        P: Pixel,
+        const MODEL: u8,
+        const TEXTURE: bool,
+        const SPECULAR: bool,
+        const ATTENUATION: bool,
+        const BLINN: bool,
+    ][P, MODEL, TEXTURE, SPECULAR, ATTENUATION, BLINN](
+        inputs: &ShadeInputs,
+        band_start: i32,
+        width: usize,
+        columns: (usize, usize),
+        ids: &[u32],
+        edges: &[u8],
+        pixels: &mut [P],
+    ) => shade_band_body
 }
 
 /// The Phong pass in f64 ([`Precision::F64`]): per covered pixel, the weights and the
@@ -530,13 +473,10 @@ pub fn shade_band_f64<P: Pixel>(
             let mut lit = inputs
                 .lights64
                 .shade(
-                    &inputs.summary,
-                    inputs.specular,
+                    Terms::of(&inputs.summary, inputs.specular),
                     &part.material.convert(),
-                    mix(layout::POSITION),
-                    mix(layout::NORMAL),
+                    SurfacePoint::new(mix(layout::POSITION), mix(layout::NORMAL), mix(layout::COLOR)),
                     eye,
-                    mix(layout::COLOUR),
                 )
                 .as_vec3();
             if let Some(texture) = &part.texture {
@@ -555,19 +495,17 @@ pub fn shade_band_f64<P: Pixel>(
     }
 }
 
-/// Picks the kernel for a precision, a model, texturing and the light summary: only the terms
-/// the scene needs are compiled into it.
+/// Picks the kernel for a precision, a shading model, texturing and the terms the scene
+/// needs: only those are compiled into it.
 pub fn select_kernel<P: Pixel>(
     precision: Precision,
-    model: u8,
+    shading: Shading,
     texture: bool,
-    specular: bool,
-    attenuation: bool,
-    blinn: bool,
+    terms: Terms,
 ) -> Kernel<P> {
     macro_rules! pick {
         ($m:expr, $t:expr) => {
-            match (specular, attenuation, blinn) {
+            match (terms.specular, terms.attenuation, terms.blinn) {
                 (false, false, _) => shade_band::<P, $m, $t, false, false, false>,
                 (false, true, _) => shade_band::<P, $m, $t, false, true, false>,
                 (true, false, false) => shade_band::<P, $m, $t, true, false, false>,
@@ -577,15 +515,15 @@ pub fn select_kernel<P: Pixel>(
             }
         };
     }
-    if precision == Precision::F64 && model == model::PHONG {
+    if precision == Precision::F64 && shading == Shading::Phong {
         return shade_band_f64::<P>;
     }
-    match (model, texture) {
-        (model::FLAT, false) => shade_band::<P, { model::FLAT }, false, false, false, false>,
-        (model::FLAT, true) => shade_band::<P, { model::FLAT }, true, false, false, false>,
-        (model::GOURAUD, false) => shade_band::<P, { model::GOURAUD }, false, false, false, false>,
-        (model::GOURAUD, true) => shade_band::<P, { model::GOURAUD }, true, false, false, false>,
-        (_, false) => pick!({ model::PHONG }, false),
-        (_, true) => pick!({ model::PHONG }, true),
+    match (shading, texture) {
+        (Shading::Flat, false) => shade_band::<P, { model::FLAT }, false, false, false, false>,
+        (Shading::Flat, true) => shade_band::<P, { model::FLAT }, true, false, false, false>,
+        (Shading::Gouraud, false) => shade_band::<P, { model::GOURAUD }, false, false, false, false>,
+        (Shading::Gouraud, true) => shade_band::<P, { model::GOURAUD }, true, false, false, false>,
+        (Shading::Phong, false) => pick!({ model::PHONG }, false),
+        (Shading::Phong, true) => pick!({ model::PHONG }, true),
     }
 }

@@ -2,11 +2,12 @@
 //! flat) or per-face (centroid flat) lighting, and the attribute layout of each model.
 
 use glam::{DMat4, DVec4, Vec2, Vec3};
-use lighting_math::{LightSet, LightSummary, Material, SpecularModel};
+use lighting_math::{LightSet, Material};
 use rayon::prelude::*;
 use scene::{FlatSource, Object, Shading};
 
 use crate::clip::{ClipVertex, MAX_ATTRIBUTES};
+use lighting_math::{SurfacePoint, Terms};
 
 /// Where each model keeps its attributes (indices into [`ClipVertex::attributes`]).
 pub mod layout {
@@ -14,8 +15,8 @@ pub mod layout {
     pub const POSITION: usize = 0;
     /// Phong: world normal.
     pub const NORMAL: usize = 3;
-    /// Phong: surface colour `C`; Gouraud: the lit colour.
-    pub const COLOUR: usize = 6;
+    /// Phong: surface color `C`; Gouraud: the lit color.
+    pub const COLOR: usize = 6;
     /// Texture coordinates (every model, when textured).
     pub const UV: usize = 9;
 }
@@ -31,6 +32,25 @@ pub enum Precision {
     F64,
 }
 
+impl Precision {
+    /// Both precisions, fast first.
+    pub const ALL: [Precision; 2] = [Precision::F32, Precision::F64];
+
+    /// `f32` or `f64`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+    }
+}
+
+impl std::fmt::Display for Precision {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// What the lighting of one frame needs.
 pub struct Lighting<'a> {
     /// Lights sorted by type.
@@ -39,10 +59,8 @@ pub struct Lighting<'a> {
     pub lights64: &'a LightSet<glam::DVec3>,
     /// f32 or f64.
     pub precision: Precision,
-    /// What the lights and materials need.
-    pub summary: &'a LightSummary,
-    /// Phong or Blinn-Phong.
-    pub specular: SpecularModel,
+    /// The terms the scene needs (specular, attenuation, Blinn-Phong).
+    pub terms: Terms,
     /// The eye position `e`, in the same (camera-relative) frame as the positions and lights.
     pub eye: Vec3,
 }
@@ -50,23 +68,14 @@ pub struct Lighting<'a> {
 impl Lighting<'_> {
     /// The equation at one point (via the specialised [`LightSet::shade`]).
     #[inline]
-    pub fn shade(&self, material: &Material, point: Vec3, normal: Vec3, colour: Vec3) -> Vec3 {
+    pub fn shade(&self, material: &Material, surface: SurfacePoint) -> Vec3 {
         match self.precision {
-            Precision::F32 => {
-                self.lights.shade(self.summary, self.specular, material, point, normal, self.eye, colour)
+            Precision::F32 => self.lights.shade(self.terms, material, surface, self.eye),
+            Precision::F64 => {
+                let SurfacePoint { position, normal, color } = surface;
+                let surface = SurfacePoint::new(position.as_dvec3(), normal.as_dvec3(), color.as_dvec3());
+                self.lights64.shade(self.terms, &material.convert(), surface, self.eye.as_dvec3()).as_vec3()
             }
-            Precision::F64 => self
-                .lights64
-                .shade(
-                    self.summary,
-                    self.specular,
-                    &material.convert(),
-                    point.as_dvec3(),
-                    normal.as_dvec3(),
-                    self.eye.as_dvec3(),
-                    colour.as_dvec3(),
-                )
-                .as_vec3(),
         }
     }
 }
@@ -81,7 +90,7 @@ pub struct VertexScratch {
     pub normals: Vec<Vec3>,
     /// Clip-space positions, in f64 (see [`ClipVertex`]).
     pub clip: Vec<DVec4>,
-    /// Lit colour per vertex (Gouraud, provoking flat).
+    /// Lit color per vertex (Gouraud, provoking flat).
     pub lit: Vec<Vec3>,
     /// Marks the vertices [`VertexScratch::light_part`] must light (0) or has lit.
     pub lit_by: Vec<u32>,
@@ -127,20 +136,21 @@ impl VertexScratch {
         let (world, normals) = (&self.world, &self.normals);
         self.lit.par_iter_mut().zip(self.lit_by.par_iter_mut()).enumerate().for_each(|(v, (lit, used))| {
             if *used == 0 {
-                *lit = lighting.shade(material, world[v], normals[v], surface_colour(object, v));
+                *lit = lighting
+                    .shade(material, SurfacePoint::new(world[v], normals[v], surface_color(object, v)));
                 *used = u32::MAX;
             }
         });
     }
 }
 
-/// The surface colour `C` of vertex `v`: its vertex colour, else the object's colour.
+/// The surface color `C` of vertex `v`: its vertex color, else the object's color.
 #[inline]
-pub fn surface_colour(object: &Object, v: usize) -> Vec3 {
+pub fn surface_color(object: &Object, v: usize) -> Vec3 {
     object.mesh.colors.as_ref().map_or(object.color, |c| c[v])
 }
 
-/// The three clip vertices of a triangle, with the attributes `shading` needs, and its flat colour.
+/// The three clip vertices of a triangle, with the attributes `shading` needs, and its flat color.
 pub fn triangle_vertices(
     object: &Object,
     scratch: &VertexScratch,
@@ -158,10 +168,10 @@ pub fn triangle_vertices(
             Shading::Phong => {
                 a[layout::POSITION..layout::POSITION + 3].copy_from_slice(&scratch.world[v].to_array());
                 a[layout::NORMAL..layout::NORMAL + 3].copy_from_slice(&scratch.normals[v].to_array());
-                a[layout::COLOUR..layout::COLOUR + 3].copy_from_slice(&surface_colour(object, v).to_array());
+                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&surface_color(object, v).to_array());
             }
             Shading::Gouraud => {
-                a[layout::COLOUR..layout::COLOUR + 3].copy_from_slice(&scratch.lit[v].to_array());
+                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&scratch.lit[v].to_array());
             }
             Shading::Flat => {}
         }
@@ -178,15 +188,10 @@ pub fn triangle_vertices(
             scratch.lit[corners[2]]
         }
         (Shading::Flat, FlatSource::Centroid) => {
-            let [a, b, c] = corners.map(|v| scratch.world[v]);
-            let mut normal = (b - a).cross(c - a);
-            let sum = scratch.normals[corners[0]] + scratch.normals[corners[1]] + scratch.normals[corners[2]];
-            if object.mesh.normals.is_some() && normal.dot(sum) < 0.0 {
-                normal = -normal;
-            }
-            let centroid = (a + b + c) / 3.0;
-            let colour = corners.iter().map(|&v| surface_colour(object, v)).sum::<Vec3>() / 3.0;
-            lighting.shade(material, centroid, normal, colour)
+            let normals = object.mesh.normals.is_some().then(|| corners.map(|v| scratch.normals[v]));
+            let (centroid, normal) = mesh::centroid_face(corners.map(|v| scratch.world[v]), normals);
+            let color = corners.iter().map(|&v| surface_color(object, v)).sum::<Vec3>() / 3.0;
+            lighting.shade(material, SurfacePoint::new(centroid, normal, color))
         }
         _ => Vec3::ZERO,
     };

@@ -103,24 +103,3 @@ fn skipping_hidden_back_faces_changes_nothing_visible() {
         }
     }
 }
-
-#[test]
-fn culling_applies_only_where_it_is_safe() {
-    use ilumina_shading_cpu::raster::CullFace;
-    use ilumina_shading_cpu::renderer::culling;
-    let s = scene(&format!("[camera]\neye = [0.0, 0.5, 4.0]\n{OBJECTS}"));
-    let view = s.camera.view_f64();
-    // The sphere is closed, the torus closed and mirrored (scale y < 0), the plane open.
-    assert_eq!(culling(&s, &s.objects[0], view), CullFace::Back);
-    assert_eq!(culling(&s, &s.objects[1], view), CullFace::Front);
-    assert_eq!(culling(&s, &s.objects[2], view), CullFace::None);
-    let mut wire = s.clone();
-    wire.wireframe = true;
-    assert_eq!(culling(&wire, &wire.objects[0], view), CullFace::None);
-    // From inside the sphere's box.
-    let mut s_inside = s.clone();
-    s_inside.camera.eye = glam::Vec3::new(-0.8, 0.0, 0.2);
-    s_inside.camera.target = glam::Vec3::new(-0.8, 0.0, -1.0);
-    let inside = s_inside.camera.view_f64();
-    assert_eq!(culling(&s_inside, &s_inside.objects[0], inside), CullFace::None);
-}

@@ -23,7 +23,7 @@ fn wireframe_draws_edges_only() {
         for x in 0..64i32 {
             let w = wire.get(x as u32, y as u32);
             if w.x > 0.5 {
-                // Ambient only: the same colour everywhere on the plane (to rounding).
+                // Ambient only: the same color everywhere on the plane (to rounding).
                 assert!((w - lit).abs().max_element() < 1e-5, "({x}, {y}): {w} vs {lit}");
                 // A line pixel's centre is within half a pixel of the edge: a neighbour (or
                 // itself) is covered by the solid render.
@@ -53,7 +53,7 @@ fn axes_are_drawn_unlit_and_hidden_behind_surfaces() {
     scene.lines = scene::axes(1.5);
     let image = ilumina_shading_cpu::render(&scene);
     // Each axis leaves the (black, unlit) cube and shows in its own hue, from black at its
-    // negative end to full colour at its positive end.
+    // negative end to full color at its positive end.
     for axis in 0..3 {
         let hue = |p: &glam::Vec3| (0..3).all(|k| (k == axis) == (p[k] > 0.0)) && p.max_element() <= 1.0;
         let count = image.pixels().iter().filter(|p| hue(p)).count();

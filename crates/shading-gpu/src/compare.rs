@@ -5,11 +5,12 @@ use glam::Vec3;
 use lighting_math::{Light, LightSummary, Material, SpecularModel};
 use wgpu::util::DeviceExt;
 
+use crate::frame::{light_buffers, FrameBindings};
 use crate::layout::{GpuCase, GpuFrame};
-use crate::renderer::{frame_bind_group, light_buffers, read_buffer};
+use crate::targets::read_buffer;
 use crate::{shaders, GpuError, GpuRenderer};
 
-/// One evaluation: material, surface point, normal (any length), surface colour `C`.
+/// One evaluation: material, surface point, normal (any length), surface color `C`.
 #[derive(Clone, Copy, Debug)]
 pub struct ShadeCase {
     /// The material.
@@ -19,7 +20,7 @@ pub struct ShadeCase {
     /// `n`.
     pub normal: Vec3,
     /// `C`.
-    pub colour: Vec3,
+    pub color: Vec3,
 }
 
 impl GpuRenderer {
@@ -46,7 +47,7 @@ impl GpuRenderer {
             ..GpuFrame::default()
         };
         let layouts = self.layouts();
-        let frame_group = frame_bind_group(device, &layouts.frame, &frame, &positional, &directional);
+        let frame_group = FrameBindings::new(device, &layouts.frame, &frame, &positional, &directional).group;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("compare.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::compare_source().into()),
@@ -95,7 +96,7 @@ impl GpuRenderer {
                 material: (&c.material).into(),
                 point: c.point.to_array(),
                 normal: c.normal.to_array(),
-                colour: c.colour.to_array(),
+                color: c.color.to_array(),
                 ..GpuCase::default()
             })
             .collect();

@@ -22,8 +22,10 @@ pub enum GpuError {
     },
     /// The adapter lacks a capability the renderer needs.
     Unsupported(String),
-    /// Anything else wgpu reported (a validation error, a lost device, a failed readback).
-    Other(String),
+    /// wgpu reported a validation error (collected, not panicked on).
+    Validation(String),
+    /// The image could not be read back (a lost device, a failed map).
+    Readback(String),
 }
 
 /// The advice every GPU failure of the command line ends with.
@@ -42,7 +44,8 @@ impl fmt::Display for GpuError {
                 "{what} needs {needed}, over the GPU adapter's {limit} of {allowed}; {CPU_HINT}"
             ),
             GpuError::Unsupported(detail) => write!(f, "the GPU adapter cannot render this: {detail}; {CPU_HINT}"),
-            GpuError::Other(detail) => write!(f, "GPU error: {detail}"),
+            GpuError::Validation(detail) => write!(f, "GPU validation error: {detail}; {CPU_HINT}"),
+            GpuError::Readback(detail) => write!(f, "cannot read the image back from the GPU: {detail}; {CPU_HINT}"),
         }
     }
 }
@@ -132,10 +135,10 @@ impl GpuContext {
     /// The first validation error wgpu reported since the last call, as a [`GpuError`].
     pub fn take_error(&self) -> Result<(), GpuError> {
         let mut list =
-            self.errors.lock().map_err(|_| GpuError::Other("the error list is poisoned".into()))?;
+            self.errors.lock().map_err(|_| GpuError::Validation("the error list is poisoned".into()))?;
         let first = list.drain(..).next();
         match first {
-            Some(first) => Err(GpuError::Other(first)),
+            Some(first) => Err(GpuError::Validation(first)),
             None => Ok(()),
         }
     }

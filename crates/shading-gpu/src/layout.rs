@@ -182,7 +182,7 @@ pub struct GpuVertex {
     /// Model-space normal.
     pub normal: [f32; 3],
     /// `C`.
-    pub colour: [f32; 3],
+    pub color: [f32; 3],
     /// Texture coordinates.
     pub uv: [f32; 2],
     /// Where flat shading evaluates (centroid or last vertex), model space.
@@ -190,7 +190,7 @@ pub struct GpuVertex {
     /// The normal there (model space).
     pub flat_normal: [f32; 3],
     /// `C` there.
-    pub flat_colour: [f32; 3],
+    pub flat_color: [f32; 3],
 }
 
 /// One wireframe edge (WGSL `EdgeIn`): its start with the triangle's flat source, and its end.
@@ -205,18 +205,18 @@ pub struct GpuEdge {
     pub opposite: [f32; 3],
 }
 
-/// One unlit line (WGSL `LineIn`): ends and their colours.
+/// One unlit line (WGSL `LineIn`): ends and their colors.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct GpuLine {
     /// One end, eye-relative.
     pub start: [f32; 3],
-    /// Its colour.
-    pub start_colour: [f32; 3],
+    /// Its color.
+    pub start_color: [f32; 3],
     /// The other end.
     pub end: [f32; 3],
-    /// Its colour.
-    pub end_colour: [f32; 3],
+    /// Its color.
+    pub end_color: [f32; 3],
 }
 
 /// WGSL `Case` of `compare.wgsl`.
@@ -234,7 +234,7 @@ pub struct GpuCase {
     /// Padding.
     pub _pad1: f32,
     /// `C`.
-    pub colour: [f32; 3],
+    pub color: [f32; 3],
     /// Padding.
     pub _pad2: f32,
 }

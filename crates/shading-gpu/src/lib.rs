@@ -26,13 +26,24 @@
 
 mod compare;
 mod context;
+mod frame;
 pub mod layout;
+mod pipelines;
+mod prepare;
 mod renderer;
 pub mod shaders;
+mod targets;
 
 pub use compare::ShadeCase;
 pub use context::{check_limit, GpuContext, GpuError};
-pub use renderer::{GpuRenderer, GpuScene, PipelineKey, COLOUR_FORMAT, DEPTH_FORMAT};
+pub use pipelines::PipelineKey;
+pub use prepare::GpuScene;
+pub use renderer::GpuRenderer;
+pub use targets::{COLOR_FORMAT, DEPTH_FORMAT};
+
+/// The scene crate this renderer reads (ilumina-scene), re-exported so that a user needs one
+/// dependency and both agree on its version.
+pub use scene;
 
 /// The environment variable that turns "skipped: no adapter" into a test failure (CI sets it).
 pub const REQUIRE_ADAPTER_VARIABLE: &str = "ILUMINA_REQUIRE_GPU";
@@ -54,3 +65,8 @@ pub fn renderer_for_tests() -> Option<GpuRenderer> {
         }
     }
 }
+
+/// The README's examples, compiled and run as doctests (the README is the package's front page).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

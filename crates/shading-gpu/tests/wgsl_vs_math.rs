@@ -6,6 +6,7 @@ use ilumina_shading_gpu::ShadeCase;
 use lighting_math::{
     shade, AmbientLight, Attenuation, DirectionalLight, Light, Material, PointLight, SpecularModel, SpotLight,
 };
+use lighting_math::{LightColors, SpotCone, SurfacePoint};
 use mesh::Random;
 
 fn vector(random: &mut Random, low: f32, high: f32) -> Vec3 {
@@ -26,9 +27,11 @@ fn lights(random: &mut Random) -> Vec<Light> {
         out.push(
             PointLight::new(
                 vector(random, -5.0, 5.0),
-                Vec3::ZERO,
-                vector(random, 0.0, 1.0),
-                vector(random, 0.0, 1.0),
+                LightColors {
+                    ambient: Vec3::ZERO,
+                    diffuse: vector(random, 0.0, 1.0),
+                    specular: vector(random, 0.0, 1.0),
+                },
                 k(random),
             )
             .unwrap()
@@ -37,9 +40,11 @@ fn lights(random: &mut Random) -> Vec<Light> {
         out.push(
             DirectionalLight::new(
                 vector(random, -1.0, 1.0),
-                Vec3::ZERO,
-                vector(random, 0.0, 1.0),
-                vector(random, 0.0, 1.0),
+                LightColors {
+                    ambient: Vec3::ZERO,
+                    diffuse: vector(random, 0.0, 1.0),
+                    specular: vector(random, 0.0, 1.0),
+                },
             )
             .unwrap()
             .into(),
@@ -49,13 +54,14 @@ fn lights(random: &mut Random) -> Vec<Light> {
             SpotLight::new(
                 vector(random, -5.0, 5.0),
                 vector(random, -1.0, 1.0),
-                Vec3::ZERO,
-                vector(random, 0.0, 1.0),
-                vector(random, 0.0, 1.0),
+                LightColors {
+                    ambient: Vec3::ZERO,
+                    diffuse: vector(random, 0.0, 1.0),
+                    specular: vector(random, 0.0, 1.0),
+                },
                 k(random),
-                cutoff,
-                cutoff * random.next_f32().max(0.01),
-                4.0 * random.next_f32(),
+                SpotCone::from_degrees(cutoff, cutoff * random.next_f32().max(0.01), 4.0 * random.next_f32())
+                    .unwrap(),
             )
             .unwrap()
             .into(),
@@ -98,7 +104,7 @@ fn cases(random: &mut Random, lights: &[Light], count: usize) -> Vec<ShadeCase> 
         } else {
             point
         };
-        out.push(ShadeCase { material, point, normal, colour: vector(random, 0.2, 1.0) });
+        out.push(ShadeCase { material, point, normal, color: vector(random, 0.2, 1.0) });
     }
     out
 }
@@ -121,7 +127,13 @@ fn wgsl_shade_matches_lighting_math() {
         }
         let gpu_values = gpu.evaluate(&lights, eye, model, &cases).unwrap();
         for (case, got) in cases.iter().zip(&gpu_values) {
-            let expected = shade(&case.material, &lights, model, case.point, case.normal, eye, case.colour);
+            let expected = shade(
+                &case.material,
+                &lights,
+                model,
+                SurfacePoint::new(case.point, case.normal, case.color),
+                eye,
+            );
             assert!(got.is_finite(), "WGSL gave {got:?} for {case:?}");
             let error = (*got - expected).abs().max_element();
             let scale = (1.0 + case.material.shininess) * (1.0 + expected.abs().max_element());

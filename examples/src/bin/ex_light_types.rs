@@ -9,6 +9,7 @@ use examples::lesson::{load_example_scene, render, save, save_rgb, ExampleOption
 use examples::{sheet, Failure};
 use glam::Vec3;
 use lighting_math::{Attenuation, DirectionalLight, Light, PointLight, SpotLight};
+use lighting_math::{LightColors, SpotCone};
 
 /// Renders the four light types side by side.
 #[derive(Parser, Debug)]
@@ -25,13 +26,9 @@ fn panels() -> Vec<(&'static str, Option<Light>)> {
         SpotLight::new(
             Vec3::new(0.0, -0.5, 3.0),
             Vec3::new(0.0, 0.15, -1.0),
-            Vec3::ZERO,
-            white,
-            white,
+            LightColors { ambient: Vec3::ZERO, diffuse: white, specular: white },
             Attenuation::NONE,
-            25.0,
-            inner,
-            0.0,
+            SpotCone::from_degrees(25.0, inner, 0.0).unwrap(),
         )
         .ok()
         .map(Light::from)
@@ -41,15 +38,24 @@ fn panels() -> Vec<(&'static str, Option<Light>)> {
         (
             "point (falloff)",
             Attenuation::new(0.1, 0.0, 0.6)
-                .and_then(|k| PointLight::new(Vec3::new(1.2, -1.2, 1.2), Vec3::ZERO, white * 1.5, white, k))
+                .and_then(|k| {
+                    PointLight::new(
+                        Vec3::new(1.2, -1.2, 1.2),
+                        LightColors { ambient: Vec3::ZERO, diffuse: white * 1.5, specular: white },
+                        k,
+                    )
+                })
                 .ok()
                 .map(Light::from),
         ),
         (
             "directional",
-            DirectionalLight::new(Vec3::new(-1.0, 1.0, -1.0), Vec3::ZERO, white * 0.8, white)
-                .ok()
-                .map(Light::from),
+            DirectionalLight::new(
+                Vec3::new(-1.0, 1.0, -1.0),
+                LightColors { ambient: Vec3::ZERO, diffuse: white * 0.8, specular: white },
+            )
+            .ok()
+            .map(Light::from),
         ),
         ("spot, hard edge", spot(25.0)),
         ("spot, soft edge", spot(10.0)),

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use examples::lesson::{in_each_model, save, save_rgb, LessonOptions};
 use examples::{ex_lighting, sheet, Failure};
+use scene::Choice;
 
 /// Renders the lesson's cubes in flat, Gouraud and Phong shading.
 #[derive(Parser, Debug)]

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use examples::lesson::{in_each_model, save, save_rgb, LessonOptions};
 use examples::{ex_lighting_texture2, sheet, Failure};
+use scene::Choice;
 
 /// Renders the lesson's two dice in the three shading models.
 #[derive(Parser, Debug)]
@@ -36,7 +37,7 @@ fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
         .collect()];
     let columns = ["flat", "Gouraud", "Phong"].map(String::from);
     let contact = sheet::contact_sheet(
-        "ex_lighting_texture2: textures multiply the lit colour",
+        "ex_lighting_texture2: textures multiply the lit color",
         &columns,
         &["dice".to_string()],
         &cells,

@@ -9,6 +9,7 @@ use clap::Parser;
 use examples::lesson::{load_example_scene, render, save, save_rgb, ExampleOptions};
 use examples::{sheet, Failure};
 use mesh::{Mesh, NormalOptions, Weighting};
+use scene::Choice;
 use scene::Shading;
 
 /// Renders the teapot under each normal scheme.

@@ -13,6 +13,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use glam::Vec3;
 use lighting_math::{Light, SpecularModel};
+use scene::Choice;
 use scene::{FlatSource, Shading};
 
 /// Converts an ilumina scene to gl-oracle JSON.
@@ -53,7 +54,7 @@ fn run(arguments: &Arguments) -> Result<(), String> {
     }
     let mut positions = Vec::new();
     let mut normals = Vec::new();
-    let mut colours = Vec::new();
+    let mut colors = Vec::new();
     let mut indices = Vec::new();
     let mut material = None;
     for object in &scene.objects {
@@ -64,7 +65,7 @@ fn run(arguments: &Arguments) -> Result<(), String> {
             positions.push(object.model.transform_point3(*p));
             let n = mesh.normals.as_ref().map_or(Vec3::ZERO, |n| n[v]);
             normals.push((normal_matrix * n).normalize_or_zero());
-            colours.push(mesh.colors.as_ref().map_or(object.color, |c| c[v]));
+            colors.push(mesh.colors.as_ref().map_or(object.color, |c| c[v]));
         }
         for t in 0..mesh.triangle_count() {
             let [a, b, c] = mesh.triangle(t);
@@ -122,7 +123,7 @@ fn run(arguments: &Arguments) -> Result<(), String> {
     let json = format!(
         r#"{{
   "name": "{name}",
-  "mesh": {{"positions": [{positions}], "normals": [{normals}], "colors": [{colours}], "indices": [{indices}]}},
+  "mesh": {{"positions": [{positions}], "normals": [{normals}], "colors": [{colors}], "indices": [{indices}]}},
   "camera": {{"eye": {eye}, "target": {target}, "up": {up}, "fov_deg": {fov}, "near": {near}, "far": {far}, "width": {w}, "height": {h}}},
   "material": {{"Ka": {ka}, "Kd": {kd}, "Ks": {ks}, "shininess": {alpha}}},
   "lights": [{lights}],
@@ -136,7 +137,7 @@ fn run(arguments: &Arguments) -> Result<(), String> {
         name = arguments.scene.display(),
         positions = join(positions.into_iter().map(list).collect()),
         normals = join(normals.into_iter().map(list).collect()),
-        colours = join(colours.into_iter().map(list).collect()),
+        colors = join(colors.into_iter().map(list).collect()),
         indices = join(indices.iter().map(|[a, b, c]| format!("[{a}, {b}, {c}]")).collect()),
         eye = list(c.eye),
         target = list(c.target),

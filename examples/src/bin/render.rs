@@ -4,32 +4,13 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
-use examples::{bench, check_output, write_image, write_png8, Failure};
+use examples::{bench, check_output, parse_choice, write_image, write_png8, Backend, Failure};
 use scene::{Scene, Shading};
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum ShadingFlag {
-    Flat,
-    Gouraud,
-    Phong,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum SpecularFlag {
-    Phong,
-    BlinnPhong,
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum PrecisionFlag {
     F32,
     F64,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum Backend {
-    Cpu,
-    Gpu,
 }
 
 /// Renders an ilumina scene file to a PNG (8-bit) or EXR (linear float) image.
@@ -41,12 +22,12 @@ struct Arguments {
     /// The output image (.png or .exr); optional with --bench.
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Override the scene's shading model.
-    #[arg(long, value_enum)]
-    shading: Option<ShadingFlag>,
-    /// Override the scene's specular model.
-    #[arg(long, value_enum)]
-    specular: Option<SpecularFlag>,
+    /// Override the scene's shading model: flat, gouraud or phong.
+    #[arg(long, value_parser = parse_choice::<Shading>)]
+    shading: Option<Shading>,
+    /// Override the scene's specular model: phong or blinn-phong.
+    #[arg(long, value_parser = parse_choice::<lighting_math::SpecularModel>)]
+    specular: Option<lighting_math::SpecularModel>,
     /// Which renderer.
     #[arg(long, value_enum, default_value = "cpu")]
     backend: Backend,
@@ -90,17 +71,10 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 fn apply_flags(scene: &mut Scene, arguments: &Arguments) -> Result<(), Failure> {
     if let Some(shading) = arguments.shading {
-        scene.shading = match shading {
-            ShadingFlag::Flat => Shading::Flat,
-            ShadingFlag::Gouraud => Shading::Gouraud,
-            ShadingFlag::Phong => Shading::Phong,
-        };
+        scene.shading = shading;
     }
     if let Some(specular) = arguments.specular {
-        scene.specular = match specular {
-            SpecularFlag::Phong => lighting_math::SpecularModel::Phong,
-            SpecularFlag::BlinnPhong => lighting_math::SpecularModel::BlinnPhong,
-        };
+        scene.specular = specular;
     }
     if let Some((w, h)) = arguments.size {
         scene.output.width = w;

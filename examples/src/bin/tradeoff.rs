@@ -21,12 +21,6 @@ use glam::Vec3;
 use indicatif::{ProgressBar, ProgressStyle};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
-enum BackendFlag {
-    Cpu,
-    Gpu,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
 enum MetricFlag {
     Rmse,
     Max,
@@ -59,7 +53,7 @@ struct Arguments {
     lights: Option<usize>,
     /// With --budget: only rows of this backend.
     #[arg(long, value_enum)]
-    backend: Option<BackendFlag>,
+    backend: Option<Backend>,
     /// Answer --budget from an earlier run's CSV instead of measuring.
     #[arg(long, value_name = "CSV")]
     from: Option<PathBuf>,
@@ -86,14 +80,8 @@ fn metric(flag: MetricFlag) -> Metric {
 /// Prints the answer to `--budget`; `false` when no row qualifies.
 fn answer_budget(rows: &[Row], arguments: &Arguments, budget: f64) -> bool {
     let metric = metric(arguments.metric);
-    let filter = Filter {
-        mesh: arguments.mesh.clone(),
-        lights: arguments.lights,
-        backend: arguments.backend.map(|b| match b {
-            BackendFlag::Cpu => Backend::Cpu,
-            BackendFlag::Gpu => Backend::Gpu,
-        }),
-    };
+    let filter =
+        Filter { mesh: arguments.mesh.clone(), lights: arguments.lights, backend: arguments.backend };
     match cheapest_within(rows, metric, budget, &filter) {
         Some(row) => {
             println!(
@@ -152,7 +140,7 @@ fn measure(
             (ms, renderer.render(&uncovered))
         }
         Backend::Gpu => {
-            // The clear colour costs nothing, so the timed frames are the compared ones.
+            // The clear color costs nothing, so the timed frames are the compared ones.
             let gpu = gpu.ok_or_else(|| Failure::other("no GPU renderer"))?;
             let gpu_error = |e: shading_gpu::GpuError| Failure::other(format!("{}: {e}", config.describe()));
             let prepared = gpu.prepare(&uncovered).map_err(gpu_error)?;

@@ -19,6 +19,7 @@ use clap::Parser;
 use examples::lesson::Backend;
 use examples::{write_image, Failure};
 use glam::Quat;
+use scene::Choice;
 use scene::{Scene, Shading};
 use shading_cpu::{Framebuffer, ImageFormat};
 use winit::application::ApplicationHandler;
@@ -192,6 +193,51 @@ struct CpuWindow {
     image: Framebuffer,
 }
 
+impl GpuWindow {
+    /// Draws `scene` into the surface (uploading it again where `rebuild`), and names the
+    /// adapter; `None` where the surface was lost or outdated and is reconfigured for the
+    /// next frame.
+    fn present(&mut self, scene: &Scene, rebuild: bool) -> Result<Option<String>, String> {
+        if rebuild || self.prepared.is_none() {
+            self.prepared = Some(self.renderer.prepare(scene).map_err(|e| e.to_string())?);
+        }
+        let prepared = self.prepared.as_ref().ok_or("no scene")?;
+        self.renderer.update_frame(prepared, scene);
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            _ => {
+                self.surface.configure(&self.renderer.context().device, &self.config);
+                return Ok(None);
+            }
+        };
+        let view = frame.texture.create_view(&Default::default());
+        let device = self.renderer.context().device.clone();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        self.renderer.encode(prepared, &mut encoder, &view, &self.depth, self.config.format);
+        self.renderer.context().queue.submit([encoder.finish()]);
+        self.renderer.context().queue.present(frame);
+        Ok(Some(self.renderer.context().describe()))
+    }
+}
+
+impl CpuWindow {
+    /// Renders `scene` and copies it, quantized, into the window's buffer.
+    fn present(&mut self, scene: &Scene) -> Result<String, String> {
+        self.renderer.render_into(scene, &mut self.image);
+        let (w, h) = (self.image.width(), self.image.height());
+        if let (Some(nw), Some(nh)) = (NonZeroU32::new(w), NonZeroU32::new(h)) {
+            self.surface.resize(nw, nh).map_err(|e| e.to_string())?;
+            let mut buffer = self.surface.buffer_mut().map_err(|e| e.to_string())?;
+            for (pixel, color) in buffer.iter_mut().zip(self.image.pixels()) {
+                let [r, g, b] = color.to_array().map(|c| lighting_math::quantize_8bit(c) as u32);
+                *pixel = (r << 16) | (g << 8) | b;
+            }
+            buffer.present().map_err(|e| e.to_string())?;
+        }
+        Ok("CPU".to_string())
+    }
+}
+
 enum Presenter {
     Gpu(Box<GpuWindow>),
     Cpu(Box<CpuWindow>),
@@ -267,6 +313,9 @@ impl App {
         Ok(CpuWindow { surface, renderer: shading_cpu::Renderer::new(), image: Framebuffer::default() })
     }
 
+    /// One frame: the camera turned by the time elapsed, the scene drawn by the presenter,
+    /// the title updated, the screenshot taken after `--frames`, then the next frame asked for
+    /// at the display's rate.
     fn redraw(&mut self, event_loop: &ActiveEventLoop, rebuild: bool) -> Result<(), String> {
         let Some(window) = self.window.clone() else { return Ok(()) };
         let now = Instant::now();
@@ -276,59 +325,27 @@ impl App {
         let scene = self.view.scene(size.width, size.height);
         let start = Instant::now();
         let backend = match self.presenter.as_mut() {
-            Some(Presenter::Gpu(gpu)) => {
-                if rebuild || gpu.prepared.is_none() {
-                    gpu.prepared = Some(gpu.renderer.prepare(&scene).map_err(|e| e.to_string())?);
-                }
-                let prepared = gpu.prepared.as_ref().ok_or("no scene")?;
-                gpu.renderer.update_frame(prepared, &scene);
-                let frame = match gpu.surface.get_current_texture() {
-                    wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-                    other => {
-                        // Outdated or lost: reconfigure and try on the next frame.
-                        gpu.surface.configure(&gpu.renderer.context().device, &gpu.config);
-                        return Err(format!(
-                            "surface texture unavailable ({:?}), reconfigured",
-                            std::mem::discriminant(&other)
-                        ))
-                        .or(Ok(()));
-                    }
-                };
-                let view = frame.texture.create_view(&Default::default());
-                let device = gpu.renderer.context().device.clone();
-                let mut encoder = device.create_command_encoder(&Default::default());
-                gpu.renderer.encode(prepared, &mut encoder, &view, &gpu.depth, gpu.config.format);
-                gpu.renderer.context().queue.submit([encoder.finish()]);
-                gpu.renderer.context().queue.present(frame);
-                gpu.renderer.context().describe()
-            }
-            Some(Presenter::Cpu(cpu)) => {
-                cpu.renderer.render_into(&scene, &mut cpu.image);
-                let (w, h) = (cpu.image.width(), cpu.image.height());
-                if let (Some(nw), Some(nh)) = (NonZeroU32::new(w), NonZeroU32::new(h)) {
-                    cpu.surface.resize(nw, nh).map_err(|e| e.to_string())?;
-                    let mut buffer = cpu.surface.buffer_mut().map_err(|e| e.to_string())?;
-                    for (pixel, colour) in buffer.iter_mut().zip(cpu.image.pixels()) {
-                        let [r, g, b] = colour.to_array().map(|c| lighting_math::quantize_8bit(c) as u32);
-                        *pixel = (r << 16) | (g << 8) | b;
-                    }
-                    buffer.present().map_err(|e| e.to_string())?;
-                }
-                "CPU".to_string()
-            }
-            None => return Ok(()),
+            Some(Presenter::Gpu(gpu)) => gpu.present(&scene, rebuild)?,
+            Some(Presenter::Cpu(cpu)) => Some(cpu.present(&scene)?),
+            None => None,
         };
+        // No frame this time (no presenter yet, or the surface was reconfigured).
+        let Some(backend) = backend else { return Ok(()) };
         self.frame_time = start.elapsed();
         window.set_title(&self.view.title(self.frame_time.as_secs_f64() * 1e3, &backend));
         self.frames += 1;
-        if let Some(limit) = self.arguments.frames {
-            if self.frames >= limit {
-                self.screenshot(&scene)?;
-                event_loop.exit();
-                return Ok(());
-            }
+        if self.arguments.frames.is_some_and(|limit| self.frames >= limit) {
+            self.screenshot(&scene)?;
+            event_loop.exit();
+            return Ok(());
         }
-        // Throttle to the display's refresh (FIFO alone does not throttle under Xvfb).
+        self.throttle(&window);
+        window.request_redraw();
+        Ok(())
+    }
+
+    /// Sleeps to the display's refresh (FIFO alone does not throttle under Xvfb).
+    fn throttle(&mut self, window: &Window) {
         let refresh =
             window.current_monitor().and_then(|m| m.refresh_rate_millihertz()).unwrap_or(60_000).max(1000);
         let period = Duration::from_secs_f64(1000.0 / refresh as f64);
@@ -337,8 +354,6 @@ impl App {
             std::thread::sleep(period - elapsed);
         }
         self.last_frame = Instant::now();
-        window.request_redraw();
-        Ok(())
     }
 
     fn screenshot(&mut self, scene: &Scene) -> Result<(), String> {

@@ -1,0 +1,129 @@
+//! What a frame binds at group 0: the frame uniform (view-projection, `Σ La`, light counts,
+//! viewport) and the two light arrays, all relative to the eye as the CPU renderer shades.
+
+use glam::{Mat4, Vec3};
+use lighting_math::{Light, LightSummary};
+use scene::Scene;
+use wgpu::util::DeviceExt;
+
+use crate::layout::{GpuDirectionalLight, GpuFrame, GpuLine, GpuPositionalLight};
+
+/// The frame bind group and the buffers a viewer rewrites when the camera moves.
+pub(crate) struct FrameBindings {
+    /// Group 0: the uniform and the two light arrays.
+    pub group: wgpu::BindGroup,
+    /// The [`GpuFrame`] uniform.
+    pub uniform: wgpu::Buffer,
+    /// The point and spot lights.
+    pub positional: wgpu::Buffer,
+}
+
+impl FrameBindings {
+    /// Uploads the uniform and the light arrays and binds them with `layout`.
+    pub fn new(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        frame: &GpuFrame,
+        positional: &[GpuPositionalLight],
+        directional: &[GpuDirectionalLight],
+    ) -> Self {
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("frame"),
+            contents: bytemuck::bytes_of(frame),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let storage = |label, contents: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        let positional = storage("positional lights", bytemuck::cast_slice(positional));
+        let directional = storage("directional lights", bytemuck::cast_slice(directional));
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: positional.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: directional.as_entire_binding() },
+            ],
+        });
+        Self { group, uniform, positional }
+    }
+}
+
+/// The frame uniform of a scene drawn at `width × height`.
+pub(crate) fn frame_uniform(scene: &Scene, width: u32, height: u32, summary: &LightSummary) -> GpuFrame {
+    let (_, _, ambient) = light_buffers(&scene.lights);
+    let c = &scene.camera;
+    // The view from the eye placed at the origin (objects and lights are shifted by the eye).
+    let view = glam::DMat4::look_at_rh(glam::DVec3::ZERO, (c.target - c.eye).as_dvec3(), c.up.as_dvec3());
+    let projection = glam::DMat4::perspective_rh(
+        (c.fov_y_degrees as f64).to_radians(),
+        width as f64 / height as f64,
+        c.near as f64,
+        c.far as f64,
+    );
+    let view_projection = (projection * view).as_mat4();
+    GpuFrame {
+        view_projection: view_projection.to_cols_array_2d(),
+        eye: [0.0; 3],
+        ambient: ambient.to_array(),
+        counts: [summary.points as u32, summary.spots as u32, summary.directionals as u32, 0],
+        viewport: [width as f32, height as f32, 0.0, 0.0],
+        ..GpuFrame::default()
+    }
+}
+
+/// The light arrays for the shaders (points then spots; at least one entry each) and `Σ La`.
+pub(crate) fn light_buffers(lights: &[Light]) -> (Vec<GpuPositionalLight>, Vec<GpuDirectionalLight>, Vec3) {
+    let mut points = Vec::new();
+    let mut spots = Vec::new();
+    let mut directional = Vec::new();
+    let mut ambient = Vec3::ZERO;
+    for light in lights {
+        ambient = lighting_math::Vector3::saturate(ambient + light.la());
+        match light {
+            Light::Ambient(_) => {}
+            Light::Point(p) => points.push(GpuPositionalLight::from(p)),
+            Light::Spot(s) => spots.push(GpuPositionalLight::from(s)),
+            Light::Directional(d) => directional.push(GpuDirectionalLight::from(d)),
+        }
+    }
+    points.extend(spots);
+    if points.is_empty() {
+        points.push(GpuPositionalLight::default());
+    }
+    if directional.is_empty() {
+        directional.push(GpuDirectionalLight::default());
+    }
+    (points, directional, ambient)
+}
+
+/// The scene's lights shifted so that the eye is the origin (as the CPU renderer shades).
+pub(crate) fn relative_lights(scene: &Scene) -> Vec<Light> {
+    let origin = scene.camera.eye.as_dvec3();
+    scene.lights.iter().map(|l| l.relative_to(origin)).collect()
+}
+
+/// `T(−eye) · M`, computed in f64: the model matrix in the eye-centred frame.
+pub(crate) fn relative_model(model: Mat4, scene: &Scene) -> Mat4 {
+    (glam::DMat4::from_translation(-scene.camera.eye.as_dvec3()) * model.as_dmat4()).as_mat4()
+}
+
+/// The lines, relative to the eye.
+pub(crate) fn line_vertices(lines: &[scene::Line], eye: Vec3) -> Vec<GpuLine> {
+    let eye = eye.as_dvec3();
+    let relative = |p: Vec3| (p.as_dvec3() - eye).as_vec3().to_array();
+    lines
+        .iter()
+        .map(|l| GpuLine {
+            start: relative(l.start),
+            start_color: l.start_color.to_array(),
+            end: relative(l.end),
+            end_color: l.end_color.to_array(),
+        })
+        .collect()
+}

@@ -1,0 +1,295 @@
+//! Preparation: a scene uploaded once ([`GpuRenderer::prepare`]) into a [`GpuScene`]:
+//! geometry de-indexed with each triangle's flat source, materials, textures with their mip
+//! chains, lights and render targets, every device limit checked before anything is created.
+
+use glam::{Mat4, Vec3};
+use lighting_math::LightSummary;
+use scene::{FlatSource, Scene};
+use wgpu::util::DeviceExt;
+
+use crate::context::check_limit;
+use crate::frame::{
+    frame_uniform, light_buffers, line_vertices, relative_lights, relative_model, FrameBindings,
+};
+use crate::layout::{GpuEdge, GpuObject, GpuVertex};
+use crate::pipelines::PipelineKey;
+use crate::targets::Targets;
+use crate::{GpuContext, GpuError, GpuRenderer, COLOR_FORMAT};
+
+/// A scene uploaded to the GPU, ready to draw.
+pub struct GpuScene {
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+    pub(crate) supersample: bool,
+    pub(crate) background: Vec3,
+    pub(crate) frame: FrameBindings,
+    pub(crate) lines: Option<(wgpu::Buffer, u32)>,
+    pub(crate) parts: Vec<GpuPart>,
+    pub(crate) targets: Targets,
+}
+
+/// One part of an object: its buffers, bind groups and pipeline.
+pub(crate) struct GpuPart {
+    pub object_buffer: wgpu::Buffer,
+    pub model: Mat4,
+    pub material: lighting_math::Material,
+    pub vertices: wgpu::Buffer,
+    pub count: u32,
+    /// Wireframe: one instance per triangle edge.
+    pub edges: Option<wgpu::Buffer>,
+    pub object_group: wgpu::BindGroup,
+    pub texture_group: wgpu::BindGroup,
+    pub key: PipelineKey,
+}
+
+impl GpuRenderer {
+    /// Uploads `scene`: geometry (de-indexed, with each triangle's flat source), materials,
+    /// textures, lights, and the render targets at the output size (twice it for 4 samples).
+    pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene, GpuError> {
+        let supersample = scene.output.samples >= 4;
+        let factor = if supersample { 2 } else { 1 };
+        let (width, height) = (scene.output.width * factor, scene.output.height * factor);
+        // Every limit is checked before anything is created: wgpu would fail validation.
+        let limits = self.context.device.limits();
+        check_limit(
+            || format!("a {width}x{height} render target"),
+            "max_texture_dimension_2d",
+            width.max(height) as u64,
+            limits.max_texture_dimension_2d as u64,
+        )?;
+        let summary = scene.needs().lights;
+        // Camera-relative, as the CPU renderer: see `relative_lights` and `relative_model`.
+        let (positional, directional, _) = light_buffers(&relative_lights(scene));
+        for (what, bytes) in [
+            ("point and spot lights", std::mem::size_of_val(positional.as_slice())),
+            ("directional lights", std::mem::size_of_val(directional.as_slice())),
+        ] {
+            check_limit(
+                || format!("the scene's {what}"),
+                "max_storage_buffer_binding_size",
+                bytes as u64,
+                limits.max_storage_buffer_binding_size,
+            )?;
+        }
+        let device = &self.context.device;
+        let frame = frame_uniform(scene, width, height, &summary);
+        let frame =
+            FrameBindings::new(device, &self.pipelines.layouts.frame, &frame, &positional, &directional);
+        let lines = (!scene.lines.is_empty()).then(|| {
+            let vertices = line_vertices(&scene.lines, scene.camera.eye);
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("lines"),
+                contents: bytemuck::cast_slice(&vertices),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            });
+            (buffer, vertices.len() as u32)
+        });
+        let mut parts = Vec::new();
+        for object in &scene.objects {
+            for part in &object.parts {
+                parts.extend(self.prepare_part(scene, &summary, object, part, &limits)?);
+            }
+        }
+        let targets = Targets::new(&self.context.device, width, height);
+        self.context.take_error()?;
+        Ok(GpuScene {
+            width,
+            height,
+            supersample,
+            background: scene.output.background,
+            frame,
+            lines,
+            parts,
+            targets,
+        })
+    }
+
+    /// Uploads one part (none for a part without triangles) and builds its pipeline.
+    fn prepare_part(
+        &mut self,
+        scene: &Scene,
+        summary: &LightSummary,
+        object: &scene::Object,
+        part: &scene::Part,
+        limits: &wgpu::Limits,
+    ) -> Result<Option<GpuPart>, GpuError> {
+        let vertices = deindex(object, part, scene.flat_source);
+        if vertices.is_empty() {
+            return Ok(None);
+        }
+        let buffer_bytes = std::mem::size_of_val(vertices.as_slice()) as u64
+            * if scene.wireframe { 1 + std::mem::size_of::<GpuEdge>() as u64 / 80 } else { 1 };
+        check_limit(
+            || format!("{}'s vertices", object.name),
+            "max_buffer_size",
+            buffer_bytes,
+            limits.max_buffer_size,
+        )?;
+        if let Some(t) = &part.texture {
+            check_limit(
+                || format!("{}'s {}x{} texture", object.name, t.width(), t.height()),
+                "max_texture_dimension_2d",
+                t.width().max(t.height()) as u64,
+                limits.max_texture_dimension_2d as u64,
+            )?;
+        }
+        let device = &self.context.device;
+        let layouts = &self.pipelines.layouts;
+        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("vertices"),
+            contents: bytemuck::cast_slice(&vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("object"),
+            contents: bytemuck::bytes_of(&GpuObject::new(
+                relative_model(object.model, scene),
+                &part.material,
+            )),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let object_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("object"),
+            layout: &layouts.object,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+        });
+        let trilinear = scene.texture_filter == scene::TextureFilter::Trilinear;
+        let texture_view = match &part.texture {
+            Some(t) => {
+                let rgba = |level: &mesh::MipLevel| {
+                    let bytes = level.texels.iter().flat_map(|&[r, g, b]| [r, g, b, 255]).collect();
+                    (level.width, level.height, bytes)
+                };
+                if trilinear {
+                    upload_texture(&self.context, t.levels().map(rgba))
+                } else {
+                    // The base level only, as the lesson's GL_LINEAR samples.
+                    upload_texture(&self.context, t.levels().take(1).map(rgba))
+                }
+            }
+            None => self.white.clone(),
+        };
+        let texture_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("texture"),
+            layout: &layouts.texture,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&texture_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&self.samplers[trilinear as usize]),
+                },
+            ],
+        });
+        let edges = scene.wireframe.then(|| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("edges"),
+                contents: bytemuck::cast_slice(&wireframe_edges(&vertices)),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
+        });
+        let key = PipelineKey::for_scene(scene, summary, part.texture.is_some(), self.generic);
+        self.pipelines.build(&self.context.device, key, COLOR_FORMAT);
+        Ok(Some(GpuPart {
+            object_buffer: uniform,
+            model: object.model,
+            material: part.material,
+            vertices: buffer,
+            count: vertices.len() as u32,
+            edges,
+            object_group,
+            texture_group,
+            key,
+        }))
+    }
+}
+
+/// Uploads a texture's levels (width, height, RGBA8 bytes), largest first: the same texels,
+/// and the same mip chain, the CPU renderer samples.
+pub(crate) fn upload_texture(
+    context: &GpuContext,
+    levels: impl IntoIterator<Item = (u32, u32, Vec<u8>)>,
+) -> wgpu::TextureView {
+    let levels: Vec<(u32, u32, Vec<u8>)> = levels.into_iter().collect();
+    let (width, height, _) = levels[0];
+    let texture = context.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("surface texture"),
+        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        mip_level_count: levels.len() as u32,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    for (level, (w, h, bytes)) in levels.iter().enumerate() {
+        context.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: level as u32,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            bytes,
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(4 * w), rows_per_image: Some(*h) },
+            wgpu::Extent3d { width: *w, height: *h, depth_or_array_layers: 1 },
+        );
+    }
+    texture.create_view(&Default::default())
+}
+
+/// The edges of de-indexed triangles in OpenGL's polygon-mode order: 0 → 1, 1 → 2, 2 → 0
+/// of each.
+fn wireframe_edges(vertices: &[GpuVertex]) -> Vec<GpuEdge> {
+    vertices
+        .chunks_exact(3)
+        .flat_map(|t| {
+            [(0, 1, 2), (1, 2, 0), (2, 0, 1)].map(|(i, j, k)| GpuEdge {
+                start: t[i],
+                end: t[j],
+                opposite: t[k].position,
+            })
+        })
+        .collect()
+}
+
+/// One part's triangles as de-indexed vertices, each carrying its triangle's flat source
+/// (SPEC §2): the centroid with the face normal (oriented by the vertex normals) and the mean
+/// color, or the last vertex (OpenGL's provoking vertex) with its normal and color.
+fn deindex(object: &scene::Object, part: &scene::Part, flat_source: FlatSource) -> Vec<GpuVertex> {
+    let mesh = &object.mesh;
+    let color = |v: usize| mesh.colors.as_ref().map_or(object.color, |c| c[v]);
+    let normal = |v: usize| mesh.normals.as_ref().map_or(Vec3::ZERO, |n| n[v]);
+    let uv = |v: usize| mesh.uvs.as_ref().map_or([0.0, 0.0], |u| u[v].to_array());
+    let mut out = Vec::with_capacity(part.indices.len());
+    for t in part.indices.start / 3..part.indices.end / 3 {
+        let corners = mesh.triangle(t);
+        let [a, b, c] = corners.map(|v| mesh.positions[v]);
+        let (flat_position, flat_normal, flat_color) = match flat_source {
+            FlatSource::Centroid => {
+                let normals = mesh.normals.is_some().then(|| corners.map(normal));
+                let (centroid, n) = mesh::centroid_face([a, b, c], normals);
+                let mean = (color(corners[0]) + color(corners[1]) + color(corners[2])) / 3.0;
+                (centroid, n, mean)
+            }
+            FlatSource::Provoking => {
+                let last = corners[2];
+                (mesh.positions[last], normal(last), color(last))
+            }
+        };
+        for &v in &corners {
+            out.push(GpuVertex {
+                position: mesh.positions[v].to_array(),
+                normal: normal(v).to_array(),
+                color: color(v).to_array(),
+                uv: uv(v),
+                flat_position: flat_position.to_array(),
+                flat_normal: flat_normal.to_array(),
+                flat_color: flat_color.to_array(),
+            });
+        }
+    }
+    out
+}
