@@ -18,9 +18,14 @@ struct Object {
     normal1: vec4<f32>,
     normal2: vec4<f32>,
     material: Material,
+    // x: 1 where the object is shaded from the eye (see `rebuilt_position`).
+    flags: vec4<u32>,
 }
 
 @group(1) @binding(0) var<uniform> object: Object;
+// Per triangle, its plane n·p = d as (n, d) in the frame centred on the eye, formed in f64:
+// for objects shaded from the eye (one unused entry otherwise).
+@group(1) @binding(1) var<storage, read> planes: array<vec4<f32>>;
 @group(2) @binding(0) var surface_texture: texture_2d<f32>;
 @group(2) @binding(1) var surface_sampler: sampler;
 
@@ -44,6 +49,8 @@ struct VertexOut {
     @location(4) lit: vec3<f32>,
     // Flat: the lit color, the same at all three vertices.
     @location(5) @interpolate(flat) flat_lit: vec3<f32>,
+    // Phong, shaded from the eye: the triangle's plane.
+    @location(6) @interpolate(flat) plane: vec4<f32>,
 }
 
 fn normal_matrix() -> mat3x3<f32> {
@@ -71,6 +78,7 @@ fn vertex(v: VertexIn) -> VertexOut {
     out.uv = v.uv;
     out.lit = vec3<f32>(0.0);
     out.flat_lit = vec3<f32>(0.0);
+    out.plane = vec4<f32>(0.0);
     if SHADING == 1u {
         out.lit = shade(object.material, world, out.normal, v.color);
     }
@@ -82,8 +90,25 @@ fn vertex(v: VertexIn) -> VertexOut {
 }
 
 @vertex
-fn vs_main(v: VertexIn) -> VertexOut {
-    return vertex(v);
+fn vs_main(@builtin(vertex_index) index: u32, v: VertexIn) -> VertexOut {
+    var out = vertex(v);
+    if SHADING == 2u && object.flags.x != 0u {
+        out.plane = planes[index / 3u];
+    }
+    return out;
+}
+
+// For an object shaded from the eye (the frame's origin): the point where the pixel's view
+// ray meets the triangle's plane, exact to f32's precision of the distance to the eye, where
+// interpolating across a triangle much larger than that distance would cancel. Elsewhere, or
+// for a ray in the plane, the interpolated position.
+fn rebuilt_position(pixel: vec2<f32>, plane: vec4<f32>, interpolated: vec3<f32>) -> vec3<f32> {
+    let ray = frame.ray_start.xyz + frame.ray_across.xyz * pixel.x + frame.ray_down.xyz * pixel.y;
+    let along = dot(plane.xyz, ray);
+    if SHADING != 2u || object.flags.x == 0u || abs(along) <= 1e-6 * length(ray) {
+        return interpolated;
+    }
+    return ray * (plane.w / along);
 }
 
 // The lit color of a fragment, in every model.
@@ -104,7 +129,8 @@ fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>,
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(surface(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit), 1.0);
+    let world = rebuilt_position(in.clip.xy, in.plane, in.world);
+    return vec4<f32>(surface(world, in.normal, in.color, in.uv, in.lit, in.flat_lit), 1.0);
 }
 
 // Wireframe: one instance per triangle edge, its two ends (the flat source is the
@@ -142,10 +168,10 @@ fn vs_edge(@builtin(vertex_index) index: u32, e: EdgeIn) -> EdgeOut {
     let a = vertex(VertexIn(e.position, e.normal, e.color, e.uv, e.flat_position, e.flat_normal, e.flat_color));
     let b = vertex(VertexIn(e.end_position, e.end_normal, e.end_color, e.end_uv, e.flat_position, e.flat_normal, e.flat_color));
     var corner = line_corner(a.clip, b.clip, index);
-    // A back face (clockwise seen from the eye, which is the origin of the frame) draws none
-    // of its edges: the same test as the screen's winding, wherever the triangle is clipped.
+    // A back face (clockwise seen from the eye) draws none of its edges: the same test as the
+    // screen's winding, wherever the triangle is clipped.
     let c = to_world(e.opposite);
-    if CULL_BACK && dot(cross(b.world - a.world, c - a.world), -a.world) <= 0.0 {
+    if CULL_BACK && dot(cross(b.world - a.world, c - a.world), frame.eye - a.world) <= 0.0 {
         corner.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
     }
     var out: EdgeOut;

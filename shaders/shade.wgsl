@@ -22,6 +22,11 @@ struct Frame {
     counts: vec4<u32>,
     // Width and height of the target in pixels (for one-pixel lines), unused, unused.
     viewport: vec4<f32>,
+    // The view ray through pixel position p (pixels, centres at +0.5) is
+    // ray_start + p.x · ray_across + p.y · ray_down (for objects shaded from the eye).
+    ray_start: vec4<f32>,
+    ray_across: vec4<f32>,
+    ray_down: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;

@@ -1,6 +1,6 @@
 //! A small object far from the world origin (1e6–1e7) must render as it does at the origin:
-//! shading is camera-relative (positions, lights and the eye shifted by the eye in f64), so
-//! the f32 cancellation in `P − p` and `e − p` does not occur. The shifts are powers of two,
+//! shading is relative to the object's centre (positions, lights and the eye shifted there in
+//! f64; `scene::Object::shading_origin`), so the f32 cancellation in `P − p` and `e − p` does not occur. The shifts are powers of two,
 //! so every input of the shifted scene is exact in f32 and only the renderers' arithmetic differs.
 
 use ilumina_tests::compare;

@@ -4,22 +4,19 @@
 //! 1/255 everywhere except the documented cases, which have bounds of their own.
 
 use ilumina_tests::stability::{
-    cases, domain, error, expected, far_from_origin, highlight_edge, measure, Case, ONE_LEVEL,
+    cases, domain, error, expected, far_from_origin, highlight_edge, measure, near_light, Case, ONE_LEVEL,
 };
 
 /// The documented exceptions: (case name prefix, bound for lighting-math f32, for the CPU
 /// kernel, for the GPU), where "within 1/255" does not hold.
-const EXCEPTIONS: [(&str, f64, f64, f64); 4] = [
+const EXCEPTIONS: [(&str, f64, f64, f64); 3] = [
     // α·ε: the f32 cosine's rounding raised to the 10⁶th power.
     ("α = 1e6", 0.02, 0.02, 0.1),
-    // The renderers hold positions relative to the eye (4 units away) in f32: 1e-7 is below
-    // their spacing there, so the light's direction is lost.
-    ("light 1e-7 from the surface", ONE_LEVEL, 0.5, 0.5),
     // S jumps from 0 to ~1 as n·l crosses 0: the sign of a rounding decides (both answers
-    // are the equation's, for n·l = ±1e-8).
+    // are the equation's, for n·l = ±1e-8). All three round to the exact one today.
     ("light in the tangent plane", 0.51, 0.51, 0.51),
     // World coordinates: lighting-math f32 on absolute positions cancels; the renderers'
-    // camera-relative inputs do not.
+    // inputs, relative to the object's centre, do not.
     ("world coordinates", 0.01, 1e-6, 1e-6),
 ];
 
@@ -59,12 +56,16 @@ fn math_error(case: &Case) -> f64 {
 
 #[test]
 fn the_f32_domains_of_the_readme() {
-    // World coordinates: the CPU kernel stays within 1/255 to 1e7 (camera-relative);
+    // World coordinates: the CPU kernel stays within 1/255 to 1e7 (object-relative);
     // lighting-math on absolute f32 positions does not reach 1e6.
     let sizes = [1e2, 1e3, 1e4, 3e4, 1e5, 3e5, 1e6, 3e6, 1e7];
     assert_eq!(domain(&sizes, |s| cpu_error(&far_from_origin(s))), Some(1e7));
     let math = domain(&sizes, |s| math_error(&far_from_origin(s))).unwrap();
     assert!((1e4..1e6).contains(&math), "lighting-math f32 within 1/255 up to {math:e}");
+    // A light near the surface: relative to the object's centre, the renderers' inputs keep
+    // the light's height down to 1e-7 (relative to the eye, 4 units away, they lost it below 1e-6).
+    let heights = [1e-1, 1e-3, 1e-5, 1e-6, 1e-7];
+    assert_eq!(domain(&heights, |h| cpu_error(&near_light(h))), Some(1e-7));
     // Shininess at the highlight's half-intensity point: within 1/255 to at least 1e5.
     let exponents = [1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6];
     let alpha = domain(&exponents, |a| cpu_error(&highlight_edge(a))).unwrap();

@@ -1,6 +1,7 @@
 //! Helpers for the cross-crate tests: paths, golden-image comparison with a diff image on
 //! failure, and an exact (f64 ray-cast) reference for a rendered pixel.
 
+pub mod families;
 pub mod stability;
 
 use std::path::{Path, PathBuf};

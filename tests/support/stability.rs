@@ -3,9 +3,10 @@
 //! three f32 implementations are measured against it:
 //! - lighting-math's f32 `shade` on the inputs rounded to f32 as given (world coordinates);
 //! - shading-cpu's per-pixel kernel (`lanes::shade_lanes`, what its Phong pass runs) on the
-//!   inputs as the renderer prepares them: shifted by the eye in f64, then rounded
-//!   (camera-relative);
-//! - shading-gpu's WGSL `shade` (a compute shader), on the same camera-relative inputs.
+//!   inputs as the renderer prepares them: shifted in f64 to the centre of the object being
+//!   shaded, then rounded ([`scene::Object::shading_origin`]; here the object is taken as
+//!   one of unit size around the point, centred on the point's nearest integer coordinates);
+//! - shading-gpu's WGSL `shade` (a compute shader), on the same inputs.
 //!
 //! The inputs are rounded to f32 where an implementation holds them in f32 (as a scene does),
 //! so an error includes that rounding. The error of a color is its largest channel
@@ -48,9 +49,9 @@ pub struct Measured {
     pub expected: DVec3,
     /// lighting-math in f32, world coordinates.
     pub math: f64,
-    /// shading-cpu's kernel, camera-relative.
+    /// shading-cpu's kernel, relative to the object's centre.
     pub cpu: f64,
-    /// shading-gpu's WGSL, camera-relative (`None` without an adapter).
+    /// shading-gpu's WGSL, relative to the object's centre (`None` without an adapter).
     pub gpu: Option<f64>,
 }
 
@@ -249,58 +250,51 @@ pub fn math_f32(case: &Case) -> Vec3 {
     )
 }
 
-/// The lights of `case` shifted by the eye in f64, then rounded (as the renderers do).
-pub fn relative_lights(case: &Case) -> Vec<Light> {
-    case.lights.iter().map(|l| l.convert::<glam::Vec3>().relative_to(case.eye)).collect()
+/// The centre of the object the case's point belongs to: its nearest integer coordinates
+/// (an object of unit size around the point).
+pub fn center(case: &Case) -> DVec3 {
+    case.point.round()
 }
 
-/// shading-cpu's per-pixel kernel on camera-relative inputs.
+/// The lights of `case` shifted to the object's centre in f64, then rounded (as the
+/// renderers do).
+pub fn relative_lights(case: &Case) -> Vec<Light> {
+    case.lights.iter().map(|l| l.convert::<glam::Vec3>().relative_to(center(case))).collect()
+}
+
+/// shading-cpu's per-pixel kernel on inputs relative to the object's centre.
 pub fn cpu(case: &Case) -> Vec3 {
     let lights = lighting_math::LightSet::new(&relative_lights(case));
     let material: Material = case.material.convert();
-    let point = (case.point - case.eye).as_vec3();
+    let point = (case.point - center(case)).as_vec3();
+    let eye = (case.eye - center(case)).as_vec3();
     let splat = |v: Vec3| Vec3Lanes { x: [v.x; LANES], y: [v.y; LANES], z: [v.z; LANES] };
     let (p, n, c) = (splat(point), splat(case.normal.as_vec3()), splat(case.color.as_vec3()));
     let mut out = Vec3Lanes::default();
     let power = Power::new(material.shininess);
     match case.specular {
-        SpecularModel::Phong => shade_lanes::<true, true, false>(
-            &lights,
-            &material,
-            power,
-            Vec3::ZERO,
-            &p,
-            &n,
-            &c,
-            LANES,
-            &mut out,
-        ),
-        SpecularModel::BlinnPhong => shade_lanes::<true, true, true>(
-            &lights,
-            &material,
-            power,
-            Vec3::ZERO,
-            &p,
-            &n,
-            &c,
-            LANES,
-            &mut out,
-        ),
+        SpecularModel::Phong => {
+            shade_lanes::<true, true, false>(&lights, &material, power, eye, &p, &n, &c, LANES, &mut out)
+        }
+        SpecularModel::BlinnPhong => {
+            shade_lanes::<true, true, true>(&lights, &material, power, eye, &p, &n, &c, LANES, &mut out)
+        }
     }
     out.get(0)
 }
 
-/// shading-gpu's WGSL `shade` on camera-relative inputs, every case in one dispatch.
+/// shading-gpu's WGSL `shade` on inputs relative to the object's centre.
 pub fn gpu(gpu: &shading_gpu::GpuRenderer, cases: &[Case]) -> Result<Vec<Vec3>, shading_gpu::GpuError> {
     let mut out = Vec::with_capacity(cases.len());
     for case in cases {
         let shade_case = shading_gpu::ShadeCase {
             material: case.material.convert(),
-            point: (case.point - case.eye).as_vec3(),
+            point: (case.point - center(case)).as_vec3(),
             normal: case.normal.as_vec3(),
             color: case.color.as_vec3(),
         };
-        out.extend(gpu.evaluate(&relative_lights(case), Vec3::ZERO, case.specular, &[shade_case])?);
+        let eye = (case.eye - center(case)).as_vec3();
+        out.extend(gpu.evaluate(&relative_lights(case), eye, case.specular, &[shade_case])?);
     }
     Ok(out)
 }

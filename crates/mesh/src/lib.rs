@@ -43,8 +43,8 @@ pub use gltf_load::{caught_panics, load_gltf, load_gltf_with};
 pub use input::{Budget, ModelFolder, OverBudget, DEFAULT_MEMORY_BUDGET};
 pub use mesh::{FileMaterial, Mesh, SubMesh};
 pub use normals::{
-    centroid_face, face_normal, face_normals, flatten, normal_matrix, smooth_normals, vertex_normals,
-    weld_positions, NormalOptions, Weighting,
+    centroid_face, face_normal, face_normals, flatten, normal_matrix, smooth_normals, triangle_plane,
+    vertex_normals, weld_positions, NormalOptions, Weighting,
 };
 pub use obj::{check_obj, load_obj, load_obj_with, ObjSummary, OBJ_BYTES_PER_CORNER};
 pub use texture::{MipLevel, Texture, MAX_TEXTURE_SIDE};

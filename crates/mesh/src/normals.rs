@@ -317,6 +317,29 @@ pub fn normal_matrix(model: Mat4) -> Mat3 {
     }
 }
 
+/// The plane `n · p = d` of the triangle `[a, b, c]` (in f64, counter-clockwise front) as
+/// `[n, d]` with unit `n`, rounded to f32 once: `d` is formed from the vertex nearest the
+/// origin, so it keeps the precision of the smallest distance (the renderers pass
+/// positions relative to the eye and rebuild pixel positions from it). Zero for a degenerate
+/// or non-finite triangle.
+///
+/// ```
+/// use glam::DVec3;
+/// let plane = ilumina_mesh::triangle_plane([DVec3::new(0.0, 0.0, 2.0), DVec3::new(1.0, 0.0, 2.0), DVec3::new(0.0, 1.0, 2.0)]);
+/// assert_eq!(plane, [0.0, 0.0, 1.0, 2.0]);
+/// ```
+pub fn triangle_plane([a, b, c]: [glam::DVec3; 3]) -> [f32; 4] {
+    let n = (b - a).cross(c - a);
+    let length = n.length();
+    if !(length > 0.0 && length.is_finite()) {
+        return [0.0; 4];
+    }
+    let n = n / length;
+    let nearest =
+        [b, c].into_iter().fold(a, |p, q| if q.length_squared() < p.length_squared() { q } else { p });
+    [n.x as f32, n.y as f32, n.z as f32, n.dot(nearest) as f32]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

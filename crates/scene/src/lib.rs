@@ -48,8 +48,8 @@ pub use error::{ErrorKind, SceneError};
 pub use framebuffer::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 pub use load::{load_scene, load_scene_with, parse_scene, parse_scene_with, LoadOptions};
 pub use scene::{
-    axes, Camera, Cull, FlatSource, Line, Normals, Object, Output, Part, Scene, SceneNeeds, Shading,
-    TextureFilter,
+    axes, Camera, Cull, FlatSource, Line, Normals, Object, Output, Part, PixelRays, Scene, SceneNeeds,
+    Shading, ShadingOrigin, TextureFilter,
 };
 /// The crates whose types a scene holds (lights and materials; meshes and textures),
 /// re-exported so that their versions always match.

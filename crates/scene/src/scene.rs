@@ -122,6 +122,22 @@ impl Camera {
         )
     }
 
+    /// The view rays of a `width × height` image as a linear function of the pixel position:
+    /// the (unnormalized) direction through the point `(x, y)`, in pixels (pixel centres at
+    /// `+0.5`, row 0 at the top), is `start + x · across + y · down`, in f64.
+    pub fn pixel_rays(&self, width: u32, height: u32) -> PixelRays {
+        let forward = (self.target.as_dvec3() - self.eye.as_dvec3()).normalize();
+        let right = forward.cross(self.up.as_dvec3()).normalize();
+        let up = right.cross(forward);
+        let tan_half = ((self.fov_y_degrees as f64).to_radians() * 0.5).tan();
+        let aspect = width as f64 / height as f64;
+        PixelRays {
+            start: forward - right * (tan_half * aspect) + up * tan_half,
+            across: right * (2.0 * tan_half * aspect / width as f64),
+            down: -up * (2.0 * tan_half / height as f64),
+        }
+    }
+
     /// The primary ray through the point `(x, y)` of a `width × height` image, in pixels
     /// (pixel `(i, j)`'s centre is `(i + 0.5, j + 0.5)`, row 0 at the top): the ray's origin
     /// on the near plane and its unit direction, in world space, in f64.
@@ -142,6 +158,17 @@ impl Camera {
         let (near, far) = (unproject(-1.0), unproject(1.0));
         (near, (far - near).normalize())
     }
+}
+
+/// The view rays of an image: see [`Camera::pixel_rays`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PixelRays {
+    /// The direction through the image's top-left corner.
+    pub start: glam::DVec3,
+    /// Its change per pixel to the right.
+    pub across: glam::DVec3,
+    /// Its change per pixel down.
+    pub down: glam::DVec3,
 }
 
 impl Default for Camera {
@@ -198,6 +225,55 @@ pub struct Object {
     pub closed: bool,
     /// The mesh's bounding box in object space (`min`, `max`).
     pub bounds: (Vec3, Vec3),
+}
+
+impl Object {
+    /// The centre of the bounding box in world coordinates, in f64 (`None` for an empty or
+    /// non-finite box).
+    pub fn center(&self) -> Option<glam::DVec3> {
+        let (low, high) = self.bounds;
+        let center = self.model.as_dmat4().transform_point3((low.as_dvec3() + high.as_dvec3()) * 0.5);
+        center.is_finite().then_some(center)
+    }
+
+    /// The point both renderers shade this object relative to, seen from `eye`, so that the
+    /// differences `l = P − p` and `v = e − p` are formed from small numbers: the centre of
+    /// the object's bounding box, or the eye itself when the eye is closer to the box than
+    /// the box's half-diagonal (then positions are also rebuilt from each pixel's view ray,
+    /// since interpolating across triangles much larger than the distance to the eye would
+    /// cancel).
+    pub fn shading_origin(&self, eye: glam::DVec3) -> ShadingOrigin {
+        let Some(center) = self.center() else { return ShadingOrigin { point: eye, at_eye: true } };
+        let model = self.model.as_dmat4();
+        let (low, high) = (self.bounds.0.as_dvec3(), self.bounds.1.as_dvec3());
+        let (mut world_low, mut world_high) = (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY);
+        for i in 0..8 {
+            let pick = |bit: usize, l: f64, h: f64| if i & bit == 0 { l } else { h };
+            let corner = model.transform_point3(glam::DVec3::new(
+                pick(1, low.x, high.x),
+                pick(2, low.y, high.y),
+                pick(4, low.z, high.z),
+            ));
+            world_low = world_low.min(corner);
+            world_high = world_high.max(corner);
+        }
+        let half_diagonal = (world_high - world_low).length() * 0.5;
+        let distance = (eye.clamp(world_low, world_high) - eye).length();
+        if distance < half_diagonal {
+            ShadingOrigin { point: eye, at_eye: true }
+        } else {
+            ShadingOrigin { point: center, at_eye: false }
+        }
+    }
+}
+
+/// Where an object is shaded from: see [`Object::shading_origin`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadingOrigin {
+    /// The origin of the shading frame, in world coordinates.
+    pub point: glam::DVec3,
+    /// Whether it is the eye (positions are then rebuilt from the view rays).
+    pub at_eye: bool,
 }
 
 /// An unlit line segment (the lesson's axes): its color interpolated from one end to the

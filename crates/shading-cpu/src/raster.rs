@@ -421,6 +421,14 @@ impl Triangle {
 mod tests {
     use super::*;
 
+    #[test]
+    fn the_memory_budget_counts_a_triangle_as_it_is() {
+        // scene::TRIANGLE_BYTES counts the set-up triangle twice (the chunk's list and the
+        // frame's) plus its vertices and bins: it must grow with the struct.
+        let triangle = std::mem::size_of::<Triangle>() as u64;
+        assert!(2 * triangle + 64 <= scene::TRIANGLE_BYTES, "{triangle} bytes a triangle");
+    }
+
     fn vertex(x: f32, y: f32) -> ScreenVertex {
         ScreenVertex { x, y, z: 0.5, inv_w: 1.0, ..ScreenVertex::default() }
     }

@@ -5,18 +5,18 @@
 //! Each band processes its triangles in submission order and no band reads another's
 //! pixels, so the image is bit-identical for any number of threads.
 
-use glam::{DMat4, DVec3, Vec3};
-use lighting_math::{LightSet, Terms};
+use glam::DMat4;
+use lighting_math::Terms;
 use rayon::prelude::*;
 use scene::{Cull, Scene, SceneNeeds, Shading};
 
 use crate::cull::culling;
 use crate::lanes::Power;
 use crate::line::draw_lines;
-use crate::raster::{CullFace, Triangle};
-use crate::setup::{setup_part, Target};
+use crate::raster::CullFace;
+use crate::setup::{setup_part, Chunk, SetUp, Target};
 use crate::shade::{select_forward_kernel, select_kernel, ShadeInputs};
-use crate::vertex::{Lighting, Precision, VertexScratch};
+use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 
 /// Rows per band: the unit of parallel work.
@@ -33,7 +33,8 @@ pub struct Renderer {
     /// f32 (default) or f64 lighting.
     pub precision: Precision,
     pool: Option<rayon::ThreadPool>,
-    triangles: Vec<Triangle>,
+    /// The frame's set-up triangles (and planes), reused between frames.
+    set_up: SetUp,
     bins: Vec<Vec<u32>>,
     depth: Vec<f32>,
     ids: Vec<u32>,
@@ -44,11 +45,9 @@ pub struct Renderer {
     resolved: Framebuffer,
     scratch: VertexScratch,
     /// Per-chunk triangle lists, reused between frames.
-    chunks: Vec<Vec<Triangle>>,
-    /// The scene's lights, camera-relative, sorted by type (reused between frames).
-    lights: LightSet,
-    /// The same in f64 (for [`Precision::F64`]).
-    lights64: LightSet<glam::DVec3>,
+    chunks: Vec<Chunk>,
+    /// Each object's shading frame (reused between frames).
+    frames: Vec<ShadingFrame>,
     /// `(object, part)` of each part id (reused between frames).
     parts: Vec<(u32, u32)>,
     /// The specular power of each part id (reused between frames).
@@ -128,14 +127,11 @@ impl Renderer {
         let camera = &scene.camera;
         let view = camera.view_f64();
         let view_projection = camera.projection_f64(width, height) * view;
-        // Shading is camera-relative: the eye is the origin, positions and lights are shifted by
-        // it in f64, so a small object far from the world origin keeps f32 precision.
-        let origin = camera.eye.as_dvec3();
         let needs = scene.needs();
         // The one specialisation of the frame: which terms the kernels compile in.
         let terms = Terms::of(&needs.lights, scene.specular);
-        self.gather_lights_and_parts(scene, origin);
-        let frame = Frame { view, view_projection, origin, terms, width, height };
+        self.gather_lights_and_parts(scene);
+        let frame = Frame { view, view_projection, terms, width, height };
         self.setup_triangles(scene, &frame);
         self.bin_triangles(height);
         self.size_buffers(width, height, scene.wireframe);
@@ -143,13 +139,15 @@ impl Renderer {
         draw_lines(&scene.lines, view_projection, width, height, scene.output.srgb, &mut self.depth, target);
     }
 
-    /// The scene's lights, camera-relative and sorted by type, and the table of parts with
-    /// their specular powers. No allocation once the renderer has seen the scene: both keep
-    /// their capacity between frames.
-    fn gather_lights_and_parts(&mut self, scene: &Scene, origin: DVec3) {
-        self.lights.rebuild(scene.lights.iter().map(|l| l.relative_to(origin)));
-        if self.precision == Precision::F64 {
-            self.lights64.rebuild(scene.lights.iter().map(|l| l.convert::<DVec3>().relative_to(origin)));
+    /// Each object's shading frame (lights and eye relative to the object's centre), and the
+    /// table of parts with their specular powers. No allocation once the renderer has seen the
+    /// scene: all keep their capacity between frames.
+    fn gather_lights_and_parts(&mut self, scene: &Scene) {
+        if self.frames.len() < scene.objects.len() {
+            self.frames.resize_with(scene.objects.len(), ShadingFrame::default);
+        }
+        for (frame, object) in self.frames.iter_mut().zip(&scene.objects) {
+            frame.center_on(scene, object, self.precision);
         }
         self.parts.clear();
         self.powers.clear();
@@ -161,26 +159,26 @@ impl Renderer {
 
     /// Vertex stage, clipping and setup of every part, in submission order.
     fn setup_triangles(&mut self, scene: &Scene, frame: &Frame) {
-        let lighting = Lighting {
-            lights: &self.lights,
-            lights64: &self.lights64,
-            precision: self.precision,
-            terms: frame.terms,
-            eye: Vec3::ZERO,
-        };
         let per_vertex = matches!(
             (scene.shading, scene.flat_source),
             (Shading::Gouraud, _) | (Shading::Flat, scene::FlatSource::Provoking)
         );
-        self.triangles.clear();
+        self.set_up.triangles.clear();
+        self.set_up.planes.clear();
+        // Phong keeps each triangle's plane where an object is shaded from the eye.
+        self.set_up.keeps_planes = scene.shading == Shading::Phong
+            && !scene.wireframe
+            && self.frames[..scene.objects.len()].iter().any(|f| f.at_eye);
         let mut part_id = 0u32;
-        for object in &scene.objects {
+        for (object, shading_frame) in scene.objects.iter().zip(&self.frames) {
+            // Shading is relative to the object's centre (see `ShadingFrame`).
+            let lighting = Lighting { frame: shading_frame, precision: self.precision, terms: frame.terms };
             let cull = match culling(scene, object, frame.view) {
                 CullFace::Back if self.draw_hidden_faces && scene.cull != Cull::Back => CullFace::None,
                 CullFace::Front if self.draw_hidden_faces => CullFace::None,
                 cull => cull,
             };
-            self.scratch.transform(object, frame.view_projection, frame.origin);
+            self.scratch.transform(object, frame.view_projection, shading_frame.origin);
             for part in &object.parts {
                 if per_vertex {
                     let indices = &object.mesh.indices[part.indices.clone()];
@@ -195,7 +193,7 @@ impl Renderer {
                     &lighting,
                     target,
                     &mut self.chunks,
-                    &mut self.triangles,
+                    &mut self.set_up,
                 );
                 part_id += 1;
             }
@@ -209,7 +207,7 @@ impl Renderer {
         for bin in &mut self.bins {
             bin.clear();
         }
-        for (i, t) in self.triangles.iter().enumerate() {
+        for (i, t) in self.set_up.triangles.iter().enumerate() {
             for band in t.y0 as usize / BAND_ROWS..=(t.y1 as usize - 1) / BAND_ROWS {
                 self.bins[band].push(i as u32);
             }
@@ -243,20 +241,20 @@ impl Renderer {
         let forward =
             if scene.wireframe { None } else { select_forward_kernel::<P>(scene.shading, needs.textures) };
         let inputs = ShadeInputs {
-            triangles: &self.triangles,
+            triangles: &self.set_up.triangles,
+            planes: &self.set_up.planes,
             scene,
             parts: &self.parts,
             powers: &self.powers,
-            lights: &self.lights,
-            lights64: &self.lights64,
+            frames: &self.frames,
+            rays: scene.camera.pixel_rays(width, target.len() as u32 / width.max(1)).into(),
             summary: needs.lights,
             specular: scene.specular,
-            eye: Vec3::ZERO,
             background: scene.output.background,
             srgb: scene.output.srgb,
         };
         let row = width as usize;
-        let (triangles, bins, wireframe) = (&self.triangles, &self.bins, scene.wireframe);
+        let (triangles, bins, wireframe) = (&self.set_up.triangles, &self.bins, scene.wireframe);
         let band_rows = row * BAND_ROWS;
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
             let start = (band * BAND_ROWS) as i32;
@@ -296,7 +294,6 @@ impl Renderer {
 struct Frame {
     view: DMat4,
     view_projection: DMat4,
-    origin: DVec3,
     terms: Terms,
     width: u32,
     height: u32,

@@ -22,8 +22,27 @@ pub(crate) struct Target {
     pub part: u32,
 }
 
+/// One chunk's set-up triangles and, where the frame keeps them, their planes.
+#[derive(Default)]
+pub(crate) struct Chunk {
+    triangles: Vec<Triangle>,
+    planes: Vec<[f32; 4]>,
+}
+
+/// The frame's set-up triangles, in submission order, and (for a Phong frame with an object
+/// shaded from the eye) each one's plane `n · p = d` as `[n, d]` in its object's shading frame
+/// (formed in f64; zero for objects shaded from their centre): Phong rebuilds those objects'
+/// positions from the view rays.
+#[derive(Default)]
+pub(crate) struct SetUp {
+    pub triangles: Vec<Triangle>,
+    pub planes: Vec<[f32; 4]>,
+    /// Whether `planes` is kept this frame.
+    pub keeps_planes: bool,
+}
+
 /// Sets up one part's triangles (their vertices transformed, and lit where per-vertex, in
-/// `scratch`) and appends them to `triangles`; `chunks` are the per-chunk lists, reused.
+/// `scratch`) and appends them to `set_up`; `chunks` are the per-chunk lists, reused.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn setup_part(
     scene: &Scene,
@@ -32,33 +51,51 @@ pub(crate) fn setup_part(
     scratch: &VertexScratch,
     lighting: &Lighting,
     target: Target,
-    chunks: &mut Vec<Vec<Triangle>>,
-    triangles: &mut Vec<Triangle>,
+    chunks: &mut Vec<Chunk>,
+    set_up: &mut SetUp,
 ) {
     let first = part.indices.start / 3;
     let count = part.indices.end / 3 - first;
     let used = count.div_ceil(SETUP_CHUNK);
     if chunks.len() < used {
-        chunks.resize_with(used, Vec::new);
+        chunks.resize_with(used, Chunk::default);
     }
     let (shading, flat_source) = (scene.shading, scene.flat_source);
+    let keeps_planes = set_up.keeps_planes;
+    let forms_planes = keeps_planes && lighting.frame.at_eye;
+    let model = object.model.as_dmat4();
+    let origin = lighting.frame.origin;
     chunks[..used].par_iter_mut().enumerate().for_each(|(c, out)| {
-        out.clear();
+        out.triangles.clear();
+        out.planes.clear();
         let start = first + c * SETUP_CHUNK;
         for t in start..(start + SETUP_CHUNK).min(first + count) {
             let corners = object.mesh.triangle(t);
             let (vertices, flat) =
                 triangle_vertices(object, scratch, corners, &part.material, shading, flat_source, lighting);
-            emit(out, vertices, flat, target);
+            let emitted = emit(&mut out.triangles, vertices, flat, target);
+            if keeps_planes {
+                let plane = if forms_planes {
+                    mesh::triangle_plane(
+                        corners.map(|v| model.transform_point3(object.mesh.positions[v].as_dvec3()) - origin),
+                    )
+                } else {
+                    [0.0; 4]
+                };
+                out.planes.extend(std::iter::repeat_n(plane, emitted));
+            }
         }
     });
     for out in &chunks[..used] {
-        triangles.extend_from_slice(out);
+        set_up.triangles.extend_from_slice(&out.triangles);
+        set_up.planes.extend_from_slice(&out.planes);
     }
 }
 
-/// Clips (where needed), projects and sets up one triangle, appending the result.
-fn emit(out: &mut Vec<Triangle>, vertices: [ClipVertex; 3], flat: Vec3, target: Target) {
+/// Clips (where needed), projects and sets up one triangle, appending the result; returns how
+/// many triangles it appended (a clipped triangle becomes a fan, a hidden one none).
+fn emit(out: &mut Vec<Triangle>, vertices: [ClipVertex; 3], flat: Vec3, target: Target) -> usize {
+    let before = out.len();
     let Target { width, height, cull, part } = target;
     let screen = |v: &ClipVertex| -> ScreenVertex {
         let inv_w = 1.0 / v.clip.w;
@@ -93,4 +130,5 @@ fn emit(out: &mut Vec<Triangle>, vertices: [ClipVertex; 3], flat: Vec3, target: 
             }
         }
     }
+    out.len() - before
 }

@@ -7,14 +7,13 @@
 //! compiled twice, for SSE2 and for AVX2, and the AVX2 one runs where the CPU has it.
 
 use glam::{Vec2, Vec3};
-use lighting_math::LightSet;
 use mesh::Texture;
 
 use scene::{Shading, TextureFilter};
 
 use crate::lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::raster::Triangle;
-use crate::vertex::{layout, Precision};
+use crate::vertex::{layout, Precision, ShadingFrame};
 use crate::Pixel;
 use lighting_math::{SurfacePoint, Terms};
 
@@ -22,26 +21,70 @@ use lighting_math::{SurfacePoint, Terms};
 pub struct ShadeInputs<'a> {
     /// Set-up triangles, indexed by the visibility buffer.
     pub triangles: &'a [Triangle],
+    /// Each triangle's plane, for objects shaded from the eye (empty where none is).
+    pub planes: &'a [[f32; 4]],
     /// The scene (for the parts' materials and textures).
     pub scene: &'a scene::Scene,
     /// `(object, part)` of each [`Triangle::part`].
     pub parts: &'a [(u32, u32)],
     /// [`Power`] of each part's shininess, by part id.
     pub powers: &'a [Power],
-    /// Lights sorted by type.
-    pub lights: &'a LightSet,
-    /// The same lights in f64 (for [`Precision::F64`]).
-    pub lights64: &'a LightSet<glam::DVec3>,
+    /// Each object's shading frame: its lights and eye, relative to its centre.
+    pub frames: &'a [ShadingFrame],
+    /// The view rays of the target's pixels (for objects shaded from the eye).
+    pub rays: PixelRays,
     /// What the lights and materials need (the f64 kernel dispatches on it per pixel).
     pub summary: lighting_math::LightSummary,
     /// Phong or Blinn-Phong.
     pub specular: lighting_math::SpecularModel,
-    /// The eye position.
-    pub eye: Vec3,
     /// The clear color, written where no triangle covers a pixel.
     pub background: Vec3,
     /// Whether 8-bit targets are sRGB-encoded.
     pub srgb: bool,
+}
+
+/// The view rays of the target's pixels in f32: see [`scene::Camera::pixel_rays`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PixelRays {
+    /// The direction through the top-left corner.
+    pub start: Vec3,
+    /// Its change per pixel to the right.
+    pub across: Vec3,
+    /// Its change per pixel down.
+    pub down: Vec3,
+}
+
+impl From<scene::PixelRays> for PixelRays {
+    fn from(r: scene::PixelRays) -> Self {
+        Self { start: r.start.as_vec3(), across: r.across.as_vec3(), down: r.down.as_vec3() }
+    }
+}
+
+/// For an object shaded from the eye: each lane's position rebuilt as the point where its
+/// pixel's view ray meets its triangle's plane (`p = t·r`, `t = d / (n·r)`), exact to f32's
+/// precision of the distance to the eye, where interpolating across a triangle much larger
+/// than that distance would cancel. `count` lanes from pixel `(x, y)`, of triangle `id` or
+/// of the triangles `ids` lists per lane.
+#[inline]
+fn rebuild_positions(
+    rays: &PixelRays,
+    planes: &[[f32; 4]],
+    (id, ids): (u32, Option<&[u32]>),
+    count: usize,
+    (x, y): (i32, i32),
+    position: &mut Vec3Lanes,
+) {
+    let row = rays.start + rays.down * (y as f32 + 0.5);
+    for i in 0..count {
+        let plane = planes[ids.map_or(id, |ids| ids[i]) as usize];
+        let normal = Vec3::new(plane[0], plane[1], plane[2]);
+        let ray = row + rays.across * ((x + i as i32) as f32 + 0.5);
+        let along = normal.dot(ray);
+        // A ray in the plane (or a plane not formed) keeps the interpolated position.
+        if along.abs() > 1e-6 * ray.length() {
+            position.set(i, ray * (plane[3] / along));
+        }
+    }
 }
 
 /// The kernels' `MODEL` parameter: a [`Shading`] as the `u8` const generics take (stable Rust
@@ -266,7 +309,7 @@ fn shade_band_body<
             let part = &inputs.scene.objects[o as usize].parts[p as usize];
             let texture = if TEXTURE { part.texture.as_ref() } else { None };
             let x = start as i32;
-            let a = if uniform {
+            let mut a = if uniform {
                 uniform_attributes::<MODEL>(&triangles[id as usize], texture.is_some(), x, y)
             } else {
                 let edges = if wireframe { &edges[start..end] } else { &[] };
@@ -275,11 +318,23 @@ fn shade_band_body<
             let count = end - start;
             let mut lit = a.color;
             if MODEL == model::PHONG {
+                let frame = &inputs.frames[o as usize];
+                if frame.at_eye && !wireframe {
+                    let lanes = (!uniform).then(|| &ids[start..end]);
+                    rebuild_positions(
+                        &inputs.rays,
+                        inputs.planes,
+                        (id, lanes),
+                        end - start,
+                        (x, y),
+                        &mut a.position,
+                    );
+                }
                 shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
-                    inputs.lights,
+                    &frame.lights,
                     &part.material,
                     inputs.powers[part_id as usize],
-                    inputs.eye,
+                    frame.eye,
                     &a.position,
                     &a.normal,
                     &a.color,
@@ -435,7 +490,6 @@ pub fn shade_band_f64<P: Pixel>(
     pixels: &mut [P],
 ) {
     let background = P::from_linear(inputs.background, inputs.srgb);
-    let eye = inputs.eye.as_dvec3();
     for (row, (ids, pixels)) in ids.chunks_exact(width).zip(pixels.chunks_exact_mut(width)).enumerate() {
         let y = band_start + row as i32;
         for (x, (&id, pixel)) in ids.iter().zip(pixels.iter_mut()).enumerate() {
@@ -470,13 +524,14 @@ pub fn shade_band_f64<P: Pixel>(
             };
             let (o, part) = inputs.parts[t.part as usize];
             let part = &inputs.scene.objects[o as usize].parts[part as usize];
-            let mut lit = inputs
+            let frame = &inputs.frames[o as usize];
+            let mut lit = frame
                 .lights64
                 .shade(
                     Terms::of(&inputs.summary, inputs.specular),
                     &part.material.convert(),
                     SurfacePoint::new(mix(layout::POSITION), mix(layout::NORMAL), mix(layout::COLOR)),
-                    eye,
+                    frame.eye64,
                 )
                 .as_vec3();
             if let Some(texture) = &part.texture {

@@ -1,7 +1,7 @@
 //! The vertex stage: world transforms with the normal matrix, per-vertex (Gouraud, provoking
 //! flat) or per-face (centroid flat) lighting, and the attribute layout of each model.
 
-use glam::{DMat4, DVec4, Vec2, Vec3};
+use glam::{DMat4, DVec3, DVec4, Vec2, Vec3};
 use lighting_math::{LightSet, Material};
 use rayon::prelude::*;
 use scene::{FlatSource, Object, Shading};
@@ -51,30 +51,64 @@ impl std::fmt::Display for Precision {
     }
 }
 
-/// What the lighting of one frame needs.
+/// The frame an object is shaded in ([`scene::Object::shading_origin`]): centred on its
+/// bounding box's centre, or on the eye when the eye is closer to the object than the
+/// object's size, with the lights and the eye shifted there in f64 and then rounded. So
+/// `l = P − p` and `v = e − p` are differences of small numbers, exact in f32 however far
+/// the object is from the world origin, the eye from the object, or a light from the surface.
+#[derive(Default)]
+pub struct ShadingFrame {
+    /// The centre, in world coordinates ([`scene::Object::shading_origin`]).
+    pub origin: DVec3,
+    /// Whether the centre is the eye: Phong positions are then rebuilt from the view rays.
+    pub at_eye: bool,
+    /// The eye, relative to [`ShadingFrame::origin`].
+    pub eye: Vec3,
+    /// The eye in f64 (for [`Precision::F64`]).
+    pub eye64: DVec3,
+    /// The lights, relative to the origin, sorted by type.
+    pub lights: LightSet,
+    /// The same in f64 (for [`Precision::F64`]).
+    pub lights64: LightSet<DVec3>,
+}
+
+impl ShadingFrame {
+    /// Re-centres the frame on `object` (no allocation once the light sets have their size).
+    pub fn center_on(&mut self, scene: &scene::Scene, object: &Object, precision: Precision) {
+        let origin = object.shading_origin(scene.camera.eye.as_dvec3());
+        (self.origin, self.at_eye) = (origin.point, origin.at_eye);
+        self.eye64 = scene.camera.eye.as_dvec3() - self.origin;
+        self.eye = self.eye64.as_vec3();
+        let origin = self.origin;
+        self.lights.rebuild(scene.lights.iter().map(|l| l.relative_to(origin)));
+        if precision == Precision::F64 {
+            self.lights64.rebuild(scene.lights.iter().map(|l| l.convert::<DVec3>().relative_to(origin)));
+        }
+    }
+}
+
+/// What the lighting of one object needs.
 pub struct Lighting<'a> {
-    /// Lights sorted by type.
-    pub lights: &'a LightSet,
-    /// The same lights in f64 (used with [`Precision::F64`]).
-    pub lights64: &'a LightSet<glam::DVec3>,
+    /// The object's shading frame (lights and eye relative to its centre).
+    pub frame: &'a ShadingFrame,
     /// f32 or f64.
     pub precision: Precision,
     /// The terms the scene needs (specular, attenuation, Blinn-Phong).
     pub terms: Terms,
-    /// The eye position `e`, in the same (camera-relative) frame as the positions and lights.
-    pub eye: Vec3,
 }
 
 impl Lighting<'_> {
-    /// The equation at one point (via the specialised [`LightSet::shade`]).
+    /// The equation at one point (via the specialised [`LightSet::shade`]), the point in the
+    /// object's shading frame.
     #[inline]
     pub fn shade(&self, material: &Material, surface: SurfacePoint) -> Vec3 {
+        let frame = self.frame;
         match self.precision {
-            Precision::F32 => self.lights.shade(self.terms, material, surface, self.eye),
+            Precision::F32 => frame.lights.shade(self.terms, material, surface, frame.eye),
             Precision::F64 => {
                 let SurfacePoint { position, normal, color } = surface;
                 let surface = SurfacePoint::new(position.as_dvec3(), normal.as_dvec3(), color.as_dvec3());
-                self.lights64.shade(self.terms, &material.convert(), surface, self.eye.as_dvec3()).as_vec3()
+                frame.lights64.shade(self.terms, &material.convert(), surface, frame.eye64).as_vec3()
             }
         }
     }
@@ -83,8 +117,8 @@ impl Lighting<'_> {
 /// Per-vertex results of one object, reused between frames.
 #[derive(Default)]
 pub struct VertexScratch {
-    /// World positions relative to the eye (camera-relative: computed in f64, then rounded to
-    /// f32, so that `P − p` and `e − p` keep their precision far from the origin).
+    /// World positions relative to the object's [`ShadingFrame::origin`] (computed in f64,
+    /// then rounded to f32, so that `P − p` and `e − p` keep their precision).
     pub world: Vec<Vec3>,
     /// World normals (unit, or zero).
     pub normals: Vec<Vec3>,
@@ -97,8 +131,7 @@ pub struct VertexScratch {
 }
 
 impl VertexScratch {
-    /// Transforms every vertex of `object`.
-    /// `origin` is the eye position: shading happens in a frame centred on it.
+    /// Transforms every vertex of `object`; `origin` is the centre of its [`ShadingFrame`].
     pub fn transform(&mut self, object: &Object, view_projection: DMat4, origin: glam::DVec3) {
         let mesh = &object.mesh;
         let n = mesh.positions.len();

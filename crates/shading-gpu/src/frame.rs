@@ -1,7 +1,8 @@
-//! What a frame binds at group 0: the frame uniform (view-projection, `Σ La`, light counts,
-//! viewport) and the two light arrays, all relative to the eye as the CPU renderer shades.
+//! What a draw binds at group 0: the frame uniform (view-projection, eye, `Σ La`, light
+//! counts, viewport) and the two light arrays, all relative to a centre: each object's
+//! ([`scene::Object::center`]) as the CPU renderer shades it, the eye for the lines.
 
-use glam::{Mat4, Vec3};
+use glam::{DMat4, DVec3, Mat4, Vec3};
 use lighting_math::{Light, LightSummary};
 use scene::Scene;
 use wgpu::util::DeviceExt;
@@ -54,27 +55,55 @@ impl FrameBindings {
     }
 }
 
-/// The frame uniform of a scene drawn at `width × height`.
-pub(crate) fn frame_uniform(scene: &Scene, width: u32, height: u32, summary: &LightSummary) -> GpuFrame {
+/// The frame uniform of a scene drawn at `width × height`, in the frame centred on `origin`
+/// (world coordinates): its `view_projection` takes positions relative to `origin`
+/// (`P · V · T(origin − e)`, formed in f64) and its eye is `e − origin`.
+pub(crate) fn frame_uniform(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    summary: &LightSummary,
+    origin: DVec3,
+) -> GpuFrame {
     let (_, _, ambient) = light_buffers(&scene.lights);
     let c = &scene.camera;
-    // The view from the eye placed at the origin (objects and lights are shifted by the eye).
-    let view = glam::DMat4::look_at_rh(glam::DVec3::ZERO, (c.target - c.eye).as_dvec3(), c.up.as_dvec3());
-    let projection = glam::DMat4::perspective_rh(
+    let eye = c.eye.as_dvec3();
+    // The view from the eye placed at the origin, after the shift from `origin` to the eye.
+    let view = DMat4::look_at_rh(DVec3::ZERO, c.target.as_dvec3() - eye, c.up.as_dvec3())
+        * DMat4::from_translation(origin - eye);
+    let projection = DMat4::perspective_rh(
         (c.fov_y_degrees as f64).to_radians(),
         width as f64 / height as f64,
         c.near as f64,
         c.far as f64,
     );
     let view_projection = (projection * view).as_mat4();
+    let rays = c.pixel_rays(width, height);
+    let ray = |v: DVec3| v.as_vec3().extend(0.0).to_array();
     GpuFrame {
+        ray_start: ray(rays.start),
+        ray_across: ray(rays.across),
+        ray_down: ray(rays.down),
         view_projection: view_projection.to_cols_array_2d(),
-        eye: [0.0; 3],
+        eye: (eye - origin).as_vec3().to_array(),
         ambient: ambient.to_array(),
         counts: [summary.points as u32, summary.spots as u32, summary.directionals as u32, 0],
         viewport: [width as f32, height as f32, 0.0, 0.0],
         ..GpuFrame::default()
     }
+}
+
+/// Everything group 0 holds for a draw shaded relative to `origin`: the uniform and the
+/// light arrays (points and spots shifted to `origin` in f64, then rounded).
+pub(crate) fn frame_contents(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    origin: DVec3,
+) -> (GpuFrame, Vec<GpuPositionalLight>, Vec<GpuDirectionalLight>) {
+    let frame = frame_uniform(scene, width, height, &scene.needs().lights, origin);
+    let (positional, directional, _) = light_buffers(&relative_lights(scene, origin));
+    (frame, positional, directional)
 }
 
 /// The light arrays for the shaders (points then spots; at least one entry each) and `Σ La`.
@@ -102,15 +131,14 @@ pub(crate) fn light_buffers(lights: &[Light]) -> (Vec<GpuPositionalLight>, Vec<G
     (points, directional, ambient)
 }
 
-/// The scene's lights shifted so that the eye is the origin (as the CPU renderer shades).
-pub(crate) fn relative_lights(scene: &Scene) -> Vec<Light> {
-    let origin = scene.camera.eye.as_dvec3();
+/// The scene's lights shifted so that `origin` is the origin (as the CPU renderer shades).
+pub(crate) fn relative_lights(scene: &Scene, origin: DVec3) -> Vec<Light> {
     scene.lights.iter().map(|l| l.relative_to(origin)).collect()
 }
 
-/// `T(−eye) · M`, computed in f64: the model matrix in the eye-centred frame.
-pub(crate) fn relative_model(model: Mat4, scene: &Scene) -> Mat4 {
-    (glam::DMat4::from_translation(-scene.camera.eye.as_dvec3()) * model.as_dmat4()).as_mat4()
+/// `T(−origin) · M`, computed in f64: the model matrix in the frame centred on `origin`.
+pub(crate) fn relative_model(model: Mat4, origin: DVec3) -> Mat4 {
+    (DMat4::from_translation(-origin) * model.as_dmat4()).as_mat4()
 }
 
 /// The lines, relative to the eye.

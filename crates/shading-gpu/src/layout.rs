@@ -146,6 +146,13 @@ pub struct GpuFrame {
     pub counts: [u32; 4],
     /// The target's width and height in pixels (for one-pixel lines), unused, unused.
     pub viewport: [f32; 4],
+    /// The view ray through the target's top-left corner (`xyz`), for objects shaded from
+    /// the eye ([`scene::Camera::pixel_rays`]).
+    pub ray_start: [f32; 4],
+    /// Its change per pixel to the right.
+    pub ray_across: [f32; 4],
+    /// Its change per pixel down.
+    pub ray_down: [f32; 4],
 }
 
 /// WGSL `Object`.
@@ -158,10 +165,13 @@ pub struct GpuObject {
     pub normal: [[f32; 4]; 3],
     /// The part's material.
     pub material: GpuMaterial,
+    /// `x`: 1 where the object is shaded from the eye (Phong rebuilds positions from the
+    /// view rays and the triangles' planes), else 0; the rest unused.
+    pub flags: [u32; 4],
 }
 
 impl GpuObject {
-    /// The uniform for an object's part.
+    /// The uniform for an object's part (shaded from its centre; see [`GpuObject::flags`]).
     pub fn new(model: Mat4, material: &Material) -> Self {
         let n: Mat3 = mesh::normal_matrix(model);
         let column = |c: Vec3| [c.x, c.y, c.z, 0.0];
@@ -169,6 +179,7 @@ impl GpuObject {
             model: model.to_cols_array_2d(),
             normal: [column(n.x_axis), column(n.y_axis), column(n.z_axis)],
             material: material.into(),
+            flags: [0; 4],
         }
     }
 }
@@ -243,14 +254,36 @@ pub struct GpuCase {
 mod tests {
     use super::*;
 
+    /// The size naga gives each WGSL struct of the composed shaders.
+    fn wgsl_sizes() -> std::collections::HashMap<String, u32> {
+        let mut sizes = std::collections::HashMap::new();
+        for source in [crate::shaders::render_source(), crate::shaders::compare_source()] {
+            let module = naga::front::wgsl::parse_str(&source).expect("the shaders parse");
+            let mut layouter = naga::proc::Layouter::default();
+            layouter.update(module.to_ctx()).expect("a layout");
+            for (handle, ty) in module.types.iter() {
+                if let Some(name) = &ty.name {
+                    sizes.insert(name.clone(), layouter[handle].size);
+                }
+            }
+        }
+        sizes
+    }
+
     #[test]
     fn sizes_match_the_wgsl_layouts() {
-        assert_eq!(std::mem::size_of::<GpuMaterial>(), 48);
-        assert_eq!(std::mem::size_of::<GpuPositionalLight>(), 80);
-        assert_eq!(std::mem::size_of::<GpuDirectionalLight>(), 48);
-        assert_eq!(std::mem::size_of::<GpuFrame>(), 128);
-        assert_eq!(std::mem::size_of::<GpuObject>(), 160);
+        let wgsl = wgsl_sizes();
+        for (name, size) in [
+            ("Material", std::mem::size_of::<GpuMaterial>()),
+            ("PositionalLight", std::mem::size_of::<GpuPositionalLight>()),
+            ("DirectionalLight", std::mem::size_of::<GpuDirectionalLight>()),
+            ("Frame", std::mem::size_of::<GpuFrame>()),
+            ("Object", std::mem::size_of::<GpuObject>()),
+            ("Case", std::mem::size_of::<GpuCase>()),
+        ] {
+            assert_eq!(wgsl.get(name).copied(), Some(size as u32), "WGSL `{name}` against the Rust struct");
+        }
+        // The vertex buffer's stride: seven attributes, as `render.wgsl`'s `VertexIn`.
         assert_eq!(std::mem::size_of::<GpuVertex>(), 80);
-        assert_eq!(std::mem::size_of::<GpuCase>(), 96);
     }
 }

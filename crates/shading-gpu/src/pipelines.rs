@@ -90,7 +90,7 @@ impl Layouts {
         });
         let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object"),
-            entries: &[buffer(0, wgpu::BufferBindingType::Uniform)],
+            entries: &[buffer(0, wgpu::BufferBindingType::Uniform), buffer(1, storage)],
         });
         let texture = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("texture"),

@@ -2,15 +2,13 @@
 //! geometry de-indexed with each triangle's flat source, materials, textures with their mip
 //! chains, lights and render targets, every device limit checked before anything is created.
 
-use glam::{Mat4, Vec3};
+use glam::{DVec3, Mat4, Vec3};
 use lighting_math::LightSummary;
-use scene::{FlatSource, Scene};
+use scene::{FlatSource, Scene, Shading, ShadingOrigin};
 use wgpu::util::DeviceExt;
 
 use crate::context::check_limit;
-use crate::frame::{
-    frame_uniform, light_buffers, line_vertices, relative_lights, relative_model, FrameBindings,
-};
+use crate::frame::{frame_contents, line_vertices, relative_model, FrameBindings};
 use crate::layout::{GpuEdge, GpuObject, GpuVertex};
 use crate::pipelines::PipelineKey;
 use crate::targets::Targets;
@@ -22,7 +20,10 @@ pub struct GpuScene {
     pub(crate) height: u32,
     pub(crate) supersample: bool,
     pub(crate) background: Vec3,
+    /// The lines' frame (relative to the eye).
     pub(crate) frame: FrameBindings,
+    /// Each object's shading origin and frame (relative to that origin).
+    pub(crate) objects: Vec<(ShadingOrigin, FrameBindings)>,
     pub(crate) lines: Option<(wgpu::Buffer, u32)>,
     pub(crate) parts: Vec<GpuPart>,
     pub(crate) targets: Targets,
@@ -30,6 +31,12 @@ pub struct GpuScene {
 
 /// One part of an object: its buffers, bind groups and pipeline.
 pub(crate) struct GpuPart {
+    /// Its object's index (in [`GpuScene::objects`]).
+    pub object: usize,
+    /// The part's range in its mesh's indices.
+    pub indices: std::ops::Range<usize>,
+    /// Shaded from the eye: the triangles' planes, rewritten when the eye moves.
+    pub planes: Option<wgpu::Buffer>,
     pub object_buffer: wgpu::Buffer,
     pub model: Mat4,
     pub material: lighting_math::Material,
@@ -58,8 +65,9 @@ impl GpuRenderer {
             limits.max_texture_dimension_2d as u64,
         )?;
         let summary = scene.needs().lights;
-        // Camera-relative, as the CPU renderer: see `relative_lights` and `relative_model`.
-        let (positional, directional, _) = light_buffers(&relative_lights(scene));
+        // The lines are drawn relative to the eye; each object relative to its centre.
+        let eye = scene.camera.eye.as_dvec3();
+        let (frame, positional, directional) = frame_contents(scene, width, height, eye);
         for (what, bytes) in [
             ("point and spot lights", std::mem::size_of_val(positional.as_slice())),
             ("directional lights", std::mem::size_of_val(directional.as_slice())),
@@ -72,9 +80,19 @@ impl GpuRenderer {
             )?;
         }
         let device = &self.context.device;
-        let frame = frame_uniform(scene, width, height, &summary);
-        let frame =
-            FrameBindings::new(device, &self.pipelines.layouts.frame, &frame, &positional, &directional);
+        let layout = &self.pipelines.layouts.frame;
+        let frame = FrameBindings::new(device, layout, &frame, &positional, &directional);
+        let objects = scene
+            .objects
+            .iter()
+            .map(|object| {
+                // As the CPU renderer shades: relative to the object's centre, or to the eye
+                // when it is near (see `Object::shading_origin`).
+                let origin = object.shading_origin(eye);
+                let (frame, positional, directional) = frame_contents(scene, width, height, origin.point);
+                (origin, FrameBindings::new(device, layout, &frame, &positional, &directional))
+            })
+            .collect::<Vec<_>>();
         let lines = (!scene.lines.is_empty()).then(|| {
             let vertices = line_vertices(&scene.lines, scene.camera.eye);
             let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -85,9 +103,10 @@ impl GpuRenderer {
             (buffer, vertices.len() as u32)
         });
         let mut parts = Vec::new();
-        for object in &scene.objects {
+        for (index, object) in scene.objects.iter().enumerate() {
             for part in &object.parts {
-                parts.extend(self.prepare_part(scene, &summary, object, part, &limits)?);
+                let origin = objects[index].0;
+                parts.extend(self.prepare_part(scene, &summary, (index, origin), (object, part), &limits)?);
             }
         }
         let targets = Targets::new(&self.context.device, width, height);
@@ -98,6 +117,7 @@ impl GpuRenderer {
             supersample,
             background: scene.output.background,
             frame,
+            objects,
             lines,
             parts,
             targets,
@@ -109,8 +129,8 @@ impl GpuRenderer {
         &mut self,
         scene: &Scene,
         summary: &LightSummary,
-        object: &scene::Object,
-        part: &scene::Part,
+        (object_index, origin): (usize, ShadingOrigin),
+        (object, part): (&scene::Object, &scene::Part),
         limits: &wgpu::Limits,
     ) -> Result<Option<GpuPart>, GpuError> {
         let vertices = deindex(object, part, scene.flat_source);
@@ -142,16 +162,27 @@ impl GpuRenderer {
         });
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("object"),
-            contents: bytemuck::bytes_of(&GpuObject::new(
-                relative_model(object.model, scene),
-                &part.material,
-            )),
+            contents: bytemuck::bytes_of(&object_uniform(object.model, &part.material, origin)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let rebuilds = rebuilds_positions(scene, origin);
+        let planes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("triangle planes"),
+            contents: bytemuck::cast_slice(&triangle_planes(
+                object,
+                part.indices.clone(),
+                origin.point,
+                rebuilds,
+            )),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         });
         let object_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("object"),
             layout: &layouts.object,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: planes.as_entire_binding() },
+            ],
         });
         let trilinear = scene.texture_filter == scene::TextureFilter::Trilinear;
         let texture_view = match &part.texture {
@@ -193,6 +224,9 @@ impl GpuRenderer {
         let key = PipelineKey::for_scene(scene, summary, part.texture.is_some(), self.generic);
         self.pipelines.build(&self.context.device, key, COLOR_FORMAT);
         Ok(Some(GpuPart {
+            object: object_index,
+            indices: part.indices.clone(),
+            planes: rebuilds.then_some(planes),
             object_buffer: uniform,
             model: object.model,
             material: part.material,
@@ -292,4 +326,42 @@ fn deindex(object: &scene::Object, part: &scene::Part, flat_source: FlatSource) 
         }
     }
     out
+}
+
+/// The object uniform of a part shaded relative to `origin`.
+pub(crate) fn object_uniform(
+    model: Mat4,
+    material: &lighting_math::Material,
+    origin: ShadingOrigin,
+) -> GpuObject {
+    let mut uniform = GpuObject::new(relative_model(model, origin.point), material);
+    uniform.flags[0] = origin.at_eye as u32;
+    uniform
+}
+
+/// Whether Phong rebuilds positions from the view rays: shaded from the eye, triangles filled.
+pub(crate) fn rebuilds_positions(scene: &Scene, origin: ShadingOrigin) -> bool {
+    origin.at_eye && scene.shading == Shading::Phong && !scene.wireframe
+}
+
+/// Each triangle's plane `n · p = d` relative to `origin`, formed in f64, as `[n, d]` (the
+/// same as the CPU renderer's); one zero entry where positions are not rebuilt.
+pub(crate) fn triangle_planes(
+    object: &scene::Object,
+    indices: std::ops::Range<usize>,
+    origin: DVec3,
+    rebuilds: bool,
+) -> Vec<[f32; 4]> {
+    if !rebuilds {
+        return vec![[0.0; 4]];
+    }
+    let model = object.model.as_dmat4();
+    let mesh = &object.mesh;
+    (indices.start / 3..indices.end / 3)
+        .map(|t| {
+            let corners =
+                mesh.triangle(t).map(|v| model.transform_point3(mesh.positions[v].as_dvec3()) - origin);
+            mesh::triangle_plane(corners)
+        })
+        .collect()
 }

@@ -2,12 +2,12 @@
 //! `prepare.rs`) and drawn as often as needed ([`GpuRenderer::draw`]), with pipelines
 //! specialised per scene by WGSL `override` constants and cached (`pipelines.rs`).
 
-use scene::{Framebuffer, Scene};
+use scene::{Framebuffer, Scene, ShadingOrigin};
 
-use crate::frame::{frame_uniform, light_buffers, line_vertices, relative_lights, relative_model};
-use crate::layout::{GpuObject, GpuPositionalLight};
+use crate::frame::{frame_contents, line_vertices, FrameBindings};
 use crate::pipelines::{Layouts, Pipelines};
 use crate::prepare::upload_texture;
+use crate::prepare::{object_uniform, triangle_planes};
 use crate::{GpuContext, GpuError, GpuScene, COLOR_FORMAT};
 
 /// The wgpu renderer.
@@ -75,24 +75,44 @@ impl GpuRenderer {
     /// that orbits. The scene must have the same light counts as when it was prepared.
     pub fn update_frame(&self, prepared: &GpuScene, scene: &Scene) {
         let queue = &self.context.queue;
-        let frame = frame_uniform(scene, prepared.width, prepared.height, &scene.needs().lights);
-        queue.write_buffer(&prepared.frame.uniform, 0, bytemuck::bytes_of(&frame));
-        // Shading is relative to the eye: the objects and lights move with it.
+        let (width, height) = (prepared.width, prepared.height);
+        let write = |bindings: &FrameBindings, origin| {
+            let (frame, positional, _) = frame_contents(scene, width, height, origin);
+            queue.write_buffer(&bindings.uniform, 0, bytemuck::bytes_of(&frame));
+            if std::mem::size_of_val(positional.as_slice()) as u64 == bindings.positional.size() {
+                queue.write_buffer(&bindings.positional, 0, bytemuck::cast_slice(&positional));
+            }
+        };
+        let eye = scene.camera.eye.as_dvec3();
+        write(&prepared.frame, eye);
+        // An object shaded from the eye moves its frame with the eye; one shaded from its
+        // centre keeps it.
+        let moved = |origin: ShadingOrigin| {
+            if origin.at_eye {
+                ShadingOrigin { point: eye, ..origin }
+            } else {
+                origin
+            }
+        };
+        for (origin, bindings) in &prepared.objects {
+            write(bindings, moved(*origin).point);
+        }
         for part in &prepared.parts {
-            let object = GpuObject::new(relative_model(part.model, scene), &part.material);
+            let origin = moved(prepared.objects[part.object].0);
+            let object = object_uniform(part.model, &part.material, origin);
             queue.write_buffer(&part.object_buffer, 0, bytemuck::bytes_of(&object));
+            if let (Some(buffer), Some(object)) = (&part.planes, scene.objects.get(part.object)) {
+                let planes = triangle_planes(object, part.indices.clone(), origin.point, true);
+                if std::mem::size_of_val(planes.as_slice()) as u64 == buffer.size() {
+                    queue.write_buffer(buffer, 0, bytemuck::cast_slice(&planes));
+                }
+            }
         }
         if let Some((buffer, count)) = &prepared.lines {
             let vertices = line_vertices(&scene.lines, scene.camera.eye);
             if vertices.len() as u32 == *count {
                 queue.write_buffer(buffer, 0, bytemuck::cast_slice(&vertices));
             }
-        }
-        let (positional, _, _) = light_buffers(&relative_lights(scene));
-        if positional.len() as u64 * std::mem::size_of::<GpuPositionalLight>() as u64
-            == prepared.frame.positional.size()
-        {
-            queue.write_buffer(&prepared.frame.positional, 0, bytemuck::cast_slice(&positional));
         }
     }
 
@@ -142,8 +162,8 @@ impl GpuRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, &prepared.frame.group, &[]);
         for part in &prepared.parts {
+            pass.set_bind_group(0, &prepared.objects[part.object].1.group, &[]);
             pass.set_pipeline(self.pipelines.get(part.key, format));
             pass.set_bind_group(1, &part.object_group, &[]);
             pass.set_bind_group(2, &part.texture_group, &[]);
