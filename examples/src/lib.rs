@@ -209,6 +209,35 @@ impl std::fmt::Display for FrameTimes {
     }
 }
 
+/// One line per stage of the CPU renderer: the median over `frames` in ms, per set-up
+/// triangle in ns and per pixel of a `pixels`-pixel image in ns.
+pub fn stage_report(frames: &[shading_cpu::StageTimes], pixels: u64) -> String {
+    let median = |f: fn(&shading_cpu::StageTimes) -> f64| {
+        let mut v: Vec<f64> = frames.iter().map(f).collect();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    };
+    let triangles = median(|s| s.triangles as f64).max(1.0);
+    let mut out = format!("triangles set up: {triangles:.0}");
+    type Stage = (&'static str, fn(&shading_cpu::StageTimes) -> f64);
+    let stages: [Stage; 4] = [
+        ("setup (vertex, clip, set-up)", |s| s.setup.as_secs_f64()),
+        ("binning and buffers", |s| s.bin.as_secs_f64()),
+        ("shading (raster, depth, shade, store)", |s| s.shade.as_secs_f64()),
+        ("lines", |s| s.lines.as_secs_f64()),
+    ];
+    for (name, stage) in stages {
+        let seconds = median(stage);
+        out.push_str(&format!(
+            "\n  {name}: {:.3} ms, {:.1} ns/triangle, {:.2} ns/pixel",
+            seconds * 1e3,
+            seconds * 1e9 / triangles,
+            seconds * 1e9 / pixels.max(1) as f64
+        ));
+    }
+    out
+}
+
 /// Runs `frame` once to warm up, then `count` times, timing each.
 pub fn bench(count: usize, mut frame: impl FnMut()) -> FrameTimes {
     frame();

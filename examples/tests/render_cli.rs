@@ -70,6 +70,26 @@ fn bench_prints_one_line_of_frame_times() {
 }
 
 #[test]
+fn bench_stages_prints_each_stage_per_triangle_and_pixel() {
+    let (code, out, err) = run(&[&scene_path(), "--bench", "3", "--stages", "--size", "64x64"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].starts_with("frame_ms median="), "{out}");
+    let triangles: f64 = lines[1].strip_prefix("triangles set up: ").expect(&out).parse().unwrap();
+    assert!(triangles > 0.0, "{out}");
+    for stage in ["setup", "binning", "shading", "lines"] {
+        let line = lines.iter().find(|l| l.trim_start().starts_with(stage)).expect(stage);
+        assert!(
+            line.contains(" ms, ") && line.contains("ns/triangle") && line.contains("ns/pixel"),
+            "{line}"
+        );
+    }
+    // --stages needs --bench: a usage error otherwise.
+    let (code, _, err) = run(&[&scene_path(), "--stages"]);
+    assert_eq!(code, 2, "--stages without --bench: {err}");
+}
+
+#[test]
 fn bad_input_exits_2_and_keeps_the_old_output() {
     let dir = temp_dir("bad");
     let out = dir.join("keep.png");

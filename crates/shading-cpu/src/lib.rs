@@ -36,7 +36,7 @@ mod simd;
 pub(crate) mod vertex;
 
 pub use pixel::Pixel;
-pub use renderer::{render, Renderer, BAND_ROWS};
+pub use renderer::{render, Renderer, StageTimes, BAND_ROWS};
 pub use scene::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 pub use vertex::Precision;
 

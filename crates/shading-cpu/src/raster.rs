@@ -8,6 +8,7 @@
 use glam::Vec3;
 
 use crate::clip::MAX_ATTRIBUTES;
+use crate::lanes::{Lanes, Mask, LANES};
 use crate::line::line_pixels;
 
 /// Sub-pixel precision: 8 bits (1/256 pixel), as GPUs commonly use.
@@ -30,7 +31,8 @@ pub struct ScreenVertex {
     pub attributes: [f32; MAX_ATTRIBUTES],
 }
 
-/// A set-up triangle: edge functions, bounding box, and what shading needs.
+/// A set-up triangle: edge functions, bounding box, and what shading needs (its corners'
+/// attributes are kept beside it, in [`crate::setup::SetUp::attributes`]).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Triangle {
     /// `E_k(X, Y) = a_k·X + b_k·Y + c_k` in fixed point; `E_k` is the edge opposite vertex `k`,
@@ -56,8 +58,6 @@ pub struct Triangle {
     pub depth: [f32; 3],
     /// `1 / w` at the three vertices.
     pub inv_w: [f32; 3],
-    /// Per-vertex attributes.
-    pub attributes: [[f32; MAX_ATTRIBUTES]; 3],
     /// The unsnapped screen positions of the three vertices (wireframe), in this triangle's
     /// vertex order (see `swapped`).
     pub screen: [[f32; 2]; 3],
@@ -93,13 +93,20 @@ pub enum CullFace {
     Front,
 }
 
+/// A screen coordinate in fixed point: `c · 2^SUBPIXEL_BITS` rounded half away from zero,
+/// as `f32::round` (which calls libm) does; in f64 the sum is exact and the cast truncates.
+#[inline(always)]
+fn snap(c: f32) -> i64 {
+    let c = (c * ONE as f32) as f64;
+    (c + 0.5f64.copysign(c)) as i64
+}
+
 /// Sets up a triangle for a `width × height` viewport. Returns `None` for a triangle with
 /// no area, one covering no pixel centre's bounding box, or a face that `cull` drops.
 /// Front faces are counter-clockwise in normalized device coordinates, as in OpenGL.
 pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) -> Option<Triangle> {
-    let fixed = |c: f32| -> i64 { (c * ONE as f32).round() as i64 };
-    let mut x = [fixed(v[0].x), fixed(v[1].x), fixed(v[2].x)];
-    let mut y = [fixed(v[0].y), fixed(v[1].y), fixed(v[2].y)];
+    let mut x = [snap(v[0].x), snap(v[1].x), snap(v[2].x)];
+    let mut y = [snap(v[0].y), snap(v[1].y), snap(v[2].y)];
     // Twice the signed area with y pointing down: negative for counter-clockwise in NDC.
     let area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
     if area == 0 {
@@ -177,7 +184,6 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
         t.weight_c[k] = ((ey * qi.0 - ex * qi.1) / exact_area) as f32;
         t.depth[k] = v[k].z;
         t.inv_w[k] = v[k].inv_w;
-        t.attributes[k] = v[k].attributes;
     }
     Some(t)
 }
@@ -260,6 +266,82 @@ impl Iterator for Spans<'_> {
     }
 }
 
+/// One row of a triangle at most [`LANES`] pixels wide ([`Triangle::lane_rows`]): the
+/// [`LANES`] columns from the triangle's first column `x0`, which of them it covers, and the
+/// depth at each (the same bits as [`Span`] gives).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneRow {
+    /// The row.
+    pub y: i32,
+    /// Index of column `x0` in the band's buffers.
+    pub first: usize,
+    /// `u32::MAX` in the covered lanes, 0 in the others.
+    pub covered: Mask,
+    /// Depth at each covered lane's pixel centre.
+    pub z: Lanes,
+}
+
+/// The iterator of [`Triangle::lane_rows`].
+pub struct LaneRows<'a> {
+    triangle: &'a Triangle,
+    y: i32,
+    y_end: i32,
+    band_start: i32,
+    width: usize,
+    dz: [f64; 2],
+    step: [i64; 3],
+    z_step: f32,
+    /// The edge functions at `(x0, y)`'s centre, stepped by `edge_b · ONE` per row.
+    e: [i64; 3],
+}
+
+impl Iterator for LaneRows<'_> {
+    type Item = LaneRow;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<LaneRow> {
+        let t = self.triangle;
+        let columns = (t.x1 - t.x0) as i64;
+        while self.y < self.y_end {
+            let (y, e) = (self.y, self.e);
+            self.y += 1;
+            for k in 0..3 {
+                self.e[k] += t.edge_b[k] * ONE;
+            }
+            // Lane i (column x0 + i) is covered when every e_k + i·step_k ≥ 0: the
+            // inequalities `Spans` solves by division, tested lane by lane.
+            let mut covered: Mask = [0; LANES];
+            let mut any = 0;
+            for i in 0..LANES {
+                let i64_ = i as i64;
+                let inside = (e[0] + i64_ * self.step[0] >= 0)
+                    & (e[1] + i64_ * self.step[1] >= 0)
+                    & (e[2] + i64_ * self.step[2] >= 0)
+                    & (i64_ < columns);
+                covered[i] = if inside { u32::MAX } else { 0 };
+                any |= covered[i];
+            }
+            if any == 0 {
+                continue;
+            }
+            // Depth from the first covered lane, as the span starting there has it.
+            let low = covered.iter().position(|&c| c != 0).unwrap_or(0) as i64;
+            let (e1, e2) = (e[1] + low * self.step[1], e[2] + low * self.step[2]);
+            let z_start = (t.depth[0] as f64 + e1 as f64 * self.dz[0] + e2 as f64 * self.dz[1]) as f32;
+            let mut z = [0.0; LANES];
+            for i in 0..LANES {
+                z[i] = z_start + (LANE_INDEX[i] - low as f32) * self.z_step;
+            }
+            let row = (y - self.band_start) as usize * self.width;
+            return Some(LaneRow { y, first: row + t.x0 as usize, covered, z });
+        }
+        None
+    }
+}
+
+/// Each lane's index as a float.
+const LANE_INDEX: Lanes = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+
 /// Depth test "less" along one span: pixel `k` has depth `z_start + k·z_step`. Written
 /// without branches (a select per pixel) so that it vectorizes.
 #[inline(always)]
@@ -272,6 +354,76 @@ fn depth_test_span_body(id: u32, z_start: f32, z_step: f32, depth: &mut [f32], i
         *d = if nearer { z } else { *d };
         *i = if nearer { id } else { *i };
     }
+}
+
+/// Depth test "less" of one [`LaneRow`], writing `id` where it passes: whole lanes where the
+/// band has them (the uncovered ones fail and are written back unchanged), else lane by lane.
+#[inline(always)]
+fn depth_test_lanes(id: u32, row: &LaneRow, depth: &mut [f32], ids: &mut [u32]) {
+    let first = row.first;
+    if first + LANES <= depth.len() {
+        let depth: &mut [f32; LANES] = (&mut depth[first..first + LANES]).try_into().unwrap();
+        let ids: &mut [u32; LANES] = (&mut ids[first..first + LANES]).try_into().unwrap();
+        for i in 0..LANES {
+            let nearer = (row.z[i] < depth[i]) & (row.covered[i] != 0);
+            depth[i] = if nearer { row.z[i] } else { depth[i] };
+            ids[i] = if nearer { id } else { ids[i] };
+        }
+    } else {
+        for i in 0..LANES.min(depth.len() - first) {
+            if row.covered[i] != 0 && row.z[i] < depth[first + i] {
+                depth[first + i] = row.z[i];
+                ids[first + i] = id;
+            }
+        }
+    }
+}
+
+/// Rasterizes the triangles `bin` lists (indices into `triangles`), in order, into a band's
+/// `depth` and `ids` (rows `band_start..band_end`, `width` pixels each); returns the columns
+/// they span (`(width, 0)` for none).
+#[inline(always)]
+fn rasterize_bin_body(
+    triangles: &[Triangle],
+    bin: &[u32],
+    (band_start, band_end): (i32, i32),
+    width: usize,
+    depth: &mut [f32],
+    ids: &mut [u32],
+) -> (usize, usize) {
+    let mut columns = (width, 0);
+    for (i, &id) in bin.iter().enumerate() {
+        if let Some(&ahead) = bin.get(i + PREFETCH_AHEAD) {
+            prefetch(&triangles[ahead as usize]);
+        }
+        let triangle = &triangles[id as usize];
+        triangle.rasterize(id, band_start, band_end, width, depth, ids);
+        columns = (columns.0.min(triangle.x0 as usize), columns.1.max(triangle.x1 as usize));
+    }
+    columns
+}
+
+crate::with_avx2! {
+    /// [`rasterize_bin_body`], with AVX2 where the CPU has it.
+    pub fn rasterize_bin[][](
+        triangles: &[Triangle],
+        bin: &[u32],
+        band: (i32, i32),
+        width: usize,
+        depth: &mut [f32],
+        ids: &mut [u32],
+    ) -> (usize, usize) => rasterize_bin_body
+}
+
+/// How many triangles of a bin ahead [`prefetch`] asks for: a triangle's lines arrive
+/// from memory while the ones before it are rasterized (bins index triangles all over the
+/// frame's list, which no hardware prefetcher follows).
+pub const PREFETCH_AHEAD: usize = 4;
+
+/// Asks the CPU to bring `triangle`'s cache lines in (a hint, no effect on results).
+#[inline(always)]
+pub fn prefetch(triangle: &Triangle) {
+    crate::simd::prefetch_lines(triangle);
 }
 
 crate::with_avx2! {
@@ -337,6 +489,7 @@ impl Triangle {
 
     /// Rasterizes rows `band_start..band_end` into `depth` and `ids` (the band's rows,
     /// `width` pixels each), writing `id` where the triangle is nearer ("less").
+    #[inline(always)]
     pub fn rasterize(
         &self,
         id: u32,
@@ -346,6 +499,12 @@ impl Triangle {
         depth: &mut [f32],
         ids: &mut [u32],
     ) {
+        if self.fits_lanes() {
+            for row in self.lane_rows(band_start, band_end, width) {
+                depth_test_lanes(id, &row, depth, ids);
+            }
+            return;
+        }
         for span in self.spans(band_start, band_end, width) {
             let range = span.first..span.first + span.count;
             depth_test_span(id, span.z_start, span.z_step, &mut depth[range.clone()], &mut ids[range]);
@@ -369,6 +528,32 @@ impl Triangle {
             dz: [dz1 as f64, dz2 as f64],
             step,
             z_step: (step[1] as f64 * dz1 as f64 + step[2] as f64 * dz2 as f64) as f32,
+        }
+    }
+
+    /// Whether the triangle is at most [`LANES`] pixels wide: [`Triangle::lane_rows`] then
+    /// rasterizes it without solving spans.
+    #[inline(always)]
+    pub fn fits_lanes(&self) -> bool {
+        self.x1 - self.x0 <= LANES as i32
+    }
+
+    /// Rows `band_start..band_end` of a triangle that [`fits_lanes`](Triangle::fits_lanes),
+    /// as [`LaneRow`]s: the pixels and depths [`Triangle::spans`] gives, found by testing the
+    /// edge functions in every lane (no division).
+    #[inline(always)]
+    pub fn lane_rows(&self, band_start: i32, band_end: i32, width: usize) -> LaneRows<'_> {
+        let spans = self.spans(band_start, band_end, width);
+        LaneRows {
+            triangle: self,
+            y: spans.y,
+            y_end: spans.y_end,
+            band_start,
+            width,
+            dz: spans.dz,
+            step: spans.step,
+            z_step: spans.z_step,
+            e: self.edges_at(self.x0, spans.y),
         }
     }
 
@@ -447,6 +632,68 @@ mod tests {
             }
         }
         count
+    }
+
+    #[test]
+    fn snapping_rounds_half_away_from_zero_as_f32_round() {
+        // Ties (k + 0.5 sub-pixels) both ways, the floats just below them, and large values.
+        let ties = (-3000..3000).map(|k| (k as f32 + 0.5) / ONE as f32);
+        let below = ties.clone().map(|c| f32::from_bits(c.to_bits() - 1));
+        let large = [8388607.5f32, 1e9, -1e9, 0.0, -0.0, f32::MAX, f32::NAN];
+        for c in ties.chain(below).chain(large) {
+            assert_eq!(snap(c), (c * ONE as f32).round() as i64, "{c}");
+        }
+    }
+
+    #[test]
+    fn lane_rows_give_the_pixels_and_depths_of_spans() {
+        // Small triangles at random sub-pixel positions, depths and windings, some crossing
+        // the band's edges and the image's right edge: the lane path (no division) must
+        // write the same depth bits and ids as the span path, which solves each row.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let (width, height) = (21usize, 19usize);
+        let mut compared = 0;
+        for _ in 0..4000 {
+            let (cx, cy) = (random() * 24.0 - 1.5, random() * 22.0 - 1.5);
+            let tri = [0, 1, 2].map(|_| ScreenVertex {
+                x: cx + random() * 8.5 - 4.0,
+                y: cy + random() * 8.5 - 4.0,
+                z: random(),
+                inv_w: 1.0,
+                ..ScreenVertex::default()
+            });
+            let Some(t) = setup(tri, width as u32, height as u32, CullFace::None) else { continue };
+            if !t.fits_lanes() {
+                continue;
+            }
+            for (start, end) in [(0, height as i32), (3, 11)] {
+                let rows = (end - start) as usize * width;
+                let (mut depth_lanes, mut ids_lanes) = (vec![0.75f32; rows], vec![u32::MAX; rows]);
+                t.rasterize(1, start, end, width, &mut depth_lanes, &mut ids_lanes);
+                let (mut depth_spans, mut ids_spans) = (vec![0.75f32; rows], vec![u32::MAX; rows]);
+                for span in t.spans(start, end, width) {
+                    let range = span.first..span.first + span.count;
+                    depth_test_span(
+                        1,
+                        span.z_start,
+                        span.z_step,
+                        &mut depth_spans[range.clone()],
+                        &mut ids_spans[range],
+                    );
+                }
+                assert_eq!(ids_lanes, ids_spans, "{tri:?}");
+                let bits = |d: &[f32]| d.iter().map(|z| z.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&depth_lanes), bits(&depth_spans), "{tri:?}");
+                compared += 1;
+            }
+        }
+        assert!(compared > 3000, "only {compared} small triangles compared");
     }
 
     #[test]

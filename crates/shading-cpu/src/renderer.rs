@@ -13,11 +13,26 @@ use scene::{Cull, Scene, SceneNeeds, Shading};
 use crate::cull::culling;
 use crate::lanes::Power;
 use crate::line::draw_lines;
-use crate::raster::CullFace;
-use crate::setup::{setup_part, Chunk, SetUp, Target};
+use crate::raster::{rasterize_bin, CullFace};
+use crate::setup::{setup_part, AttributeWindow, Chunk, SetUp, Target};
 use crate::shade::{select_forward_kernel, select_kernel, ShadeInputs};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
+
+/// The time each stage of a frame took: see [`Renderer::stage_times`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// Lights and parts gathered, vertex stage, clipping and triangle setup.
+    pub setup: std::time::Duration,
+    /// Binning into bands, and sizing the buffers.
+    pub bin: std::time::Duration,
+    /// Per band: clearing, rasterization, depth test and shading (and the 8-bit store).
+    pub shade: std::time::Duration,
+    /// The scene's lines.
+    pub lines: std::time::Duration,
+    /// Triangles set up (after culling and clipping).
+    pub triangles: usize,
+}
 
 /// Rows per band: the unit of parallel work.
 pub const BAND_ROWS: usize = 16;
@@ -52,6 +67,8 @@ pub struct Renderer {
     parts: Vec<(u32, u32)>,
     /// The specular power of each part id (reused between frames).
     powers: Vec<Power>,
+    /// The last frame's stage times.
+    stage_times: StageTimes,
 }
 
 impl Renderer {
@@ -130,13 +147,30 @@ impl Renderer {
         let needs = scene.needs();
         // The one specialisation of the frame: which terms the kernels compile in.
         let terms = Terms::of(&needs.lights, scene.specular);
+        let mut clock = std::time::Instant::now();
+        let mut lap = || {
+            let now = std::time::Instant::now();
+            let elapsed = now - clock;
+            clock = now;
+            elapsed
+        };
         self.gather_lights_and_parts(scene);
-        let frame = Frame { view, view_projection, terms, width, height };
+        let frame = Frame { view, view_projection, terms, textured: needs.textures, width, height };
         self.setup_triangles(scene, &frame);
+        self.stage_times.setup = lap();
         self.bin_triangles(height);
         self.size_buffers(width, height, scene.wireframe);
+        self.stage_times.bin = lap();
         self.shade_bands(scene, &needs, terms, width, target);
+        self.stage_times.shade = lap();
         draw_lines(&scene.lines, view_projection, width, height, scene.output.srgb, &mut self.depth, target);
+        self.stage_times.lines = lap();
+        self.stage_times.triangles = self.set_up.triangles().len();
+    }
+
+    /// How long each stage of the last frame took (for profiling; a few clock reads a frame).
+    pub fn stage_times(&self) -> StageTimes {
+        self.stage_times
     }
 
     /// Each object's shading frame (lights and eye relative to the object's centre), and the
@@ -163,12 +197,11 @@ impl Renderer {
             (scene.shading, scene.flat_source),
             (Shading::Gouraud, _) | (Shading::Flat, scene::FlatSource::Provoking)
         );
-        self.set_up.triangles.clear();
-        self.set_up.planes.clear();
         // Phong keeps each triangle's plane where an object is shaded from the eye.
-        self.set_up.keeps_planes = scene.shading == Shading::Phong
+        let keeps_planes = scene.shading == Shading::Phong
             && !scene.wireframe
             && self.frames[..scene.objects.len()].iter().any(|f| f.at_eye);
+        self.set_up.start(AttributeWindow::of(scene.shading, frame.textured), keeps_planes);
         let mut part_id = 0u32;
         for (object, shading_frame) in scene.objects.iter().zip(&self.frames) {
             // Shading is relative to the object's centre (see `ShadingFrame`).
@@ -207,7 +240,7 @@ impl Renderer {
         for bin in &mut self.bins {
             bin.clear();
         }
-        for (i, t) in self.set_up.triangles.iter().enumerate() {
+        for (i, t) in self.set_up.triangles().iter().enumerate() {
             for band in t.y0 as usize / BAND_ROWS..=(t.y1 as usize - 1) / BAND_ROWS {
                 self.bins[band].push(i as u32);
             }
@@ -241,8 +274,9 @@ impl Renderer {
         let forward =
             if scene.wireframe { None } else { select_forward_kernel::<P>(scene.shading, needs.textures) };
         let inputs = ShadeInputs {
-            triangles: &self.set_up.triangles,
-            planes: &self.set_up.planes,
+            triangles: self.set_up.triangles(),
+            attributes: self.set_up.attributes(),
+            planes: self.set_up.planes(),
             scene,
             parts: &self.parts,
             powers: &self.powers,
@@ -254,7 +288,7 @@ impl Renderer {
             srgb: scene.output.srgb,
         };
         let row = width as usize;
-        let (triangles, bins, wireframe) = (&self.set_up.triangles, &self.bins, scene.wireframe);
+        let (triangles, bins, wireframe) = (self.set_up.triangles(), &self.bins, scene.wireframe);
         let band_rows = row * BAND_ROWS;
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
             let start = (band * BAND_ROWS) as i32;
@@ -266,16 +300,17 @@ impl Renderer {
             }
             // Colors need no clear: the shading pass writes every pixel.
             ids.fill(u32::MAX);
-            let mut columns = (row, 0);
-            for &t in &bins[band] {
-                let triangle = &triangles[t as usize];
-                if wireframe {
+            let columns = if wireframe {
+                let mut columns = (row, 0);
+                for &t in &bins[band] {
+                    let triangle = &triangles[t as usize];
                     triangle.rasterize_edges(t, start, end, row, depth, ids, edges);
-                } else {
-                    triangle.rasterize(t, start, end, row, depth, ids);
+                    columns = (columns.0.min(triangle.x0 as usize), columns.1.max(triangle.x1 as usize));
                 }
-                columns = (columns.0.min(triangle.x0 as usize), columns.1.max(triangle.x1 as usize));
-            }
+                columns
+            } else {
+                rasterize_bin(triangles, &bins[band], (start, end), row, depth, ids)
+            };
             kernel(&inputs, start, row, columns, ids, edges, colors);
         };
         let bands = target.par_chunks_mut(band_rows).zip(self.depth.par_chunks_mut(band_rows));
@@ -295,6 +330,8 @@ struct Frame {
     view: DMat4,
     view_projection: DMat4,
     terms: Terms,
+    /// Whether any part has a texture (its corners then keep texture coordinates).
+    textured: bool,
     width: u32,
     height: u32,
 }

@@ -2,13 +2,17 @@
 //! projected and set up for rasterization, in parallel chunks concatenated in submission
 //! order (so the image is the same for any number of threads).
 
-use glam::{DVec4, Vec3};
+use glam::{DVec4, Vec2, Vec3};
 use rayon::prelude::*;
-use scene::Scene;
+use scene::{Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex};
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
-use crate::vertex::{triangle_vertices, Lighting, VertexScratch};
+use crate::vertex::{flat_color, triangle_vertices, Lighting, VertexScratch};
+
+/// How many triangles ahead the setup asks for their vertices (see
+/// [`VertexScratch::prefetch`]).
+const PREFETCH_AHEAD: usize = 8;
 
 /// Triangles per chunk of the parallel setup.
 const SETUP_CHUNK: usize = 2048;
@@ -22,10 +26,107 @@ pub(crate) struct Target {
     pub part: u32,
 }
 
-/// One chunk's set-up triangles and, where the frame keeps them, their planes.
+/// The attributes a frame keeps of each corner: `first..first + len` of the
+/// [`layout`](crate::vertex::layout) (Phong: position, normal, color; Gouraud: the lit color;
+/// flat: none; each with the texture coordinates where the scene has a texture).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct AttributeWindow {
+    /// The first attribute kept.
+    pub first: usize,
+    /// How many are kept.
+    pub len: usize,
+}
+
+impl AttributeWindow {
+    /// The window `shading` reads, with the texture coordinates where `textured`.
+    #[inline(always)]
+    pub fn of(shading: Shading, textured: bool) -> Self {
+        use crate::vertex::layout::{COLOR, POSITION, UV};
+        let first = match shading {
+            Shading::Phong => POSITION,
+            Shading::Gouraud => COLOR,
+            Shading::Flat => UV,
+        };
+        let end = if textured { UV + 2 } else { UV };
+        Self { first, len: end - first }
+    }
+
+    /// Floats per triangle (three corners).
+    #[inline(always)]
+    pub fn stride(self) -> usize {
+        3 * self.len
+    }
+}
+
+/// The kept corner attributes of a frame's triangles: triangle `i`'s corner `k` holds
+/// attributes `window.first..` at `data[i·stride + k·len..]`.
+#[derive(Clone, Copy)]
+pub(crate) struct CornerAttributes<'a> {
+    /// The values, triangle after triangle.
+    pub data: &'a [f32],
+    /// Which attributes they are.
+    pub window: AttributeWindow,
+}
+
+impl<'a> CornerAttributes<'a> {
+    /// Triangle `id`'s three corners; `window` is the frame's (a kernel passes it as a
+    /// constant, see [`crate::shade::model::window`]).
+    #[inline(always)]
+    pub fn of(&self, id: u32, window: AttributeWindow) -> Corners<'a> {
+        debug_assert_eq!(window, self.window);
+        let (AttributeWindow { first, len }, stride) = (window, window.stride());
+        let start = id as usize * stride;
+        Corners { values: &self.data[start..start + stride], first, len }
+    }
+}
+
+impl CornerAttributes<'_> {
+    /// Asks the CPU to bring triangle `id`'s corners in (a hint, see
+    /// [`crate::raster::prefetch`]).
+    #[inline(always)]
+    pub fn prefetch(&self, id: u32, window: AttributeWindow) {
+        let values: &[f32] = self.of(id, window).values;
+        if let (Some(first), Some(last)) = (values.first(), values.last()) {
+            crate::simd::prefetch_lines(first);
+            crate::simd::prefetch_lines(last);
+        }
+    }
+}
+
+/// One triangle's corner attributes (see [`CornerAttributes`]).
+#[derive(Clone, Copy)]
+pub(crate) struct Corners<'a> {
+    values: &'a [f32],
+    first: usize,
+    len: usize,
+}
+
+impl Corners<'_> {
+    /// Attribute `at` of corner `k` (in the triangle's set-up vertex order).
+    #[inline(always)]
+    pub fn get(&self, k: usize, at: usize) -> f32 {
+        self.values[k * self.len + at - self.first]
+    }
+
+    /// Attributes `at..at + 3` of corner `k`.
+    #[inline(always)]
+    pub fn vec3(&self, k: usize, at: usize) -> Vec3 {
+        Vec3::new(self.get(k, at), self.get(k, at + 1), self.get(k, at + 2))
+    }
+
+    /// Attributes `at..at + 2` of corner `k`.
+    #[inline(always)]
+    pub fn vec2(&self, k: usize, at: usize) -> Vec2 {
+        Vec2::new(self.get(k, at), self.get(k, at + 1))
+    }
+}
+
+/// One chunk's set-up triangles, their corner attributes and, where the frame keeps them,
+/// their planes.
 #[derive(Default)]
 pub(crate) struct Chunk {
     triangles: Vec<Triangle>,
+    attributes: Vec<f32>,
     planes: Vec<[f32; 4]>,
 }
 
@@ -33,12 +134,99 @@ pub(crate) struct Chunk {
 /// shaded from the eye) each one's plane `n · p = d` as `[n, d]` in its object's shading frame
 /// (formed in f64; zero for objects shaded from their centre): Phong rebuilds those objects'
 /// positions from the view rays.
+///
+/// The lists keep their length between frames (their first `count` triangles are this
+/// frame's), so that the chunks are copied in without a pass that fills them first.
 #[derive(Default)]
 pub(crate) struct SetUp {
-    pub triangles: Vec<Triangle>,
-    pub planes: Vec<[f32; 4]>,
+    triangles: Vec<Triangle>,
+    /// The corner attributes of `triangles` (see [`CornerAttributes`]).
+    attributes: Vec<f32>,
+    planes: Vec<[f32; 4]>,
+    /// How many triangles this frame has set up so far.
+    count: usize,
+    /// Which attributes `attributes` keeps.
+    pub window: AttributeWindow,
     /// Whether `planes` is kept this frame.
     pub keeps_planes: bool,
+}
+
+impl SetUp {
+    /// Starts a frame: no triangles, corners keeping `window`.
+    pub fn start(&mut self, window: AttributeWindow, keeps_planes: bool) {
+        (self.count, self.window, self.keeps_planes) = (0, window, keeps_planes);
+    }
+
+    /// The frame's set-up triangles.
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.triangles[..self.count]
+    }
+
+    /// Their corner attributes.
+    pub fn attributes(&self) -> CornerAttributes<'_> {
+        CornerAttributes { data: &self.attributes[..self.count * self.window.stride()], window: self.window }
+    }
+
+    /// Their planes (empty unless [`SetUp::keeps_planes`]).
+    pub fn planes(&self) -> &[[f32; 4]] {
+        if self.keeps_planes {
+            &self.planes[..self.count]
+        } else {
+            &[]
+        }
+    }
+
+    /// Appends `chunks`, in order, copying them in parallel.
+    fn append(&mut self, chunks: &[Chunk]) {
+        let added = chunks.iter().map(|c| c.triangles.len()).sum::<usize>();
+        let (start, end) = (self.count, self.count + added);
+        let stride = self.window.stride();
+        let planes = if self.keeps_planes { end } else { 0 };
+        // Grown, never shrunk: only new room is filled before the copy.
+        if self.triangles.len() < end {
+            self.triangles.resize(end, Triangle::default());
+        }
+        if self.attributes.len() < end * stride {
+            self.attributes.resize(end * stride, 0.0);
+        }
+        if self.planes.len() < planes {
+            self.planes.resize(planes, [0.0; 4]);
+        }
+        let planes = if self.keeps_planes { &mut self.planes[start..end] } else { &mut [] };
+        concatenate(
+            chunks,
+            &mut self.triangles[start..end],
+            &mut self.attributes[start * stride..end * stride],
+            planes,
+        );
+        self.count = end;
+    }
+}
+
+/// Copies `chunks` one after another into `triangles`, `attributes` and `planes` (each
+/// exactly as long as the chunks' together), halves in parallel.
+fn concatenate(
+    chunks: &[Chunk],
+    triangles: &mut [Triangle],
+    attributes: &mut [f32],
+    planes: &mut [[f32; 4]],
+) {
+    match chunks {
+        [] => {}
+        [chunk] => {
+            triangles.copy_from_slice(&chunk.triangles);
+            attributes.copy_from_slice(&chunk.attributes);
+            planes.copy_from_slice(&chunk.planes);
+        }
+        _ => {
+            let (left, right) = chunks.split_at(chunks.len() / 2);
+            let sum = |f: fn(&Chunk) -> usize| left.iter().map(f).sum::<usize>();
+            let (t0, t1) = triangles.split_at_mut(sum(|c| c.triangles.len()));
+            let (a0, a1) = attributes.split_at_mut(sum(|c| c.attributes.len()));
+            let (p0, p1) = planes.split_at_mut(sum(|c| c.planes.len()));
+            rayon::join(|| concatenate(left, t0, a0, p0), || concatenate(right, t1, a1, p1));
+        }
+    }
 }
 
 /// Sets up one part's triangles (their vertices transformed, and lit where per-vertex, in
@@ -62,18 +250,29 @@ pub(crate) fn setup_part(
     }
     let (shading, flat_source) = (scene.shading, scene.flat_source);
     let keeps_planes = set_up.keeps_planes;
+    let window = set_up.window;
     let forms_planes = keeps_planes && lighting.frame.at_eye;
     let model = object.model.as_dmat4();
     let origin = lighting.frame.origin;
-    chunks[..used].par_iter_mut().enumerate().for_each(|(c, out)| {
+    let set_up_chunk = |(c, out): (usize, &mut Chunk)| {
         out.triangles.clear();
+        out.attributes.clear();
         out.planes.clear();
         let start = first + c * SETUP_CHUNK;
-        for t in start..(start + SETUP_CHUNK).min(first + count) {
+        let end = (start + SETUP_CHUNK).min(first + count);
+        for t in start..end {
+            if t + PREFETCH_AHEAD < end {
+                // The vertices of a triangle a few ahead: meshes index them all over.
+                for v in object.mesh.triangle(t + PREFETCH_AHEAD) {
+                    scratch.prefetch(v, shading);
+                }
+            }
             let corners = object.mesh.triangle(t);
-            let (vertices, flat) =
-                triangle_vertices(object, scratch, corners, &part.material, shading, flat_source, lighting);
-            let emitted = emit(&mut out.triangles, vertices, flat, target);
+            let vertices = triangle_vertices(object, scratch, corners, shading);
+            // Lit only if some of it is set up (not for a culled or clipped-away face).
+            let flat =
+                || flat_color(object, scratch, corners, &part.material, (shading, flat_source), lighting);
+            let emitted = emit(out, window, vertices, flat, target);
             if keeps_planes {
                 let plane = if forms_planes {
                     mesh::triangle_plane(
@@ -85,17 +284,28 @@ pub(crate) fn setup_part(
                 out.planes.extend(std::iter::repeat_n(plane, emitted));
             }
         }
-    });
-    for out in &chunks[..used] {
-        set_up.triangles.extend_from_slice(&out.triangles);
-        set_up.planes.extend_from_slice(&out.planes);
+    };
+    // One chunk runs on the calling thread (handing it to the pool would only add a wait).
+    if used == 1 {
+        set_up_chunk((0, &mut chunks[0]));
+    } else {
+        chunks[..used].par_iter_mut().enumerate().for_each(set_up_chunk);
     }
+    set_up.append(&chunks[..used]);
 }
 
-/// Clips (where needed), projects and sets up one triangle, appending the result; returns how
-/// many triangles it appended (a clipped triangle becomes a fan, a hidden one none).
-fn emit(out: &mut Vec<Triangle>, vertices: [ClipVertex; 3], flat: Vec3, target: Target) -> usize {
-    let before = out.len();
+/// Clips (where needed), projects and sets up one triangle, appending the result and its
+/// corners' `window` of attributes; returns how many triangles it appended (a clipped
+/// triangle becomes a fan, a hidden one none).
+fn emit(
+    out: &mut Chunk,
+    window: AttributeWindow,
+    vertices: [ClipVertex; 3],
+    flat: impl Fn() -> Vec3,
+    target: Target,
+) -> usize {
+    let mut flat_color = None;
+    let before = out.triangles.len();
     let Target { width, height, cull, part } = target;
     let screen = |v: &ClipVertex| -> ScreenVertex {
         let inv_w = 1.0 / v.clip.w;
@@ -111,9 +321,15 @@ fn emit(out: &mut Vec<Triangle>, vertices: [ClipVertex; 3], flat: Vec3, target: 
     let mut push = |tri: [ScreenVertex; 3], edges: u8| {
         if let Some(mut t) = setup(tri, width, height, cull) {
             t.part = part;
-            t.flat_color = flat;
+            t.flat_color = *flat_color.get_or_insert_with(&flat);
             t.edges = edges;
-            out.push(t);
+            // Setup swapped corners 1 and 2 to make the triangle clockwise.
+            let order = if t.swapped { [0, 2, 1] } else { [0, 1, 2] };
+            let range = window.first..window.first + window.len;
+            for k in order {
+                out.attributes.extend_from_slice(&tri[k].attributes[range.clone()]);
+            }
+            out.triangles.push(t);
         }
     };
     match classify(vertices[0].clip, vertices[1].clip, vertices[2].clip) {
@@ -130,5 +346,5 @@ fn emit(out: &mut Vec<Triangle>, vertices: [ClipVertex; 3], flat: Vec3, target: 
             }
         }
     }
-    out.len() - before
+    out.triangles.len() - before
 }

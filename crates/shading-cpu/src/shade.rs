@@ -12,7 +12,8 @@ use mesh::Texture;
 use scene::{Shading, TextureFilter};
 
 use crate::lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
-use crate::raster::Triangle;
+use crate::raster::{prefetch, LaneRow, Triangle, PREFETCH_AHEAD};
+use crate::setup::{AttributeWindow, CornerAttributes, Corners};
 use crate::vertex::{layout, Precision, ShadingFrame};
 use crate::Pixel;
 use lighting_math::{SurfacePoint, Terms};
@@ -21,6 +22,8 @@ use lighting_math::{SurfacePoint, Terms};
 pub struct ShadeInputs<'a> {
     /// Set-up triangles, indexed by the visibility buffer.
     pub triangles: &'a [Triangle],
+    /// Their corners' attributes.
+    pub attributes: CornerAttributes<'a>,
     /// Each triangle's plane, for objects shaded from the eye (empty where none is).
     pub planes: &'a [[f32; 4]],
     /// The scene (for the parts' materials and textures).
@@ -97,6 +100,18 @@ pub mod model {
     pub const GOURAUD: u8 = Shading::Gouraud as u8;
     /// [`Shading::Phong`]: the equation per pixel.
     pub const PHONG: u8 = Shading::Phong as u8;
+
+    /// The corner attributes a kernel of `model` reads: a constant once the kernel is
+    /// instantiated, so that its attribute reads compile to fixed offsets.
+    #[inline(always)]
+    pub(crate) fn window(model: u8, textured: bool) -> crate::setup::AttributeWindow {
+        let shading = match model {
+            FLAT => Shading::Flat,
+            GOURAUD => Shading::Gouraud,
+            _ => Shading::Phong,
+        };
+        crate::setup::AttributeWindow::of(shading, textured)
+    }
 }
 
 /// The perspective-correct weights of lanes `x..x + LANES` of row `y` (as
@@ -119,10 +134,9 @@ fn weights_lanes(t: &Triangle, x: i32, y: i32) -> [Lanes; 3] {
 
 /// Attribute `at..at + 3` interpolated in every lane.
 #[inline(always)]
-fn interpolate3(t: &Triangle, w: &[Lanes; 3], at: usize) -> Vec3Lanes {
+fn interpolate3(corners: &Corners, w: &[Lanes; 3], at: usize) -> Vec3Lanes {
     let mut out = Vec3Lanes::default();
-    let a = |k: usize| Vec3::new(t.attributes[k][at], t.attributes[k][at + 1], t.attributes[k][at + 2]);
-    let (a0, a1, a2) = (a(0), a(1), a(2));
+    let (a0, a1, a2) = (corners.vec3(0, at), corners.vec3(1, at), corners.vec3(2, at));
     for i in 0..LANES {
         out.x[i] = a0.x * w[0][i] + a1.x * w[1][i] + a2.x * w[2][i];
         out.y[i] = a0.y * w[0][i] + a1.y * w[1][i] + a2.y * w[2][i];
@@ -150,7 +164,13 @@ fn splat(c: Vec3) -> Vec3Lanes {
 /// The attributes of lanes `x..x + LANES` of row `y`, all covered by triangle `t`: the
 /// weights and the interpolation run lane-parallel.
 #[inline(always)]
-fn uniform_attributes<const MODEL: u8>(t: &Triangle, texture: bool, x: i32, y: i32) -> Attributes {
+fn uniform_attributes<const MODEL: u8>(
+    t: &Triangle,
+    corners: &Corners,
+    texture: bool,
+    x: i32,
+    y: i32,
+) -> Attributes {
     let mut a = Attributes::default();
     if MODEL == model::FLAT && !texture {
         a.color = splat(t.flat_color);
@@ -159,16 +179,16 @@ fn uniform_attributes<const MODEL: u8>(t: &Triangle, texture: bool, x: i32, y: i
     let w = weights_lanes(t, x, y);
     match MODEL {
         model::FLAT => a.color = splat(t.flat_color),
-        model::GOURAUD => a.color = interpolate3(t, &w, layout::COLOR),
+        model::GOURAUD => a.color = interpolate3(corners, &w, layout::COLOR),
         _ => {
-            a.position = interpolate3(t, &w, layout::POSITION);
-            a.normal = interpolate3(t, &w, layout::NORMAL);
-            a.color = interpolate3(t, &w, layout::COLOR);
+            a.position = interpolate3(corners, &w, layout::POSITION);
+            a.normal = interpolate3(corners, &w, layout::NORMAL);
+            a.color = interpolate3(corners, &w, layout::COLOR);
         }
     }
     if texture {
         for i in 0..LANES {
-            let uv = interpolate2(t, &[w[0][i], w[1][i], w[2][i]], layout::UV);
+            let uv = interpolate2(corners, &[w[0][i], w[1][i], w[2][i]], layout::UV);
             a.uv[0][i] = uv.x;
             a.uv[1][i] = uv.y;
         }
@@ -180,6 +200,7 @@ fn uniform_attributes<const MODEL: u8>(t: &Triangle, texture: bool, x: i32, y: i
 #[inline(always)]
 fn gathered_attributes<const MODEL: u8>(
     triangles: &[Triangle],
+    (attributes, window): (&CornerAttributes, AttributeWindow),
     ids: &[u32],
     edges: &[u8],
     texture: bool,
@@ -187,31 +208,28 @@ fn gathered_attributes<const MODEL: u8>(
     y: i32,
 ) -> Attributes {
     let mut a = Attributes::default();
-    let one = |t: &Triangle, w: &[f32; 3], at: usize| {
-        let v = |k: usize| Vec3::new(t.attributes[k][at], t.attributes[k][at + 1], t.attributes[k][at + 2]);
-        v(0) * w[0] + v(1) * w[1] + v(2) * w[2]
-    };
     for (i, &id) in ids.iter().enumerate() {
         let t = &triangles[id as usize];
         if MODEL == model::FLAT && !texture {
             a.color.set(i, t.flat_color);
             continue;
         }
+        let c = attributes.of(id, window);
         let w = match edges.get(i) {
             Some(&edge) => t.weights_on_edge(edge, x + i as i32, y),
             None => t.weights_at(x + i as i32, y),
         };
         match MODEL {
             model::FLAT => a.color.set(i, t.flat_color),
-            model::GOURAUD => a.color.set(i, one(t, &w, layout::COLOR)),
+            model::GOURAUD => a.color.set(i, mix3(&c, &w, layout::COLOR)),
             _ => {
-                a.position.set(i, one(t, &w, layout::POSITION));
-                a.normal.set(i, one(t, &w, layout::NORMAL));
-                a.color.set(i, one(t, &w, layout::COLOR));
+                a.position.set(i, mix3(&c, &w, layout::POSITION));
+                a.normal.set(i, mix3(&c, &w, layout::NORMAL));
+                a.color.set(i, mix3(&c, &w, layout::COLOR));
             }
         }
         if texture {
-            let uv = interpolate2(t, &w, layout::UV);
+            let uv = interpolate2(&c, &w, layout::UV);
             a.uv[0][i] = uv.x;
             a.uv[1][i] = uv.y;
         }
@@ -229,20 +247,32 @@ fn gathered_attributes<const MODEL: u8>(
 /// of detail from the change of `uv` to the next pixel along the row and down the column
 /// (as a GPU's derivatives give it).
 #[inline]
-fn sample_texture(texture: &Texture, trilinear: bool, t: &Triangle, uv: Vec2, x: i32, y: i32) -> Vec3 {
+fn sample_texture(
+    texture: &Texture,
+    trilinear: bool,
+    (t, corners): (&Triangle, &Corners),
+    uv: Vec2,
+    x: i32,
+    y: i32,
+) -> Vec3 {
     if !trilinear {
         return texture.sample_bilinear(uv);
     }
-    let uv_at = |x: i32, y: i32| interpolate2(t, &t.weights_at(x, y), layout::UV);
+    let uv_at = |x: i32, y: i32| interpolate2(corners, &t.weights_at(x, y), layout::UV);
     let lod = texture.level_of_detail(uv_at(x + 1, y) - uv, uv_at(x, y + 1) - uv);
     texture.sample_trilinear(uv, lod)
 }
 
+/// Attribute `at..at + 3` at weights `w`.
+#[inline(always)]
+fn mix3(corners: &Corners, w: &[f32; 3], at: usize) -> Vec3 {
+    corners.vec3(0, at) * w[0] + corners.vec3(1, at) * w[1] + corners.vec3(2, at) * w[2]
+}
+
 /// Attribute `at..at + 2` at weights `w`.
 #[inline(always)]
-fn interpolate2(t: &Triangle, w: &[f32; 3], at: usize) -> Vec2 {
-    let a = |k: usize| Vec2::new(t.attributes[k][at], t.attributes[k][at + 1]);
-    a(0) * w[0] + a(1) * w[1] + a(2) * w[2]
+fn interpolate2(corners: &Corners, w: &[f32; 3], at: usize) -> Vec2 {
+    corners.vec2(0, at) * w[0] + corners.vec2(1, at) * w[1] + corners.vec2(2, at) * w[2]
 }
 
 /// Shades the band's pixels: `ids` and `pixels` are the band's rows, starting at row
@@ -272,6 +302,7 @@ fn shade_band_body<
     let background = P::from_linear(inputs.background, inputs.srgb);
     let triangles = inputs.triangles;
     let wireframe = !edges.is_empty();
+    let window = model::window(MODEL, TEXTURE);
     for (row, (ids, pixels)) in ids.chunks_exact(width).zip(pixels.chunks_exact_mut(width)).enumerate() {
         let y = band_start + row as i32;
         let edges = if wireframe { &edges[row * width..(row + 1) * width] } else { &[] };
@@ -310,10 +341,20 @@ fn shade_band_body<
             let texture = if TEXTURE { part.texture.as_ref() } else { None };
             let x = start as i32;
             let mut a = if uniform {
-                uniform_attributes::<MODEL>(&triangles[id as usize], texture.is_some(), x, y)
+                let corners = inputs.attributes.of(id, window);
+                uniform_attributes::<MODEL>(&triangles[id as usize], &corners, texture.is_some(), x, y)
             } else {
                 let edges = if wireframe { &edges[start..end] } else { &[] };
-                gathered_attributes::<MODEL>(triangles, &ids[start..end], edges, texture.is_some(), x, y)
+                let ids = &ids[start..end];
+                gathered_attributes::<MODEL>(
+                    triangles,
+                    (&inputs.attributes, window),
+                    ids,
+                    edges,
+                    texture.is_some(),
+                    x,
+                    y,
+                )
             };
             let count = end - start;
             let mut lit = a.color;
@@ -346,8 +387,9 @@ fn shade_band_body<
                 let trilinear = inputs.scene.texture_filter == TextureFilter::Trilinear;
                 for i in 0..count {
                     let uv = Vec2::new(a.uv[0][i], a.uv[1][i]);
-                    let t = &triangles[if uniform { id } else { ids[start + i] } as usize];
-                    let texel = sample_texture(texture, trilinear, t, uv, x + i as i32, y);
+                    let id = if uniform { id } else { ids[start + i] };
+                    let corners = (&triangles[id as usize], &inputs.attributes.of(id, window));
+                    let texel = sample_texture(texture, trilinear, corners, uv, x + i as i32, y);
                     lit.set(i, lit.get(i) * texel);
                 }
             }
@@ -372,22 +414,31 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
     pixels: &mut [P],
 ) {
     pixels.fill(P::from_linear(inputs.background, inputs.srgb));
-    for &id in bin {
+    let window = model::window(MODEL, false);
+    for (i, &id) in bin.iter().enumerate() {
+        if let Some(&ahead) = bin.get(i + PREFETCH_AHEAD) {
+            prefetch(&inputs.triangles[ahead as usize]);
+            if MODEL != model::FLAT {
+                inputs.attributes.prefetch(ahead, window);
+            }
+        }
         let t = &inputs.triangles[id as usize];
         let flat = splat(t.flat_color);
-        for span in t.spans(band_start, band_end, width) {
-            for k in (0..span.count).step_by(LANES) {
-                let first = span.first + k;
-                let n = LANES.min(span.count - k);
+        if t.fits_lanes() {
+            // A small triangle: each row's lanes tested against the edges, no span solved.
+            for row in t.lane_rows(band_start, band_end, width) {
+                let first = row.first;
                 let mut mask: Mask = [0; LANES];
-                if n == LANES {
+                let whole = first + LANES <= depth.len();
+                if whole {
                     let depth: &mut [f32; LANES] = (&mut depth[first..first + LANES]).try_into().unwrap();
-                    depth_test_lanes(span.z_start, span.z_step, k, depth, &mut mask);
+                    depth_test_row(&row, depth, &mut mask);
                 } else {
-                    // A partial chunk, padded with depth −∞ (which no z passes).
+                    // At the band's end: padded with depth −∞ (which no z passes).
+                    let n = depth.len() - first;
                     let mut d = [f32::NEG_INFINITY; LANES];
                     d[..n].copy_from_slice(&depth[first..first + n]);
-                    depth_test_lanes(span.z_start, span.z_step, k, &mut d, &mut mask);
+                    depth_test_row(&row, &mut d, &mut mask);
                     depth[first..first + n].copy_from_slice(&d[..n]);
                 }
                 if mask.iter().fold(0, |any, &m| any | m) == 0 {
@@ -396,9 +447,50 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
                 let color = if MODEL == model::FLAT {
                     flat
                 } else {
-                    interpolate3(t, &weights_lanes(t, span.x + k as i32, span.y), layout::COLOR)
+                    interpolate3(
+                        &inputs.attributes.of(id, window),
+                        &weights_lanes(t, t.x0, row.y),
+                        layout::COLOR,
+                    )
                 };
-                P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + n]);
+                let stored = LANES.min(pixels.len() - first);
+                P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
+            }
+            continue;
+        }
+        for span in t.spans(band_start, band_end, width) {
+            for k in (0..span.count).step_by(LANES) {
+                let first = span.first + k;
+                let n = LANES.min(span.count - k);
+                let mut mask: Mask = [0; LANES];
+                // A partial chunk works on whole lanes where the band has them (the lanes past
+                // the span fail the test and are written back unchanged): fixed-size loads
+                // and stores, where a copy of `n` pixels would call `memmove`.
+                let whole = first + LANES <= depth.len();
+                if whole {
+                    let depth: &mut [f32; LANES] = (&mut depth[first..first + LANES]).try_into().unwrap();
+                    depth_test_lanes(span.z_start, span.z_step, k, n, depth, &mut mask);
+                } else {
+                    // At the band's end: padded with depth −∞ (which no z passes).
+                    let mut d = [f32::NEG_INFINITY; LANES];
+                    d[..n].copy_from_slice(&depth[first..first + n]);
+                    depth_test_lanes(span.z_start, span.z_step, k, n, &mut d, &mut mask);
+                    depth[first..first + n].copy_from_slice(&d[..n]);
+                }
+                if mask.iter().fold(0, |any, &m| any | m) == 0 {
+                    continue;
+                }
+                let color = if MODEL == model::FLAT {
+                    flat
+                } else {
+                    interpolate3(
+                        &inputs.attributes.of(id, window),
+                        &weights_lanes(t, span.x + k as i32, span.y),
+                        layout::COLOR,
+                    )
+                };
+                let stored = if whole { LANES } else { n };
+                P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
             }
         }
     }
@@ -407,14 +499,32 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
 /// Each lane's index as a float.
 const LANE_INDEX: Lanes = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
 
-/// Depth test "less" of lanes `k..k + LANES` of a span, in place; `mask` says which passed.
+/// Depth test "less" of a [`LaneRow`]'s covered lanes, in place; `mask` says which passed.
 #[inline(always)]
-fn depth_test_lanes(z_start: f32, z_step: f32, k: usize, depth: &mut [f32; LANES], mask: &mut Mask) {
+fn depth_test_row(row: &LaneRow, depth: &mut [f32; LANES], mask: &mut Mask) {
+    for i in 0..LANES {
+        let nearer = (row.z[i] < depth[i]) & (row.covered[i] != 0);
+        mask[i] = if nearer { u32::MAX } else { 0 };
+        depth[i] = if nearer { row.z[i] } else { depth[i] };
+    }
+}
+
+/// Depth test "less" of lanes `k..k + LANES` of a span, in place, for its first `n` lanes
+/// (the others fail); `mask` says which passed.
+#[inline(always)]
+fn depth_test_lanes(
+    z_start: f32,
+    z_step: f32,
+    k: usize,
+    n: usize,
+    depth: &mut [f32; LANES],
+    mask: &mut Mask,
+) {
     for i in 0..LANES {
         // (k + i) as a float, built from exact small-integer floats (a usize → f32
         // conversion per lane does not vectorize).
         let z = z_start + (k as f32 + LANE_INDEX[i]) * z_step;
-        let nearer = z < depth[i];
+        let nearer = z < depth[i] && i < n;
         mask[i] = if nearer { u32::MAX } else { 0 };
         depth[i] = if nearer { z } else { depth[i] };
     }
@@ -498,6 +608,7 @@ pub fn shade_band_f64<P: Pixel>(
                 continue;
             }
             let t = &inputs.triangles[id as usize];
+            let corners = inputs.attributes.of(id, inputs.attributes.window);
             let (px, py) = match edges.get(row * width + x) {
                 // Wireframe: on the edge, as the f32 kernels (in f32 there too).
                 Some(&edge) => {
@@ -513,13 +624,7 @@ pub fn shade_band_f64<P: Pixel>(
             let s = 1.0 / (p[0] + p[1] + p[2]);
             let w = p.map(|p| p * s);
             let mix = |at: usize| {
-                let a = |k: usize| {
-                    glam::DVec3::new(
-                        t.attributes[k][at] as f64,
-                        t.attributes[k][at + 1] as f64,
-                        t.attributes[k][at + 2] as f64,
-                    )
-                };
+                let a = |k: usize| corners.vec3(k, at).as_dvec3();
                 a(0) * w[0] + a(1) * w[1] + a(2) * w[2]
             };
             let (o, part) = inputs.parts[t.part as usize];
@@ -535,15 +640,10 @@ pub fn shade_band_f64<P: Pixel>(
                 )
                 .as_vec3();
             if let Some(texture) = &part.texture {
-                let uv = |k: usize| {
-                    glam::DVec2::new(
-                        t.attributes[k][layout::UV] as f64,
-                        t.attributes[k][layout::UV + 1] as f64,
-                    )
-                };
+                let uv = |k: usize| corners.vec2(k, layout::UV).as_dvec2();
                 let uv = uv(0) * w[0] + uv(1) * w[1] + uv(2) * w[2];
                 let trilinear = inputs.scene.texture_filter == TextureFilter::Trilinear;
-                lit *= sample_texture(texture, trilinear, t, uv.as_vec2(), x as i32, y);
+                lit *= sample_texture(texture, trilinear, (t, &corners), uv.as_vec2(), x as i32, y);
             }
             *pixel = P::from_linear(lit, inputs.srgb);
         }

@@ -114,6 +114,10 @@ impl Lighting<'_> {
     }
 }
 
+/// Below this many vertices the vertex stage runs on the calling thread: handing a few
+/// microseconds of work to the pool costs more than it saves.
+const PARALLEL_VERTICES: usize = 4096;
+
 /// Per-vertex results of one object, reused between frames.
 #[derive(Default)]
 pub struct VertexScratch {
@@ -138,26 +142,53 @@ impl VertexScratch {
         let normal_matrix = mesh::normal_matrix(object.model);
         self.world.clear();
         let model = object.model.as_dmat4();
-        self.world.extend(
-            mesh.positions.iter().map(|&p| (model.transform_point3(p.as_dvec3()) - origin).as_vec3()),
-        );
-        self.normals.clear();
-        match &mesh.normals {
-            Some(normals) => self.normals.extend(
-                normals.iter().map(|&n| lighting_math::normalize(normal_matrix * n).unwrap_or(Vec3::ZERO)),
-            ),
-            None => self.normals.resize(n, Vec3::ZERO),
-        }
-        self.clip.clear();
+        let world = |&p: &glam::Vec3| (model.transform_point3(p.as_dvec3()) - origin).as_vec3();
+        let normal = |&n: &glam::Vec3| lighting_math::normalize(normal_matrix * n).unwrap_or(Vec3::ZERO);
         // Positions to clip space in f64, from the model-space positions (not the f32 world
         // positions), so that huge coordinates keep their precision for rasterization.
         let model_view_projection = view_projection * object.model.as_dmat4();
-        self.clip
-            .par_extend(mesh.positions.par_iter().map(|&p| model_view_projection * p.as_dvec3().extend(1.0)));
+        let clip = |&p: &glam::Vec3| model_view_projection * p.as_dvec3().extend(1.0);
+        self.normals.clear();
+        self.clip.clear();
+        if n < PARALLEL_VERTICES {
+            self.world.extend(mesh.positions.iter().map(world));
+            self.clip.extend(mesh.positions.iter().map(clip));
+        } else {
+            self.world.par_extend(mesh.positions.par_iter().map(world));
+            self.clip.par_extend(mesh.positions.par_iter().map(clip));
+        }
+        match &mesh.normals {
+            Some(normals) if n < PARALLEL_VERTICES => self.normals.extend(normals.iter().map(normal)),
+            Some(normals) => self.normals.par_extend(normals.par_iter().map(normal)),
+            None => self.normals.resize(n, Vec3::ZERO),
+        }
         self.lit.clear();
         self.lit.resize(n, Vec3::ZERO);
         self.lit_by.clear();
         self.lit_by.resize(n, u32::MAX);
+    }
+
+    /// Asks the CPU to bring in what [`triangle_vertices`] reads of vertex `v` for `shading`
+    /// (a hint, no effect on results).
+    #[inline(always)]
+    pub fn prefetch(&self, v: usize, shading: Shading) {
+        if let Some(clip) = self.clip.get(v) {
+            crate::simd::prefetch_lines(clip);
+        }
+        match shading {
+            Shading::Gouraud => {
+                if let Some(lit) = self.lit.get(v) {
+                    crate::simd::prefetch_lines(lit);
+                }
+            }
+            Shading::Phong => {
+                if let (Some(world), Some(normal)) = (self.world.get(v), self.normals.get(v)) {
+                    crate::simd::prefetch_lines(world);
+                    crate::simd::prefetch_lines(normal);
+                }
+            }
+            Shading::Flat => {}
+        }
     }
 
     /// Lights every vertex that `indices` (one part's triangles) refer to, in parallel, for
@@ -167,13 +198,18 @@ impl VertexScratch {
             self.lit_by[v as usize] = 0;
         }
         let (world, normals) = (&self.world, &self.normals);
-        self.lit.par_iter_mut().zip(self.lit_by.par_iter_mut()).enumerate().for_each(|(v, (lit, used))| {
+        let light = |(v, (lit, used)): (usize, (&mut Vec3, &mut u32))| {
             if *used == 0 {
                 *lit = lighting
                     .shade(material, SurfacePoint::new(world[v], normals[v], surface_color(object, v)));
                 *used = u32::MAX;
             }
-        });
+        };
+        if self.lit.len() < PARALLEL_VERTICES {
+            self.lit.iter_mut().zip(self.lit_by.iter_mut()).enumerate().for_each(light);
+        } else {
+            self.lit.par_iter_mut().zip(self.lit_by.par_iter_mut()).enumerate().for_each(light);
+        }
     }
 }
 
@@ -183,16 +219,14 @@ pub fn surface_color(object: &Object, v: usize) -> Vec3 {
     object.mesh.colors.as_ref().map_or(object.color, |c| c[v])
 }
 
-/// The three clip vertices of a triangle, with the attributes `shading` needs, and its flat color.
+/// The three clip vertices of a triangle, with the attributes `shading` needs.
+#[inline]
 pub fn triangle_vertices(
     object: &Object,
     scratch: &VertexScratch,
     corners: [usize; 3],
-    material: &Material,
     shading: Shading,
-    flat_source: FlatSource,
-    lighting: &Lighting,
-) -> ([ClipVertex; 3], Vec3) {
+) -> [ClipVertex; 3] {
     let uvs = object.mesh.uvs.as_deref();
     let mut out = [ClipVertex::default(); 3];
     for (k, &v) in corners.iter().enumerate() {
@@ -215,7 +249,20 @@ pub fn triangle_vertices(
         }
         out[k] = ClipVertex { clip: scratch.clip[v], attributes: a };
     }
-    let flat = match (shading, flat_source) {
+    out
+}
+
+/// A flat-shaded triangle's color (zero for the other models): its provoking vertex's lit
+/// color, or the equation at its centroid.
+pub fn flat_color(
+    object: &Object,
+    scratch: &VertexScratch,
+    corners: [usize; 3],
+    material: &Material,
+    (shading, flat_source): (Shading, FlatSource),
+    lighting: &Lighting,
+) -> Vec3 {
+    match (shading, flat_source) {
         (Shading::Flat, FlatSource::Provoking) => {
             // OpenGL's provoking vertex is the last one.
             scratch.lit[corners[2]]
@@ -227,6 +274,5 @@ pub fn triangle_vertices(
             lighting.shade(material, SurfacePoint::new(centroid, normal, color))
         }
         _ => Vec3::ZERO,
-    };
-    (out, flat)
+    }
 }

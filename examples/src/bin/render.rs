@@ -43,6 +43,9 @@ struct Arguments {
     /// Render N frames after one warm-up and print `frame_ms median=.. min=.. max=..`.
     #[arg(long, value_name = "N")]
     bench: Option<usize>,
+    /// With --bench (CPU, 8-bit): also print each stage's median, per triangle and per pixel.
+    #[arg(long, requires = "bench")]
+    stages: bool,
     /// GPU only: one generic pipeline (run-time light counts, every term) instead of
     /// pipelines specialised to the scene, for comparison.
     #[arg(long)]
@@ -166,6 +169,21 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         return Ok(());
     }
     let mut image = shading_cpu::Rgba8Framebuffer::default();
+    if let (Some(frames), true) = (arguments.bench, arguments.stages) {
+        // The median of each stage over the frames (after a warm-up).
+        renderer.render_rgba8_into(&scene, &mut image);
+        let mut stages = Vec::new();
+        let times = examples::time_frames(frames, || {
+            renderer.render_rgba8_into(&scene, &mut image);
+            stages.push(renderer.stage_times());
+        });
+        println!("{times}");
+        println!(
+            "{}",
+            examples::stage_report(&stages, scene.output.width as u64 * scene.output.height as u64)
+        );
+        return Ok(());
+    }
     render_or_bench(arguments.bench, || renderer.render_rgba8_into(&scene, &mut image));
     if let Some(output) = &arguments.output {
         write_png8(&image, output)?;
