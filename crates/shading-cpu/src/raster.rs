@@ -206,6 +206,7 @@ pub struct Span {
 }
 
 /// The iterator of [`Triangle::spans`].
+#[derive(Clone, Copy)]
 pub struct Spans<'a> {
     triangle: &'a Triangle,
     y: i32,
@@ -283,14 +284,8 @@ pub struct LaneRow {
 
 /// The iterator of [`Triangle::lane_rows`].
 pub struct LaneRows<'a> {
-    triangle: &'a Triangle,
-    y: i32,
-    y_end: i32,
-    band_start: i32,
-    width: usize,
-    dz: [f64; 2],
-    step: [i64; 3],
-    z_step: f32,
+    /// The rows and steps, as the span walk has them.
+    spans: Spans<'a>,
     /// The edge functions at `(x0, y)`'s centre, stepped by `edge_b · ONE` per row.
     e: [i64; 3],
 }
@@ -300,11 +295,11 @@ impl Iterator for LaneRows<'_> {
 
     #[inline(always)]
     fn next(&mut self) -> Option<LaneRow> {
-        let t = self.triangle;
+        let Spans { triangle: t, y_end, band_start, width, dz, step, z_step, .. } = self.spans;
         let columns = (t.x1 - t.x0) as i64;
-        while self.y < self.y_end {
-            let (y, e) = (self.y, self.e);
-            self.y += 1;
+        while self.spans.y < y_end {
+            let (y, e) = (self.spans.y, self.e);
+            self.spans.y += 1;
             for k in 0..3 {
                 self.e[k] += t.edge_b[k] * ONE;
             }
@@ -314,9 +309,9 @@ impl Iterator for LaneRows<'_> {
             let mut any = 0;
             for i in 0..LANES {
                 let i64_ = i as i64;
-                let inside = (e[0] + i64_ * self.step[0] >= 0)
-                    & (e[1] + i64_ * self.step[1] >= 0)
-                    & (e[2] + i64_ * self.step[2] >= 0)
+                let inside = (e[0] + i64_ * step[0] >= 0)
+                    & (e[1] + i64_ * step[1] >= 0)
+                    & (e[2] + i64_ * step[2] >= 0)
                     & (i64_ < columns);
                 covered[i] = if inside { u32::MAX } else { 0 };
                 any |= covered[i];
@@ -326,13 +321,13 @@ impl Iterator for LaneRows<'_> {
             }
             // Depth from the first covered lane, as the span starting there has it.
             let low = covered.iter().position(|&c| c != 0).unwrap_or(0) as i64;
-            let (e1, e2) = (e[1] + low * self.step[1], e[2] + low * self.step[2]);
-            let z_start = (t.depth[0] as f64 + e1 as f64 * self.dz[0] + e2 as f64 * self.dz[1]) as f32;
+            let (e1, e2) = (e[1] + low * step[1], e[2] + low * step[2]);
+            let z_start = (t.depth[0] as f64 + e1 as f64 * dz[0] + e2 as f64 * dz[1]) as f32;
             let mut z = [0.0; LANES];
             for i in 0..LANES {
-                z[i] = z_start + (LANE_INDEX[i] - low as f32) * self.z_step;
+                z[i] = z_start + (LANE_INDEX[i] - low as f32) * z_step;
             }
-            let row = (y - self.band_start) as usize * self.width;
+            let row = (y - band_start) as usize * width;
             return Some(LaneRow { y, first: row + t.x0 as usize, covered, z });
         }
         None
@@ -544,17 +539,7 @@ impl Triangle {
     #[inline(always)]
     pub fn lane_rows(&self, band_start: i32, band_end: i32, width: usize) -> LaneRows<'_> {
         let spans = self.spans(band_start, band_end, width);
-        LaneRows {
-            triangle: self,
-            y: spans.y,
-            y_end: spans.y_end,
-            band_start,
-            width,
-            dz: spans.dz,
-            step: spans.step,
-            z_step: spans.z_step,
-            e: self.edges_at(self.x0, spans.y),
-        }
+        LaneRows { e: self.edges_at(self.x0, spans.y), spans }
     }
 
     /// Wireframe: the triangle's edges as OpenGL's one-pixel lines ([`line_pixels`]), in

@@ -423,77 +423,70 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
             }
         }
         let t = &inputs.triangles[id as usize];
-        let flat = splat(t.flat_color);
+        let corners = inputs.attributes.of(id, window);
+        let shade = |row: &LaneRow, x: i32, depth: &mut [f32], pixels: &mut [P]| {
+            forward_lanes::<P, MODEL>(inputs, (t, &corners), row, x, depth, pixels)
+        };
         if t.fits_lanes() {
             // A small triangle: each row's lanes tested against the edges, no span solved.
             for row in t.lane_rows(band_start, band_end, width) {
-                let first = row.first;
-                let mut mask: Mask = [0; LANES];
-                let whole = first + LANES <= depth.len();
-                if whole {
-                    let depth: &mut [f32; LANES] = (&mut depth[first..first + LANES]).try_into().unwrap();
-                    depth_test_row(&row, depth, &mut mask);
-                } else {
-                    // At the band's end: padded with depth −∞ (which no z passes).
-                    let n = depth.len() - first;
-                    let mut d = [f32::NEG_INFINITY; LANES];
-                    d[..n].copy_from_slice(&depth[first..first + n]);
-                    depth_test_row(&row, &mut d, &mut mask);
-                    depth[first..first + n].copy_from_slice(&d[..n]);
-                }
-                if mask.iter().fold(0, |any, &m| any | m) == 0 {
-                    continue;
-                }
-                let color = if MODEL == model::FLAT {
-                    flat
-                } else {
-                    interpolate3(
-                        &inputs.attributes.of(id, window),
-                        &weights_lanes(t, t.x0, row.y),
-                        layout::COLOR,
-                    )
-                };
-                let stored = LANES.min(pixels.len() - first);
-                P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
+                shade(&row, t.x0, depth, pixels);
             }
             continue;
         }
         for span in t.spans(band_start, band_end, width) {
             for k in (0..span.count).step_by(LANES) {
-                let first = span.first + k;
+                // Lanes k..k + LANES of the span, those past its end uncovered.
                 let n = LANES.min(span.count - k);
-                let mut mask: Mask = [0; LANES];
-                // A partial chunk works on whole lanes where the band has them (the lanes past
-                // the span fail the test and are written back unchanged): fixed-size loads
-                // and stores, where a copy of `n` pixels would call `memmove`.
-                let whole = first + LANES <= depth.len();
-                if whole {
-                    let depth: &mut [f32; LANES] = (&mut depth[first..first + LANES]).try_into().unwrap();
-                    depth_test_lanes(span.z_start, span.z_step, k, n, depth, &mut mask);
-                } else {
-                    // At the band's end: padded with depth −∞ (which no z passes).
-                    let mut d = [f32::NEG_INFINITY; LANES];
-                    d[..n].copy_from_slice(&depth[first..first + n]);
-                    depth_test_lanes(span.z_start, span.z_step, k, n, &mut d, &mut mask);
-                    depth[first..first + n].copy_from_slice(&d[..n]);
+                let mut row =
+                    LaneRow { y: span.y, first: span.first + k, covered: [0; LANES], z: [0.0; LANES] };
+                for i in 0..LANES {
+                    row.covered[i] = if i < n { u32::MAX } else { 0 };
+                    // (k + i) as a float, built from exact small-integer floats (a usize → f32
+                    // conversion per lane does not vectorize).
+                    row.z[i] = span.z_start + (k as f32 + LANE_INDEX[i]) * span.z_step;
                 }
-                if mask.iter().fold(0, |any, &m| any | m) == 0 {
-                    continue;
-                }
-                let color = if MODEL == model::FLAT {
-                    flat
-                } else {
-                    interpolate3(
-                        &inputs.attributes.of(id, window),
-                        &weights_lanes(t, span.x + k as i32, span.y),
-                        layout::COLOR,
-                    )
-                };
-                let stored = if whole { LANES } else { n };
-                P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
+                shade(&row, span.x + k as i32, depth, pixels);
             }
         }
     }
+}
+
+/// Depth-tests and shades the [`LANES`] pixels of `row` (columns from `x`) of triangle `t`
+/// in a band's `depth` and `pixels`: whole lanes where the band has them (the uncovered ones
+/// fail and are written back unchanged: fixed-size loads and stores, where a copy of fewer
+/// pixels would call `memmove`), padded with depth −∞ at the band's end.
+#[inline(always)]
+fn forward_lanes<P: Pixel, const MODEL: u8>(
+    inputs: &ShadeInputs,
+    (t, corners): (&Triangle, &Corners),
+    row: &LaneRow,
+    x: i32,
+    depth: &mut [f32],
+    pixels: &mut [P],
+) {
+    let first = row.first;
+    let mut mask: Mask = [0; LANES];
+    if first + LANES <= depth.len() {
+        let depth: &mut [f32; LANES] = (&mut depth[first..first + LANES]).try_into().unwrap();
+        depth_test_row(row, depth, &mut mask);
+    } else {
+        let n = depth.len() - first;
+        let mut d = [f32::NEG_INFINITY; LANES];
+        d[..n].copy_from_slice(&depth[first..]);
+        depth_test_row(row, &mut d, &mut mask);
+        depth[first..].copy_from_slice(&d[..n]);
+    }
+    if mask.iter().fold(0, |any, &m| any | m) == 0 {
+        return;
+    }
+    let color = if MODEL == model::FLAT {
+        splat(t.flat_color)
+    } else {
+        interpolate3(corners, &weights_lanes(t, x, row.y), layout::COLOR)
+    };
+    let stored = LANES.min(pixels.len() - first);
+    P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
 }
 
 /// Each lane's index as a float.
@@ -506,27 +499,6 @@ fn depth_test_row(row: &LaneRow, depth: &mut [f32; LANES], mask: &mut Mask) {
         let nearer = (row.z[i] < depth[i]) & (row.covered[i] != 0);
         mask[i] = if nearer { u32::MAX } else { 0 };
         depth[i] = if nearer { row.z[i] } else { depth[i] };
-    }
-}
-
-/// Depth test "less" of lanes `k..k + LANES` of a span, in place, for its first `n` lanes
-/// (the others fail); `mask` says which passed.
-#[inline(always)]
-fn depth_test_lanes(
-    z_start: f32,
-    z_step: f32,
-    k: usize,
-    n: usize,
-    depth: &mut [f32; LANES],
-    mask: &mut Mask,
-) {
-    for i in 0..LANES {
-        // (k + i) as a float, built from exact small-integer floats (a usize → f32
-        // conversion per lane does not vectorize).
-        let z = z_start + (k as f32 + LANE_INDEX[i]) * z_step;
-        let nearer = z < depth[i] && i < n;
-        mask[i] = if nearer { u32::MAX } else { 0 };
-        depth[i] = if nearer { z } else { depth[i] };
     }
 }
 
