@@ -6,7 +6,7 @@
 // its vertices the same flat source (the centroid with the face normal, or the last vertex),
 // so every vertex lights the same point and which one WGSL picks no longer matters.
 
-override SHADING: u32 = 2u; // 0 flat, 1 Gouraud, 2 Phong
+override SHADING: u32 = 2u; // 0 flat, 1 Gouraud, 2 Phong, 3 adaptive (per triangle, Phong or Gouraud)
 override TEXTURED: bool = false;
 // Wireframe with culling: edges of back faces are not drawn (the triangle pipeline culls itself).
 override CULL_BACK: bool = false;
@@ -26,6 +26,9 @@ struct Object {
 // Per triangle, its plane n·p = d as (n, d) in the frame centred on the eye, formed in f64:
 // for objects shaded from the eye (one unused entry otherwise).
 @group(1) @binding(1) var<storage, read> planes: array<vec4<f32>>;
+// Adaptive: per triangle, 1 where it is shaded per pixel, 0 where its lit corners are
+// interpolated (decided on the CPU from lighting-math's error bound; one unused entry otherwise).
+@group(1) @binding(2) var<storage, read> per_pixel: array<u32>;
 @group(2) @binding(0) var surface_texture: texture_2d<f32>;
 @group(2) @binding(1) var surface_sampler: sampler;
 
@@ -51,6 +54,8 @@ struct VertexOut {
     @location(5) @interpolate(flat) flat_lit: vec3<f32>,
     // Phong, shaded from the eye: the triangle's plane.
     @location(6) @interpolate(flat) plane: vec4<f32>,
+    // Adaptive: whether the triangle is shaded per pixel.
+    @location(7) @interpolate(flat) per_pixel: u32,
 }
 
 fn normal_matrix() -> mat3x3<f32> {
@@ -79,7 +84,8 @@ fn vertex(v: VertexIn) -> VertexOut {
     out.lit = vec3<f32>(0.0);
     out.flat_lit = vec3<f32>(0.0);
     out.plane = vec4<f32>(0.0);
-    if SHADING == 1u {
+    out.per_pixel = 0u;
+    if SHADING == 1u || SHADING == 3u {
         out.lit = shade(object.material, world, out.normal, v.color);
     }
     if SHADING == 0u {
@@ -92,8 +98,11 @@ fn vertex(v: VertexIn) -> VertexOut {
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32, v: VertexIn) -> VertexOut {
     var out = vertex(v);
-    if SHADING == 2u && object.flags.x != 0u {
+    if SHADING >= 2u && object.flags.x != 0u {
         out.plane = planes[index / 3u];
+    }
+    if SHADING == 3u {
+        out.per_pixel = per_pixel[index / 3u];
     }
     return out;
 }
@@ -105,18 +114,18 @@ fn vs_main(@builtin(vertex_index) index: u32, v: VertexIn) -> VertexOut {
 fn rebuilt_position(pixel: vec2<f32>, plane: vec4<f32>, interpolated: vec3<f32>) -> vec3<f32> {
     let ray = frame.ray_start.xyz + frame.ray_across.xyz * pixel.x + frame.ray_down.xyz * pixel.y;
     let along = dot(plane.xyz, ray);
-    if SHADING != 2u || object.flags.x == 0u || abs(along) <= 1e-6 * length(ray) {
+    if SHADING < 2u || object.flags.x == 0u || abs(along) <= 1e-6 * length(ray) {
         return interpolated;
     }
     return ray * (plane.w / along);
 }
 
 // The lit color of a fragment, in every model.
-fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>) -> vec3<f32> {
+fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>, per_pixel: u32) -> vec3<f32> {
     var lit: vec3<f32>;
-    if SHADING == 2u {
+    if SHADING == 2u || (SHADING == 3u && per_pixel != 0u) {
         lit = shade(object.material, world, normal, color);
-    } else if SHADING == 1u {
+    } else if SHADING == 1u || SHADING == 3u {
         lit = lit_vertex;
     } else {
         lit = flat_lit;
@@ -130,7 +139,7 @@ fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>,
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let world = rebuilt_position(in.clip.xy, in.plane, in.world);
-    return vec4<f32>(surface(world, in.normal, in.color, in.uv, in.lit, in.flat_lit), 1.0);
+    return vec4<f32>(surface(world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.per_pixel), 1.0);
 }
 
 // Wireframe: one instance per triangle edge, its two ends (the flat source is the
@@ -161,10 +170,11 @@ struct EdgeOut {
     // The edge's depth along its major axis (see `edge_depth`).
     @location(6) @interpolate(flat) ends: vec4<f32>,
     @location(7) @interpolate(flat) major: u32,
+    @location(8) @interpolate(flat) per_pixel: u32,
 }
 
 @vertex
-fn vs_edge(@builtin(vertex_index) index: u32, e: EdgeIn) -> EdgeOut {
+fn vs_edge(@builtin(vertex_index) index: u32, @builtin(instance_index) instance: u32, e: EdgeIn) -> EdgeOut {
     let a = vertex(VertexIn(e.position, e.normal, e.color, e.uv, e.flat_position, e.flat_normal, e.flat_color));
     let b = vertex(VertexIn(e.end_position, e.end_normal, e.end_color, e.end_uv, e.flat_position, e.flat_normal, e.flat_color));
     var corner = line_corner(a.clip, b.clip, index);
@@ -184,6 +194,11 @@ fn vs_edge(@builtin(vertex_index) index: u32, e: EdgeIn) -> EdgeOut {
     out.flat_lit = a.flat_lit;
     out.ends = edge_ends(corner.screen_a, corner.screen_b);
     out.major = edge_major(corner.screen_a, corner.screen_b);
+    out.per_pixel = 0u;
+    if SHADING == 3u {
+        // One instance per triangle edge, three per triangle.
+        out.per_pixel = per_pixel[instance / 3u];
+    }
     return out;
 }
 
@@ -195,7 +210,7 @@ struct EdgeFragment {
 @fragment
 fn fs_edge(in: EdgeOut) -> EdgeFragment {
     var out: EdgeFragment;
-    out.color = vec4<f32>(surface(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit), 1.0);
+    out.color = vec4<f32>(surface(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.per_pixel), 1.0);
     out.depth = clamp(edge_depth(in.clip.xy, in.ends, in.major), 0.0, 1.0);
     return out;
 }

@@ -42,7 +42,7 @@ fn reference(scene: &Scene, hit: &Hit) -> DVec3 {
     };
     texel
         * match (scene.shading, scene.flat_source) {
-            (Shading::Phong, _) => shade(mix(&position), mix(&normal), mix(&color)),
+            (Shading::Phong | Shading::Adaptive, _) => shade(mix(&position), mix(&normal), mix(&color)),
             (Shading::Gouraud, _) => mix(&|v| shade(position(v), normal(v), color(v))),
             (Shading::Flat, FlatSource::Provoking) => {
                 shade(position(corners[2]), normal(corners[2]), color(corners[2]))

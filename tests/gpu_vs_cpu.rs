@@ -1,5 +1,6 @@
 //! The GPU renderer against the CPU renderer, image by image: the lesson's scenes and lit
-//! OBJ/glTF scenes of all four light types, in every shading model. ≥ 99.5% of pixels within
+//! OBJ/glTF scenes of all four light types, in every shading model (adaptive, and objects of
+//! different models in one scene, included). ≥ 99.5% of pixels within
 //! 2/255, or a diff image is written. Skips loudly without an adapter (CI requires one).
 
 use ilumina_tests::{compare, load};
@@ -43,7 +44,7 @@ fn gpu_matches_cpu() {
     for (name, mut scene) in cases {
         scene.output.width = scene.output.width.min(320);
         scene.output.height = scene.output.height.min(240);
-        for shading in Shading::ALL {
+        for shading in Shading::EVERY {
             scene.shading = shading;
             check(&mut gpu, &format!("{name}_{}", shading.name()), &scene, &mut failures);
             count += 1;
@@ -66,7 +67,18 @@ fn gpu_matches_cpu() {
     check(&mut gpu, "files_wireframe_cull_back", &scene, &mut failures);
     scene.cull = scene::Cull::None;
     check(&mut gpu, "files_wireframe", &scene, &mut failures);
-    count += 5;
+    scene.shading = Shading::Adaptive;
+    check(&mut gpu, "files_wireframe_adaptive", &scene, &mut failures);
+    scene.wireframe = false;
+    scene.specular = lighting_math::SpecularModel::BlinnPhong;
+    check(&mut gpu, "files_adaptive_blinn", &scene, &mut failures);
+    // Each object its own model: flat, Gouraud, Phong, adaptive in turn.
+    let mut mixed = load("tests/scenes/files_all_lights.toml");
+    for (i, object) in mixed.objects.iter_mut().enumerate() {
+        object.shading = Some(Shading::EVERY[i % 4]);
+    }
+    check(&mut gpu, "files_mixed_models", &mixed, &mut failures);
+    count += 8;
     assert!(failures.is_empty(), "{} of {count} differ:\n{}", failures.len(), failures.join("\n"));
 }
 

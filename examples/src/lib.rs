@@ -218,7 +218,11 @@ pub fn stage_report(frames: &[shading_cpu::StageTimes], pixels: u64) -> String {
         v.get(v.len() / 2).copied().unwrap_or(0.0)
     };
     let triangles = median(|s| s.triangles as f64).max(1.0);
-    let mut out = format!("triangles set up: {triangles:.0}");
+    let per_pixel = median(|s| s.per_pixel as f64);
+    let mut out = format!(
+        "triangles set up: {triangles:.0} ({per_pixel:.0} shaded per pixel, {:.1}%)",
+        100.0 * per_pixel / triangles
+    );
     type Stage = (&'static str, fn(&shading_cpu::StageTimes) -> f64);
     let stages: [Stage; 4] = [
         ("setup (vertex, clip, set-up)", |s| s.setup.as_secs_f64()),

@@ -75,7 +75,9 @@ fn bench_stages_prints_each_stage_per_triangle_and_pixel() {
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
     assert!(lines[0].starts_with("frame_ms median="), "{out}");
-    let triangles: f64 = lines[1].strip_prefix("triangles set up: ").expect(&out).parse().unwrap();
+    let counts = lines[1].strip_prefix("triangles set up: ").expect(&out);
+    let triangles: f64 = counts.split_whitespace().next().unwrap().parse().unwrap();
+    assert!(counts.contains("shaded per pixel"), "{out}");
     assert!(triangles > 0.0, "{out}");
     for stage in ["setup", "binning", "shading", "lines"] {
         let line = lines.iter().find(|l| l.trim_start().starts_with(stage)).expect(stage);

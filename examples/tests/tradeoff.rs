@@ -26,14 +26,14 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some(examples::tradeoff::CSV_HEADER));
     let rows = examples::tradeoff::parse_csv(&text).unwrap();
-    // 3 surfaces × 4 models × (f32, f64) × 2 sample counts × 2 light counts on the CPU, and the
+    // 3 surfaces × 5 models × (f32, f64) × 2 sample counts × 2 light counts on the CPU, and the
     // f32 half again on the GPU where an adapter exists.
     let cpu = rows.iter().filter(|r| r.config.backend == examples::tradeoff::Backend::Cpu).count();
     let gpu = rows.len() - cpu;
-    assert_eq!(cpu, 96);
-    assert!(gpu == 0 || gpu == 48, "{gpu} GPU rows");
+    assert_eq!(cpu, 120);
+    assert!(gpu == 0 || gpu == 60, "{gpu} GPU rows");
     if std::env::var_os(shading_gpu::REQUIRE_ADAPTER_VARIABLE).is_some() {
-        assert_eq!(gpu, 48, "the GPU rows are required");
+        assert_eq!(gpu, 60, "the GPU rows are required");
     }
     for r in &rows {
         let e = &r.errors;
@@ -60,6 +60,14 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
             .rmse
     };
     assert!(find("phong") < find("gouraud") && find("gouraud") < find("flat-centroid"));
+    // Adaptive is within its budget of Phong, and shades only some triangles per pixel
+    // (the highlight and the terminator) where Phong shades them all.
+    assert!((find("adaptive") - find("phong")).abs() < lighting_math::DEFAULT_ERROR_BUDGET as f64);
+    let shares = |shading: &'static str| {
+        rows.iter().filter(move |r| r.config.model.name() == shading).map(|r| r.per_pixel)
+    };
+    assert!(shares("phong").all(|s| s == 1.0) && shares("gouraud").all(|s| s == 0.0));
+    assert!(shares("adaptive").all(|s| (0.0..=1.0).contains(&s)));
     let markdown = std::fs::read_to_string(out.join("tradeoff.md")).unwrap();
     assert!(markdown.contains("sphere, 1 light, phong specular: the Pareto front"), "{markdown}");
     let chart = image::open(out.join("tradeoff.png")).unwrap();
@@ -78,7 +86,7 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
     let broken = out.join("broken.csv");
     std::fs::write(
         &broken,
-        format!("{}\nsphere,phong,8,cpu,f32,phong,1,1,fast,0,0,0,0\n", examples::tradeoff::CSV_HEADER),
+        format!("{}\nsphere,phong,8,cpu,f32,phong,1,1,fast,0,0,0,0,1\n", examples::tradeoff::CSV_HEADER),
     )
     .unwrap();
     let bad = tradeoff(&["--from", broken.to_str().unwrap(), "--budget", "0.1"]);

@@ -93,6 +93,7 @@ extern crate alloc;
 
 mod color;
 mod error;
+pub mod interpolation;
 mod light;
 mod light_set;
 mod material;
@@ -103,6 +104,7 @@ mod vector;
 
 pub use color::{clamp_color, quantize_8bit, srgb_decode, srgb_encode};
 pub use error::{Parameter, ParameterError};
+pub use interpolation::{gouraud_error_bound, gouraud_suffices, ShadedTriangle, DEFAULT_ERROR_BUDGET};
 pub use light::{
     AmbientLight, Attenuation, DirectionalLight, Light, LightColors, PointLight, SpotCone, SpotLight,
 };

@@ -39,7 +39,12 @@ macro_rules! choice {
     };
 }
 
-choice!(Shading { Shading::Flat => "flat", Shading::Gouraud => "gouraud", Shading::Phong => "phong" });
+choice!(Shading {
+    Shading::Flat => "flat",
+    Shading::Gouraud => "gouraud",
+    Shading::Phong => "phong",
+    Shading::Adaptive => "adaptive",
+});
 choice!(FlatSource { FlatSource::Centroid => "centroid", FlatSource::Provoking => "provoking" });
 choice!(Cull { Cull::None => "none", Cull::Back => "back" });
 choice!(TextureFilter { TextureFilter::Bilinear => "bilinear", TextureFilter::Trilinear => "trilinear" });
@@ -98,7 +103,7 @@ mod tests {
         round_trip::<TextureFilter>();
         round_trip::<Normals>();
         round_trip::<SpecularModel>();
-        assert_eq!(Shading::spellings(), "\"flat\", \"gouraud\", \"phong\"");
+        assert_eq!(Shading::spellings(), "\"flat\", \"gouraud\", \"phong\", \"adaptive\"");
         assert_eq!(Shading::Gouraud.to_string(), "gouraud");
     }
 }

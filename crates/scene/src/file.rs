@@ -98,6 +98,8 @@ pub enum ScaleFile {
 pub struct ObjectFile {
     /// A primitive name or a path to `.obj`, `.gltf`, `.glb` (required).
     pub mesh: String,
+    /// This object's shading model, where it is not the scene's.
+    pub shading: Option<String>,
     /// `C` where the mesh has no vertex colors ([1, 1, 1]).
     pub color: Option<[f64; 3]>,
     /// An image multiplying the lit color.
@@ -130,8 +132,10 @@ pub struct ObjectFile {
 #[derive(Clone, Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
-    /// `"flat"`, `"gouraud"` or `"phong"`.
+    /// `"flat"`, `"gouraud"`, `"phong"` or `"adaptive"`.
     pub shading: Option<String>,
+    /// The adaptive model's largest difference from Phong, linear units (1/255).
+    pub error_budget: Option<f64>,
     /// `"phong"` or `"blinn-phong"`.
     pub specular: Option<String>,
     /// `"centroid"` or `"provoking"`.

@@ -19,6 +19,13 @@ use crate::{Camera, Normals, Object, Output, Part, Scene, SceneError};
 pub(crate) fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, SceneError> {
     let mut scene = Scene { source: Some(context.file.to_path_buf()), ..Scene::default() };
     scene.shading = context.choice("shading", raw.shading.as_deref(), scene.shading)?;
+    if let Some(budget) = raw.error_budget {
+        let budget = context.scalar("error_budget", Some(budget), 0.0)?;
+        if !(budget > 0.0) {
+            return Err(context.error("error_budget", "must be finite and greater than 0"));
+        }
+        scene.error_budget = budget;
+    }
     scene.specular = context.choice("specular", raw.specular.as_deref(), scene.specular)?;
     scene.flat_source = context.choice("flat_source", raw.flat_source.as_deref(), scene.flat_source)?;
     scene.cull = context.choice("cull", raw.cull.as_deref(), scene.cull)?;
@@ -357,6 +364,10 @@ fn resolve_object(
     let lights = lights.iter().map(|l| l.map_geometry(|p| model.transform_point3(p), direction)).collect();
     let closed = mesh::is_closed(&mesh) && mesh::signed_volume(&mesh) > 0.0;
     let bounds = mesh.bounds().unwrap_or_default();
+    let shading = match &raw.shading {
+        Some(name) => Some(context.choice(&k("shading"), Some(name), crate::Shading::default())?),
+        None => None,
+    };
     let object = Object {
         name: format!("{key} ({})", raw.mesh),
         mesh: Arc::new(mesh),
@@ -365,6 +376,7 @@ fn resolve_object(
         parts,
         closed,
         bounds,
+        shading,
     };
     Ok((object, lights, warnings))
 }

@@ -18,11 +18,21 @@ pub enum Shading {
     /// The normal interpolated, the equation at every pixel.
     #[default]
     Phong = 2,
+    /// Per triangle, Gouraud where [`lighting_math::gouraud_error_bound`] shows it within the
+    /// scene's [`Scene::error_budget`] of Phong, Phong where it may not be.
+    Adaptive = 3,
 }
 
 impl Shading {
-    /// All three, in the lesson's order.
+    /// The lesson's three, in its order.
     pub const ALL: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
+    /// The lesson's three and [`Shading::Adaptive`].
+    pub const EVERY: [Shading; 4] = [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Adaptive];
+
+    /// Whether some pixels evaluate the equation (Phong, adaptive).
+    pub fn is_per_pixel(self) -> bool {
+        matches!(self, Shading::Phong | Shading::Adaptive)
+    }
 }
 
 /// Where flat shading evaluates the equation (SPEC §2).
@@ -225,6 +235,9 @@ pub struct Object {
     pub closed: bool,
     /// The mesh's bounding box in object space (`min`, `max`).
     pub bounds: (Vec3, Vec3),
+    /// The object's own shading model (the `shading` key of `[[objects]]`), where it
+    /// overrides the scene's: see [`Scene::shading_of`].
+    pub shading: Option<Shading>,
 }
 
 impl Object {
@@ -316,12 +329,15 @@ pub struct SceneNeeds {
 }
 
 /// A loaded, validated scene.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// The file it came from, if any.
     pub source: Option<PathBuf>,
-    /// The shading model.
+    /// The shading model (objects may override it: [`Scene::shading_of`]).
     pub shading: Shading,
+    /// The `adaptive` model's budget: the largest difference from Phong it allows, in linear
+    /// units (default [`lighting_math::DEFAULT_ERROR_BUDGET`], one 8-bit step).
+    pub error_budget: f32,
     /// The specular model.
     pub specular: SpecularModel,
     /// Where flat shading evaluates.
@@ -349,7 +365,40 @@ pub struct Scene {
     pub inputs: Vec<PathBuf>,
 }
 
+impl Default for Scene {
+    fn default() -> Self {
+        Self {
+            source: None,
+            shading: Shading::default(),
+            error_budget: lighting_math::DEFAULT_ERROR_BUDGET,
+            specular: SpecularModel::default(),
+            flat_source: FlatSource::default(),
+            cull: Cull::default(),
+            texture_filter: TextureFilter::default(),
+            wireframe: false,
+            output: Output::default(),
+            camera: Camera::default(),
+            lights: Vec::new(),
+            objects: Vec::new(),
+            lines: Vec::new(),
+            warnings: Vec::new(),
+            inputs: Vec::new(),
+        }
+    }
+}
+
 impl Scene {
+    /// The shading model `object` is drawn with: its own, else the scene's.
+    pub fn shading_of(&self, object: &Object) -> Shading {
+        object.shading.unwrap_or(self.shading)
+    }
+
+    /// Whether every object is drawn with the scene's model (else a renderer draws the
+    /// objects' models side by side).
+    pub fn one_model(&self) -> bool {
+        self.objects.iter().all(|o| self.shading_of(o) == self.shading)
+    }
+
     /// What the scene needs (see [`lighting_math::LightSummary`]).
     pub fn needs(&self) -> SceneNeeds {
         let materials = self.objects.iter().flat_map(|o| o.parts.iter().map(|p| &p.material));

@@ -153,3 +153,22 @@ fn material_overrides_apply_field_by_field() {
     assert!(parts.iter().any(|p| p.material.kd != parts[0].material.kd));
     assert!(!s.warnings.is_empty());
 }
+
+#[test]
+fn adaptive_shading_its_budget_and_per_object_models() {
+    let s = parse_scene("shading = \"adaptive\"\n", Path::new("s.toml")).unwrap();
+    assert_eq!(s.shading, Shading::Adaptive);
+    assert_eq!(s.error_budget, lighting_math::DEFAULT_ERROR_BUDGET);
+    let s = parse_scene("shading = \"adaptive\"\nerror_budget = 0.02\n", Path::new("s.toml")).unwrap();
+    assert_eq!(s.error_budget, 0.02);
+    for bad in ["-0.01", "0.0", "nan", "inf"] {
+        let e = error(&format!("error_budget = {bad}\n"));
+        assert!(e.contains("error_budget"), "{bad}: {e}");
+    }
+    let text = "[[objects]]\nmesh = \"cube\"\nshading = \"flat\"\n[[objects]]\nmesh = \"sphere\"\n";
+    let s = parse_scene(text, Path::new("s.toml")).unwrap();
+    assert_eq!((s.shading_of(&s.objects[0]), s.shading_of(&s.objects[1])), (Shading::Flat, Shading::Phong));
+    assert!(!s.one_model());
+    let e = error("[[objects]]\nmesh = \"cube\"\nshading = \"phongg\"\n");
+    assert!(e.contains("objects[0].shading") && e.contains("\"adaptive\""), "{e}");
+}

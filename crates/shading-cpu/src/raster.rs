@@ -67,6 +67,9 @@ pub struct Triangle {
     /// Which edges wireframe draws, by bit: 1 for vertex 0 → 1, 2 for 1 → 2, 4 for 2 → 0 of
     /// the submitted order (an edge made by clipping a triangle into a fan is not drawn).
     pub edges: u8,
+    /// Whether the triangle is shaded per pixel (Phong; in a mixed or adaptive frame, as
+    /// decided per triangle), else its corner colors are interpolated.
+    pub per_pixel: bool,
     /// Pixel bounding box: columns `x0..x1`, rows `y0..y1`, clamped to the viewport.
     pub x0: i32,
     /// See `x0`.

@@ -14,7 +14,7 @@ use crate::cull::culling;
 use crate::lanes::Power;
 use crate::line::draw_lines;
 use crate::raster::{rasterize_bin, CullFace};
-use crate::setup::{setup_part, AttributeWindow, Chunk, SetUp, Target};
+use crate::setup::{setup_part, AttributeWindow, Chunk, Decisions, PartShading, SetUp, Target};
 use crate::shade::{select_forward_kernel, select_kernel, ShadeInputs};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
@@ -32,6 +32,9 @@ pub struct StageTimes {
     pub lines: std::time::Duration,
     /// Triangles set up (after culling and clipping).
     pub triangles: usize,
+    /// Of those, how many are shaded per pixel (all of a Phong frame's; of an adaptive one's,
+    /// those its bound does not let interpolate).
+    pub per_pixel: usize,
 }
 
 /// Rows per band: the unit of parallel work.
@@ -63,6 +66,8 @@ pub struct Renderer {
     chunks: Vec<Chunk>,
     /// Each object's shading frame (reused between frames).
     frames: Vec<ShadingFrame>,
+    /// Each adaptive object's per-triangle decisions (kept while the view and lights stay).
+    decisions: Vec<Decisions>,
     /// `(object, part)` of each part id (reused between frames).
     parts: Vec<(u32, u32)>,
     /// The specular power of each part id (reused between frames).
@@ -155,13 +160,15 @@ impl Renderer {
             elapsed
         };
         self.gather_lights_and_parts(scene);
-        let frame = Frame { view, view_projection, terms, textured: needs.textures, width, height };
+        // Adaptive, or objects of several models: each triangle says how it is shaded.
+        let model = if scene.one_model() { scene.shading } else { Shading::Adaptive };
+        let frame = Frame { view, view_projection, terms, textured: needs.textures, width, height, model };
         self.setup_triangles(scene, &frame);
         self.stage_times.setup = lap();
         self.bin_triangles(height);
         self.size_buffers(width, height, scene.wireframe);
         self.stage_times.bin = lap();
-        self.shade_bands(scene, &needs, terms, width, target);
+        self.shade_bands(scene, &needs, (terms, model), width, target);
         self.stage_times.shade = lap();
         draw_lines(&scene.lines, view_projection, width, height, scene.output.srgb, &mut self.depth, target);
         self.stage_times.lines = lap();
@@ -193,17 +200,29 @@ impl Renderer {
 
     /// Vertex stage, clipping and setup of every part, in submission order.
     fn setup_triangles(&mut self, scene: &Scene, frame: &Frame) {
-        let per_vertex = matches!(
-            (scene.shading, scene.flat_source),
-            (Shading::Gouraud, _) | (Shading::Flat, scene::FlatSource::Provoking)
-        );
-        // Phong keeps each triangle's plane where an object is shaded from the eye.
-        let keeps_planes = scene.shading == Shading::Phong
+        let mixed = frame.model == Shading::Adaptive;
+        // Per-pixel shading keeps each triangle's plane where an object is shaded from the eye.
+        let keeps_planes = frame.model.is_per_pixel()
             && !scene.wireframe
             && self.frames[..scene.objects.len()].iter().any(|f| f.at_eye);
-        self.set_up.start(AttributeWindow::of(scene.shading, frame.textured), keeps_planes);
+        let kept = if mixed { Shading::Phong } else { frame.model };
+        self.set_up.start(AttributeWindow::of(kept, frame.textured), keeps_planes);
         let mut part_id = 0u32;
-        for (object, shading_frame) in scene.objects.iter().zip(&self.frames) {
+        if self.decisions.len() < scene.objects.len() {
+            self.decisions.resize_with(scene.objects.len(), Decisions::default);
+        }
+        for ((object, shading_frame), decisions) in
+            scene.objects.iter().zip(&self.frames).zip(&mut self.decisions)
+        {
+            let shading = scene.shading_of(object);
+            if shading == Shading::Adaptive {
+                decisions.refresh(scene, object, shading_frame);
+            }
+            let decisions = if shading == Shading::Adaptive { &decisions.per_triangle[..] } else { &[] };
+            let per_vertex = matches!(
+                (shading, scene.flat_source),
+                (Shading::Gouraud | Shading::Adaptive, _) | (Shading::Flat, scene::FlatSource::Provoking)
+            );
             // Shading is relative to the object's centre (see `ShadingFrame`).
             let lighting = Lighting { frame: shading_frame, precision: self.precision, terms: frame.terms };
             let cull = match culling(scene, object, frame.view) {
@@ -212,6 +231,7 @@ impl Renderer {
                 cull => cull,
             };
             self.scratch.transform(object, frame.view_projection, shading_frame.origin);
+            let model = PartShading { shading, mixed, budget: scene.error_budget, decisions };
             for part in &object.parts {
                 if per_vertex {
                     let indices = &object.mesh.indices[part.indices.clone()];
@@ -224,7 +244,7 @@ impl Renderer {
                     part,
                     &self.scratch,
                     &lighting,
-                    target,
+                    (target, model),
                     &mut self.chunks,
                     &mut self.set_up,
                 );
@@ -240,11 +260,14 @@ impl Renderer {
         for bin in &mut self.bins {
             bin.clear();
         }
+        let mut per_pixel = 0;
         for (i, t) in self.set_up.triangles().iter().enumerate() {
+            per_pixel += t.per_pixel as usize;
             for band in t.y0 as usize / BAND_ROWS..=(t.y1 as usize - 1) / BAND_ROWS {
                 self.bins[band].push(i as u32);
             }
         }
+        self.stage_times.per_pixel = per_pixel;
     }
 
     /// Sizes the depth, id and edge buffers; they are cleared band by band while shading
@@ -266,13 +289,19 @@ impl Renderer {
         &mut self,
         scene: &Scene,
         needs: &SceneNeeds,
-        terms: Terms,
+        (terms, model): (Terms, Shading),
         width: u32,
         target: &mut [P],
     ) {
-        let kernel = select_kernel::<P>(self.precision, scene.shading, needs.textures, terms);
-        let forward =
-            if scene.wireframe { None } else { select_forward_kernel::<P>(scene.shading, needs.textures) };
+        let kernel = select_kernel::<P>(self.precision, model, needs.textures, terms);
+        let forward = match (scene.wireframe, model, self.precision) {
+            // The f64 kernel shades every pixel itself.
+            (true, _, _) | (false, Shading::Adaptive, Precision::F64) => None,
+            _ => select_forward_kernel::<P>(model, needs.textures),
+        };
+        // Adaptive: the forward pass shades the interpolated triangles and leaves the others'
+        // ids for the kernel, which then shades only those.
+        let forward_shaded = forward.is_some() && model == Shading::Adaptive;
         let inputs = ShadeInputs {
             triangles: self.set_up.triangles(),
             attributes: self.set_up.attributes(),
@@ -286,6 +315,8 @@ impl Renderer {
             specular: scene.specular,
             background: scene.output.background,
             srgb: scene.output.srgb,
+            mixed: model == Shading::Adaptive,
+            forward_shaded,
         };
         let row = width as usize;
         let (triangles, bins, wireframe) = (self.set_up.triangles(), &self.bins, scene.wireframe);
@@ -295,7 +326,28 @@ impl Renderer {
             let end = start + (colors.len() / row) as i32;
             depth.fill(1.0);
             if let Some(forward) = forward {
-                forward(&inputs, &bins[band], start, end, row, depth, colors);
+                if !forward_shaded {
+                    forward(&inputs, &bins[band], (start, end), row, depth, &mut [], colors);
+                    return;
+                }
+                // Adaptive: ids are kept, and the kernel run, only across the columns of the
+                // band's per-pixel triangles (none: the forward pass does everything).
+                let (mut low, mut high) = (row, 0);
+                for &t in &bins[band] {
+                    let t = &triangles[t as usize];
+                    if t.per_pixel {
+                        (low, high) = (low.min(t.x0 as usize), high.max(t.x1 as usize));
+                    }
+                }
+                if low >= high {
+                    forward(&inputs, &bins[band], (start, end), row, depth, &mut [], colors);
+                    return;
+                }
+                for ids in ids.chunks_exact_mut(row) {
+                    ids[low..high].fill(u32::MAX);
+                }
+                forward(&inputs, &bins[band], (start, end), row, depth, ids, colors);
+                kernel(&inputs, start, row, (low, high), ids, edges, colors);
                 return;
             }
             // Colors need no clear: the shading pass writes every pixel.
@@ -334,6 +386,9 @@ struct Frame {
     textured: bool,
     width: u32,
     height: u32,
+    /// The scene's model, or [`Shading::Adaptive`] where objects differ (each triangle then
+    /// says how it is shaded).
+    model: Shading,
 }
 
 /// Renders `scene` once on rayon's global pool.

@@ -2,13 +2,15 @@
 //! projected and set up for rasterization, in parallel chunks concatenated in submission
 //! order (so the image is the same for any number of threads).
 
+use std::sync::atomic::{AtomicU8, Ordering};
+
 use glam::{DVec4, Vec2, Vec3};
 use rayon::prelude::*;
 use scene::{Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex};
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
-use crate::vertex::{flat_color, triangle_vertices, Lighting, VertexScratch};
+use crate::vertex::{flat_color, gouraud_colors, layout, triangle_vertices, Lighting, VertexScratch};
 
 /// How many triangles ahead the setup asks for their vertices (see
 /// [`VertexScratch::prefetch`]).
@@ -17,6 +19,10 @@ const PREFETCH_AHEAD: usize = 8;
 /// Triangles per chunk of the parallel setup.
 const SETUP_CHUNK: usize = 2048;
 
+/// The same where each triangle's error bound is computed (adaptive): more work a triangle,
+/// so smaller chunks keep both threads busy on small meshes.
+const BOUNDED_SETUP_CHUNK: usize = 256;
+
 /// Where a part's triangles go: the target's size, the faces to cull and the part's id.
 #[derive(Clone, Copy)]
 pub(crate) struct Target {
@@ -24,6 +30,63 @@ pub(crate) struct Target {
     pub height: u32,
     pub cull: CullFace,
     pub part: u32,
+}
+
+/// How a part is shaded: its object's model and, in a frame of several models or an adaptive
+/// one (`mixed`), the budget of the adaptive model; each triangle then says whether it is
+/// shaded per pixel ([`Triangle::per_pixel`]).
+#[derive(Clone, Copy)]
+pub(crate) struct PartShading<'a> {
+    pub shading: Shading,
+    pub mixed: bool,
+    pub budget: f32,
+    /// Adaptive: the object's decisions so far, per mesh triangle (see [`Decisions`]).
+    pub decisions: &'a [AtomicU8],
+}
+
+/// A triangle whose decision is not known yet (else 0: interpolated, 1: per pixel).
+pub(crate) const UNDECIDED: u8 = 2;
+
+/// An adaptive object's per-triangle decisions, kept while nothing they depend on changes
+/// (the mesh, the model matrix, the eye, the lights, the materials, the budget, the specular
+/// model): a still view pays for the error bound once, a moving one every frame.
+#[derive(Default)]
+pub(crate) struct Decisions {
+    mesh: usize,
+    model: glam::Mat4,
+    eye: Vec3,
+    lights: lighting_math::LightSet,
+    materials: Vec<lighting_math::Material>,
+    budget: f32,
+    specular: lighting_math::SpecularModel,
+    /// Per mesh triangle: 0, 1 or [`UNDECIDED`].
+    pub per_triangle: Vec<AtomicU8>,
+}
+
+impl Decisions {
+    /// Forgets the decisions if anything they depend on differs from the last frame's.
+    pub fn refresh(&mut self, scene: &Scene, object: &scene::Object, frame: &crate::vertex::ShadingFrame) {
+        let mesh = std::sync::Arc::as_ptr(&object.mesh) as usize;
+        let materials = object.parts.iter().map(|p| p.material);
+        let same = self.mesh == mesh
+            && self.per_triangle.len() == object.mesh.triangle_count()
+            && self.model == object.model
+            && self.eye == frame.eye
+            && self.lights == frame.lights
+            && self.materials.iter().copied().eq(materials.clone())
+            && self.budget == scene.error_budget
+            && self.specular == scene.specular;
+        if same {
+            return;
+        }
+        (self.mesh, self.model, self.eye) = (mesh, object.model, frame.eye);
+        self.lights.clone_from(&frame.lights);
+        self.materials.clear();
+        self.materials.extend(materials);
+        (self.budget, self.specular) = (scene.error_budget, scene.specular);
+        self.per_triangle.clear();
+        self.per_triangle.resize_with(object.mesh.triangle_count(), || AtomicU8::new(UNDECIDED));
+    }
 }
 
 /// The attributes a frame keeps of each corner: `first..first + len` of the
@@ -43,7 +106,7 @@ impl AttributeWindow {
     pub fn of(shading: Shading, textured: bool) -> Self {
         use crate::vertex::layout::{COLOR, POSITION, UV};
         let first = match shading {
-            Shading::Phong => POSITION,
+            Shading::Phong | Shading::Adaptive => POSITION,
             Shading::Gouraud => COLOR,
             Shading::Flat => UV,
         };
@@ -238,17 +301,20 @@ pub(crate) fn setup_part(
     part: &scene::Part,
     scratch: &VertexScratch,
     lighting: &Lighting,
-    target: Target,
+    (target, how): (Target, PartShading),
     chunks: &mut Vec<Chunk>,
     set_up: &mut SetUp,
 ) {
     let first = part.indices.start / 3;
     let count = part.indices.end / 3 - first;
-    let used = count.div_ceil(SETUP_CHUNK);
+    let chunk = if how.shading == Shading::Adaptive { BOUNDED_SETUP_CHUNK } else { SETUP_CHUNK };
+    let used = count.div_ceil(chunk);
     if chunks.len() < used {
         chunks.resize_with(used, Chunk::default);
     }
-    let (shading, flat_source) = (scene.shading, scene.flat_source);
+    let (shading, flat_source) = (how.shading, scene.flat_source);
+    // A mixed frame keeps Phong's attributes for every triangle.
+    let fetched = if how.mixed { Shading::Phong } else { shading };
     let keeps_planes = set_up.keeps_planes;
     let window = set_up.window;
     let forms_planes = keeps_planes && lighting.frame.at_eye;
@@ -258,21 +324,44 @@ pub(crate) fn setup_part(
         out.triangles.clear();
         out.attributes.clear();
         out.planes.clear();
-        let start = first + c * SETUP_CHUNK;
-        let end = (start + SETUP_CHUNK).min(first + count);
+        let start = first + c * chunk;
+        let end = (start + chunk).min(first + count);
         for t in start..end {
             if t + PREFETCH_AHEAD < end {
                 // The vertices of a triangle a few ahead: meshes index them all over.
                 for v in object.mesh.triangle(t + PREFETCH_AHEAD) {
-                    scratch.prefetch(v, shading);
+                    scratch.prefetch(v, if how.mixed { Shading::Adaptive } else { shading });
                 }
             }
             let corners = object.mesh.triangle(t);
-            let vertices = triangle_vertices(object, scratch, corners, shading);
-            // Lit only if some of it is set up (not for a culled or clipped-away face).
-            let flat =
-                || flat_color(object, scratch, corners, &part.material, (shading, flat_source), lighting);
-            let emitted = emit(out, window, vertices, flat, target);
+            let vertices = triangle_vertices(object, scratch, corners, fetched);
+            // Lit (and decided) only if some of it is set up (not for a culled or clipped-away face).
+            let flat = || {
+                if how.mixed {
+                    Vec3::ZERO
+                } else {
+                    flat_color(object, scratch, corners, &part.material, (shading, flat_source), lighting)
+                }
+            };
+            let gouraud = || {
+                let decision = how.decisions.get(t);
+                match decision.map(|d| d.load(Ordering::Relaxed)) {
+                    Some(0) => return Some(corners.map(|v| scratch.lit[v])),
+                    Some(1) => return None,
+                    _ => {}
+                }
+                let (material, specular) = (&part.material, scene.specular);
+                let models = (shading, flat_source);
+                let colors = gouraud_colors(
+                    object, scratch, corners, material, models, specular, how.budget, lighting,
+                );
+                if let Some(decision) = decision {
+                    decision.store(colors.is_none() as u8, Ordering::Relaxed);
+                }
+                colors
+            };
+            let decide = Decide { mixed: how.mixed, phong: shading == Shading::Phong, gouraud };
+            let emitted = emit(out, window, vertices, flat, decide, target);
             if keeps_planes {
                 let plane = if forms_planes {
                     mesh::triangle_plane(
@@ -294,19 +383,49 @@ pub(crate) fn setup_part(
     set_up.append(&chunks[..used]);
 }
 
+/// How [`emit`] decides whether a triangle is shaded per pixel.
+struct Decide<G: Fn() -> Option<[Vec3; 3]>> {
+    /// A mixed frame: `gouraud` decides (its colors replace the surface colors).
+    mixed: bool,
+    /// Otherwise: whether the frame is Phong's.
+    phong: bool,
+    /// The corner colors of a triangle not shaded per pixel ([`gouraud_colors`]).
+    gouraud: G,
+}
+
+/// Writes `colors` over the surface colors of `vertices`.
+fn replace_colors(vertices: &mut [ClipVertex], colors: [Vec3; 3]) {
+    for (v, c) in vertices.iter_mut().zip(colors) {
+        v.attributes[layout::COLOR..layout::COLOR + 3].copy_from_slice(&c.to_array());
+    }
+}
+
 /// Clips (where needed), projects and sets up one triangle, appending the result and its
 /// corners' `window` of attributes; returns how many triangles it appended (a clipped
 /// triangle becomes a fan, a hidden one none).
-fn emit(
+fn emit<G: Fn() -> Option<[Vec3; 3]>>(
     out: &mut Chunk,
     window: AttributeWindow,
-    vertices: [ClipVertex; 3],
+    mut vertices: [ClipVertex; 3],
     flat: impl Fn() -> Vec3,
+    decide: Decide<G>,
     target: Target,
 ) -> usize {
     let mut flat_color = None;
     let before = out.triangles.len();
     let Target { width, height, cull, part } = target;
+    let class = classify(vertices[0].clip, vertices[1].clip, vertices[2].clip);
+    // Decided once, when the first piece is set up; a clipped triangle's corners interpolate
+    // the colors, so there they are replaced before clipping.
+    let mut decided: Option<Option<[Vec3; 3]>> = None;
+    let recolor = class != Some(true);
+    if decide.mixed && !recolor {
+        let colors = (decide.gouraud)();
+        if let Some(colors) = colors {
+            replace_colors(&mut vertices, colors);
+        }
+        decided = Some(colors);
+    }
     let screen = |v: &ClipVertex| -> ScreenVertex {
         let inv_w = 1.0 / v.clip.w;
         let ndc: DVec4 = v.clip * inv_w;
@@ -318,11 +437,21 @@ fn emit(
             attributes: v.attributes,
         }
     };
-    let mut push = |tri: [ScreenVertex; 3], edges: u8| {
+    let mut push = |mut tri: [ScreenVertex; 3], edges: u8| {
         if let Some(mut t) = setup(tri, width, height, cull) {
             t.part = part;
             t.flat_color = *flat_color.get_or_insert_with(&flat);
             t.edges = edges;
+            t.per_pixel = decide.phong;
+            if decide.mixed {
+                let colors = *decided.get_or_insert_with(&decide.gouraud);
+                t.per_pixel = colors.is_none();
+                if let (Some(colors), true) = (colors, recolor) {
+                    for (v, c) in tri.iter_mut().zip(colors) {
+                        v.attributes[layout::COLOR..layout::COLOR + 3].copy_from_slice(&c.to_array());
+                    }
+                }
+            }
             // Setup swapped corners 1 and 2 to make the triangle clockwise.
             let order = if t.swapped { [0, 2, 1] } else { [0, 1, 2] };
             let range = window.first..window.first + window.len;
@@ -332,7 +461,7 @@ fn emit(
             out.triangles.push(t);
         }
     };
-    match classify(vertices[0].clip, vertices[1].clip, vertices[2].clip) {
+    match class {
         None => {}
         Some(false) => push([screen(&vertices[0]), screen(&vertices[1]), screen(&vertices[2])], 7),
         Some(true) => {

@@ -44,6 +44,12 @@ pub struct ShadeInputs<'a> {
     pub background: Vec3,
     /// Whether 8-bit targets are sRGB-encoded.
     pub srgb: bool,
+    /// A frame of several models, or an adaptive one: each triangle's
+    /// [`Triangle::per_pixel`] says whether it is shaded per pixel.
+    pub mixed: bool,
+    /// Whether a forward pass has shaded the interpolated triangles already: pixels with no
+    /// id are then left as they are (not cleared to the background).
+    pub forward_shaded: bool,
 }
 
 /// The view rays of the target's pixels in f32: see [`scene::Camera::pixel_rays`].
@@ -100,6 +106,9 @@ pub mod model {
     pub const GOURAUD: u8 = Shading::Gouraud as u8;
     /// [`Shading::Phong`]: the equation per pixel.
     pub const PHONG: u8 = Shading::Phong as u8;
+    /// [`Shading::Adaptive`] (and frames of several models): per triangle, Phong or the
+    /// interpolated corner colors.
+    pub const ADAPTIVE: u8 = Shading::Adaptive as u8;
 
     /// The corner attributes a kernel of `model` reads: a constant once the kernel is
     /// instantiated, so that its attribute reads compile to fixed offsets.
@@ -119,14 +128,23 @@ pub mod model {
 #[inline(always)]
 fn weights_lanes(t: &Triangle, x: i32, y: i32) -> [Lanes; 3] {
     let dy = y as f32 + 0.5 - t.origin[1];
+    // Structure of arrays, lane-inner: every loop below is one vector operation.
+    let mut dx = [0.0; LANES];
+    for i in 0..LANES {
+        dx[i] = (x as f32 + LANE_INDEX[i]) + 0.5 - t.origin[0];
+    }
+    let mut p = [[0.0; LANES]; 3];
+    for k in 0..3 {
+        let (a, b, c, inv_w) = (t.weight_a[k], t.weight_b[k] * dy, t.weight_c[k], t.inv_w[k]);
+        for i in 0..LANES {
+            p[k][i] = (a * dx[i] + b + c) * inv_w;
+        }
+    }
     let mut w = [[0.0; LANES]; 3];
     for i in 0..LANES {
-        let dx = (x as f32 + LANE_INDEX[i]) + 0.5 - t.origin[0];
-        let l = [0, 1, 2].map(|k| t.weight_a[k] * dx + t.weight_b[k] * dy + t.weight_c[k]);
-        let p = [l[0] * t.inv_w[0], l[1] * t.inv_w[1], l[2] * t.inv_w[2]];
-        let s = 1.0 / (p[0] + p[1] + p[2]);
+        let s = 1.0 / (p[0][i] + p[1][i] + p[2][i]);
         for k in 0..3 {
-            w[k][i] = p[k] * s;
+            w[k][i] = p[k][i] * s;
         }
     }
     w
@@ -171,6 +189,7 @@ fn uniform_attributes<const MODEL: u8>(
     x: i32,
     y: i32,
 ) -> Attributes {
+    let interpolated = MODEL == model::GOURAUD || (MODEL == model::ADAPTIVE && !t.per_pixel);
     let mut a = Attributes::default();
     if MODEL == model::FLAT && !texture {
         a.color = splat(t.flat_color);
@@ -179,7 +198,7 @@ fn uniform_attributes<const MODEL: u8>(
     let w = weights_lanes(t, x, y);
     match MODEL {
         model::FLAT => a.color = splat(t.flat_color),
-        model::GOURAUD => a.color = interpolate3(corners, &w, layout::COLOR),
+        _ if interpolated => a.color = interpolate3(corners, &w, layout::COLOR),
         _ => {
             a.position = interpolate3(corners, &w, layout::POSITION);
             a.normal = interpolate3(corners, &w, layout::NORMAL);
@@ -219,9 +238,10 @@ fn gathered_attributes<const MODEL: u8>(
             Some(&edge) => t.weights_on_edge(edge, x + i as i32, y),
             None => t.weights_at(x + i as i32, y),
         };
+        let interpolated = MODEL == model::GOURAUD || (MODEL == model::ADAPTIVE && !t.per_pixel);
         match MODEL {
             model::FLAT => a.color.set(i, t.flat_color),
-            model::GOURAUD => a.color.set(i, mix3(&c, &w, layout::COLOR)),
+            _ if interpolated => a.color.set(i, mix3(&c, &w, layout::COLOR)),
             _ => {
                 a.position.set(i, mix3(&c, &w, layout::POSITION));
                 a.normal.set(i, mix3(&c, &w, layout::NORMAL));
@@ -307,8 +327,10 @@ fn shade_band_body<
         let y = band_start + row as i32;
         let edges = if wireframe { &edges[row * width..(row + 1) * width] } else { &[] };
         let (first, last) = (columns.0.min(width), columns.1.min(width));
-        pixels[..first].fill(background);
-        pixels[last.max(first)..].fill(background);
+        if !inputs.forward_shaded {
+            pixels[..first].fill(background);
+            pixels[last.max(first)..].fill(background);
+        }
         let mut start = first;
         while start < last {
             let id = ids[start];
@@ -321,16 +343,22 @@ fn shade_band_body<
                 while end < last && ids[end] == u32::MAX {
                     end += 1;
                 }
-                pixels[start..end].fill(background);
+                if !inputs.forward_shaded {
+                    pixels[start..end].fill(background);
+                }
                 start = end;
                 continue;
             }
-            let part_id = triangles[id as usize].part;
+            let (part_id, per_pixel) = (triangles[id as usize].part, triangles[id as usize].per_pixel);
             // Wireframe pixels are evaluated on their edge, each on its own.
             let mut uniform = !wireframe;
             while end < last && end - start < LANES {
                 let next = ids[end];
-                if next == u32::MAX || (next != id && triangles[next as usize].part != part_id) {
+                let other = |next: u32| {
+                    let t = &triangles[next as usize];
+                    t.part != part_id || (MODEL == model::ADAPTIVE && t.per_pixel != per_pixel)
+                };
+                if next == u32::MAX || (next != id && other(next)) {
                     break;
                 }
                 uniform &= next == id;
@@ -358,7 +386,7 @@ fn shade_band_body<
             };
             let count = end - start;
             let mut lit = a.color;
-            if MODEL == model::PHONG {
+            if MODEL == model::PHONG || (MODEL == model::ADAPTIVE && per_pixel) {
                 let frame = &inputs.frames[o as usize];
                 if frame.at_eye && !wireframe {
                     let lanes = (!uniform).then(|| &ids[start..end]);
@@ -407,10 +435,10 @@ fn shade_band_body<
 fn forward_band_body<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
     bin: &[u32],
-    band_start: i32,
-    band_end: i32,
+    (band_start, band_end): (i32, i32),
     width: usize,
     depth: &mut [f32],
+    ids: &mut [u32],
     pixels: &mut [P],
 ) {
     pixels.fill(P::from_linear(inputs.background, inputs.srgb));
@@ -424,8 +452,8 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
         }
         let t = &inputs.triangles[id as usize];
         let corners = inputs.attributes.of(id, window);
-        let shade = |row: &LaneRow, x: i32, depth: &mut [f32], pixels: &mut [P]| {
-            forward_lanes::<P, MODEL>(inputs, (t, &corners), row, x, depth, pixels)
+        let mut shade = |row: &LaneRow, x: i32, depth: &mut [f32], pixels: &mut [P]| {
+            forward_lanes::<P, MODEL>(inputs, (id, t, &corners), row, x, depth, (ids, pixels))
         };
         if t.fits_lanes() {
             // A small triangle: each row's lanes tested against the edges, no span solved.
@@ -455,15 +483,16 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
 /// Depth-tests and shades the [`LANES`] pixels of `row` (columns from `x`) of triangle `t`
 /// in a band's `depth` and `pixels`: whole lanes where the band has them (the uncovered ones
 /// fail and are written back unchanged: fixed-size loads and stores, where a copy of fewer
-/// pixels would call `memmove`), padded with depth −∞ at the band's end.
+/// pixels would call `memmove`), padded with depth −∞ at the band's end. Adaptive: a triangle
+/// shaded per pixel only leaves its id in `ids` for the kernel; an interpolated one clears it.
 #[inline(always)]
 fn forward_lanes<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
-    (t, corners): (&Triangle, &Corners),
+    (id, t, corners): (u32, &Triangle, &Corners),
     row: &LaneRow,
     x: i32,
     depth: &mut [f32],
-    pixels: &mut [P],
+    (ids, pixels): (&mut [u32], &mut [P]),
 ) {
     let first = row.first;
     let mut mask: Mask = [0; LANES];
@@ -479,6 +508,23 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
     }
     if mask.iter().fold(0, |any, &m| any | m) == 0 {
         return;
+    }
+    // Adaptive, in a band with per-pixel triangles (else `ids` is empty).
+    if MODEL == model::ADAPTIVE && !ids.is_empty() {
+        let mark = if t.per_pixel { id } else { u32::MAX };
+        if first + LANES <= ids.len() {
+            let ids: &mut [u32; LANES] = (&mut ids[first..first + LANES]).try_into().unwrap();
+            for i in 0..LANES {
+                ids[i] = if mask[i] != 0 { mark } else { ids[i] };
+            }
+        } else {
+            for (slot, &m) in ids[first..].iter_mut().zip(&mask) {
+                *slot = if m != 0 { mark } else { *slot };
+            }
+        }
+        if t.per_pixel {
+            return;
+        }
     }
     let color = if MODEL == model::FLAT {
         splat(t.flat_color)
@@ -510,16 +556,18 @@ crate::with_avx2! {
     pub fn forward_band[P: Pixel, const MODEL: u8][P, MODEL](
         inputs: &ShadeInputs,
         bin: &[u32],
-        band_start: i32,
-        band_end: i32,
+        rows: (i32, i32),
         width: usize,
         depth: &mut [f32],
+        ids: &mut [u32],
         pixels: &mut [P],
     ) => forward_band_body
 }
 
-/// A forward kernel: one instantiation of [`forward_band`].
-pub type ForwardKernel<P> = fn(&ShadeInputs, &[u32], i32, i32, usize, &mut [f32], &mut [P]);
+/// A forward kernel: one instantiation of [`forward_band`]. The arguments: inputs, the bin,
+/// the band's rows (first, end), the width, the band's depth, ids (adaptive, in a band with
+/// per-pixel triangles; else empty) and pixels.
+pub type ForwardKernel<P> = fn(&ShadeInputs, &[u32], (i32, i32), usize, &mut [f32], &mut [u32], &mut [P]);
 
 /// The forward kernel for `model`, where the model has one: flat and Gouraud without a
 /// texture (a per-pixel model, or a texture fetch, is cheaper shaded once per pixel after
@@ -528,6 +576,7 @@ pub fn select_forward_kernel<P: Pixel>(shading: Shading, texture: bool) -> Optio
     match (shading, texture) {
         (Shading::Flat, false) => Some(forward_band::<P, { model::FLAT }>),
         (Shading::Gouraud, false) => Some(forward_band::<P, { model::GOURAUD }>),
+        (Shading::Adaptive, false) => Some(forward_band::<P, { model::ADAPTIVE }>),
         _ => None,
     }
 }
@@ -602,15 +651,19 @@ pub fn shade_band_f64<P: Pixel>(
             let (o, part) = inputs.parts[t.part as usize];
             let part = &inputs.scene.objects[o as usize].parts[part as usize];
             let frame = &inputs.frames[o as usize];
-            let mut lit = frame
-                .lights64
-                .shade(
-                    Terms::of(&inputs.summary, inputs.specular),
-                    &part.material.convert(),
-                    SurfacePoint::new(mix(layout::POSITION), mix(layout::NORMAL), mix(layout::COLOR)),
-                    frame.eye64,
-                )
-                .as_vec3();
+            let mut lit = if inputs.mixed && !t.per_pixel {
+                mix(layout::COLOR).as_vec3()
+            } else {
+                frame
+                    .lights64
+                    .shade(
+                        Terms::of(&inputs.summary, inputs.specular),
+                        &part.material.convert(),
+                        SurfacePoint::new(mix(layout::POSITION), mix(layout::NORMAL), mix(layout::COLOR)),
+                        frame.eye64,
+                    )
+                    .as_vec3()
+            };
             if let Some(texture) = &part.texture {
                 let uv = |k: usize| corners.vec2(k, layout::UV).as_dvec2();
                 let uv = uv(0) * w[0] + uv(1) * w[1] + uv(2) * w[2];
@@ -642,7 +695,7 @@ pub fn select_kernel<P: Pixel>(
             }
         };
     }
-    if precision == Precision::F64 && shading == Shading::Phong {
+    if precision == Precision::F64 && shading.is_per_pixel() {
         return shade_band_f64::<P>;
     }
     match (shading, texture) {
@@ -652,5 +705,7 @@ pub fn select_kernel<P: Pixel>(
         (Shading::Gouraud, true) => shade_band::<P, { model::GOURAUD }, true, false, false, false>,
         (Shading::Phong, false) => pick!({ model::PHONG }, false),
         (Shading::Phong, true) => pick!({ model::PHONG }, true),
+        (Shading::Adaptive, false) => pick!({ model::ADAPTIVE }, false),
+        (Shading::Adaptive, true) => pick!({ model::ADAPTIVE }, true),
     }
 }

@@ -181,10 +181,15 @@ impl VertexScratch {
                     crate::simd::prefetch_lines(lit);
                 }
             }
-            Shading::Phong => {
+            Shading::Phong | Shading::Adaptive => {
                 if let (Some(world), Some(normal)) = (self.world.get(v), self.normals.get(v)) {
                     crate::simd::prefetch_lines(world);
                     crate::simd::prefetch_lines(normal);
+                }
+                if shading == Shading::Adaptive {
+                    if let Some(lit) = self.lit.get(v) {
+                        crate::simd::prefetch_lines(lit);
+                    }
                 }
             }
             Shading::Flat => {}
@@ -219,7 +224,8 @@ pub fn surface_color(object: &Object, v: usize) -> Vec3 {
     object.mesh.colors.as_ref().map_or(object.color, |c| c[v])
 }
 
-/// The three clip vertices of a triangle, with the attributes `shading` needs.
+/// The three clip vertices of a triangle, with the attributes `shading` needs (adaptive: as
+/// Phong; [`gouraud_colors`] says whether its lit colors replace the surface colors).
 #[inline]
 pub fn triangle_vertices(
     object: &Object,
@@ -232,7 +238,7 @@ pub fn triangle_vertices(
     for (k, &v) in corners.iter().enumerate() {
         let mut a = [0.0f32; MAX_ATTRIBUTES];
         match shading {
-            Shading::Phong => {
+            Shading::Phong | Shading::Adaptive => {
                 a[layout::POSITION..layout::POSITION + 3].copy_from_slice(&scratch.world[v].to_array());
                 a[layout::NORMAL..layout::NORMAL + 3].copy_from_slice(&scratch.normals[v].to_array());
                 a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&surface_color(object, v).to_array());
@@ -274,5 +280,41 @@ pub fn flat_color(
             lighting.shade(material, SurfacePoint::new(centroid, normal, color))
         }
         _ => Vec3::ZERO,
+    }
+}
+
+/// The corner colors a triangle of an object drawn with `shading` in a frame of several models
+/// (or an adaptive one) interpolates, or `None` where it is shaded per pixel: Gouraud's lit
+/// corners, a flat triangle's one color three times, and for [`Shading::Adaptive`] the lit
+/// corners where [`lighting_math::gouraud_error_bound`] keeps Gouraud within `budget`.
+#[allow(clippy::too_many_arguments)]
+pub fn gouraud_colors(
+    object: &Object,
+    scratch: &VertexScratch,
+    corners: [usize; 3],
+    material: &Material,
+    (shading, flat_source): (Shading, FlatSource),
+    specular: lighting_math::SpecularModel,
+    budget: f32,
+    lighting: &Lighting,
+) -> Option<[Vec3; 3]> {
+    match shading {
+        Shading::Phong => None,
+        Shading::Gouraud => Some(corners.map(|v| scratch.lit[v])),
+        Shading::Flat => {
+            let color = flat_color(object, scratch, corners, material, (shading, flat_source), lighting);
+            Some([color; 3])
+        }
+        Shading::Adaptive => {
+            let triangle = lighting_math::ShadedTriangle {
+                positions: corners.map(|v| scratch.world[v]),
+                normals: corners.map(|v| scratch.normals[v]),
+                colors: corners.map(|v| surface_color(object, v)),
+            };
+            let frame = lighting.frame;
+            let bound =
+                lighting_math::gouraud_error_bound(&triangle, material, &frame.lights, specular, frame.eye);
+            lighting_math::gouraud_suffices(bound, budget).then(|| corners.map(|v| scratch.lit[v]))
+        }
     }
 }

@@ -34,10 +34,16 @@ pub struct PipelineKey {
 }
 
 impl PipelineKey {
-    /// The key for a scene's lights and switches (`textured` per part).
-    pub fn for_scene(scene: &Scene, summary: &LightSummary, textured: bool, generic: bool) -> Self {
+    /// The key for a scene's lights and switches, for a part drawn with `shading` (its
+    /// object's, [`Scene::shading_of`]), `textured` or not.
+    pub fn for_scene(
+        scene: &Scene,
+        summary: &LightSummary,
+        (shading, textured): (Shading, bool),
+        generic: bool,
+    ) -> Self {
         Self {
-            shading: scene.shading,
+            shading,
             textured,
             wireframe: scene.wireframe,
             points: if generic { 0 } else { summary.points as u32 },
@@ -90,7 +96,7 @@ impl Layouts {
         });
         let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object"),
-            entries: &[buffer(0, wgpu::BufferBindingType::Uniform), buffer(1, storage)],
+            entries: &[buffer(0, wgpu::BufferBindingType::Uniform), buffer(1, storage), buffer(2, storage)],
         });
         let texture = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("texture"),

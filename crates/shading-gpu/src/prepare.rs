@@ -33,10 +33,14 @@ pub struct GpuScene {
 pub(crate) struct GpuPart {
     /// Its object's index (in [`GpuScene::objects`]).
     pub object: usize,
+    /// Its index among its object's parts.
+    pub index: usize,
     /// The part's range in its mesh's indices.
     pub indices: std::ops::Range<usize>,
     /// Shaded from the eye: the triangles' planes, rewritten when the eye moves.
     pub planes: Option<wgpu::Buffer>,
+    /// Adaptive: which triangles are shaded per pixel, rewritten when the view or the lights move.
+    pub per_pixel: Option<wgpu::Buffer>,
     pub object_buffer: wgpu::Buffer,
     pub model: Mat4,
     pub material: lighting_math::Material,
@@ -104,9 +108,10 @@ impl GpuRenderer {
         });
         let mut parts = Vec::new();
         for (index, object) in scene.objects.iter().enumerate() {
-            for part in &object.parts {
+            for (part_index, part) in object.parts.iter().enumerate() {
                 let origin = objects[index].0;
-                parts.extend(self.prepare_part(scene, &summary, (index, origin), (object, part), &limits)?);
+                let at = (index, part_index, origin);
+                parts.extend(self.prepare_part(scene, &summary, at, (object, part), &limits)?);
             }
         }
         let targets = Targets::new(&self.context.device, width, height);
@@ -129,7 +134,7 @@ impl GpuRenderer {
         &mut self,
         scene: &Scene,
         summary: &LightSummary,
-        (object_index, origin): (usize, ShadingOrigin),
+        (object_index, part_index, origin): (usize, usize, ShadingOrigin),
         (object, part): (&scene::Object, &scene::Part),
         limits: &wgpu::Limits,
     ) -> Result<Option<GpuPart>, GpuError> {
@@ -165,7 +170,14 @@ impl GpuRenderer {
             contents: bytemuck::bytes_of(&object_uniform(object.model, &part.material, origin)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let rebuilds = rebuilds_positions(scene, origin);
+        let shading = scene.shading_of(object);
+        let rebuilds = rebuilds_positions(scene, shading, origin);
+        let flags = per_pixel_triangles(scene, object, part, origin.point);
+        let per_pixel = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("per-pixel triangles"),
+            contents: bytemuck::cast_slice(&flags),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        });
         let planes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("triangle planes"),
             contents: bytemuck::cast_slice(&triangle_planes(
@@ -182,6 +194,7 @@ impl GpuRenderer {
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: planes.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: per_pixel.as_entire_binding() },
             ],
         });
         let trilinear = scene.texture_filter == scene::TextureFilter::Trilinear;
@@ -221,12 +234,14 @@ impl GpuRenderer {
                 usage: wgpu::BufferUsages::VERTEX,
             })
         });
-        let key = PipelineKey::for_scene(scene, summary, part.texture.is_some(), self.generic);
+        let key = PipelineKey::for_scene(scene, summary, (shading, part.texture.is_some()), self.generic);
         self.pipelines.build(&self.context.device, key, COLOR_FORMAT);
         Ok(Some(GpuPart {
             object: object_index,
+            index: part_index,
             indices: part.indices.clone(),
             planes: rebuilds.then_some(planes),
+            per_pixel: (shading == Shading::Adaptive).then_some(per_pixel),
             object_buffer: uniform,
             model: object.model,
             material: part.material,
@@ -339,9 +354,50 @@ pub(crate) fn object_uniform(
     uniform
 }
 
-/// Whether Phong rebuilds positions from the view rays: shaded from the eye, triangles filled.
-pub(crate) fn rebuilds_positions(scene: &Scene, origin: ShadingOrigin) -> bool {
-    origin.at_eye && scene.shading == Shading::Phong && !scene.wireframe
+/// Whether Phong rebuilds positions from the view rays: shaded from the eye, triangles
+/// filled, some pixels shaded per pixel (`shading`, the object's model).
+pub(crate) fn rebuilds_positions(scene: &Scene, shading: Shading, origin: ShadingOrigin) -> bool {
+    origin.at_eye && shading.is_per_pixel() && !scene.wireframe
+}
+
+/// For an adaptive object: per triangle of `part`, 1 where it is shaded per pixel, 0 where
+/// [`lighting_math::gouraud_error_bound`] keeps Gouraud within the scene's budget (the CPU
+/// renderer's decision, from the same inputs: positions and lights relative to `origin`, unit
+/// world normals). One unused entry for the other models.
+pub(crate) fn per_pixel_triangles(
+    scene: &Scene,
+    object: &scene::Object,
+    part: &scene::Part,
+    origin: DVec3,
+) -> Vec<u32> {
+    if scene.shading_of(object) != Shading::Adaptive {
+        return vec![0];
+    }
+    let mesh = &object.mesh;
+    let model = object.model.as_dmat4();
+    let normal_matrix = mesh::normal_matrix(object.model);
+    let lights =
+        lighting_math::LightSet::new(&scene.lights.iter().map(|l| l.relative_to(origin)).collect::<Vec<_>>());
+    let eye = (scene.camera.eye.as_dvec3() - origin).as_vec3();
+    let color = |v: usize| mesh.colors.as_ref().map_or(object.color, |c| c[v]);
+    let normal = |v: usize| {
+        let n = mesh.normals.as_ref().map_or(Vec3::ZERO, |n| n[v]);
+        lighting_math::normalize(normal_matrix * n).unwrap_or(Vec3::ZERO)
+    };
+    (part.indices.start / 3..part.indices.end / 3)
+        .map(|t| {
+            let corners = mesh.triangle(t);
+            let triangle = lighting_math::ShadedTriangle {
+                positions: corners
+                    .map(|v| (model.transform_point3(mesh.positions[v].as_dvec3()) - origin).as_vec3()),
+                normals: corners.map(normal),
+                colors: corners.map(color),
+            };
+            let bound =
+                lighting_math::gouraud_error_bound(&triangle, &part.material, &lights, scene.specular, eye);
+            !lighting_math::gouraud_suffices(bound, scene.error_budget) as u32
+        })
+        .collect()
 }
 
 /// Each triangle's plane `n · p = d` relative to `origin`, formed in f64, as `[n, d]` (the

@@ -7,7 +7,7 @@ use scene::{Framebuffer, Scene, ShadingOrigin};
 use crate::frame::{frame_contents, line_vertices, FrameBindings};
 use crate::pipelines::{Layouts, Pipelines};
 use crate::prepare::upload_texture;
-use crate::prepare::{object_uniform, triangle_planes};
+use crate::prepare::{object_uniform, per_pixel_triangles, triangle_planes};
 use crate::{GpuContext, GpuError, GpuScene, COLOR_FORMAT};
 
 /// The wgpu renderer.
@@ -105,6 +105,14 @@ impl GpuRenderer {
                 let planes = triangle_planes(object, part.indices.clone(), origin.point, true);
                 if std::mem::size_of_val(planes.as_slice()) as u64 == buffer.size() {
                     queue.write_buffer(buffer, 0, bytemuck::cast_slice(&planes));
+                }
+            }
+            // Adaptive: the decision depends on the eye and the lights.
+            let scene_part = scene.objects.get(part.object).and_then(|o| Some((o, o.parts.get(part.index)?)));
+            if let (Some(buffer), Some((object, scene_part))) = (&part.per_pixel, scene_part) {
+                let flags = per_pixel_triangles(scene, object, scene_part, origin.point);
+                if std::mem::size_of_val(flags.as_slice()) as u64 == buffer.size() {
+                    queue.write_buffer(buffer, 0, bytemuck::cast_slice(&flags));
                 }
             }
         }

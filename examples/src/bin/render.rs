@@ -22,7 +22,7 @@ struct Arguments {
     /// The output image (.png or .exr); optional with --bench.
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// Override the scene's shading model: flat, gouraud or phong.
+    /// Override the scene's shading model: flat, gouraud, phong or adaptive.
     #[arg(long, value_parser = parse_choice::<Shading>)]
     shading: Option<Shading>,
     /// Override the scene's specular model: phong or blinn-phong.
@@ -74,7 +74,11 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 fn apply_flags(scene: &mut Scene, arguments: &Arguments) -> Result<(), Failure> {
     if let Some(shading) = arguments.shading {
+        // For every object: the flag overrides the objects' own models too.
         scene.shading = shading;
+        for object in &mut scene.objects {
+            object.shading = None;
+        }
     }
     if let Some(specular) = arguments.specular {
         scene.specular = specular;

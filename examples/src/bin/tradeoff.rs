@@ -131,13 +131,20 @@ fn measure(
     let scene = scenes.scene_for(config);
     let mut uncovered = scene.clone();
     uncovered.output.background = Vec3::splat(UNCOVERED);
-    let (ms, image) = match config.backend {
+    // The share of triangles shaded per pixel, as the CPU renderer counts them (the GPU
+    // renderer makes the same decision).
+    let per_pixel = |renderer: &shading_cpu::Renderer| {
+        let times = renderer.stage_times();
+        times.per_pixel as f64 / times.triangles.max(1) as f64
+    };
+    let (ms, image, share) = match config.backend {
         Backend::Cpu => {
             let mut renderer = shading_cpu::Renderer::new();
             renderer.precision = config.precision;
             let mut target = shading_cpu::Rgba8Framebuffer::default();
             let ms = time(frames, || renderer.render_rgba8_into(&scene, &mut target));
-            (ms, renderer.render(&uncovered))
+            let image = renderer.render(&uncovered);
+            (ms, image, per_pixel(&renderer))
         }
         Backend::Gpu => {
             // The clear color costs nothing, so the timed frames are the compared ones.
@@ -148,13 +155,15 @@ fn measure(
             let ms = time(frames, || {
                 last = gpu.draw(&prepared).map_err(Some);
             });
+            let mut counter = shading_cpu::Renderer::new();
+            counter.render(&uncovered);
             match last {
-                Ok(image) => (ms, image),
+                Ok(image) => (ms, image, per_pixel(&counter)),
                 Err(e) => return Err(gpu_error(e.expect("a frame was drawn"))),
             }
         }
     };
-    Ok(Row { config: *config, ms, errors: errors(&image, reference) })
+    Ok(Row { config: *config, ms, errors: errors(&image, reference), per_pixel: share })
 }
 
 fn write(path: &Path, contents: &[u8]) -> Result<(), Failure> {

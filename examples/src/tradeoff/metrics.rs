@@ -31,6 +31,10 @@ pub struct Row {
     pub ms: f64,
     /// Its errors.
     pub errors: Errors,
+    /// The share of the set-up triangles shaded per pixel (1 for Phong, 0 for Gouraud and flat;
+    /// for adaptive, as its bound decided: the CPU renderer's count, the same decision the GPU
+    /// makes).
+    pub per_pixel: f64,
 }
 
 /// The errors of `image` (rendered with background [`UNCOVERED`](super::UNCOVERED)) against `reference`.
@@ -161,6 +165,7 @@ pub(crate) mod tests {
             },
             ms,
             errors: Errors { rmse, ..Errors::default() },
+            per_pixel: 1.0,
         }
     }
 

@@ -36,7 +36,7 @@ pub fn groups(rows: &[Row]) -> Vec<(String, Vec<usize>)> {
 
 /// The CSV header.
 pub const CSV_HEADER: &str =
-    "mesh,shading,segments,backend,precision,specular,samples,lights,ms,rmse,max,p99,visible";
+    "mesh,shading,segments,backend,precision,specular,samples,lights,ms,rmse,max,p99,visible,per_pixel";
 
 /// The configuration columns shared by the CSV and the Markdown table: mesh, shading,
 /// segments, backend, precision, specular, samples, lights.
@@ -61,13 +61,14 @@ pub fn csv(rows: &[Row]) -> String {
         let e = &r.errors;
         let _ = writeln!(
             out,
-            "{},{:.4},{:.6e},{:.6e},{:.6e},{:.6}",
+            "{},{:.4},{:.6e},{:.6e},{:.6e},{:.6},{:.4}",
             config_columns(&r.config).join(","),
             r.ms,
             e.rmse,
             e.max,
             e.p99,
-            e.visible
+            e.visible,
+            r.per_pixel
         );
     }
     out
@@ -87,8 +88,8 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
         }
         let at = |m: String| format!("line {}: {m}", index + 1);
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 13 {
-            return Err(at(format!("expected 13 fields, found {}", f.len())));
+        if f.len() != 14 {
+            return Err(at(format!("expected 14 fields, found {}", f.len())));
         }
         let number =
             |i: usize| f[i].trim().parse::<f64>().map_err(|_| at(format!("`{}` is not a number", f[i])));
@@ -128,7 +129,7 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
         };
         let errors =
             Errors { rmse: number(9)?, max: number(10)?, p99: number(11)?, visible: number(12)?, pixels: 0 };
-        rows.push(Row { config, ms: number(8)?, errors });
+        rows.push(Row { config, ms: number(8)?, errors, per_pixel: number(13)? });
     }
     Ok(rows)
 }
@@ -141,7 +142,8 @@ pub fn markdown(rows: &[Row], machine: &str, width: u32, height: u32) -> String 
         out,
         "{width}×{height}, {machine}. Time: median ms per frame (as `render --bench`). Error: against the \
          exact reference (16 samples a pixel; see `examples/src/tradeoff/reference.rs`), over the pixels both cover \
-         fully, colors clamped to [0, 1]. `visible`: share of pixels off by more than 1/255.\n"
+         fully, colors clamped to [0, 1]. `visible`: share of pixels off by more than 1/255. `per pixel`: share \
+         of the triangles shaded per pixel (adaptive: as its error bound decides, budget 1/255).\n"
     );
     for (label, members) in groups(rows) {
         let group: Vec<Row> = members.iter().map(|&i| rows[i].clone()).collect();
@@ -158,20 +160,21 @@ pub fn markdown(rows: &[Row], machine: &str, width: u32, height: u32) -> String 
 fn table<'a>(out: &mut String, rows: impl Iterator<Item = &'a Row>) {
     let _ = writeln!(
         out,
-        "| mesh | shading | segments | backend | precision | specular | samples | lights | ms | rmse | max | p99 | visible |"
+        "| mesh | shading | segments | backend | precision | specular | samples | lights | ms | rmse | max | p99 | visible | per pixel |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let e = &r.errors;
         let _ = writeln!(
             out,
-            "| {} | {:.2} | {:.2e} | {:.2e} | {:.2e} | {:.1}% |",
+            "| {} | {:.2} | {:.2e} | {:.2e} | {:.2e} | {:.1}% | {:.0}% |",
             config_columns(&r.config).join(" | "),
             r.ms,
             e.rmse,
             e.max,
             e.p99,
-            e.visible * 100.0
+            e.visible * 100.0,
+            r.per_pixel * 100.0
         );
     }
 }
@@ -247,8 +250,13 @@ fn draw_panel<DB: plotters::prelude::DrawingBackend>(
         .label_style(("sans-serif", 12))
         .draw()
         .map_err(e)?;
-    let colors =
-        [RGBColor(230, 159, 0), RGBColor(0, 158, 115), RGBColor(86, 180, 233), RGBColor(204, 61, 116)];
+    let colors = [
+        RGBColor(230, 159, 0),
+        RGBColor(0, 158, 115),
+        RGBColor(86, 180, 233),
+        RGBColor(204, 61, 116),
+        RGBColor(0, 0, 0),
+    ];
     for (model, color) in Model::ALL.into_iter().zip(colors) {
         let mine: Vec<Row> = rows.iter().filter(|r| r.config.model == model).cloned().collect();
         chart.draw_series(mine.iter().map(|r| Circle::new(point(r), 2, color.filled()))).map_err(e)?;
@@ -286,7 +294,7 @@ mod tests {
         assert_eq!(back.len(), 2);
         assert_eq!(back[1].config, rows[1].config);
         assert!((back[1].errors.rmse - 1e-5).abs() < 1e-12);
-        let broken = format!("{CSV_HEADER}\nsphere,phong,8,cpu,f32,phong,1,1,abc,0,0,0,0\n");
+        let broken = format!("{CSV_HEADER}\nsphere,phong,8,cpu,f32,phong,1,1,abc,0,0,0,0,1\n");
         assert_eq!(parse_csv(&broken).unwrap_err(), "line 2: `abc` is not a number");
         assert!(parse_csv("mesh,shading\n").unwrap_err().starts_with("line 1"));
     }

@@ -26,11 +26,14 @@ pub enum Model {
     Gouraud,
     /// Phong: normals interpolated, lit per pixel.
     Phong,
+    /// Adaptive: per triangle Gouraud where its bound allows (the scene's budget), else Phong.
+    Adaptive,
 }
 
 impl Model {
     /// Every model, cheapest first.
-    pub const ALL: [Model; 4] = [Model::FlatCentroid, Model::FlatProvoking, Model::Gouraud, Model::Phong];
+    pub const ALL: [Model; 5] =
+        [Model::FlatCentroid, Model::FlatProvoking, Model::Gouraud, Model::Phong, Model::Adaptive];
 
     /// The name used in the outputs.
     pub fn name(self) -> &'static str {
@@ -39,6 +42,7 @@ impl Model {
             Model::FlatProvoking => "flat-provoking",
             Model::Gouraud => "gouraud",
             Model::Phong => "phong",
+            Model::Adaptive => "adaptive",
         }
     }
 
@@ -49,6 +53,7 @@ impl Model {
             Model::FlatProvoking => (Shading::Flat, FlatSource::Provoking),
             Model::Gouraud => (Shading::Gouraud, FlatSource::Centroid),
             Model::Phong => (Shading::Phong, FlatSource::Centroid),
+            Model::Adaptive => (Shading::Adaptive, FlatSource::Centroid),
         };
     }
 }

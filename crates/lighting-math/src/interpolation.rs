@@ -1,0 +1,594 @@
+//! How far Gouraud shading can be from Phong shading on one triangle: an upper bound on
+//! `|I_gouraud(p) − I_phong(p)|` over the triangle, from which the `adaptive` model decides
+//! per triangle whether per-vertex interpolation is good enough ([`gouraud_error_bound`]).
+//!
+//! ## The setting
+//!
+//! Both models see a triangle with corners `p₀, p₁, p₂`, vertex normals `n₀, n₁, n₂` (unit or
+//! zero) and surface colours `C₀, C₁, C₂`, and interpolate with the same (perspective-correct)
+//! barycentric weights `bᵢ` of the surface point `p = Σ bᵢ pᵢ`:
+//!
+//! - Gouraud: `G(p) = Σ bᵢ F(pᵢ)`, the lit colours of the corners interpolated;
+//! - Phong: `F(p) = C(p) ⊙ I(p, normalize(m(p)))`, with `m(p) = Σ bᵢ nᵢ` and `C(p) = Σ bᵢ Cᵢ`.
+//!
+//! At the corners the two agree, so `G − F` is the error of linear interpolation of `F`
+//! over the triangle. A texture multiplies both by the same sample in `[0, 1]`, and the
+//! 8-bit output clamps both: neither can make the difference larger.
+//!
+//! ## The bound
+//!
+//! Where `F` is smooth (its gradient Lipschitz) over the triangle, Taylor's theorem around
+//! `p` and `Σ bᵢ (pᵢ − p) = 0` give, for any centre `c`,
+//!
+//! ```text
+//! |G(p) − F(p)| ≤ ½ · M₂ · Σ bᵢ |pᵢ − p|²  ≤  ½ · M₂ · R²,   R = maxᵢ |pᵢ − c|,
+//! ```
+//!
+//! where `M₂` bounds the second derivative of `F` along any unit direction in the
+//! triangle's plane, anywhere on it (`Σ bᵢ|pᵢ − p|² = Σ bᵢ|pᵢ − c|² − |p − c|²`). This module
+//! takes `c` at the centroid and bounds `M₂` by the chain and product rules from bounds on
+//! each factor's value, slope and curvature over the triangle (a "jet": sup of `|f|`,
+//! `|f′|`, `|f″|`), light by light (the terms add, so do their errors):
+//!
+//! | factor | slope | curvature | assumes |
+//! |---|---|---|---|
+//! | `n = m/‖m‖` | `g/m₋` | `(2/√3)·g²/m₋²` | `m₋ = minᵢ nᵢ·n(c) > 0`; `g` the largest change of `m` per unit length |
+//! | `l` (point, spot) | `1/d₋` | `(2/√3)/d₋²` | the light at least `d₋ = ‖P − c‖ − R > 0` from the triangle |
+//! | `v` | `1/e₋` | `(2/√3)/e₋²` | the eye at least `e₋ = ‖e − c‖ − R > 0` away |
+//! | `f_att = 1/q(d)` | `q′(d₊)/q(d₋)²` | `2q′(d₊)²/q(d₋)³ + (2kq + q′(d₊)/d₋)/q(d₋)²` | `q(d₋) ≥` the floor |
+//! | `x^α` | `α·x^(α−1)·x′` | `α|α−1|·x^(α−2)·x′² + α·x^(α−1)·x″` | `x > 0`, or `α ≥ 2` (C¹ across 0) |
+//!
+//! (`(2/√3)` is the largest curvature of a normalized linear function per unit slope: for
+//! `u` linear, `|(u/‖u‖)″|² = (4a²b² + b⁴)/‖u‖⁴` with `a`, `b` the parts of `u′` along and
+//! across `u`, at most `4/3 · ‖u′‖⁴/‖u‖⁴`.) `n·l`, `cosθ = −l·s` and the specular cosine
+//! `v·r` (or `n·h`) get their ranges over the triangle from their corner values and their
+//! own curvature bound (`x(p) ≤ maxᵢ x(pᵢ) + ½ κ R²`), so a highlight between the corners is
+//! seen. Where a factor is not smooth on the triangle (the terminator `n·l = 0` crosses it,
+//! a spot's edge or ramp ends cross it, `α < 2` near `x = 0`, the light or the eye on it, a
+//! normal that cancels), the light falls back to the range bound: both `G(p)` and `F(p)` lie
+//! in `[0, sup F]`, so their difference is at most `sup F`.
+//!
+//! Colour channels use the largest of `Kd ⊙ Ld`, `Ks ⊙ Ls` and `C`, and the colour's
+//! gradient as a vector (`(C·T)″ = C·T″ + 2C′·T′`). Everything is computed in `f64`.
+//!
+//! The bound holds for exact arithmetic. A renderer's own rounding comes on top:
+//! [`gouraud_suffices`] keeps [`ROUNDING_RESERVE`] of the budget for it.
+
+use glam::DVec3;
+
+use crate::{LightSet, Material, Real, SpecularModel, ATTENUATION_FLOOR};
+
+/// The default error budget of the `adaptive` model: one 8-bit step, `1/255`, in linear units.
+pub const DEFAULT_ERROR_BUDGET: f32 = 1.0 / 255.0;
+
+/// The share of the budget kept for the renderers' `f32` rounding (which the bound does not
+/// cover): Gouraud is chosen where the bound is at most `(1 − 1/8)` of the budget.
+pub const ROUNDING_RESERVE: f32 = 1.0 / 8.0;
+
+/// `2/√3`: the largest curvature of `u/‖u‖` per `‖u′‖²/‖u‖²` for a linear `u`.
+const NORMALIZE_CURVATURE: f64 = 1.154_700_538_379_251_5;
+
+/// One triangle as both shading models see it, in the frame the lights and the eye are in.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ShadedTriangle {
+    /// The corners `pᵢ`.
+    pub positions: [glam::Vec3; 3],
+    /// The vertex normals `nᵢ`, unit or zero (a zero normal is lit by ambient only).
+    pub normals: [glam::Vec3; 3],
+    /// The surface colours `Cᵢ` (vertex colours, or the object's colour three times).
+    pub colors: [glam::Vec3; 3],
+}
+
+/// Whether Gouraud is within `budget` of Phong on a triangle whose
+/// [`gouraud_error_bound`] is `bound`: `bound ≤ (1 −` [`ROUNDING_RESERVE`]`) · budget`.
+#[inline]
+pub fn gouraud_suffices(bound: f32, budget: f32) -> bool {
+    bound <= budget * (1.0 - ROUNDING_RESERVE)
+}
+
+/// An upper bound on `|Gouraud − Phong|` over `triangle` (linear units, every channel), lit
+/// by `lights` with `material` and the `specular` model, seen from `eye` (see the
+/// [module docs](self) for the derivation). `f32::INFINITY` where nothing finite can be said
+/// (a degenerate triangle, a non-finite input).
+///
+/// ```
+/// use glam::Vec3;
+/// use ilumina_lighting_math::*;
+/// let lights = LightSet::new(&[DirectionalLight::new(Vec3::NEG_Z, LightColors::direct(Vec3::ONE))?.into()]);
+/// let material = Material::new(Vec3::ZERO, Vec3::ONE, Vec3::ZERO, 1.0)?;
+/// // A flat triangle facing a directional light: the colour is constant, Gouraud is exact.
+/// let flat = ShadedTriangle {
+///     positions: [Vec3::ZERO, Vec3::X, Vec3::Y],
+///     normals: [Vec3::Z; 3],
+///     colors: [Vec3::ONE; 3],
+/// };
+/// let bound = gouraud_error_bound(&flat, &material, &lights, SpecularModel::Phong, Vec3::Z * 5.0);
+/// assert_eq!(bound, 0.0);
+/// # Ok::<(), ParameterError>(())
+/// ```
+pub fn gouraud_error_bound(
+    triangle: &ShadedTriangle,
+    material: &Material,
+    lights: &LightSet,
+    specular: SpecularModel,
+    eye: glam::Vec3,
+) -> f32 {
+    let Some(geometry) = Geometry::new(triangle, eye.as_dvec3()) else {
+        return f32::INFINITY;
+    };
+    let kd = material.kd.as_dvec3();
+    let ks = material.ks.as_dvec3();
+    let shininess = material.shininess as f64;
+    let has_specular = ks.max_element() > 0.0;
+    let mut total = 0.0;
+    for light in &lights.points {
+        let source = Source::positional(&geometry, light.position.as_dvec3(), &light.attenuation, None);
+        total += geometry.light_bound(
+            source,
+            (kd * light.ld.as_dvec3(), ks * light.ls.as_dvec3()),
+            specular,
+            shininess,
+            has_specular,
+        );
+    }
+    for light in &lights.directionals {
+        let source = Source::directional(-light.direction.as_dvec3());
+        total += geometry.light_bound(
+            source,
+            (kd * light.ld.as_dvec3(), ks * light.ls.as_dvec3()),
+            specular,
+            shininess,
+            has_specular,
+        );
+    }
+    for light in &lights.spots {
+        let cone = Some((light.direction.as_dvec3(), light.cone.convert::<f64>()));
+        let source = Source::positional(&geometry, light.position.as_dvec3(), &light.attenuation, cone);
+        total += geometry.light_bound(
+            source,
+            (kd * light.ld.as_dvec3(), ks * light.ls.as_dvec3()),
+            specular,
+            shininess,
+            has_specular,
+        );
+    }
+    if total.is_nan() {
+        f32::INFINITY
+    } else {
+        total as f32
+    }
+}
+
+/// Bounds over the triangle on a function's size, slope and curvature: `sup |f|`,
+/// `sup |f′|`, `sup |f″|` along any unit direction in the triangle's plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Jet {
+    value: f64,
+    slope: f64,
+    curve: f64,
+}
+
+impl Jet {
+    const ONE: Jet = Jet { value: 1.0, slope: 0.0, curve: 0.0 };
+    const ZERO: Jet = Jet { value: 0.0, slope: 0.0, curve: 0.0 };
+
+    /// The product rule: `(fg)″ = f″g + 2f′g′ + fg″`.
+    fn times(self, other: Jet) -> Jet {
+        Jet {
+            value: self.value * other.value,
+            slope: self.slope * other.value + self.value * other.slope,
+            curve: self.curve * other.value + 2.0 * self.slope * other.slope + self.value * other.curve,
+        }
+    }
+
+    fn plus(self, other: Jet) -> Jet {
+        Jet {
+            value: self.value + other.value,
+            slope: self.slope + other.slope,
+            curve: self.curve + other.curve,
+        }
+    }
+
+    fn scaled(self, k: f64) -> Jet {
+        Jet { value: self.value * k, slope: self.slope * k, curve: self.curve * k }
+    }
+
+    /// A unit vector `u/‖u‖` from bounds on `u`'s slope and curvature and `‖u‖ ≥ length`.
+    fn normalized(slope: f64, curve: f64, length: f64) -> Jet {
+        Jet {
+            value: 1.0,
+            slope: slope / length,
+            curve: curve / length + NORMALIZE_CURVATURE * slope * slope / (length * length),
+        }
+    }
+
+    /// `a·b` of two unit vectors' jets (`|a·b| ≤ 1`).
+    fn dot(a: Jet, b: Jet) -> Jet {
+        Jet { value: 1.0, slope: a.slope + b.slope, curve: a.curve + 2.0 * a.slope * b.slope + b.curve }
+    }
+}
+
+/// A scalar over the triangle: its jet and its range `[low, high]`, and where it is the
+/// cosine `a·b` of two unit vectors, their jets.
+#[derive(Clone, Copy, Debug)]
+struct Scalar {
+    jet: Jet,
+    low: f64,
+    high: f64,
+    unit_factors: Option<(Jet, Jet)>,
+}
+
+impl Scalar {
+    /// The range from the corner values and the curvature: interpolation is off by at most
+    /// `½ κ R²`, and linear interpolation of the corners stays within their range.
+    fn from_corners(corners: [f64; 3], jet: Jet, radius_squared: f64, clamp: (f64, f64)) -> Scalar {
+        let slack = 0.5 * jet.curve * radius_squared;
+        let low = corners[0].min(corners[1]).min(corners[2]) - slack;
+        let high = corners[0].max(corners[1]).max(corners[2]) + slack;
+        Scalar { jet, low: low.max(clamp.0), high: high.min(clamp.1), unit_factors: None }
+    }
+
+    /// The cosine `a·b` of two unit vectors with jets `a` and `b`, from its corner values.
+    fn cosine(corners: [f64; 3], (a, b): (Jet, Jet), radius_squared: f64) -> Scalar {
+        let scalar = Scalar::from_corners(corners, Jet::dot(a, b), radius_squared, (-1.0, 1.0));
+        Scalar { unit_factors: Some((a, b)), ..scalar }
+    }
+
+    /// `x^α` of a cosine `x = a·b`, `α ≥ 2`, on `[low, high]`, `high > 0`. For unit vectors
+    /// `a′ ⊥ a` and `b′ ⊥ b`, so `|x′| ≤ (|a′| + |b′|)·√(1 − x²)` and `|x″| ≤ x(|a′|² + |b′|²)
+    /// + 2|a′||b′| + √(1 − x²)(|a″| + |b″|)`: the lobe `x^(α−2)(1 − x²)`, largest at
+    /// `x² = (α − 2)/α`, replaces `x^(α−2)·sup|x′|²`, about `α/2` times smaller near a highlight.
+    fn lobe_power(self, exponent: f64, (a, b): (Jet, Jet)) -> Jet {
+        let (low, high) = (self.low.max(0.0), self.high);
+        let peak = Real::sqrt((exponent - 2.0) / exponent).clamp(low, high);
+        let lobe = Real::powf(peak, exponent - 2.0) * (1.0 - peak * peak);
+        let below = Real::powf(high, exponent - 2.0);
+        let (value, first) = (below * high * high, below * high);
+        // sup x^(α−1)·√(1 − x²) ≤ √(sup x^(α−2)(1 − x²) · sup x^α).
+        let tilted = Real::sqrt(lobe * value);
+        let speed = a.slope + b.slope;
+        let curve = exponent * (exponent - 1.0) * speed * speed * lobe
+            + exponent
+                * (value * (a.slope * a.slope + b.slope * b.slope)
+                    + first * 2.0 * a.slope * b.slope
+                    + tilted * (a.curve + b.curve));
+        Jet { value, slope: exponent * speed * tilted, curve }
+    }
+
+    /// `max(x, 0)^α` (with `x^0 = 1`): `None` where it is not smooth enough on the range.
+    fn power(self, exponent: f64) -> Option<Jet> {
+        if exponent == 0.0 {
+            return Some(Jet::ONE);
+        }
+        if !(self.high > 0.0) {
+            return Some(Jet::ZERO);
+        }
+        if self.low <= 0.0 && exponent < 2.0 {
+            return None;
+        }
+        if let (Some(factors), true) = (self.unit_factors, exponent >= 2.0) {
+            return Some(self.lobe_power(exponent, factors));
+        }
+        let low = self.low.max(0.0);
+        // sup x^(α−2), x^(α−1), x^α over [low, high]: one power, then products.
+        let (first, second, value) = if exponent >= 2.0 {
+            let second = Real::powf(self.high, exponent - 2.0);
+            (second * self.high, second, second * self.high * self.high)
+        } else {
+            let sup = |k: f64| if k >= 0.0 { Real::powf(self.high, k) } else { Real::powf(low, k) };
+            (sup(exponent - 1.0), sup(exponent - 2.0), Real::powf(self.high, exponent))
+        };
+        let x = self.jet;
+        Some(Jet {
+            value,
+            slope: exponent * first * x.slope,
+            curve: exponent * (exponent - 1.0).abs() * second * x.slope * x.slope
+                + exponent * first * x.curve,
+        })
+    }
+}
+
+/// The triangle's geometry, its interpolated normal and the view, as the bound needs them.
+struct Geometry {
+    positions: [DVec3; 3],
+    centroid: DVec3,
+    /// `R²`: the largest squared distance from the centroid to a corner.
+    radius_squared: f64,
+    radius: f64,
+    /// The unit normals at the corners and at the centroid (Phong's).
+    normals: [DVec3; 3],
+    normal: Jet,
+    /// `C`: the largest channel, and the slope of the colour as a vector.
+    color: Jet,
+    eye: DVec3,
+    view: Jet,
+}
+
+impl Geometry {
+    fn new(t: &ShadedTriangle, eye: DVec3) -> Option<Geometry> {
+        let p = t.positions.map(|p| p.as_dvec3());
+        let n = t.normals.map(|n| n.as_dvec3());
+        let c = t.colors.map(|c| c.as_dvec3());
+        let finite = p.iter().chain(&n).chain(&c).all(|v| v.is_finite()) && eye.is_finite();
+        let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
+        let area_squared = e1.cross(e2).length_squared();
+        if !finite || !(area_squared > 1e-24 * e1.length_squared() * e2.length_squared()) {
+            return None;
+        }
+        let centroid = (p[0] + p[1] + p[2]) / 3.0;
+        let radius_squared = p.iter().map(|q| (*q - centroid).length_squared()).fold(0.0, f64::max);
+        let radius = Real::sqrt(radius_squared);
+        // Phong's normal: m = Σ bᵢ nᵢ, ‖m‖ ≥ m·n(c) ≥ minᵢ nᵢ·n(c) (linear, least at a corner).
+        let mean = (n[0] + n[1] + n[2]) / 3.0;
+        let axis = mean.try_normalize()?;
+        let least = n.iter().map(|q| q.dot(axis)).fold(f64::INFINITY, f64::min);
+        if !(least > 1e-9) {
+            return None;
+        }
+        let normal_slope = largest_change(e1, e2, [n[1] - n[0], n[2] - n[0]]);
+        let normal = Jet::normalized(normal_slope, 0.0, least);
+        // Unit or zero already (a zero normal's corner is caught by `least` above).
+        let normals = n;
+        let color_max = c.iter().map(|q| q.max_element()).fold(0.0, f64::max);
+        let color_slope = if c[0] == c[1] && c[1] == c[2] {
+            0.0
+        } else {
+            largest_change(e1, e2, [c[1] - c[0], c[2] - c[0]])
+        };
+        let color = Jet { value: color_max, slope: color_slope, curve: 0.0 };
+        let eye_distance = (eye - centroid).length() - radius;
+        let view = if eye_distance > 0.0 {
+            Jet::normalized(1.0, 0.0, eye_distance)
+        } else {
+            Jet { value: 1.0, slope: f64::INFINITY, curve: f64::INFINITY }
+        };
+        Some(Geometry { positions: p, centroid, radius_squared, radius, normals, normal, color, eye, view })
+    }
+
+    /// The error bound of one light with `Kd ⊙ Ld` and `Ks ⊙ Ls` as `colors`.
+    fn light_bound(
+        &self,
+        source: Option<Source>,
+        (diffuse, specular_color): (DVec3, DVec3),
+        model: SpecularModel,
+        shininess: f64,
+        has_specular: bool,
+    ) -> f64 {
+        let Some(source) = source else {
+            return f64::INFINITY;
+        };
+        let (kd_ld, ks_ls) =
+            (diffuse.max_element(), if has_specular { specular_color.max_element() } else { 0.0 });
+        if source.factor.value == 0.0 || kd_ld + ks_ls == 0.0 {
+            return 0.0;
+        }
+        // The range bound, for where a factor is not smooth: 0 ≤ G, F ≤ sup F.
+        let range =
+            |n_dot_l: f64| self.color.value * source.factor.value * (kd_ld * n_dot_l.clamp(0.0, 1.0) + ks_ls);
+        if !source.smooth {
+            return range(1.0);
+        }
+        let to_light = |k: usize| source.direction_at(self.positions[k]);
+        let lights = [to_light(0), to_light(1), to_light(2)];
+        let n_dot_l_jet = Jet::dot(self.normal, source.direction);
+        let n_dot_l = Scalar::from_corners(
+            [0, 1, 2].map(|k| self.normals[k].dot(lights[k])),
+            n_dot_l_jet,
+            self.radius_squared,
+            (-1.0, 1.0),
+        );
+        if n_dot_l.high <= 0.0 {
+            // Behind the surface everywhere: no diffuse, no specular, in either model.
+            return 0.0;
+        }
+        if n_dot_l.low <= 0.0 {
+            return range(n_dot_l.high);
+        }
+        let diffuse_jet = Jet { value: n_dot_l.high, ..n_dot_l_jet };
+        let mut term = diffuse_jet.scaled(kd_ld);
+        if ks_ls > 0.0 {
+            let Some(cosine) = self.specular_cosine(&source, &lights, model) else {
+                return range(n_dot_l.high);
+            };
+            let Some(highlight) = cosine.power(shininess) else {
+                return range(n_dot_l.high);
+            };
+            term = term.plus(highlight.scaled(ks_ls));
+        }
+        let lit = source.factor.times(term);
+        let with_color = self.color.times(lit);
+        0.5 * with_color.curve * self.radius_squared
+    }
+
+    /// The specular cosine `v·r` (Phong) or `n·h` (Blinn-Phong) over the triangle.
+    fn specular_cosine(&self, source: &Source, lights: &[DVec3; 3], model: SpecularModel) -> Option<Scalar> {
+        let views = self.positions.map(|p| (self.eye - p).normalize_or_zero());
+        let (n, l, v) = (self.normal, source.direction, self.view);
+        match model {
+            SpecularModel::Phong => {
+                // r = R(n)·l with R(n) = 2nnᵀ − I, orthogonal; for n′ ⊥ n,
+                // |R′l| = 2|n′(n·l) + n(n′·l)| ≤ 2|n′|, so |r′| ≤ 2|n′| + |l′| and
+                // |r″| ≤ |R″l| + 2|R′l′| + |l″| ≤ 4|n″| + 4|n′|² + 4|n′||l′| + |l″|.
+                let r = Jet {
+                    value: 1.0,
+                    slope: 2.0 * n.slope + l.slope,
+                    curve: 4.0 * n.curve + 4.0 * n.slope * n.slope + 4.0 * n.slope * l.slope + l.curve,
+                };
+                let corners = [0, 1, 2].map(|k| {
+                    let (nk, lk) = (self.normals[k], lights[k]);
+                    views[k].dot(nk * (2.0 * nk.dot(lk)) - lk)
+                });
+                Some(Scalar::cosine(corners, (v, r), self.radius_squared))
+            }
+            SpecularModel::BlinnPhong => {
+                // h = (l + v)/‖l + v‖, ‖l + v‖ at least its centroid value less its slope · R.
+                let at_centroid = (source.direction_at(self.centroid)
+                    + (self.eye - self.centroid).normalize_or_zero())
+                .length();
+                let slope = l.slope + v.slope;
+                let shortest = at_centroid - slope * self.radius;
+                if !(shortest > 1e-9) {
+                    return None;
+                }
+                let h = Jet::normalized(slope, l.curve + v.curve, shortest);
+                let corners = [0, 1, 2].map(|k| {
+                    let h = (lights[k] + views[k]).normalize_or_zero();
+                    self.normals[k].dot(h)
+                });
+                Some(Scalar::cosine(corners, (n, h), self.radius_squared))
+            }
+        }
+    }
+}
+
+/// One light as the triangle sees it: the direction to it and the factor `f_att · f_spot`.
+struct Source {
+    /// `l`'s jet.
+    direction: Jet,
+    /// `f_att · f_spot`'s jet.
+    factor: Jet,
+    /// Whether the factor is smooth on the triangle (else only its size is bounded).
+    smooth: bool,
+    /// The light's position, `None` for a directional light (`l` then constant).
+    position: Option<DVec3>,
+    /// `l` of a directional light.
+    constant: DVec3,
+}
+
+impl Source {
+    fn directional(to_light: DVec3) -> Option<Source> {
+        Some(Source {
+            direction: Jet::ONE,
+            factor: Jet::ONE,
+            smooth: true,
+            position: None,
+            constant: to_light,
+        })
+    }
+
+    /// A point light at `position`, or a spot light with its axis and `cone`; `None` where
+    /// the light touches the triangle (nothing finite bounds it there).
+    fn positional(
+        geometry: &Geometry,
+        position: DVec3,
+        attenuation: &crate::Attenuation,
+        cone: Option<(DVec3, crate::SpotCone<f64>)>,
+    ) -> Option<Source> {
+        let center = (position - geometry.centroid).length();
+        let (near, far) = (center - geometry.radius, center + geometry.radius);
+        if !(near > 0.0) || !far.is_finite() {
+            return None;
+        }
+        let direction = Jet::normalized(1.0, 0.0, near);
+        let (kc, kl, kq) = (attenuation.kc as f64, attenuation.kl as f64, attenuation.kq as f64);
+        let denominator = |d: f64| kc + kl * d + kq * d * d;
+        let mut smooth = true;
+        let attenuation_jet = if kl == 0.0 && kq == 0.0 {
+            Jet { value: 1.0 / kc.max(ATTENUATION_FLOOR), slope: 0.0, curve: 0.0 }
+        } else {
+            let (q, rate) = (denominator(near), kl + 2.0 * kq * far);
+            // Below the floor the attenuation is clamped: a kink.
+            smooth &= q > ATTENUATION_FLOOR;
+            let q = q.max(ATTENUATION_FLOOR);
+            Jet {
+                value: 1.0 / q,
+                slope: rate / (q * q),
+                curve: 2.0 * rate * rate / (q * q * q) + (2.0 * kq + rate / near) / (q * q),
+            }
+        };
+        let mut source = Source {
+            direction,
+            factor: attenuation_jet,
+            smooth,
+            position: Some(position),
+            constant: DVec3::ZERO,
+        };
+        if let Some((axis, cone)) = cone {
+            source.apply_cone(geometry, axis, &cone);
+        }
+        Some(source)
+    }
+
+    /// Multiplies in a spot's `f_spot = ramp · cosθ^exponent`, `cosθ = −l·s`.
+    fn apply_cone(&mut self, geometry: &Geometry, axis: DVec3, cone: &crate::SpotCone<f64>) {
+        let corners = geometry.positions.map(|p| -self.direction_at(p).dot(axis));
+        let jet = Jet { value: 1.0, slope: self.direction.slope, curve: self.direction.curve };
+        // cosθ = (−l)·s, with s fixed.
+        let cosine = Scalar::cosine(corners, (self.direction, Jet::ONE), geometry.radius_squared);
+        let (outer, inner) = (cone.cos_cutoff, cone.cos_inner);
+        if cosine.high < outer {
+            // Outside the cone everywhere: both models give nothing.
+            self.factor = Jet::ZERO;
+            return;
+        }
+        let hard = !(inner > outer);
+        let crosses = |edge: f64| cosine.low <= edge && edge <= cosine.high;
+        let ramp = if hard {
+            if cosine.low < outer {
+                self.smooth = false;
+            }
+            Jet::ONE
+        } else if crosses(outer) || crosses(inner) {
+            self.smooth = false;
+            Jet::ONE
+        } else if cosine.low > inner {
+            Jet::ONE
+        } else {
+            let width = inner - outer;
+            Jet {
+                value: ((cosine.high - outer) / width).min(1.0),
+                slope: jet.slope / width,
+                curve: jet.curve / width,
+            }
+        };
+        let falloff = match cosine.power(cone.exponent) {
+            Some(falloff) => falloff,
+            None => {
+                self.smooth = false;
+                Jet::ONE
+            }
+        };
+        self.factor = self.factor.times(ramp).times(falloff);
+    }
+
+    /// `l` at `point`.
+    fn direction_at(&self, point: DVec3) -> DVec3 {
+        match self.position {
+            Some(position) => (position - point).normalize_or_zero(),
+            None => self.constant,
+        }
+    }
+}
+
+/// The largest change per unit length, along the plane of the edges `e1`, `e2`, of a linear
+/// function whose changes along them are `changes`: `sqrt(λ_max)` of the 2×2 problem
+/// `H x = λ G x` (`G` the edges' Gram matrix, `H` the changes').
+fn largest_change(e1: DVec3, e2: DVec3, changes: [DVec3; 2]) -> f64 {
+    let (g11, g12, g22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+    let (h11, h12, h22) =
+        (changes[0].dot(changes[0]), changes[0].dot(changes[1]), changes[1].dot(changes[1]));
+    let a = g11 * g22 - g12 * g12;
+    let b = h11 * g22 + h22 * g11 - 2.0 * h12 * g12;
+    let c = h11 * h22 - h12 * h12;
+    let discriminant = (b * b - 4.0 * a * c).max(0.0);
+    let largest = (b + Real::sqrt(discriminant)) / (2.0 * a);
+    Real::sqrt(largest.max(0.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn largest_change_of_a_linear_function_is_its_gradient_length() {
+        // f = 3x + 4y on the plane z = 0: gradient length 5, whatever the edges.
+        let (e1, e2) = (DVec3::new(1.0, 0.2, 0.0), DVec3::new(-0.3, 2.0, 0.0));
+        let f = |e: DVec3| DVec3::new(3.0 * e.x + 4.0 * e.y, 0.0, 0.0);
+        assert!((largest_change(e1, e2, [f(e1), f(e2)]) - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn normalize_curvature_is_the_largest_of_four_thirds() {
+        assert!((NORMALIZE_CURVATURE * NORMALIZE_CURVATURE - 4.0 / 3.0).abs() < 1e-15);
+    }
+}

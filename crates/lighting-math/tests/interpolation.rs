@@ -1,0 +1,275 @@
+//! The Gouraud error bound ([`gouraud_error_bound`]) against the exact difference between
+//! per-vertex and per-pixel shading, over the documented domain: it must never be exceeded,
+//! and on the meshes the `adaptive` model is for it must be tight enough to be useful.
+
+use glam::{DVec3, Vec3};
+use ilumina_lighting_math::*;
+use proptest::prelude::*;
+
+/// A triangle, its lights, material, specular model and eye.
+#[derive(Clone, Debug)]
+struct Case {
+    triangle: ShadedTriangle,
+    lights: Vec<Light>,
+    material: Material,
+    model: SpecularModel,
+    eye: Vec3,
+}
+
+fn unit() -> impl Strategy<Value = Vec3> {
+    (-1.0..1.0_f32, -1.0..1.0_f32, -1.0..1.0_f32)
+        .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 0.01)
+        .prop_map(|(x, y, z)| Vec3::new(x, y, z).normalize())
+}
+fn color() -> impl Strategy<Value = Vec3> {
+    (0.0..10.0_f32, 0.0..10.0_f32, 0.0..10.0_f32).prop_map(|(r, g, b)| Vec3::new(r, g, b))
+}
+fn log_uniform(low: f32, high: f32) -> impl Strategy<Value = f32> {
+    (low.ln()..high.ln()).prop_map(f32::exp)
+}
+fn shininess() -> impl Strategy<Value = f32> {
+    prop_oneof![Just(0.0), 0.0..2.0_f32, 2.0..200.0_f32, 200.0..1e6_f32, Just(1e6)]
+}
+fn attenuation() -> impl Strategy<Value = Attenuation> {
+    (0.0..10.0_f32, 0.0..10.0_f32, 0.0..10.0_f32, 0..8u8).prop_map(|(kc, kl, kq, zeros)| {
+        let kc = if zeros & 1 != 0 { 0.0 } else { kc };
+        let kl = if zeros & 2 != 0 { 0.0 } else { kl };
+        let kq = if zeros & 4 != 0 { 0.0 } else { kq };
+        Attenuation::new(kc, kl, kq).unwrap_or(Attenuation::NONE)
+    })
+}
+
+/// A light placed relative to a triangle at `center` of size `size`: anywhere from half its
+/// size to a thousand times it away (or anywhere in the domain's box).
+fn place(center: Vec3, size: f32) -> impl Strategy<Value = Vec3> {
+    (unit(), log_uniform(0.5, 1000.0), -100.0..100.0_f32, any::<bool>()).prop_map(
+        move |(direction, distance, x, relative)| {
+            if relative {
+                center + direction * distance * size
+            } else {
+                Vec3::new(x, -x * 0.5, x * 0.25)
+            }
+        },
+    )
+}
+fn colors() -> impl Strategy<Value = LightColors> {
+    (color(), color()).prop_map(|(ld, ls)| LightColors { ambient: Vec3::ZERO, diffuse: ld, specular: ls })
+}
+fn light(center: Vec3, size: f32) -> impl Strategy<Value = Light> {
+    prop_oneof![
+        (place(center, size), colors(), attenuation())
+            .prop_map(|(p, c, k)| PointLight::new(p, c, k).unwrap().into()),
+        (unit(), colors()).prop_map(|(d, c)| DirectionalLight::new(d, c).unwrap().into()),
+        (
+            place(center, size),
+            unit(),
+            colors(),
+            attenuation(),
+            0.5..90.0_f32,
+            0.0..1.0_f32,
+            prop_oneof![Just(0.0), 0.0..50.0_f32]
+        )
+            .prop_map(move |(p, axis, c, k, cutoff, inner_share, exponent)| {
+                // Aim near the triangle so that cones cross it as often as not.
+                let aim = (center - p).try_normalize().unwrap_or(Vec3::NEG_Z);
+                let direction = (aim + axis * 0.3).try_normalize().unwrap_or(aim);
+                let inner = if inner_share > 0.7 { cutoff } else { (cutoff * inner_share).max(0.01) };
+                let cone = SpotCone::from_degrees(cutoff, inner, exponent).unwrap();
+                SpotLight::new(p, direction, c, k, cone).unwrap().into()
+            }),
+    ]
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    let frame = (
+        (-100.0..100.0_f32, -100.0..100.0_f32, -100.0..100.0_f32).prop_map(|(x, y, z)| Vec3::new(x, y, z)),
+        log_uniform(1e-3, 10.0),
+    );
+    frame.prop_flat_map(|(center, size)| {
+        let corners = (unit(), unit(), unit())
+            .prop_map(move |(a, b, c)| [a, b, c].map(|u| center + u * size))
+            .prop_filter("not degenerate", |p| {
+                (p[1] - p[0]).cross(p[2] - p[0]).length() > 1e-3 * (p[1] - p[0]).length_squared().max(1e-30)
+            });
+        // Vertex normals: the face's, bent by up to `bend` (0: flat, 1: far apart).
+        let normals = (unit(), unit(), unit(), prop_oneof![Just(0.0_f32), 0.0..0.2_f32, 0.0..1.0_f32]);
+        let colors = prop_oneof![
+            color().prop_map(|c| [c; 3]),
+            (color(), color(), color()).prop_map(|(a, b, c)| [a, b, c])
+        ];
+        let lights = prop::collection::vec(light(center, size), 1..4);
+        let material = (color(), color(), shininess())
+            .prop_map(|(kd, ks, a)| Material::new(Vec3::ZERO, kd, ks, a).unwrap());
+        let model = prop_oneof![Just(SpecularModel::Phong), Just(SpecularModel::BlinnPhong)];
+        let eye = (unit(), log_uniform(0.5, 1000.0)).prop_map(move |(d, k)| center + d * k * size);
+        (corners, normals, colors, lights, material, model, eye).prop_map(
+            |(positions, (a, b, c, bend), colors, lights, material, model, eye)| {
+                let face = (positions[1] - positions[0]).cross(positions[2] - positions[0]).normalize();
+                let normals = [a, b, c].map(|u| (face + u * bend).try_normalize().unwrap_or(face));
+                Case { triangle: ShadedTriangle { positions, normals, colors }, lights, material, model, eye }
+            },
+        )
+    })
+}
+
+/// The largest difference, over a grid of 231 points and channel by channel, between
+/// Gouraud (the corners' exact colours interpolated) and Phong (the equation at the point),
+/// both in f64.
+fn largest_difference(case: &Case) -> f64 {
+    let lights: Vec<Light<DVec3>> = case.lights.iter().map(|l| l.convert()).collect();
+    let material: Material<DVec3> = case.material.convert();
+    let t = &case.triangle;
+    let p = t.positions.map(|p| p.as_dvec3());
+    let n = t.normals.map(|n| n.as_dvec3());
+    let c = t.colors.map(|c| c.as_dvec3());
+    let eye = case.eye.as_dvec3();
+    let at = |position, normal, color| {
+        shade(&material, &lights, case.model, SurfacePoint::new(position, normal, color), eye)
+    };
+    let corners = [0, 1, 2].map(|k| at(p[k], n[k], c[k]));
+    let steps = 20;
+    let mut largest: f64 = 0.0;
+    for i in 0..=steps {
+        for j in 0..=steps - i {
+            let b = [i as f64, j as f64, (steps - i - j) as f64].map(|x| x / steps as f64);
+            let mix = |v: [DVec3; 3]| v[0] * b[0] + v[1] * b[1] + v[2] * b[2];
+            let phong = at(mix(p), mix(n), mix(c));
+            let gouraud = mix(corners);
+            let tolerance = 1e-9 * (1.0 + phong.abs().max_element());
+            largest = largest.max((gouraud - phong).abs().max_element() - tolerance);
+        }
+    }
+    largest
+}
+
+fn bound(case: &Case) -> f32 {
+    gouraud_error_bound(&case.triangle, &case.material, &LightSet::new(&case.lights), case.model, case.eye)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    /// The bound is never below the true difference, anywhere on the triangle.
+    #[test]
+    fn the_bound_is_never_exceeded(case in case()) {
+        let bound = bound(&case);
+        prop_assert!(!bound.is_nan());
+        let difference = largest_difference(&case);
+        prop_assert!(difference <= bound as f64 * (1.0 + 1e-6), "difference {difference} above the bound {bound}");
+    }
+}
+
+/// A UV sphere of radius 1 as corner triangles with exact normals.
+fn sphere(segments: usize) -> Vec<ShadedTriangle> {
+    let rings = segments / 2;
+    let point = |i: usize, j: usize| {
+        let (theta, phi) = (
+            std::f32::consts::PI * j as f32 / rings as f32,
+            std::f32::consts::TAU * i as f32 / segments as f32,
+        );
+        Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+    };
+    let mut out = Vec::new();
+    for j in 0..rings {
+        for i in 0..segments {
+            let quad = [point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j + 1)];
+            for corners in [[quad[0], quad[1], quad[2]], [quad[0], quad[2], quad[3]]] {
+                if (corners[1] - corners[0]).cross(corners[2] - corners[0]).length() > 1e-9 {
+                    out.push(ShadedTriangle { positions: corners, normals: corners, colors: [Vec3::ONE; 3] });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// How many triangles of the lit half of a 64-segment sphere may be Gouraud-shaded within one
+/// 8-bit step, and the median of how far above the true difference the bound is there.
+fn sphere_study(material: Material, lights: &[Light]) -> (f64, f64) {
+    let set = LightSet::new(lights);
+    let eye = Vec3::new(0.0, 0.0, 4.0);
+    let (mut visible, mut gouraud, mut ratios) = (0, 0, Vec::new());
+    for triangle in sphere(64) {
+        let center = (triangle.positions[0] + triangle.positions[1] + triangle.positions[2]) / 3.0;
+        if center.dot(eye - center) <= 0.0 {
+            continue;
+        }
+        visible += 1;
+        let bound = gouraud_error_bound(&triangle, &material, &set, SpecularModel::Phong, eye);
+        if gouraud_suffices(bound, DEFAULT_ERROR_BUDGET) {
+            gouraud += 1;
+            let case = Case { triangle, lights: lights.to_vec(), material, model: SpecularModel::Phong, eye };
+            let difference = largest_difference(&case);
+            if difference > 1e-4 {
+                ratios.push(bound as f64 / difference);
+            }
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    (gouraud as f64 / visible as f64, ratios.get(ratios.len() / 2).copied().unwrap_or(0.0))
+}
+
+#[test]
+fn on_a_64_segment_sphere_most_triangles_need_no_per_pixel_shading() {
+    let diffuse_only = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.2, 0.2), Vec3::ZERO, 60.0).unwrap();
+    let shiny = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.2, 0.2), Vec3::splat(0.9), 60.0).unwrap();
+    let point = PointLight::new(
+        Vec3::new(3.0, 3.0, 4.0),
+        LightColors { ambient: Vec3::ZERO, diffuse: Vec3::new(0.6, 0.3, 0.3), specular: Vec3::splat(0.5) },
+        Attenuation::new(1.0, 0.0, 0.01).unwrap(),
+    )
+    .unwrap();
+    let (share, ratio) = sphere_study(diffuse_only, &[point.into()]);
+    println!("diffuse only: {:.1}% Gouraud, bound a median {ratio:.2}× the true difference", share * 100.0);
+    assert!(share > 0.8, "{share}");
+    assert!(ratio < 4.0, "{ratio}");
+    let (share, ratio) = sphere_study(shiny, &[point.into()]);
+    println!(
+        "with a highlight (α = 60): {:.1}% Gouraud, bound a median {ratio:.2}× the true difference",
+        share * 100.0
+    );
+    assert!(share > 0.6, "{share}");
+}
+
+#[test]
+fn a_light_on_the_triangle_or_a_degenerate_triangle_asks_for_per_pixel_shading() {
+    let material = Material::default();
+    let triangle = ShadedTriangle {
+        positions: [Vec3::ZERO, Vec3::X, Vec3::Y],
+        normals: [Vec3::Z; 3],
+        colors: [Vec3::ONE; 3],
+    };
+    let on_it =
+        PointLight::new(Vec3::new(0.2, 0.2, 0.0), LightColors::all(Vec3::ONE), Attenuation::NONE).unwrap();
+    let lights = LightSet::new(&[on_it.into()]);
+    let eye = Vec3::new(0.0, 0.0, 3.0);
+    assert!(!gouraud_suffices(
+        gouraud_error_bound(&triangle, &material, &lights, SpecularModel::Phong, eye),
+        1.0
+    ));
+    let line = ShadedTriangle { positions: [Vec3::ZERO, Vec3::X, Vec3::X * 2.0], ..triangle };
+    assert_eq!(gouraud_error_bound(&line, &material, &lights, SpecularModel::Phong, eye), f32::INFINITY);
+    let cancelling = ShadedTriangle { normals: [Vec3::Z, -Vec3::Z, Vec3::Z], ..triangle };
+    assert_eq!(
+        gouraud_error_bound(&cancelling, &material, &lights, SpecularModel::Phong, eye),
+        f32::INFINITY
+    );
+}
+
+/// The property test above is not vacuous: a good share of its cases get a finite bound
+/// small enough to matter (below 0.1), where an error in the bound would show.
+#[test]
+fn the_property_cases_often_have_a_useful_bound() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let strategy = case();
+    let cases = 2000;
+    let useful = (0..cases)
+        .filter(|_| {
+            let case = strategy.new_tree(&mut runner).expect("a case").current();
+            bound(&case) < 0.1
+        })
+        .count();
+    println!("{useful} of {cases} cases have a bound below 0.1");
+    assert!(useful * 5 > cases, "{useful} of {cases}");
+}

@@ -1,0 +1,147 @@
+//! The adaptive model against the exact per-pixel image: on every covered pixel, in every
+//! light type, with textures, vertex colors, both specular models and other budgets, it is
+//! never further from Phong (lit in f64) than its `error_budget`; it shades only part of the
+//! triangles per pixel; and objects of different models in one scene each look as their own
+//! model does alone.
+
+use glam::Vec3;
+use ilumina_tests::load;
+use scene::{Scene, Shading};
+use shading_cpu::{Precision, Renderer};
+
+/// Lit colours are never negative: a pixel with a negative channel is uncovered.
+const UNCOVERED: f32 = -1000.0;
+
+/// The largest channel difference between the adaptive image (f32) and the exact per-pixel
+/// one (Phong lit in f64) over covered pixels, and the share of triangles shaded per pixel.
+fn adaptive_error(scene: &Scene) -> (f32, f64) {
+    let mut scene = scene.clone();
+    scene.output.background = Vec3::splat(UNCOVERED);
+    scene.output.samples = 1;
+    scene.shading = Shading::Adaptive;
+    let mut renderer = Renderer::new();
+    let adaptive = renderer.render(&scene);
+    let times = renderer.stage_times();
+    let share = times.per_pixel as f64 / times.triangles.max(1) as f64;
+    scene.shading = Shading::Phong;
+    let mut exact = Renderer::new();
+    exact.precision = Precision::F64;
+    let reference = exact.render(&scene);
+    let mut largest: f32 = 0.0;
+    for (a, r) in adaptive.pixels().iter().zip(reference.pixels()) {
+        if a.min_element() < 0.0 || r.min_element() < 0.0 {
+            continue;
+        }
+        largest = largest.max((*a - *r).abs().max_element());
+    }
+    (largest, share)
+}
+
+fn small(mut scene: Scene) -> Scene {
+    scene.output.width = scene.output.width.min(320);
+    scene.output.height = scene.output.height.min(240);
+    scene
+}
+
+/// The trade-off study's sphere at `segments`, with its 8 lights or just ambient and one point.
+fn sphere(segments: u32, eight_lights: bool) -> Scene {
+    let mut scene = small(load("examples/scenes/tradeoff/sphere.toml"));
+    let object = &mut scene.objects[0];
+    let mesh = mesh::primitives::sphere(segments, segments / 2);
+    object.parts[0].indices = 0..mesh.indices.len();
+    object.bounds = mesh.bounds().unwrap();
+    object.mesh = std::sync::Arc::new(mesh);
+    if !eight_lights {
+        scene.lights.truncate(2);
+    }
+    scene
+}
+
+#[test]
+fn adaptive_stays_within_its_budget_of_the_exact_per_pixel_image() {
+    let mut cases: Vec<(String, Scene)> = vec![
+        ("sphere 64, 1 light".into(), sphere(64, false)),
+        ("sphere 64, 8 lights".into(), sphere(64, true)),
+        ("sphere 128, 8 lights".into(), sphere(128, true)),
+        ("all light types, OBJ and glTF".into(), small(load("tests/scenes/files_all_lights.toml"))),
+        ("spot on a plane".into(), small(load("tests/scenes/plane_spot.toml"))),
+        ("point light close to a sphere".into(), small(load("tests/scenes/sphere_point.toml"))),
+        ("textured dice".into(), small(load("examples/scenes/ex_lighting_texture2.toml"))),
+        ("bunny".into(), small(load("examples/scenes/bench/bunny.toml"))),
+    ];
+    for (shape, scene) in examples::ex_lighting::scenes(examples::lesson::Style::Ilumina).unwrap() {
+        cases.push((format!("lesson {shape}"), small(scene)));
+    }
+    let mut blinn = sphere(64, true);
+    blinn.specular = lighting_math::SpecularModel::BlinnPhong;
+    cases.push(("sphere 64, 8 lights, Blinn-Phong".into(), blinn));
+    let mut failures = Vec::new();
+    for (name, mut scene) in cases {
+        scene.lines.clear();
+        for budget in [lighting_math::DEFAULT_ERROR_BUDGET, 0.02] {
+            scene.error_budget = budget;
+            let (error, share) = adaptive_error(&scene);
+            println!(
+                "{name}, budget {budget:.4}: max error {error:.2e}, {:.1}% of triangles per pixel",
+                share * 100.0
+            );
+            if !(error <= budget) {
+                failures.push(format!("{name}: error {error} above the budget {budget}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn adaptive_shades_per_pixel_only_where_the_bound_asks() {
+    // One point light on a 64-segment sphere: the highlight and the terminator only.
+    let scene = sphere(64, false);
+    let (_, share) = adaptive_error(&scene);
+    assert!(share > 0.01 && share < 0.3, "{share}");
+    // A larger budget lets more triangles interpolate.
+    let mut loose = scene.clone();
+    loose.error_budget = 0.05;
+    let (_, loose_share) = adaptive_error(&loose);
+    assert!(loose_share < share, "{loose_share} vs {share}");
+}
+
+#[test]
+fn objects_of_different_models_look_as_each_model_alone() {
+    let text = r#"
+        [output]
+        width = 160
+        height = 80
+        [camera]
+        eye = [0.0, 0.0, 6.0]
+        [[lights]]
+        type = "point"
+        position = [2.0, 3.0, 4.0]
+        [[objects]]
+        mesh = "sphere"
+        translate = [-1.2, 0.0, 0.0]
+        shading = "flat"
+        [[objects]]
+        mesh = "sphere"
+        translate = [1.2, 0.0, 0.0]
+        shading = "gouraud"
+    "#;
+    let mixed = scene::parse_scene(text, std::path::Path::new("mixed.toml")).unwrap();
+    assert!(!mixed.one_model());
+    let image = shading_cpu::render(&mixed).to_rgb8(false);
+    for (model, half) in [(Shading::Flat, 0..80u32), (Shading::Gouraud, 80..160)] {
+        let mut alone = mixed.clone();
+        for object in &mut alone.objects {
+            object.shading = Some(model);
+        }
+        alone.shading = model;
+        let expected = shading_cpu::render(&alone).to_rgb8(false);
+        for y in 0..80 {
+            for x in half.clone() {
+                let (a, b) = (image.get_pixel(x, y).0, expected.get_pixel(x, y).0);
+                let off = a.iter().zip(b).map(|(&a, b)| a.abs_diff(b)).max().unwrap();
+                assert!(off <= 1, "{model:?} at ({x}, {y}): {a:?} vs {b:?}");
+            }
+        }
+    }
+}
