@@ -225,3 +225,53 @@ fn precision_f64_renders_within_one_level_of_f32_and_is_cpu_only() {
     assert!(err.contains("--precision f64"), "{err}");
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn a_model_file_renders_framed_and_its_scene_renders_the_same_picture() {
+    let dir = temp_dir("model");
+    let models = [
+        "tests/assets/oracle/sphere.obj",
+        "tests/assets/gltf/BoxTextured/BoxTextured.glb",
+        // Its own KHR_lights_punctual lights, not the default rig.
+        "tests/assets/gltf/lights/easy-gltf_cube_lights.glb",
+    ];
+    for (i, model) in models.iter().enumerate() {
+        let (png, written, again) =
+            (dir.join(format!("{i}.png")), dir.join(format!("{i}.toml")), dir.join(format!("{i}-again.png")));
+        let (png, written, again) =
+            (png.to_str().unwrap(), written.to_str().unwrap(), again.to_str().unwrap());
+        let flags = ["--size", "96x72", "--shading", "adaptive"];
+        let (code, _, err) = run(&[&[*model, "-o", png, "--write-scene", written][..], &flags].concat());
+        assert_eq!(code, 0, "{model}: {err}");
+        assert!(!err.contains("error"), "{model}: {err}");
+        let image = image::open(png).unwrap().to_rgb8();
+        // Framed: the model covers a good part of the picture and touches no border.
+        let background = image::Rgb([217u8, 217, 217]);
+        let covered = image.pixels().filter(|p| **p != background).count();
+        assert!(covered > 96 * 72 / 20, "{model}: {covered} pixels");
+        let border =
+            (0..96).all(|x| image.get_pixel(x, 0) == &background && image.get_pixel(x, 71) == &background);
+        assert!(border, "{model}: the model touches the top or bottom edge");
+        let text = std::fs::read_to_string(written).unwrap();
+        assert!(text.contains("shading = \"adaptive\""), "{text}");
+        assert_eq!(text.contains("type = \"directional\""), i < 2, "{model}: {text}");
+        let (code, _, err) = run(&[written, "-o", again]);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(
+            std::fs::read(png).unwrap(),
+            std::fs::read(again).unwrap(),
+            "{model}: not the same picture"
+        );
+    }
+    // --write-scene with a scene file, or onto the model, is bad input; nothing is written.
+    let (code, _, err) =
+        run(&[&scene_path(), "-o", dir.join("x.png").to_str().unwrap(), "--write-scene", "y.toml"]);
+    assert_eq!(code, 2, "{err}");
+    let model = dir.join("copy.obj");
+    std::fs::copy(root().join(models[0]), &model).unwrap();
+    let (code, _, err) =
+        run(&[model.to_str().unwrap(), "--bench", "1", "--write-scene", model.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(std::fs::read(&model).unwrap(), std::fs::read(root().join(models[0])).unwrap());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -35,6 +35,7 @@ mod error;
 pub mod file;
 mod framebuffer;
 mod load;
+pub mod model;
 mod resolve;
 mod scene;
 mod syntax;
@@ -47,6 +48,7 @@ pub use choices::Choice;
 pub use error::{ErrorKind, SceneError};
 pub use framebuffer::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 pub use load::{load_scene, load_scene_with, parse_scene, parse_scene_with, LoadOptions};
+pub use model::{is_model_file, load_model, load_model_with, ModelScene, ModelSettings, DEFAULT_RIG};
 pub use scene::{
     axes, Camera, Cull, FlatSource, Line, Normals, Object, Output, Part, PixelRays, Scene, SceneNeeds,
     Shading, ShadingOrigin, TextureFilter,

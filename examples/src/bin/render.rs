@@ -1,10 +1,15 @@
-//! `render SCENE.toml -o OUT.png [flags]`: renders a scene file (SPEC §4).
+//! `render SCENE.toml -o OUT.png [flags]`: renders a scene file (SPEC §4), or a model file
+//! (`.obj`, `.gltf`, `.glb`) framed by the camera and lit by its own lights or the default rig
+//! (`scene::model`); `--write-scene S.toml` saves that scene.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, ValueEnum};
-use examples::{bench, check_output, parse_choice, write_image, write_png8, Backend, Failure};
+use examples::{
+    bench, check_output, parse_choice, shown_path, write_atomically, write_image, write_png8, Backend,
+    Failure,
+};
 use scene::{Scene, Shading};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -13,12 +18,17 @@ enum PrecisionFlag {
     F64,
 }
 
-/// Renders an ilumina scene file to a PNG (8-bit) or EXR (linear float) image.
+/// Renders an ilumina scene file, or a model file, to a PNG (8-bit) or EXR (linear float) image.
 #[derive(Parser, Debug)]
 #[command(version, about)]
 struct Arguments {
-    /// The scene file (TOML).
+    /// The scene file (TOML), or a model file (.obj, .gltf, .glb): the camera frames it and its
+    /// own glTF lights light it, or ambient and a key light where it has none.
     scene: PathBuf,
+    /// With a model file: also write the scene it was rendered with (a scene file `render`
+    /// reproduces), to start a scene of your own from.
+    #[arg(long, value_name = "SCENE.toml")]
+    write_scene: Option<PathBuf>,
     /// The output image (.png or .exr); optional with --bench.
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -117,8 +127,26 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         None => None,
     };
     let options = scene::LoadOptions { memory_budget: arguments.memory_budget.saturating_mul(1 << 20) };
-    let mut scene =
-        scene::load_scene_with(&arguments.scene, &options).map_err(|e| Failure::bad_input(e.to_string()))?;
+    let model_file = scene::is_model_file(&arguments.scene);
+    if arguments.write_scene.is_some() && !model_file {
+        return Err(Failure::bad_input("--write-scene needs a model file (.obj, .gltf, .glb) as input"));
+    }
+    let (mut scene, model_text) = if model_file {
+        let settings = scene::ModelSettings {
+            shading: arguments.shading,
+            specular: arguments.specular,
+            size: arguments.size,
+            samples: arguments.samples,
+            wireframe: arguments.wireframe,
+        };
+        let model = scene::load_model_with(&arguments.scene, &settings, &options)
+            .map_err(|e| Failure::bad_input(e.to_string()))?;
+        (model.scene, Some(model.text))
+    } else {
+        let scene = scene::load_scene_with(&arguments.scene, &options)
+            .map_err(|e| Failure::bad_input(e.to_string()))?;
+        (scene, None)
+    };
     for warning in &scene.warnings {
         eprintln!("warning: {}", mesh::input::escape_control(warning));
     }
@@ -128,6 +156,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     inputs.extend(scene.inputs.iter().cloned());
     if let Some(output) = &arguments.output {
         check_output(output, &inputs)?;
+    }
+    if let (Some(path), Some(text)) = (&arguments.write_scene, &model_text) {
+        write_scene(path, text, &inputs, arguments.output.as_deref())?;
     }
     if arguments.backend == Backend::Gpu && arguments.precision == PrecisionFlag::F64 {
         return Err(Failure::bad_input("--precision f64 is the CPU renderer's only (the GPU lights in f32)"));
@@ -193,6 +224,37 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         write_png8(&image, output)?;
     }
     Ok(())
+}
+
+/// Writes a model's scene `text` to `path` (a `.toml` file that is neither an input nor the
+/// image output), atomically.
+fn write_scene(
+    path: &std::path::Path,
+    text: &str,
+    inputs: &[PathBuf],
+    image: Option<&std::path::Path>,
+) -> Result<(), Failure> {
+    let shown = shown_path(path);
+    if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+        return Err(Failure::bad_input(format!("{shown}: --write-scene must name a .toml file")));
+    }
+    let canonical = |p: &std::path::Path| std::fs::canonicalize(p).ok();
+    let clashes = |other: &std::path::Path| {
+        other == path || (canonical(path).is_some() && canonical(path) == canonical(other))
+    };
+    if let Some(input) = inputs.iter().find(|i| clashes(i)) {
+        return Err(Failure::bad_input(format!(
+            "{shown}: --write-scene would overwrite {}, an input of the render",
+            shown_path(input)
+        )));
+    }
+    if image.is_some_and(clashes) {
+        return Err(Failure::bad_input(format!("{shown}: --write-scene and -o name the same file")));
+    }
+    write_atomically(path, |writer| {
+        use std::io::Write;
+        writer.write_all(text.as_bytes()).map_err(image::ImageError::IoError)
+    })
 }
 
 /// Renders one frame, or with `--bench N` times N after a warm-up and prints the times.
