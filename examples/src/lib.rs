@@ -2,6 +2,7 @@
 //! then rename), exit codes, frame timing for `--bench`, the lesson examples' common
 //! options ([`lesson`]) and labelled contact sheets ([`sheet`]).
 
+pub mod commands;
 pub mod ex_lighting;
 pub mod ex_lighting_texture2;
 pub mod lesson;

@@ -1,0 +1,279 @@
+//! `render SCENE.toml -o OUT.png [flags]`: renders a scene file (SPEC §4), or a model file
+//! (`.obj`, `.gltf`, `.glb`) framed by the camera and lit by its own lights or the default rig
+//! (`scene::model`); `--write-scene S.toml` saves that scene.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use crate::{
+    bench, check_output, parse_choice, shown_path, write_atomically, write_image, write_png8, Backend,
+    Failure,
+};
+use clap::{Parser, ValueEnum};
+use scene::{Scene, Shading};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum PrecisionFlag {
+    F32,
+    F64,
+}
+
+/// Renders an ilumina scene file, or a model file, to a PNG (8-bit) or EXR (linear float) image.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+pub struct Arguments {
+    /// The scene file (TOML), or a model file (.obj, .gltf, .glb): the camera frames it and its
+    /// own glTF lights light it, or ambient and a key light where it has none.
+    scene: PathBuf,
+    /// With a model file: also write the scene it was rendered with (a scene file `render`
+    /// reproduces), to start a scene of your own from.
+    #[arg(long, value_name = "SCENE.toml")]
+    write_scene: Option<PathBuf>,
+    /// The output image (.png or .exr); optional with --bench.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Override the scene's shading model: flat, gouraud, phong or adaptive.
+    #[arg(long, value_parser = parse_choice::<Shading>)]
+    shading: Option<Shading>,
+    /// Override the scene's specular model: phong or blinn-phong.
+    #[arg(long, value_parser = parse_choice::<lighting_math::SpecularModel>)]
+    specular: Option<lighting_math::SpecularModel>,
+    /// Which renderer.
+    #[arg(long, value_enum, default_value = "cpu")]
+    backend: Backend,
+    /// Override the output size, WIDTHxHEIGHT.
+    #[arg(long, value_parser = parse_size)]
+    size: Option<(u32, u32)>,
+    /// Samples per pixel (1 or 4).
+    #[arg(long)]
+    samples: Option<u32>,
+    /// Draw triangle edges only.
+    #[arg(long)]
+    wireframe: bool,
+    /// Render N frames after one warm-up and print `frame_ms median=.. min=.. max=..`.
+    #[arg(long, value_name = "N")]
+    bench: Option<usize>,
+    /// With --bench (CPU, 8-bit): also print each stage's median, per triangle and per pixel.
+    #[arg(long, requires = "bench")]
+    stages: bool,
+    /// GPU only: one generic pipeline (run-time light counts, every term) instead of
+    /// pipelines specialised to the scene, for comparison.
+    #[arg(long)]
+    gpu_generic: bool,
+    /// CPU only: the lighting equation in f32 (default) or f64 (the accuracy reference of
+    /// `tradeoff`, about twice as slow on Phong).
+    #[arg(long, value_enum, default_value = "f32")]
+    precision: PrecisionFlag,
+    /// Render threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Memory budget in MiB for the framebuffer and triangles.
+    #[arg(long, value_name = "MIB", default_value_t = scene::DEFAULT_MEMORY_BUDGET >> 20)]
+    memory_budget: u64,
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| format!("`{text}` is not WIDTHxHEIGHT"))?;
+    let w: u32 = w.parse().map_err(|_| format!("`{w}` is not a width"))?;
+    let h: u32 = h.parse().map_err(|_| format!("`{h}` is not a height"))?;
+    if w == 0 || h == 0 {
+        return Err("width and height must be at least 1".into());
+    }
+    Ok((w, h))
+}
+
+fn apply_flags(scene: &mut Scene, arguments: &Arguments) -> Result<(), Failure> {
+    if let Some(shading) = arguments.shading {
+        // For every object: the flag overrides the objects' own models too.
+        scene.shading = shading;
+        for object in &mut scene.objects {
+            object.shading = None;
+        }
+    }
+    if let Some(specular) = arguments.specular {
+        scene.specular = specular;
+    }
+    if let Some((w, h)) = arguments.size {
+        scene.output.width = w;
+        scene.output.height = h;
+    }
+    if let Some(samples) = arguments.samples {
+        if samples != 1 && samples != 4 {
+            return Err(Failure::bad_input(format!("--samples must be 1 or 4, got {samples}")));
+        }
+        scene.output.samples = samples;
+    }
+    if arguments.wireframe {
+        scene.wireframe = true;
+    }
+    let o = &scene.output;
+    scene::check_budget(
+        o.width,
+        o.height,
+        o.samples,
+        scene.triangle_count() as u64,
+        arguments.memory_budget.saturating_mul(1 << 20),
+    )
+    .map_err(|m| Failure::bad_input(format!("--size: {m}")))
+}
+
+fn run(arguments: &Arguments) -> Result<(), Failure> {
+    if arguments.output.is_none() && arguments.bench.is_none() {
+        return Err(Failure::bad_input("an output is required: -o OUT.png (optional only with --bench)"));
+    }
+    let mut inputs = vec![arguments.scene.clone()];
+    let format = match &arguments.output {
+        Some(output) => Some(check_output(output, &inputs)?),
+        None => None,
+    };
+    let options = scene::LoadOptions { memory_budget: arguments.memory_budget.saturating_mul(1 << 20) };
+    let model_file = scene::is_model_file(&arguments.scene);
+    if arguments.write_scene.is_some() && !model_file {
+        return Err(Failure::bad_input("--write-scene needs a model file (.obj, .gltf, .glb) as input"));
+    }
+    let (mut scene, model_text) = if model_file {
+        let settings = scene::ModelSettings {
+            shading: arguments.shading,
+            specular: arguments.specular,
+            size: arguments.size,
+            samples: arguments.samples,
+            wireframe: arguments.wireframe,
+        };
+        let model = scene::load_model_with(&arguments.scene, &settings, &options)
+            .map_err(|e| Failure::bad_input(e.to_string()))?;
+        (model.scene, Some(model.text))
+    } else {
+        let scene = scene::load_scene_with(&arguments.scene, &options)
+            .map_err(|e| Failure::bad_input(e.to_string()))?;
+        (scene, None)
+    };
+    for warning in &scene.warnings {
+        eprintln!("warning: {}", mesh::input::escape_control(warning));
+    }
+    apply_flags(&mut scene, arguments)?;
+    // The output must not be any file the scene read: meshes, material libraries, buffers,
+    // textures.
+    inputs.extend(scene.inputs.iter().cloned());
+    if let Some(output) = &arguments.output {
+        check_output(output, &inputs)?;
+    }
+    if let (Some(path), Some(text)) = (&arguments.write_scene, &model_text) {
+        write_scene(path, text, &inputs, arguments.output.as_deref())?;
+    }
+    if arguments.backend == Backend::Gpu && arguments.precision == PrecisionFlag::F64 {
+        return Err(Failure::bad_input("--precision f64 is the CPU renderer's only (the GPU lights in f32)"));
+    }
+    if arguments.backend == Backend::Gpu {
+        let mut gpu = shading_gpu::GpuRenderer::new().map_err(|e| Failure::other(e.to_string()))?;
+        gpu.generic = arguments.gpu_generic;
+        let prepared = gpu.prepare(&scene).map_err(|e| Failure::other(e.to_string()))?;
+        let mut image = gpu.draw(&prepared).map_err(|e| Failure::other(e.to_string()))?;
+        if let Some(frames) = arguments.bench {
+            let mut failure = None;
+            let times = bench(frames, || match gpu.draw(&prepared) {
+                Ok(frame) => image = frame,
+                Err(e) => failure = Some(e),
+            });
+            if let Some(e) = failure {
+                return Err(Failure::other(e.to_string()));
+            }
+            println!("{times}");
+        }
+        if let (Some(output), Some(format)) = (&arguments.output, format) {
+            write_image(&image, output, format, scene.output.srgb)?;
+        }
+        return Ok(());
+    }
+    let mut renderer = match arguments.threads {
+        Some(n) => {
+            shading_cpu::Renderer::with_threads(n).map_err(|e| Failure::other(format!("threads: {e}")))?
+        }
+        None => shading_cpu::Renderer::new(),
+    };
+    if arguments.precision == PrecisionFlag::F64 {
+        renderer.precision = shading_cpu::Precision::F64;
+    }
+    // An 8-bit output (PNG, or none with --bench) is quantized in the shading pass; EXR keeps
+    // the linear floats.
+    if format == Some(shading_cpu::ImageFormat::Exr) {
+        let mut image = shading_cpu::Framebuffer::default();
+        render_or_bench(arguments.bench, || renderer.render_into(&scene, &mut image));
+        if let Some(output) = &arguments.output {
+            write_image(&image, output, shading_cpu::ImageFormat::Exr, scene.output.srgb)?;
+        }
+        return Ok(());
+    }
+    let mut image = shading_cpu::Rgba8Framebuffer::default();
+    if let (Some(frames), true) = (arguments.bench, arguments.stages) {
+        // The median of each stage over the frames (after a warm-up).
+        renderer.render_rgba8_into(&scene, &mut image);
+        let mut stages = Vec::new();
+        let times = crate::time_frames(frames, || {
+            renderer.render_rgba8_into(&scene, &mut image);
+            stages.push(renderer.stage_times());
+        });
+        println!("{times}");
+        println!("{}", crate::stage_report(&stages, scene.output.width as u64 * scene.output.height as u64));
+        return Ok(());
+    }
+    render_or_bench(arguments.bench, || renderer.render_rgba8_into(&scene, &mut image));
+    if let Some(output) = &arguments.output {
+        write_png8(&image, output)?;
+    }
+    Ok(())
+}
+
+/// Writes a model's scene `text` to `path` (a `.toml` file that is neither an input nor the
+/// image output), atomically.
+fn write_scene(
+    path: &std::path::Path,
+    text: &str,
+    inputs: &[PathBuf],
+    image: Option<&std::path::Path>,
+) -> Result<(), Failure> {
+    let shown = shown_path(path);
+    if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+        return Err(Failure::bad_input(format!("{shown}: --write-scene must name a .toml file")));
+    }
+    let canonical = |p: &std::path::Path| std::fs::canonicalize(p).ok();
+    let clashes = |other: &std::path::Path| {
+        other == path || (canonical(path).is_some() && canonical(path) == canonical(other))
+    };
+    if let Some(input) = inputs.iter().find(|i| clashes(i)) {
+        return Err(Failure::bad_input(format!(
+            "{shown}: --write-scene would overwrite {}, an input of the render",
+            shown_path(input)
+        )));
+    }
+    if image.is_some_and(clashes) {
+        return Err(Failure::bad_input(format!("{shown}: --write-scene and -o name the same file")));
+    }
+    write_atomically(path, |writer| {
+        use std::io::Write;
+        writer.write_all(text.as_bytes()).map_err(image::ImageError::IoError)
+    })
+}
+
+/// Renders one frame, or with `--bench N` times N after a warm-up and prints the times.
+fn render_or_bench(frames: Option<usize>, mut frame: impl FnMut()) {
+    match frames {
+        Some(frames) => println!("{}", bench(frames, frame)),
+        None => frame(),
+    }
+}
+
+/// Runs the command with the process's arguments.
+pub fn main() -> ExitCode {
+    match crate::parse_arguments::<Arguments>() {
+        Ok(arguments) => execute(arguments),
+        Err(code) => code,
+    }
+}
+
+/// Runs the command with parsed `arguments`.
+pub fn execute(arguments: Arguments) -> ExitCode {
+    match run(&arguments) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => failure.report(),
+    }
+}
