@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what the tests need on a fresh Debian 12 machine (as root): Mesa's Vulkan driver
-# (lavapipe) for the GPU tests, Xvfb and the X libraries winit opens for the viewer test,
+# (lavapipe) for the GPU tests, Xvfb, xdotool (real input events) and the X libraries winit
+# opens for the viewer tests,
 # Mesa's OpenGL and the Python packages the lesson's own programs need (glfw, PyOpenGL,
 # numpy, pillow) for the lesson parity test. Without root it says what is missing; those
 # tests then skip loudly (or fail, with ILUMINA_REQUIRE_GPU=1 and ILUMINA_REQUIRE_LESSON=1
@@ -8,7 +9,7 @@
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 need=()
-for package in mesa-vulkan-drivers libvulkan1 xvfb xauth libxkbcommon0 libxkbcommon-x11-0 \
+for package in mesa-vulkan-drivers libvulkan1 xvfb xauth xdotool libxkbcommon0 libxkbcommon-x11-0 \
                libx11-6 libx11-xcb1 libxcursor1 libxi6 libxrandr2 \
                libgl1 libglx-mesa0 libgl1-mesa-dri; do
     dpkg -s "$package" >/dev/null 2>&1 || need+=("$package")

@@ -3,7 +3,9 @@
 //! scene), Q/W/E flat/Gouraud/Phong, left and right arrows orbit the camera about the up axis
 //! at 2 radians a second while held (up and down tilt it, an addition), space toggles
 //! wireframe, left Ctrl the (unlit) axes, Escape quits. The title shows the model and the
-//! frame time.
+//! frame time. Additions: R adaptive shading, S a screenshot, H the keys on standard output;
+//! the mouse: left drag orbits, right drag (or shift + left) pans, the wheel zooms; a scene or
+//! model file (`.obj`, `.gltf`, `.glb`) dropped onto the window opens; the window resizes.
 //!
 //! `viewer [SCENE.toml] [--backend gpu|cpu] [--frames N --screenshot FILE]`: the GPU renderer
 //! (wgpu) draws into the window; without an adapter, or with `--backend cpu`, the CPU renderer
@@ -32,7 +34,8 @@ use winit::window::{Window, WindowId};
 #[derive(Parser, Debug)]
 #[command(about)]
 pub struct Arguments {
-    /// A scene file; keys 1–5 then show its objects one at a time (0 shows all).
+    /// A scene file, or a model file (framed and lit); keys 1–5 then show its objects one at a
+    /// time (0 shows all).
     scene: Option<PathBuf>,
     /// Which renderer draws the window (the CPU one is also the fallback without an adapter).
     #[arg(long, value_enum, default_value = "gpu")]
@@ -45,7 +48,7 @@ pub struct Arguments {
     screenshot: Option<PathBuf>,
 }
 
-/// What the keys change.
+/// What the keys and the mouse change.
 struct View {
     scenes: Vec<(String, Scene)>,
     current: usize,
@@ -57,7 +60,26 @@ struct View {
     elevation: f32,
     /// Arrow keys held: left, right, up, down.
     turning: [bool; 4],
+    /// The wheel's zoom: the eye's distance to the target, times this.
+    zoom: f32,
+    /// Panning: the target moved along the view's right and up, in units of the distance.
+    pan: glam::Vec2,
+    /// A drag in progress: whether it pans (right button, or shift), and the last cursor
+    /// position.
+    drag: Option<(bool, (f64, f64))>,
+    /// The cursor's position, and whether shift is held.
+    cursor: (f64, f64),
+    shift: bool,
 }
+
+/// Radians the camera orbits per pixel dragged.
+const DRAG_SPEED: f32 = 0.01;
+
+/// The keys, as `H` prints them.
+const KEY_HELP: &str = "keys: 1-5 pick the cube (or object), 0 all; Q/W/E/R flat/Gouraud/Phong/adaptive;
+      arrows orbit; space wireframe; left Ctrl axes; S screenshot; H this help; Escape quits
+mouse: left drag orbits, right drag (or shift + left) pans, the wheel zooms;
+       drop a scene or model file onto the window to open it";
 
 /// How fast the arrows orbit, radians a second: the lesson's `camera_theta ± 2·dt`.
 const ORBIT_SPEED: f32 = 2.0;
@@ -79,7 +101,46 @@ impl View {
             azimuth: 0.0,
             elevation: 0.0,
             turning: [false; 4],
+            zoom: 1.0,
+            pan: glam::Vec2::ZERO,
+            drag: None,
+            cursor: (0.0, 0.0),
+            shift: false,
         }
+    }
+
+    /// A mouse button pressed or released at the cursor: left orbits, right (or shift + left)
+    /// pans while held.
+    fn button(&mut self, button: winit::event::MouseButton, pressed: bool) {
+        use winit::event::MouseButton;
+        let pans = match button {
+            MouseButton::Left => self.shift,
+            MouseButton::Right => true,
+            _ => return,
+        };
+        self.drag = pressed.then_some((pans, self.cursor));
+    }
+
+    /// The cursor moved to `position` in a window `height` pixels tall; returns whether the
+    /// view changed.
+    fn moved(&mut self, position: (f64, f64), height: u32) -> bool {
+        self.cursor = position;
+        let Some((pans, last)) = self.drag else { return false };
+        let (dx, dy) = ((position.0 - last.0) as f32, (position.1 - last.1) as f32);
+        if pans {
+            let scale = 1.0 / height.max(1) as f32;
+            self.pan += glam::Vec2::new(-dx, dy) * scale;
+        } else {
+            self.azimuth -= dx * DRAG_SPEED;
+            self.elevation = (self.elevation + dy * DRAG_SPEED).clamp(-1.2, 1.2);
+        }
+        self.drag = Some((pans, position));
+        true
+    }
+
+    /// The wheel turned `lines` (up, positive, zooms in).
+    fn wheel(&mut self, lines: f32) {
+        self.zoom = (self.zoom * 0.9f32.powf(lines)).clamp(0.02, 50.0);
     }
 
     fn scene(&self, width: u32, height: u32) -> Scene {
@@ -100,7 +161,13 @@ impl View {
         let right = offset.cross(up).normalize_or_zero();
         let rotated =
             Quat::from_axis_angle(up, self.azimuth) * (Quat::from_axis_angle(right, self.elevation) * offset);
-        c.eye = c.target + rotated;
+        let offset = rotated * self.zoom;
+        // Panning moves the target (and the eye with it) across the view.
+        let forward = (-offset).normalize_or_zero();
+        let across = forward.cross(up).normalize_or_zero();
+        let upward = across.cross(forward);
+        c.target += (across * self.pan.x + upward * self.pan.y) * offset.length();
+        c.eye = c.target + offset;
         scene
     }
 
@@ -157,6 +224,8 @@ impl View {
             KeyCode::KeyQ => self.shading = Shading::Flat,
             KeyCode::KeyW => self.shading = Shading::Gouraud,
             KeyCode::KeyE => self.shading = Shading::Phong,
+            KeyCode::KeyR => self.shading = Shading::Adaptive,
+            KeyCode::KeyH => println!("{KEY_HELP}"),
             KeyCode::Space => self.wireframe = !self.wireframe,
             KeyCode::ControlLeft => self.axes = !self.axes,
             _ => return false,
@@ -358,6 +427,11 @@ impl App {
 
     fn screenshot(&mut self, scene: &Scene) -> Result<(), String> {
         let Some(path) = self.arguments.screenshot.clone() else { return Ok(()) };
+        self.save(scene, &path)
+    }
+
+    /// Renders `scene` as the window shows it and saves it to `path` (PNG).
+    fn save(&mut self, scene: &Scene, path: &std::path::Path) -> Result<(), String> {
         let image = match self.presenter.as_mut() {
             Some(Presenter::Gpu(gpu)) => {
                 let prepared = gpu.renderer.prepare(scene).map_err(|e| e.to_string())?;
@@ -366,7 +440,7 @@ impl App {
             Some(Presenter::Cpu(cpu)) => cpu.image.clone(),
             None => return Err("no window".into()),
         };
-        write_image(&image, &path, ImageFormat::Png, false).map_err(|f| f.message)?;
+        write_image(&image, path, ImageFormat::Png, false).map_err(|f| f.message)?;
         println!("wrote {} after {} frames", path.display(), self.frames);
         Ok(())
     }
@@ -439,6 +513,19 @@ impl ApplicationHandler for App {
                 if code == KeyCode::Escape {
                     event_loop.exit();
                 }
+                if code == KeyCode::KeyS {
+                    let size = self.window.as_ref().map(|w| w.inner_size()).unwrap_or_default();
+                    let scene = self.view.scene(size.width, size.height);
+                    let saved = self.arguments.screenshot.clone().unwrap_or_else(|| {
+                        let seconds = std::time::SystemTime::now()
+                            .duration_since(std::time::UNIX_EPOCH)
+                            .map_or(0, |d| d.as_secs());
+                        PathBuf::from(format!("ilumina-{seconds}.png"))
+                    });
+                    if let Err(e) = self.save(&scene, &saved) {
+                        eprintln!("warning: cannot save the screenshot: {e}");
+                    }
+                }
                 if self.view.key(code) {
                     if let Some(Presenter::Gpu(gpu)) = self.presenter.as_mut() {
                         gpu.prepared = None;
@@ -447,6 +534,39 @@ impl ApplicationHandler for App {
                 Ok(())
             }
             WindowEvent::RedrawRequested => self.redraw(event_loop, false),
+            WindowEvent::ModifiersChanged(modifiers) => {
+                self.view.shift = modifiers.state().shift_key();
+                Ok(())
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                self.view.button(button, state == ElementState::Pressed);
+                Ok(())
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let height = self.window.as_ref().map_or(1, |w| w.inner_size().height);
+                self.view.moved((position.x, position.y), height);
+                Ok(())
+            }
+            WindowEvent::MouseWheel { delta, .. } => {
+                let lines = match delta {
+                    winit::event::MouseScrollDelta::LineDelta(_, y) => y,
+                    winit::event::MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+                self.view.wheel(lines);
+                Ok(())
+            }
+            WindowEvent::DroppedFile(path) => {
+                match load(&path) {
+                    Ok(list) => {
+                        self.view = View::new(list, true);
+                        if let Some(Presenter::Gpu(gpu)) = self.presenter.as_mut() {
+                            gpu.prepared = None;
+                        }
+                    }
+                    Err(e) => eprintln!("warning: cannot open the dropped file: {}", e.message),
+                }
+                Ok(())
+            }
             _ => Ok(()),
         };
         if let Err(e) = result {
@@ -462,21 +582,30 @@ fn scenes(arguments: &Arguments) -> Result<Vec<(String, Scene)>, Failure> {
             .into_iter()
             .map(|(n, s)| (format!("{n} cube"), s))
             .collect()),
-        Some(path) => {
-            let scene = scene::load_scene(path).map_err(|e| Failure::bad_input(e.to_string()))?;
-            let mut list = vec![("all objects".to_string(), scene.clone())];
-            // 1–5 show one object each.
-            for (i, object) in scene.objects.iter().enumerate().take(5) {
-                let mut one = scene.clone();
-                one.objects = vec![object.clone()];
-                list.push((format!("object {} {}", i + 1, object.name), one));
-            }
-            if list.len() == 2 {
-                list.truncate(1);
-            }
-            Ok(list)
-        }
+        Some(path) => load(path),
     }
+}
+
+/// A scene file, or a model file framed and lit (`scene::model`), with its objects one by one
+/// (keys 1–5).
+fn load(path: &std::path::Path) -> Result<Vec<(String, Scene)>, Failure> {
+    let loaded = if scene::is_model_file(path) {
+        scene::load_model(path).map(|m| m.scene)
+    } else {
+        scene::load_scene(path)
+    };
+    let scene = loaded.map_err(|e| Failure::bad_input(e.to_string()))?;
+    let mut list = vec![("all objects".to_string(), scene.clone())];
+    // 1–5 show one object each.
+    for (i, object) in scene.objects.iter().enumerate().take(5) {
+        let mut one = scene.clone();
+        one.objects = vec![object.clone()];
+        list.push((format!("object {} {}", i + 1, object.name), one));
+    }
+    if list.len() == 2 {
+        list.truncate(1);
+    }
+    Ok(list)
 }
 
 /// Runs the viewer with the process's arguments.
@@ -567,5 +696,41 @@ mod tests {
         assert!((after.eye - lesson).length() < 1e-4, "{} vs {lesson}", after.eye);
         assert!(((before.eye - before.target).length() - (after.eye - after.target).length()).abs() < 1e-4);
         assert!(v.title(1.5, "CPU").contains("green — phong — 1.5 ms"), "{}", v.title(1.5, "CPU"));
+        v.key(KeyCode::KeyR);
+        assert_eq!(v.shading, Shading::Adaptive);
+    }
+
+    #[test]
+    fn the_mouse_orbits_pans_and_zooms() {
+        use winit::event::MouseButton;
+        let mut v = view();
+        let start = v.scene(600, 600).camera;
+        let distance = |c: &scene::Camera| (c.eye - c.target).length();
+        // A drag without a button held changes nothing.
+        assert!(!v.moved((100.0, 100.0), 600));
+        // Left drag 100 pixels to the right: an orbit of 1 radian about the up axis, same distance.
+        v.button(MouseButton::Left, true);
+        assert!(v.moved((200.0, 100.0), 600));
+        v.button(MouseButton::Left, false);
+        let orbited = v.scene(600, 600).camera;
+        assert!((v.azimuth + 1.0).abs() < 1e-6);
+        assert!((distance(&orbited) - distance(&start)).abs() < 1e-4);
+        assert_eq!(orbited.target, start.target);
+        // Right drag: the target and the eye move together.
+        v.button(MouseButton::Right, true);
+        v.moved((260.0, 130.0), 600);
+        v.button(MouseButton::Right, false);
+        let panned = v.scene(600, 600).camera;
+        assert!((panned.target - start.target).length() > 0.1);
+        assert!(((panned.eye - panned.target) - (orbited.eye - orbited.target)).length() < 1e-4);
+        // Shift + left drag pans too.
+        v.shift = true;
+        v.button(MouseButton::Left, true);
+        assert_eq!(v.drag.map(|(pans, _)| pans), Some(true));
+        v.button(MouseButton::Left, false);
+        // Two lines of the wheel up: 0.81 of the distance.
+        v.wheel(2.0);
+        let zoomed = v.scene(600, 600).camera;
+        assert!((distance(&zoomed) / distance(&start) - 0.81).abs() < 1e-4);
     }
 }
