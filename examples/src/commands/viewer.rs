@@ -3,7 +3,8 @@
 //! scene), Q/W/E flat/Gouraud/Phong, left and right arrows orbit the camera about the up axis
 //! at 2 radians a second while held (up and down tilt it, an addition), space toggles
 //! wireframe, left Ctrl the (unlit) axes, Escape quits. The title shows the model and the
-//! frame time. Additions: R adaptive shading, S a screenshot, H the keys on standard output;
+//! frame time. Additions: R adaptive shading, T the terms shown (all, ambient, diffuse,
+//! specular only), S a screenshot, H the keys on standard output;
 //! the mouse: left drag orbits, right drag (or shift + left) pans, the wheel zooms; a scene or
 //! model file (`.obj`, `.gltf`, `.glb`) dropped onto the window opens; the window resizes.
 //!
@@ -70,6 +71,49 @@ struct View {
     /// The cursor's position, and whether shift is held.
     cursor: (f64, f64),
     shift: bool,
+    /// Term isolation: every term, or only the ambient, diffuse or specular one (T cycles).
+    term: Term,
+}
+
+/// Which terms of the equation are shown: setting the other coefficients (`Ka`, `Kd`, `Ks`) of
+/// every material to zero isolates one exactly, since the terms add.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Term {
+    All,
+    Ambient,
+    Diffuse,
+    Specular,
+}
+
+impl Term {
+    fn next(self) -> Term {
+        match self {
+            Term::All => Term::Ambient,
+            Term::Ambient => Term::Diffuse,
+            Term::Diffuse => Term::Specular,
+            Term::Specular => Term::All,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Term::All => "",
+            Term::Ambient => " — ambient only",
+            Term::Diffuse => " — diffuse only",
+            Term::Specular => " — specular only",
+        }
+    }
+
+    /// `material` showing only this term.
+    fn isolate(self, material: &mut lighting_math::Material) {
+        let zero = glam::Vec3::ZERO;
+        match self {
+            Term::All => {}
+            Term::Ambient => (material.kd, material.ks) = (zero, zero),
+            Term::Diffuse => (material.ka, material.ks) = (zero, zero),
+            Term::Specular => (material.ka, material.kd) = (zero, zero),
+        }
+    }
 }
 
 /// Radians the camera orbits per pixel dragged.
@@ -77,7 +121,8 @@ const DRAG_SPEED: f32 = 0.01;
 
 /// The keys, as `H` prints them.
 const KEY_HELP: &str = "keys: 1-5 pick the cube (or object), 0 all; Q/W/E/R flat/Gouraud/Phong/adaptive;
-      arrows orbit; space wireframe; left Ctrl axes; S screenshot; H this help; Escape quits
+      arrows orbit; space wireframe; left Ctrl axes; T cycles the terms shown (all, ambient,
+      diffuse, specular); S screenshot; H this help; Escape quits
 mouse: left drag orbits, right drag (or shift + left) pans, the wheel zooms;
        drop a scene or model file onto the window to open it";
 
@@ -106,6 +151,7 @@ impl View {
             drag: None,
             cursor: (0.0, 0.0),
             shift: false,
+            term: Term::All,
         }
     }
 
@@ -155,6 +201,9 @@ impl View {
         } else if scene.lines.is_empty() {
             scene.lines = scene::axes(axes_length(&scene));
         }
+        for part in scene.objects.iter_mut().flat_map(|o| o.parts.iter_mut()) {
+            self.term.isolate(&mut part.material);
+        }
         let c = &mut scene.camera;
         let up = c.up.normalize_or_zero();
         let offset = c.eye - c.target;
@@ -174,8 +223,9 @@ impl View {
     fn title(&self, milliseconds: f64, backend: &str) -> String {
         let (name, _) = &self.scenes[self.current];
         format!(
-            "ilumina — {name} — {} — {milliseconds:.1} ms — {backend}{}{}",
+            "ilumina — {name} — {} — {milliseconds:.1} ms — {backend}{}{}{}",
             self.shading.name(),
+            self.term.name(),
             if self.wireframe { " — wireframe" } else { "" },
             if self.axes { " — axes" } else { "" }
         )
@@ -225,6 +275,7 @@ impl View {
             KeyCode::KeyW => self.shading = Shading::Gouraud,
             KeyCode::KeyE => self.shading = Shading::Phong,
             KeyCode::KeyR => self.shading = Shading::Adaptive,
+            KeyCode::KeyT => self.term = self.term.next(),
             KeyCode::KeyH => println!("{KEY_HELP}"),
             KeyCode::Space => self.wireframe = !self.wireframe,
             KeyCode::ControlLeft => self.axes = !self.axes,
@@ -698,6 +749,33 @@ mod tests {
         assert!(v.title(1.5, "CPU").contains("green — phong — 1.5 ms"), "{}", v.title(1.5, "CPU"));
         v.key(KeyCode::KeyR);
         assert_eq!(v.shading, Shading::Adaptive);
+    }
+
+    #[test]
+    fn t_isolates_each_term_and_the_three_add_up_to_the_whole() {
+        let mut v = view();
+        v.key(KeyCode::KeyE);
+        // The unlit axes are in every picture: hidden here.
+        v.key(KeyCode::ControlLeft);
+        let render = |v: &View| shading_cpu::render(&v.scene(48, 48));
+        let whole = render(&v);
+        let mut sum = vec![glam::Vec3::ZERO; 48 * 48];
+        for term in ["ambient", "diffuse", "specular"] {
+            v.key(KeyCode::KeyT);
+            assert!(v.title(1.0, "CPU").contains(&format!("{term} only")));
+            for (s, p) in sum.iter_mut().zip(render(&v).pixels()) {
+                *s += *p;
+            }
+        }
+        v.key(KeyCode::KeyT);
+        assert_eq!(v.term, Term::All);
+        // Where the cube is (not the background, counted three times), the terms add up.
+        let background = v.scene(48, 48).output.background;
+        for (s, w) in sum.iter().zip(whole.pixels()) {
+            if (*w - background).abs().max_element() > 1e-6 {
+                assert!((*s - *w).abs().max_element() < 1e-4, "{s} vs {w}");
+            }
+        }
     }
 
     #[test]
