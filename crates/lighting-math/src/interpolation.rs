@@ -120,37 +120,23 @@ pub fn gouraud_error_bound(
     let ks = material.ks.as_dvec3();
     let shininess = material.shininess as f64;
     let has_specular = ks.max_element() > 0.0;
+    // Each light's bound, from where it is seen and its `Kd ⊙ Ld`, `Ks ⊙ Ls`.
+    let bound = |source, ld: glam::Vec3, ls: glam::Vec3| {
+        let colors = (kd * ld.as_dvec3(), ks * ls.as_dvec3());
+        geometry.light_bound(source, colors, specular, shininess, has_specular)
+    };
     let mut total = 0.0;
     for light in &lights.points {
         let source = Source::positional(&geometry, light.position.as_dvec3(), &light.attenuation, None);
-        total += geometry.light_bound(
-            source,
-            (kd * light.ld.as_dvec3(), ks * light.ls.as_dvec3()),
-            specular,
-            shininess,
-            has_specular,
-        );
+        total += bound(source, light.ld, light.ls);
     }
     for light in &lights.directionals {
-        let source = Source::directional(-light.direction.as_dvec3());
-        total += geometry.light_bound(
-            source,
-            (kd * light.ld.as_dvec3(), ks * light.ls.as_dvec3()),
-            specular,
-            shininess,
-            has_specular,
-        );
+        total += bound(Source::directional(-light.direction.as_dvec3()), light.ld, light.ls);
     }
     for light in &lights.spots {
         let cone = Some((light.direction.as_dvec3(), light.cone.convert::<f64>()));
         let source = Source::positional(&geometry, light.position.as_dvec3(), &light.attenuation, cone);
-        total += geometry.light_bound(
-            source,
-            (kd * light.ld.as_dvec3(), ks * light.ls.as_dvec3()),
-            specular,
-            shininess,
-            has_specular,
-        );
+        total += bound(source, light.ld, light.ls);
     }
     if total.is_nan() {
         f32::INFINITY
