@@ -114,12 +114,18 @@ pub fn in_each_model(scene: &Scene, backend: Backend) -> Result<Vec<(Shading, Fr
 
 /// Loads a scene from `examples/scenes/`, found relative to the current folder or the crate.
 pub fn load_example_scene(name: &str) -> Result<Scene, Failure> {
+    scene::load_scene(&example_scene_path(name)).map_err(|e| Failure::bad_input(e.to_string()))
+}
+
+/// Where the example scene `name` is: `examples/scenes/` of the working directory, else of
+/// this crate's source.
+pub fn example_scene_path(name: &str) -> PathBuf {
     let candidates = [
         PathBuf::from("examples/scenes").join(name),
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name),
     ];
-    let path = candidates.iter().find(|p| p.exists()).unwrap_or(&candidates[1]);
-    scene::load_scene(path).map_err(|e| Failure::bad_input(e.to_string()))
+    let index = if candidates[0].exists() { 0 } else { 1 };
+    candidates[index].clone()
 }
 
 /// Writes a framebuffer as `dir/name` (PNG) and returns the path.

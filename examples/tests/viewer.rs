@@ -1,6 +1,7 @@
 //! The viewer opens a real window under Xvfb (on lavapipe in CI), renders frames and saves the
-//! last one: the screenshot must show more than the clear color; and real input events
-//! (xdotool: a drag, the wheel, a key, a resize) change what it shows.
+//! last one: the screenshot must show more than the clear color; real input events
+//! (xdotool: a drag, the wheel, a key, a resize) change what it shows; and clicks on the panel
+//! change values, and the scene the panel saves renders the same picture headless.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -67,8 +68,8 @@ fn drive_viewer(frames: u32, input: &str, screenshot: &std::path::Path) -> Optio
         return None;
     }
     let script = format!(
-        "{viewer} --backend cpu --frames {frames} --screenshot {shot} & pid=$!; \
-         id=$(xdotool search --sync --name ilumina | head -n 1); {input}; wait $pid",
+        "{viewer} --backend cpu --no-panel --frames {frames} --screenshot {shot} & pid=$!; \
+         id=$(xdotool search --sync --name ilumina | head -n 1); xdotool windowfocus --sync $id; {input}; wait $pid",
         viewer = env!("CARGO_BIN_EXE_viewer"),
         shot = screenshot.display(),
         input = input.replace("WINDOW", "$id"),
@@ -103,5 +104,174 @@ fn real_input_drags_scrolls_resizes_and_switches_the_model() {
     assert_eq!(resized.dimensions(), (500, 400));
     let differing = resized.pixels().zip(driven.pixels()).filter(|(a, b)| a != b).count();
     assert!(differing > 2000, "only {differing} pixels changed");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// A virtual X display (Xvfb through xvfb-run) kept up while the test runs: its `DISPLAY` and
+/// `XAUTHORITY`, and the file whose creation ends it.
+struct Display {
+    variables: Vec<(String, String)>,
+    done: PathBuf,
+    child: std::process::Child,
+}
+
+impl Display {
+    /// Starts one (`None`, loudly, where xvfb-run or xdotool is missing and the GPU is not
+    /// required).
+    fn start(dir: &std::path::Path) -> Option<Display> {
+        let xdotool = std::path::Path::new("/usr/bin/xdotool");
+        if xvfb_run().is_none() || !xdotool.exists() {
+            if std::env::var_os("ILUMINA_REQUIRE_GPU").is_some() {
+                panic!("xvfb-run or xdotool is missing but ILUMINA_REQUIRE_GPU is set (apt-get install xvfb xdotool)");
+            }
+            eprintln!("\n*** skipped: no xvfb-run or xdotool (apt-get install xvfb xdotool) ***\n");
+            return None;
+        }
+        let (info, done) = (dir.join("display.txt"), dir.join("done"));
+        let script = format!(
+            "echo \"$DISPLAY $XAUTHORITY\" > {info}.partial && mv {info}.partial {info}; \
+             while [ ! -e {done} ]; do sleep 0.1; done",
+            info = info.display(),
+            done = done.display()
+        );
+        let child = Command::new(xvfb_run().unwrap())
+            .args(["-a", "-s", "-screen 0 1200x900x24", "sh", "-c", &script])
+            .spawn()
+            .unwrap();
+        let text = wait_for(&info, 30);
+        let mut words = text.split_whitespace();
+        let variables = vec![
+            ("DISPLAY".to_string(), words.next().unwrap().to_string()),
+            ("XAUTHORITY".to_string(), words.next().unwrap_or("").to_string()),
+        ];
+        Some(Display { variables, done, child })
+    }
+
+    /// Runs `xdotool ARGS` on this display.
+    fn xdotool(&self, args: &[&str]) {
+        let status =
+            Command::new("/usr/bin/xdotool").args(args).envs(self.variables.clone()).status().unwrap();
+        assert!(status.success(), "xdotool {args:?} failed");
+        std::thread::sleep(std::time::Duration::from_millis(300));
+    }
+}
+
+impl Drop for Display {
+    fn drop(&mut self) {
+        std::fs::write(&self.done, "").ok();
+        self.child.wait().ok();
+    }
+}
+
+/// The text of `path` once it exists, waiting up to `seconds`.
+fn wait_for(path: &std::path::Path, seconds: u64) -> String {
+    let start = std::time::Instant::now();
+    loop {
+        if let Ok(text) = std::fs::read_to_string(path) {
+            if !text.is_empty() {
+                return text;
+            }
+        }
+        assert!(start.elapsed().as_secs() < seconds, "{} did not appear in {seconds} s", path.display());
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+}
+
+/// The centre of the panel's widget `name`, from the layout the viewer wrote.
+fn centre(layout: &serde_json::Value, name: &str) -> (i64, i64) {
+    let r = layout[name].as_array().unwrap_or_else(|| panic!("no {name} in {layout}"));
+    let c = |a: usize, b: usize| ((r[a].as_f64().unwrap() + r[b].as_f64().unwrap()) / 2.0) as i64;
+    (c(0, 2), c(1, 3))
+}
+
+/// Real clicks on the panel: the sRGB checkbox, a drag on the light's x, and Save; then the
+/// saved scene, rendered headless by `render`, is the screenshot the viewer took, pixel for
+/// pixel. On the CPU renderer and on the GPU one (lavapipe in CI).
+#[test]
+fn the_panel_changes_values_and_its_saved_scene_renders_the_same_picture() {
+    let dir = std::env::temp_dir().join(format!("ilumina-viewer-panel-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let Some(display) = Display::start(&dir) else { return };
+    for backend in ["cpu", "gpu"] {
+        let (layout_path, shot, saved) = (
+            dir.join(format!("{backend}-layout.json")),
+            dir.join(format!("{backend}.png")),
+            dir.join(format!("{backend}.toml")),
+        );
+        let viewer = Command::new(env!("CARGO_BIN_EXE_viewer"))
+            .args(["--backend", backend, "--layout"])
+            .arg(&layout_path)
+            .arg("--screenshot")
+            .arg(&shot)
+            .arg("--save-scene")
+            .arg(&saved)
+            .envs(display.variables.clone())
+            .env("XDG_RUNTIME_DIR", &dir)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The layout once it is settled (egui sizes grids and combo boxes in its first frames).
+        let mut text = wait_for(&layout_path, 60);
+        loop {
+            std::thread::sleep(std::time::Duration::from_millis(700));
+            let again = wait_for(&layout_path, 5);
+            if again == text {
+                break;
+            }
+            text = again;
+        }
+        let layout: serde_json::Value = serde_json::from_str(&text).unwrap();
+        // Without a window manager, winit's window takes keys only once it has the focus.
+        display.xdotool(&["search", "--sync", "--name", "ilumina", "windowfocus", "--sync"]);
+        let text = |(x, y): (i64, i64)| [x.to_string(), y.to_string()];
+        let [sx, sy] = text(centre(&layout, "srgb"));
+        // The checkbox is its box and label: click the box, at the left.
+        let r = layout["srgb"].as_array().unwrap();
+        let box_x = (r[0].as_f64().unwrap() + 6.0) as i64;
+        display.xdotool(&["mousemove", &box_x.to_string(), &sy, "click", "1"]);
+        let _ = sx;
+        let [ax, ay] = text(centre(&layout, "light 1 position x"));
+        display.xdotool(&["mousemove", &ax, &ay]);
+        display.xdotool(&["mousedown", "1"]);
+        for step in [10, 25, 40] {
+            display.xdotool(&["mousemove", &(ax.parse::<i64>().unwrap() + step).to_string(), &ay]);
+        }
+        display.xdotool(&["mouseup", "1"]);
+        // Back on the picture (the panel lets go of the keyboard), a screenshot, then Save.
+        display.xdotool(&["mousemove", "50", "50", "click", "1", "key", "s"]);
+        let [vx, vy] = text(centre(&layout, "save scene"));
+        display.xdotool(&["mousemove", &vx, &vy, "click", "1"]);
+        wait_for(&saved, 30);
+        display.xdotool(&["mousemove", "50", "50", "click", "1", "key", "Escape"]);
+        let output = viewer.wait_with_output().unwrap();
+        let printed =
+            String::from_utf8_lossy(&output.stdout).into_owned() + &String::from_utf8_lossy(&output.stderr);
+        assert!(output.status.success(), "viewer failed: {printed}");
+        let scene_text = std::fs::read_to_string(&saved).unwrap();
+        let file: toml::Table = toml::from_str(&scene_text).unwrap();
+        assert_eq!(file["output"]["srgb"].as_bool(), Some(true), "the checkbox was clicked: {scene_text}");
+        let x = file["lights"][0]["position"][0].as_float().unwrap();
+        assert!(x > -5.0, "the drag moved the light from x = −5: {x}");
+        let rendered = dir.join(format!("{backend}-rendered.png"));
+        let status = Command::new(env!("CARGO_BIN_EXE_render"))
+            .arg(&saved)
+            .args(["--backend", backend, "-o"])
+            .arg(&rendered)
+            .env("XDG_RUNTIME_DIR", &dir)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let (a, b) = (image::open(&shot).unwrap().to_rgb8(), image::open(&rendered).unwrap().to_rgb8());
+        assert_eq!(a.dimensions(), b.dimensions());
+        let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+        assert_eq!(
+            differing, 0,
+            "{backend}: the saved scene renders another picture ({differing} pixels differ)"
+        );
+        assert_not_just_the_clear_color(&shot);
+    }
+    drop(display);
     std::fs::remove_dir_all(dir).ok();
 }

@@ -90,9 +90,19 @@ fn main() -> ExitCode {
         Command::Lesson(Lesson::Dice(arguments)) => ex_lighting_texture2::execute(arguments),
         Command::Completions { shell } => {
             let mut command = Cli::command();
-            clap_complete::generate(shell, &mut command, "ilumina", &mut std::io::stdout().lock());
-            let _ = std::io::stdout().flush();
-            ExitCode::SUCCESS
+            // Into memory first: clap_complete panics on a write error, and a reader that
+            // stops early (`| head`) closes the pipe.
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut command, "ilumina", &mut script);
+            let mut stdout = std::io::stdout().lock();
+            match stdout.write_all(&script).and_then(|()| stdout.flush()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: cannot write the completions: {e}");
+                    ExitCode::from(1)
+                }
+            }
         }
         Command::Man { out } => match man(out) {
             Ok(()) => ExitCode::SUCCESS,

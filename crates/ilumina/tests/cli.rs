@@ -69,3 +69,22 @@ fn completions_and_man_pages_are_written_on_request() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A reader that stops early (`ilumina completions bash | head -1`) closes the pipe: the
+/// command stops quietly, without a panic.
+#[test]
+fn a_closed_pipe_is_not_a_panic() {
+    for args in [&["completions", "bash"][..], &["man"][..]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_ilumina"))
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let output = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&output.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(output.status.code().is_some(), "{args:?}: killed by a signal");
+    }
+}

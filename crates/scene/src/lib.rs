@@ -31,6 +31,7 @@
 mod budget;
 mod choices;
 mod context;
+mod edit;
 mod error;
 pub mod file;
 mod framebuffer;
@@ -45,6 +46,7 @@ pub use budget::{
     TOML_BYTES_PER_BYTE, TRIANGLE_BYTES,
 };
 pub use choices::Choice;
+pub use edit::PRIMITIVES;
 pub use error::{ErrorKind, SceneError};
 pub use framebuffer::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 pub use load::{load_scene, load_scene_with, parse_scene, parse_scene_with, LoadOptions};

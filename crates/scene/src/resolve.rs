@@ -111,7 +111,7 @@ fn resolve_camera(context: &Context, raw: CameraFile) -> Result<Camera, SceneErr
     Ok(camera)
 }
 
-fn resolve_light(context: &Context, key: &str, raw: &LightFile) -> Result<Light, SceneError> {
+pub(crate) fn resolve_light(context: &Context, key: &str, raw: &LightFile) -> Result<Light, SceneError> {
     let k = |name: &str| format!("{key}.{name}");
     let kind = raw.kind.as_str();
     // Which keys each type accepts; the others are errors (a misspelt or misplaced key must
@@ -381,7 +381,7 @@ fn resolve_object(
     Ok((object, lights, warnings))
 }
 
-fn apply_overrides(
+pub(crate) fn apply_overrides(
     context: &Context,
     key: &str,
     base: Material,
