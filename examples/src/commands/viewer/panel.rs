@@ -188,25 +188,27 @@ fn shown(name: &str) -> &str {
 /// The kinds of light, as the scene file spells them.
 const KINDS: [&str; 4] = ["ambient", "point", "directional", "spot"];
 
+/// A light of `kind` with no other key set.
+fn bare(kind: &str) -> LightFile {
+    LightFile {
+        kind: kind.to_string(),
+        color: None,
+        position: None,
+        direction: None,
+        ambient: None,
+        diffuse: None,
+        specular: None,
+        attenuation: None,
+        cutoff: None,
+        inner: None,
+        exponent: None,
+    }
+}
+
 /// `light` turned into a light of `kind`: the keys it keeps, the required ones given values,
 /// the ones the kind does not take removed (the loader would reject them).
 fn retype(light: &mut LightFile, kind: &str) {
-    let old = std::mem::replace(
-        light,
-        LightFile {
-            kind: kind.to_string(),
-            color: None,
-            position: None,
-            direction: None,
-            ambient: None,
-            diffuse: None,
-            specular: None,
-            attenuation: None,
-            cutoff: None,
-            inner: None,
-            exponent: None,
-        },
-    );
+    let old = std::mem::replace(light, bare(kind));
     match kind {
         "ambient" => light.color = old.color.or(old.ambient).or(Some([0.2; 3])),
         _ => {
@@ -359,22 +361,7 @@ fn lights(ui: &mut Ui, view: &mut View, layout: &mut Layout) -> bool {
     ui.horizontal(|ui| {
         for kind in KINDS {
             if ui.small_button(format!("+ {kind}")).clicked() {
-                let mut light = LightFile {
-                    kind: String::new(),
-                    ..document.file.lights.first().cloned().unwrap_or(LightFile {
-                        kind: String::new(),
-                        color: None,
-                        position: None,
-                        direction: None,
-                        ambient: None,
-                        diffuse: None,
-                        specular: None,
-                        attenuation: None,
-                        cutoff: None,
-                        inner: None,
-                        exponent: None,
-                    })
-                };
+                let mut light = bare(kind);
                 retype(&mut light, kind);
                 document.file.lights.push(light);
                 changed = true;
