@@ -226,8 +226,8 @@ pub fn stage_report(frames: &[shading_cpu::StageTimes], pixels: u64) -> String {
     );
     type Stage = (&'static str, fn(&shading_cpu::StageTimes) -> f64);
     let stages: [Stage; 4] = [
-        ("setup (vertex, clip, set-up)", |s| s.setup.as_secs_f64()),
-        ("binning and buffers", |s| s.bin.as_secs_f64()),
+        ("setup (vertex, clip, set-up, binning)", |s| s.setup.as_secs_f64()),
+        ("buffers", |s| s.bin.as_secs_f64()),
         ("shading (raster, depth, shade, store)", |s| s.shade.as_secs_f64()),
         ("lines", |s| s.lines.as_secs_f64()),
     ];

@@ -21,7 +21,7 @@ pub fn framebuffer_bytes(width: u32, height: u32, samples: u32) -> u64 {
 }
 
 /// The most memory one triangle takes to render, in bytes: the CPU renderer's set-up
-/// triangle (352 bytes) twice (its per-chunk list and the frame's), its vertices' transformed
+/// triangle (208 bytes) twice (its per-chunk list and the frame's), its vertices' transformed
 /// positions and normals, and its bins.
 pub const TRIANGLE_BYTES: u64 = 790;
 

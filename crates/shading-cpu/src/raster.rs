@@ -107,6 +107,7 @@ fn snap(c: f32) -> i64 {
 /// Sets up a triangle for a `width × height` viewport. Returns `None` for a triangle with
 /// no area, one covering no pixel centre's bounding box, or a face that `cull` drops.
 /// Front faces are counter-clockwise in normalized device coordinates, as in OpenGL.
+#[inline(always)]
 pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) -> Option<Triangle> {
     let mut x = [snap(v[0].x), snap(v[1].x), snap(v[2].x)];
     let mut y = [snap(v[0].y), snap(v[1].y), snap(v[2].y)];

@@ -1,5 +1,5 @@
-//! The frame, stage by stage: lights and parts gathered, vertex stage, clipping and setup
-//! (`setup.rs`), binning into bands of rows, then per band (in parallel) rasterization into
+//! The frame, stage by stage: lights and parts gathered, vertex stage, clipping, setup and
+//! binning into bands of rows (`setup.rs`), then per band (in parallel) rasterization into
 //! the visibility buffer and shading (`shade.rs`), and the scene's lines (`line.rs`).
 //!
 //! Each band processes its triangles in submission order and no band reads another's
@@ -22,9 +22,10 @@ use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 /// The time each stage of a frame took: see [`Renderer::stage_times`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StageTimes {
-    /// Lights and parts gathered, vertex stage, clipping and triangle setup.
+    /// Lights and parts gathered, vertex stage, clipping, triangle setup and binning into
+    /// bands (done in the setup's parallel chunks).
     pub setup: std::time::Duration,
-    /// Binning into bands, and sizing the buffers.
+    /// Sizing the buffers.
     pub bin: std::time::Duration,
     /// Per band: clearing, rasterization, depth test and shading (and the 8-bit store).
     pub shade: std::time::Duration,
@@ -53,7 +54,6 @@ pub struct Renderer {
     pool: Option<rayon::ThreadPool>,
     /// The frame's set-up triangles (and planes), reused between frames.
     set_up: SetUp,
-    bins: Vec<Vec<u32>>,
     depth: Vec<f32>,
     ids: Vec<u32>,
     /// Wireframe: which edge of its triangle each pixel belongs to (empty otherwise).
@@ -165,7 +165,7 @@ impl Renderer {
         let frame = Frame { view, view_projection, terms, textured: needs.textures, width, height, model };
         self.setup_triangles(scene, &frame);
         self.stage_times.setup = lap();
-        self.bin_triangles(height);
+        self.stage_times.per_pixel = self.set_up.per_pixel();
         self.size_buffers(width, height, scene.wireframe);
         self.stage_times.bin = lap();
         self.shade_bands(scene, &needs, (terms, model), width, target);
@@ -206,7 +206,7 @@ impl Renderer {
             && !scene.wireframe
             && self.frames[..scene.objects.len()].iter().any(|f| f.at_eye);
         let kept = if mixed { Shading::Phong } else { frame.model };
-        self.set_up.start(AttributeWindow::of(kept, frame.textured), keeps_planes);
+        self.set_up.start(AttributeWindow::of(kept, frame.textured), keeps_planes, frame.height);
         let mut part_id = 0u32;
         if self.decisions.len() < scene.objects.len() {
             self.decisions.resize_with(scene.objects.len(), Decisions::default);
@@ -230,7 +230,12 @@ impl Renderer {
                 CullFace::Front if self.draw_hidden_faces => CullFace::None,
                 cull => cull,
             };
-            self.scratch.transform(object, frame.view_projection, shading_frame.origin);
+            self.scratch.transform(
+                object,
+                frame.view_projection,
+                shading_frame.origin,
+                (frame.width, frame.height),
+            );
             let model = PartShading { shading, mixed, budget: scene.error_budget, decisions };
             for part in &object.parts {
                 if per_vertex {
@@ -251,23 +256,6 @@ impl Renderer {
                 part_id += 1;
             }
         }
-    }
-
-    /// Bins the triangles by bands of [`BAND_ROWS`] rows.
-    fn bin_triangles(&mut self, height: u32) {
-        let bands = (height as usize).div_ceil(BAND_ROWS);
-        self.bins.resize_with(bands, Vec::new);
-        for bin in &mut self.bins {
-            bin.clear();
-        }
-        let mut per_pixel = 0;
-        for (i, t) in self.set_up.triangles().iter().enumerate() {
-            per_pixel += t.per_pixel as usize;
-            for band in t.y0 as usize / BAND_ROWS..=(t.y1 as usize - 1) / BAND_ROWS {
-                self.bins[band].push(i as u32);
-            }
-        }
-        self.stage_times.per_pixel = per_pixel;
     }
 
     /// Sizes the depth, id and edge buffers; they are cleared band by band while shading
@@ -319,7 +307,7 @@ impl Renderer {
             forward_shaded,
         };
         let row = width as usize;
-        let (triangles, bins, wireframe) = (self.set_up.triangles(), &self.bins, scene.wireframe);
+        let (triangles, bins, wireframe) = (self.set_up.triangles(), self.set_up.bins(), scene.wireframe);
         let band_rows = row * BAND_ROWS;
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
             let start = (band * BAND_ROWS) as i32;

@@ -1,16 +1,19 @@
 //! Primitive assembly: a part's triangles lit (per face, or from the lit vertices), clipped,
-//! projected and set up for rasterization, in parallel chunks concatenated in submission
-//! order (so the image is the same for any number of threads).
+//! projected, set up for rasterization and binned into bands of rows, in parallel chunks
+//! concatenated in submission order (so the image is the same for any number of threads).
 
 use std::sync::atomic::{AtomicU8, Ordering};
 
-use glam::{DVec4, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use scene::{Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex};
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
-use crate::vertex::{flat_color, gouraud_colors, layout, triangle_vertices, Lighting, VertexScratch};
+use crate::renderer::BAND_ROWS;
+use crate::vertex::{
+    flat_color, gouraud_colors, layout, project, triangle_vertices, Lighting, VertexScratch,
+};
 
 /// How many triangles ahead the setup asks for their vertices (see
 /// [`VertexScratch::prefetch`]).
@@ -184,13 +187,48 @@ impl Corners<'_> {
     }
 }
 
-/// One chunk's set-up triangles, their corner attributes and, where the frame keeps them,
-/// their planes.
+/// One chunk's set-up triangles, their corner attributes, where the frame keeps them their
+/// planes, and its bins (binned as they are set up, while the triangle is in cache).
 #[derive(Default)]
 pub(crate) struct Chunk {
     triangles: Vec<Triangle>,
     attributes: Vec<f32>,
     planes: Vec<[f32; 4]>,
+    /// Per band of [`BAND_ROWS`] rows, the chunk's triangles (indices into `triangles`) that
+    /// reach it, in order.
+    bins: Vec<Vec<u32>>,
+    /// The bands `bands.0..bands.1` that some triangle of the chunk reaches.
+    bands: (usize, usize),
+    /// How many of `triangles` are shaded per pixel.
+    per_pixel: usize,
+}
+
+impl Chunk {
+    /// Empties the chunk for a frame of `bands` bands.
+    fn clear(&mut self, bands: usize) {
+        self.triangles.clear();
+        self.attributes.clear();
+        self.planes.clear();
+        let used = self.bands.0.min(self.bins.len())..self.bands.1.min(self.bins.len());
+        for bin in &mut self.bins[used] {
+            bin.clear();
+        }
+        self.bins.resize_with(bands, Vec::new);
+        (self.bands, self.per_pixel) = ((bands, 0), 0);
+    }
+
+    /// Appends a set-up triangle to the list and to the bins of the bands it reaches.
+    #[inline]
+    fn push(&mut self, t: Triangle) {
+        let local = self.triangles.len() as u32;
+        let (first, last) = (t.y0 as usize / BAND_ROWS, (t.y1 as usize - 1) / BAND_ROWS);
+        for bin in &mut self.bins[first..=last] {
+            bin.push(local);
+        }
+        self.bands = (self.bands.0.min(first), self.bands.1.max(last + 1));
+        self.per_pixel += t.per_pixel as usize;
+        self.triangles.push(t);
+    }
 }
 
 /// The frame's set-up triangles, in submission order, and (for a Phong frame with an object
@@ -212,12 +250,37 @@ pub(crate) struct SetUp {
     pub window: AttributeWindow,
     /// Whether `planes` is kept this frame.
     pub keeps_planes: bool,
+    /// Per band of [`BAND_ROWS`] rows, the indices of the triangles that reach it, in
+    /// submission order.
+    bins: Vec<Vec<u32>>,
+    /// How many of the frame's triangles are shaded per pixel.
+    per_pixel: usize,
 }
 
 impl SetUp {
-    /// Starts a frame: no triangles, corners keeping `window`.
-    pub fn start(&mut self, window: AttributeWindow, keeps_planes: bool) {
-        (self.count, self.window, self.keeps_planes) = (0, window, keeps_planes);
+    /// Starts a frame `height` rows tall: no triangles, corners keeping `window`.
+    pub fn start(&mut self, window: AttributeWindow, keeps_planes: bool, height: u32) {
+        (self.count, self.window, self.keeps_planes, self.per_pixel) = (0, window, keeps_planes, 0);
+        self.bins.resize_with((height as usize).div_ceil(BAND_ROWS), Vec::new);
+        for bin in &mut self.bins {
+            bin.clear();
+        }
+    }
+
+    /// The number of bands of [`BAND_ROWS`] rows this frame has.
+    pub fn bands(&self) -> usize {
+        self.bins.len()
+    }
+
+    /// Per band of [`BAND_ROWS`] rows, the triangles (indices into [`SetUp::triangles`]) that
+    /// reach it, in submission order.
+    pub fn bins(&self) -> &[Vec<u32>] {
+        &self.bins
+    }
+
+    /// How many of the frame's triangles are shaded per pixel.
+    pub fn per_pixel(&self) -> usize {
+        self.per_pixel
     }
 
     /// The frame's set-up triangles.
@@ -239,7 +302,7 @@ impl SetUp {
         }
     }
 
-    /// Appends `chunks`, in order, copying them in parallel.
+    /// Appends `chunks`, in order, copying them and merging their bins in parallel.
     fn append(&mut self, chunks: &[Chunk]) {
         let added = chunks.iter().map(|c| c.triangles.len()).sum::<usize>();
         let (start, end) = (self.count, self.count + added);
@@ -256,12 +319,30 @@ impl SetUp {
             self.planes.resize(planes, [0.0; 4]);
         }
         let planes = if self.keeps_planes { &mut self.planes[start..end] } else { &mut [] };
-        concatenate(
-            chunks,
-            &mut self.triangles[start..end],
-            &mut self.attributes[start * stride..end * stride],
-            planes,
-        );
+        let (triangles, attributes) =
+            (&mut self.triangles[start..end], &mut self.attributes[start * stride..end * stride]);
+        let bands =
+            chunks.iter().fold((usize::MAX, 0), |(low, high), c| (low.min(c.bands.0), high.max(c.bands.1)));
+        let bins = &mut self.bins[bands.0.min(bands.1)..bands.1];
+        // Each band's bin gets the chunks' bins one after another, their indices offset by the
+        // triangles before the chunk.
+        let merge = |(band, bin): (usize, &mut Vec<u32>)| {
+            let mut offset = start as u32;
+            for chunk in chunks {
+                bin.extend(chunk.bins[bands.0 + band].iter().map(|&local| local + offset));
+                offset += chunk.triangles.len() as u32;
+            }
+        };
+        if chunks.len() == 1 {
+            concatenate(chunks, triangles, attributes, planes);
+            bins.iter_mut().enumerate().for_each(merge);
+        } else {
+            rayon::join(
+                || concatenate(chunks, triangles, attributes, planes),
+                || bins.par_iter_mut().enumerate().for_each(merge),
+            );
+        }
+        self.per_pixel += chunks.iter().map(|c| c.per_pixel).sum::<usize>();
         self.count = end;
     }
 }
@@ -312,68 +393,22 @@ pub(crate) fn setup_part(
     if chunks.len() < used {
         chunks.resize_with(used, Chunk::default);
     }
-    let (shading, flat_source) = (how.shading, scene.flat_source);
-    // A mixed frame keeps Phong's attributes for every triangle.
-    let fetched = if how.mixed { Shading::Phong } else { shading };
-    let keeps_planes = set_up.keeps_planes;
-    let window = set_up.window;
-    let forms_planes = keeps_planes && lighting.frame.at_eye;
-    let model = object.model.as_dmat4();
-    let origin = lighting.frame.origin;
-    let set_up_chunk = |(c, out): (usize, &mut Chunk)| {
-        out.triangles.clear();
-        out.attributes.clear();
-        out.planes.clear();
-        let start = first + c * chunk;
-        let end = (start + chunk).min(first + count);
-        for t in start..end {
-            if t + PREFETCH_AHEAD < end {
-                // The vertices of a triangle a few ahead: meshes index them all over.
-                for v in object.mesh.triangle(t + PREFETCH_AHEAD) {
-                    scratch.prefetch(v, if how.mixed { Shading::Adaptive } else { shading });
-                }
-            }
-            let corners = object.mesh.triangle(t);
-            let vertices = triangle_vertices(object, scratch, corners, fetched);
-            // Lit (and decided) only if some of it is set up (not for a culled or clipped-away face).
-            let flat = || {
-                if how.mixed {
-                    Vec3::ZERO
-                } else {
-                    flat_color(object, scratch, corners, &part.material, (shading, flat_source), lighting)
-                }
-            };
-            let gouraud = || {
-                let decision = how.decisions.get(t);
-                match decision.map(|d| d.load(Ordering::Relaxed)) {
-                    Some(0) => return Some(corners.map(|v| scratch.lit[v])),
-                    Some(1) => return None,
-                    _ => {}
-                }
-                let (material, specular) = (&part.material, scene.specular);
-                let models = (shading, flat_source);
-                let colors = gouraud_colors(
-                    object, scratch, corners, material, models, specular, how.budget, lighting,
-                );
-                if let Some(decision) = decision {
-                    decision.store(colors.is_none() as u8, Ordering::Relaxed);
-                }
-                colors
-            };
-            let decide = Decide { mixed: how.mixed, phong: shading == Shading::Phong, gouraud };
-            let emitted = emit(out, window, vertices, flat, decide, target);
-            if keeps_planes {
-                let plane = if forms_planes {
-                    mesh::triangle_plane(
-                        corners.map(|v| model.transform_point3(object.mesh.positions[v].as_dvec3()) - origin),
-                    )
-                } else {
-                    [0.0; 4]
-                };
-                out.planes.extend(std::iter::repeat_n(plane, emitted));
-            }
-        }
+    let job = ChunkJob {
+        scene,
+        object,
+        part,
+        scratch,
+        lighting,
+        target,
+        how,
+        first,
+        count,
+        chunk,
+        window: set_up.window,
+        keeps_planes: set_up.keeps_planes,
+        bands: set_up.bands(),
     };
+    let set_up_chunk = |(c, out): (usize, &mut Chunk)| set_up_chunk(&job, c, out);
     // One chunk runs on the calling thread (handing it to the pool would only add a wait).
     if used == 1 {
         set_up_chunk((0, &mut chunks[0]));
@@ -381,6 +416,95 @@ pub(crate) fn setup_part(
         chunks[..used].par_iter_mut().enumerate().for_each(set_up_chunk);
     }
     set_up.append(&chunks[..used]);
+}
+
+/// What every chunk of one part's setup shares.
+struct ChunkJob<'a> {
+    scene: &'a Scene,
+    object: &'a scene::Object,
+    part: &'a scene::Part,
+    scratch: &'a VertexScratch,
+    lighting: &'a Lighting<'a>,
+    target: Target,
+    how: PartShading<'a>,
+    /// The part's first triangle and its number of triangles.
+    first: usize,
+    count: usize,
+    /// Triangles per chunk.
+    chunk: usize,
+    window: AttributeWindow,
+    keeps_planes: bool,
+    bands: usize,
+}
+
+/// Sets up chunk `c` of a part's triangles into `out`: each triangle's vertices gathered,
+/// lit where the model needs it, clipped, projected, set up and binned.
+#[inline(always)]
+fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk) {
+    let ChunkJob { scene, object, part, scratch, lighting, target, how, first, count, chunk, window, .. } =
+        *job;
+    let (shading, flat_source) = (how.shading, scene.flat_source);
+    // A mixed frame keeps Phong's attributes for every triangle.
+    let fetched = if how.mixed { Shading::Phong } else { shading };
+    let keeps_planes = job.keeps_planes;
+    let forms_planes = keeps_planes && lighting.frame.at_eye;
+    let model = object.model.as_dmat4();
+    let origin = lighting.frame.origin;
+    out.clear(job.bands);
+    let start = first + c * chunk;
+    let end = (start + chunk).min(first + count);
+    for t in start..end {
+        if t + PREFETCH_AHEAD < end {
+            // The vertices of a triangle a few ahead: meshes index them all over.
+            for v in object.mesh.triangle(t + PREFETCH_AHEAD) {
+                scratch.prefetch(v, if how.mixed { Shading::Adaptive } else { shading });
+            }
+        }
+        let corners = object.mesh.triangle(t);
+        let vertices = triangle_vertices(object, scratch, corners, fetched);
+        // Lit (and decided) only if some of it is set up (not for a culled or clipped-away face).
+        let flat = || {
+            if how.mixed {
+                Vec3::ZERO
+            } else {
+                flat_color(object, scratch, corners, &part.material, (shading, flat_source), lighting)
+            }
+        };
+        let gouraud = || {
+            let decision = how.decisions.get(t);
+            match decision.map(|d| d.load(Ordering::Relaxed)) {
+                Some(0) => return Some(corners.map(|v| scratch.lit[v])),
+                Some(1) => return None,
+                _ => {}
+            }
+            let (material, specular) = (&part.material, scene.specular);
+            let models = (shading, flat_source);
+            let colors =
+                gouraud_colors(object, scratch, corners, material, models, specular, how.budget, lighting);
+            if let Some(decision) = decision {
+                decision.store(colors.is_none() as u8, Ordering::Relaxed);
+            }
+            colors
+        };
+        let decide = Decide { mixed: how.mixed, phong: shading == Shading::Phong, gouraud };
+        let projected = corners.map(|v| scratch.screen[v]);
+        let emitted = emit(out, window, (vertices, projected), flat, decide, target);
+        if keeps_planes {
+            let plane = if forms_planes {
+                mesh::triangle_plane(
+                    corners.map(|v| model.transform_point3(object.mesh.positions[v].as_dvec3()) - origin),
+                )
+            } else {
+                [0.0; 4]
+            };
+            out.planes.extend(std::iter::repeat_n(plane, emitted));
+        }
+    }
+}
+
+crate::with_avx2! {
+    /// [`set_up_chunk_body`], with AVX2 where the CPU has it.
+    fn set_up_chunk[][](job: &ChunkJob, c: usize, out: &mut Chunk) => set_up_chunk_body
 }
 
 /// How [`emit`] decides whether a triangle is shaded per pixel.
@@ -400,13 +524,15 @@ fn replace_colors(vertices: &mut [ClipVertex], colors: [Vec3; 3]) {
     }
 }
 
-/// Clips (where needed), projects and sets up one triangle, appending the result and its
+/// Clips (where needed), projects and sets up one triangle (its corners, and their screen
+/// positions from [`project`], used where it needs no clipping), appending the result and its
 /// corners' `window` of attributes; returns how many triangles it appended (a clipped
 /// triangle becomes a fan, a hidden one none).
+#[inline(always)]
 fn emit<G: Fn() -> Option<[Vec3; 3]>>(
     out: &mut Chunk,
     window: AttributeWindow,
-    mut vertices: [ClipVertex; 3],
+    (mut vertices, projected): ([ClipVertex; 3], [[f32; 4]; 3]),
     flat: impl Fn() -> Vec3,
     decide: Decide<G>,
     target: Target,
@@ -426,17 +552,14 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
         }
         decided = Some(colors);
     }
-    let screen = |v: &ClipVertex| -> ScreenVertex {
-        let inv_w = 1.0 / v.clip.w;
-        let ndc: DVec4 = v.clip * inv_w;
-        ScreenVertex {
-            x: ((ndc.x + 1.0) * 0.5 * width as f64) as f32,
-            y: ((1.0 - ndc.y) * 0.5 * height as f64) as f32,
-            z: (ndc.z * 0.5 + 0.5) as f32,
-            inv_w: inv_w as f32,
-            attributes: v.attributes,
-        }
+    let at = |[x, y, z, inv_w]: [f32; 4], v: &ClipVertex| ScreenVertex {
+        x,
+        y,
+        z,
+        inv_w,
+        attributes: v.attributes,
     };
+    let screen = |v: &ClipVertex| at(project(v.clip, width, height), v);
     let mut push = |mut tri: [ScreenVertex; 3], edges: u8| {
         if let Some(mut t) = setup(tri, width, height, cull) {
             t.part = part;
@@ -458,12 +581,12 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
             for k in order {
                 out.attributes.extend_from_slice(&tri[k].attributes[range.clone()]);
             }
-            out.triangles.push(t);
+            out.push(t);
         }
     };
     match class {
         None => {}
-        Some(false) => push([screen(&vertices[0]), screen(&vertices[1]), screen(&vertices[2])], 7),
+        Some(false) => push([0, 1, 2].map(|k| at(projected[k], &vertices[k])), 7),
         Some(true) => {
             let mut polygon = [ClipVertex::default(); 9];
             let n = clip_triangle(vertices, &mut polygon);

@@ -128,6 +128,9 @@ pub struct VertexScratch {
     pub normals: Vec<Vec3>,
     /// Clip-space positions, in f64 (see [`ClipVertex`]).
     pub clip: Vec<DVec4>,
+    /// Screen positions `[x, y, z, 1/w]` ([`project`]), used where a triangle needs no
+    /// clipping (then every corner has `w > 0`).
+    pub screen: Vec<[f32; 4]>,
     /// Lit color per vertex (Gouraud, provoking flat).
     pub lit: Vec<Vec3>,
     /// Marks the vertices [`VertexScratch::light_part`] must light (0) or has lit.
@@ -135,8 +138,15 @@ pub struct VertexScratch {
 }
 
 impl VertexScratch {
-    /// Transforms every vertex of `object`; `origin` is the centre of its [`ShadingFrame`].
-    pub fn transform(&mut self, object: &Object, view_projection: DMat4, origin: glam::DVec3) {
+    /// Transforms every vertex of `object` for a `width × height` target; `origin` is the
+    /// centre of its [`ShadingFrame`].
+    pub fn transform(
+        &mut self,
+        object: &Object,
+        view_projection: DMat4,
+        origin: glam::DVec3,
+        (width, height): (u32, u32),
+    ) {
         let mesh = &object.mesh;
         let n = mesh.positions.len();
         let normal_matrix = mesh::normal_matrix(object.model);
@@ -150,12 +160,16 @@ impl VertexScratch {
         let clip = |&p: &glam::Vec3| model_view_projection * p.as_dvec3().extend(1.0);
         self.normals.clear();
         self.clip.clear();
+        self.screen.clear();
+        let screen = |clip: &DVec4| project(*clip, width, height);
         if n < PARALLEL_VERTICES {
             self.world.extend(mesh.positions.iter().map(world));
             self.clip.extend(mesh.positions.iter().map(clip));
+            self.screen.extend(self.clip.iter().map(screen));
         } else {
             self.world.par_extend(mesh.positions.par_iter().map(world));
             self.clip.par_extend(mesh.positions.par_iter().map(clip));
+            self.screen.par_extend(self.clip.par_iter().map(screen));
         }
         match &mesh.normals {
             Some(normals) if n < PARALLEL_VERTICES => self.normals.extend(normals.iter().map(normal)),
@@ -172,8 +186,9 @@ impl VertexScratch {
     /// (a hint, no effect on results).
     #[inline(always)]
     pub fn prefetch(&self, v: usize, shading: Shading) {
-        if let Some(clip) = self.clip.get(v) {
+        if let (Some(clip), Some(screen)) = (self.clip.get(v), self.screen.get(v)) {
             crate::simd::prefetch_lines(clip);
+            crate::simd::prefetch_lines(screen);
         }
         match shading {
             Shading::Gouraud => {
@@ -216,6 +231,21 @@ impl VertexScratch {
             self.lit.par_iter_mut().zip(self.lit_by.par_iter_mut()).enumerate().for_each(light);
         }
     }
+}
+
+/// A clip-space position after the perspective divide and the viewport transform of a
+/// `width × height` target: `[x, y, z, 1/w]`, x and y in pixels (row 0 at the top), z in
+/// `[0, 1]`.
+#[inline(always)]
+pub fn project(clip: DVec4, width: u32, height: u32) -> [f32; 4] {
+    let inv_w = 1.0 / clip.w;
+    let ndc: DVec4 = clip * inv_w;
+    [
+        ((ndc.x + 1.0) * 0.5 * width as f64) as f32,
+        ((1.0 - ndc.y) * 0.5 * height as f64) as f32,
+        (ndc.z * 0.5 + 0.5) as f32,
+        inv_w as f32,
+    ]
 }
 
 /// The surface color `C` of vertex `v`: its vertex color, else the object's color.
