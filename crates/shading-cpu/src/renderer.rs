@@ -15,7 +15,7 @@ use crate::lanes::Power;
 use crate::line::draw_lines;
 use crate::raster::{rasterize_bin, CullFace};
 use crate::setup::{setup_part, AttributeWindow, Chunk, Decisions, PartShading, SetUp, Target};
-use crate::shade::{select_forward_kernel, select_kernel, ShadeInputs};
+use crate::shade::{select_banded_kernel, select_forward_kernel, select_kernel, ShadeInputs};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 
@@ -172,7 +172,7 @@ impl Renderer {
         self.stage_times.shade = lap();
         draw_lines(&scene.lines, view_projection, width, height, scene.output.srgb, &mut self.depth, target);
         self.stage_times.lines = lap();
-        self.stage_times.triangles = self.set_up.triangles().len();
+        self.stage_times.triangles = self.set_up.count();
     }
 
     /// How long each stage of the last frame took (for profiling; a few clock reads a frame).
@@ -206,7 +206,9 @@ impl Renderer {
             && !scene.wireframe
             && self.frames[..scene.objects.len()].iter().any(|f| f.at_eye);
         let kept = if mixed { Shading::Phong } else { frame.model };
-        self.set_up.start(AttributeWindow::of(kept, frame.textured), keeps_planes, frame.height);
+        // The forward models keep each band's triangles apart (their kernels need no ids).
+        let banded = banded(scene.wireframe, frame.model, frame.textured);
+        self.set_up.start(AttributeWindow::of(kept, frame.textured), keeps_planes, frame.height, banded);
         let mut part_id = 0u32;
         if self.decisions.len() < scene.objects.len() {
             self.decisions.resize_with(scene.objects.len(), Decisions::default);
@@ -307,12 +309,18 @@ impl Renderer {
             forward_shaded,
         };
         let row = width as usize;
+        let banded_kernel = select_banded_kernel::<P>(model, needs.textures).filter(|_| self.set_up.banded);
+        let chunks = self.set_up.banded(&self.chunks);
         let (triangles, bins, wireframe) = (self.set_up.triangles(), self.set_up.bins(), scene.wireframe);
         let band_rows = row * BAND_ROWS;
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
             let start = (band * BAND_ROWS) as i32;
             let end = start + (colors.len() / row) as i32;
             depth.fill(1.0);
+            if let Some(kernel) = banded_kernel {
+                kernel(&inputs, (chunks, band), (start, end), row, depth, &mut [], colors);
+                return;
+            }
             if let Some(forward) = forward {
                 if !forward_shaded {
                     forward(&inputs, &bins[band], (start, end), row, depth, &mut [], colors);
@@ -363,6 +371,13 @@ impl Renderer {
             bands.for_each(|(band, ((colors, depth), ids))| shade(band, colors, depth, ids, &mut []));
         }
     }
+}
+
+/// Whether a frame keeps its triangles per band ([`SetUp::banded`]): where the forward
+/// kernels of flat and Gouraud shade it (no wireframe, no texture), which look no triangle up
+/// by id.
+fn banded(wireframe: bool, model: Shading, textured: bool) -> bool {
+    !wireframe && !textured && matches!(model, Shading::Flat | Shading::Gouraud)
 }
 
 /// What the stages of one frame share.

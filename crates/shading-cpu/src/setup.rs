@@ -8,7 +8,7 @@ use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use scene::{Scene, Shading};
 
-use crate::clip::{classify, clip_triangle, ClipVertex};
+use crate::clip::{classify, clip_triangle, ClipVertex, MAX_ATTRIBUTES};
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
 use crate::renderer::BAND_ROWS;
 use crate::vertex::{
@@ -187,8 +187,43 @@ impl Corners<'_> {
     }
 }
 
+/// The triangles that reach one band of [`BAND_ROWS`] rows, copied in submission order with
+/// their corner attributes (a frame of the forward models keeps its triangles so: each band
+/// then reads its own triangles one after another, no list of the whole frame indexed all
+/// over).
+#[derive(Default)]
+pub(crate) struct Band {
+    /// The triangles.
+    pub triangles: Vec<Triangle>,
+    /// Their corner attributes, triangle after triangle (see [`CornerAttributes`]).
+    pub attributes: Vec<f32>,
+}
+
+impl Chunk {
+    /// A banded frame's triangles of band `band` in this chunk.
+    #[inline(always)]
+    pub fn band(&self, band: usize) -> &Band {
+        &self.banded[band]
+    }
+}
+
+impl Band {
+    /// Triangle `i`'s corners, for `window` (the frame's).
+    #[inline(always)]
+    pub fn corners(&self, i: usize, window: AttributeWindow) -> Corners<'_> {
+        let (AttributeWindow { first, len }, stride) = (window, window.stride());
+        Corners { values: &self.attributes[i * stride..(i + 1) * stride], first, len }
+    }
+
+    fn clear(&mut self) {
+        self.triangles.clear();
+        self.attributes.clear();
+    }
+}
+
 /// One chunk's set-up triangles, their corner attributes, where the frame keeps them their
-/// planes, and its bins (binned as they are set up, while the triangle is in cache).
+/// planes, and its bins (binned as they are set up, while the triangle is in cache); in a
+/// banded frame ([`SetUp::banded`]), its triangles copied per band instead.
 #[derive(Default)]
 pub(crate) struct Chunk {
     triangles: Vec<Triangle>,
@@ -197,37 +232,56 @@ pub(crate) struct Chunk {
     /// Per band of [`BAND_ROWS`] rows, the chunk's triangles (indices into `triangles`) that
     /// reach it, in order.
     bins: Vec<Vec<u32>>,
+    /// A banded frame: per band, the chunk's triangles that reach it.
+    banded: Vec<Band>,
     /// The bands `bands.0..bands.1` that some triangle of the chunk reaches.
     bands: (usize, usize),
-    /// How many of `triangles` are shaded per pixel.
+    /// How many triangles the chunk has set up, and how many of them are shaded per pixel.
+    count: usize,
     per_pixel: usize,
 }
 
 impl Chunk {
-    /// Empties the chunk for a frame of `bands` bands.
-    fn clear(&mut self, bands: usize) {
+    /// Empties the chunk for a frame of `bands` bands, banded or not.
+    fn clear(&mut self, bands: usize, banded: bool) {
         self.triangles.clear();
         self.attributes.clear();
         self.planes.clear();
-        let used = self.bands.0.min(self.bins.len())..self.bands.1.min(self.bins.len());
-        for bin in &mut self.bins[used] {
+        let bands_used = self.bands;
+        let used = |len: usize| bands_used.0.min(len)..bands_used.1.min(len);
+        let (in_bins, in_banded) = (used(self.bins.len()), used(self.banded.len()));
+        for bin in &mut self.bins[in_bins] {
             bin.clear();
         }
-        self.bins.resize_with(bands, Vec::new);
-        (self.bands, self.per_pixel) = ((bands, 0), 0);
+        for band in &mut self.banded[in_banded] {
+            band.clear();
+        }
+        self.bins.resize_with(if banded { 0 } else { bands }, Vec::new);
+        self.banded.resize_with(if banded { bands } else { 0 }, Band::default);
+        (self.bands, self.count, self.per_pixel) = ((bands, 0), 0, 0);
     }
 
-    /// Appends a set-up triangle to the list and to the bins of the bands it reaches.
+    /// Appends a set-up triangle and its corners' attributes: to the list and to the bins of
+    /// the bands it reaches, or (banded) to each of those bands.
     #[inline]
-    fn push(&mut self, t: Triangle) {
-        let local = self.triangles.len() as u32;
+    fn push(&mut self, t: Triangle, corners: &[f32]) {
         let (first, last) = (t.y0 as usize / BAND_ROWS, (t.y1 as usize - 1) / BAND_ROWS);
+        self.bands = (self.bands.0.min(first), self.bands.1.max(last + 1));
+        self.per_pixel += t.per_pixel as usize;
+        self.count += 1;
+        if !self.banded.is_empty() {
+            for band in &mut self.banded[first..=last] {
+                band.triangles.push(t);
+                band.attributes.extend_from_slice(corners);
+            }
+            return;
+        }
+        let local = self.triangles.len() as u32;
         for bin in &mut self.bins[first..=last] {
             bin.push(local);
         }
-        self.bands = (self.bands.0.min(first), self.bands.1.max(last + 1));
-        self.per_pixel += t.per_pixel as usize;
         self.triangles.push(t);
+        self.attributes.extend_from_slice(corners);
     }
 }
 
@@ -255,21 +309,46 @@ pub(crate) struct SetUp {
     bins: Vec<Vec<u32>>,
     /// How many of the frame's triangles are shaded per pixel.
     per_pixel: usize,
+    /// Whether this frame keeps its triangles per band, in its chunks ([`SetUp::banded`]),
+    /// rather than in one list with bins of indices.
+    pub banded: bool,
+    /// A banded frame: how many chunks (of the renderer's list) hold its triangles.
+    chunks_used: usize,
 }
 
 impl SetUp {
-    /// Starts a frame `height` rows tall: no triangles, corners keeping `window`.
-    pub fn start(&mut self, window: AttributeWindow, keeps_planes: bool, height: u32) {
+    /// Starts a frame `height` rows tall: no triangles, corners keeping `window`; `banded`
+    /// keeps the triangles per band (for the forward kernels, which need no triangle by id).
+    pub fn start(&mut self, window: AttributeWindow, keeps_planes: bool, height: u32, banded: bool) {
         (self.count, self.window, self.keeps_planes, self.per_pixel) = (0, window, keeps_planes, 0);
-        self.bins.resize_with((height as usize).div_ceil(BAND_ROWS), Vec::new);
+        let bands = (height as usize).div_ceil(BAND_ROWS);
+        self.bins.resize_with(bands, Vec::new);
         for bin in &mut self.bins {
             bin.clear();
         }
+        (self.banded, self.chunks_used) = (banded, 0);
     }
 
     /// The number of bands of [`BAND_ROWS`] rows this frame has.
-    pub fn bands(&self) -> usize {
+    pub fn band_count(&self) -> usize {
         self.bins.len()
+    }
+
+    /// A banded frame's chunks, in submission order: of `chunks`, the renderer's list (empty
+    /// for a frame that is not banded).
+    pub fn banded<'a>(&self, chunks: &'a [Chunk]) -> &'a [Chunk] {
+        &chunks[..self.chunks_used]
+    }
+
+    /// Where the next part's chunks start in the renderer's list: after the frame's so far
+    /// in a banded frame, else at the start (a part's chunks are copied out before the next).
+    fn first_chunk(&self) -> usize {
+        self.chunks_used
+    }
+
+    /// How many triangles the frame has set up.
+    pub fn count(&self) -> usize {
+        self.count
     }
 
     /// Per band of [`BAND_ROWS`] rows, the triangles (indices into [`SetUp::triangles`]) that
@@ -283,19 +362,23 @@ impl SetUp {
         self.per_pixel
     }
 
-    /// The frame's set-up triangles.
+    /// The frame's set-up triangles (empty in a banded frame: see [`SetUp::banded`]).
     pub fn triangles(&self) -> &[Triangle] {
+        if self.banded {
+            return &[];
+        }
         &self.triangles[..self.count]
     }
 
     /// Their corner attributes.
     pub fn attributes(&self) -> CornerAttributes<'_> {
-        CornerAttributes { data: &self.attributes[..self.count * self.window.stride()], window: self.window }
+        let count = if self.banded { 0 } else { self.count };
+        CornerAttributes { data: &self.attributes[..count * self.window.stride()], window: self.window }
     }
 
     /// Their planes (empty unless [`SetUp::keeps_planes`]).
     pub fn planes(&self) -> &[[f32; 4]] {
-        if self.keeps_planes {
+        if self.keeps_planes && !self.banded {
             &self.planes[..self.count]
         } else {
             &[]
@@ -304,6 +387,15 @@ impl SetUp {
 
     /// Appends `chunks`, in order, copying them and merging their bins in parallel.
     fn append(&mut self, chunks: &[Chunk]) {
+        let bands =
+            chunks.iter().fold((usize::MAX, 0), |(low, high), c| (low.min(c.bands.0), high.max(c.bands.1)));
+        self.per_pixel += chunks.iter().map(|c| c.per_pixel).sum::<usize>();
+        if self.banded {
+            // The chunks keep their bands; the frame's are its chunks, in order.
+            self.count += chunks.iter().map(|c| c.count).sum::<usize>();
+            self.chunks_used += chunks.len();
+            return;
+        }
         let added = chunks.iter().map(|c| c.triangles.len()).sum::<usize>();
         let (start, end) = (self.count, self.count + added);
         let stride = self.window.stride();
@@ -321,8 +413,6 @@ impl SetUp {
         let planes = if self.keeps_planes { &mut self.planes[start..end] } else { &mut [] };
         let (triangles, attributes) =
             (&mut self.triangles[start..end], &mut self.attributes[start * stride..end * stride]);
-        let bands =
-            chunks.iter().fold((usize::MAX, 0), |(low, high), c| (low.min(c.bands.0), high.max(c.bands.1)));
         let bins = &mut self.bins[bands.0.min(bands.1)..bands.1];
         // Each band's bin gets the chunks' bins one after another, their indices offset by the
         // triangles before the chunk.
@@ -342,7 +432,6 @@ impl SetUp {
                 || bins.par_iter_mut().enumerate().for_each(merge),
             );
         }
-        self.per_pixel += chunks.iter().map(|c| c.per_pixel).sum::<usize>();
         self.count = end;
     }
 }
@@ -390,9 +479,11 @@ pub(crate) fn setup_part(
     let count = part.indices.end / 3 - first;
     let chunk = if how.shading == Shading::Adaptive { BOUNDED_SETUP_CHUNK } else { SETUP_CHUNK };
     let used = count.div_ceil(chunk);
-    if chunks.len() < used {
-        chunks.resize_with(used, Chunk::default);
+    let base = set_up.first_chunk();
+    if chunks.len() < base + used {
+        chunks.resize_with(base + used, Chunk::default);
     }
+    let chunks = &mut chunks[base..base + used];
     let job = ChunkJob {
         scene,
         object,
@@ -406,16 +497,17 @@ pub(crate) fn setup_part(
         chunk,
         window: set_up.window,
         keeps_planes: set_up.keeps_planes,
-        bands: set_up.bands(),
+        bands: set_up.band_count(),
+        banded: set_up.banded,
     };
     let set_up_chunk = |(c, out): (usize, &mut Chunk)| set_up_chunk(&job, c, out);
     // One chunk runs on the calling thread (handing it to the pool would only add a wait).
     if used == 1 {
         set_up_chunk((0, &mut chunks[0]));
     } else {
-        chunks[..used].par_iter_mut().enumerate().for_each(set_up_chunk);
+        chunks.par_iter_mut().enumerate().for_each(set_up_chunk);
     }
-    set_up.append(&chunks[..used]);
+    set_up.append(chunks);
 }
 
 /// What every chunk of one part's setup shares.
@@ -435,6 +527,7 @@ struct ChunkJob<'a> {
     window: AttributeWindow,
     keeps_planes: bool,
     bands: usize,
+    banded: bool,
 }
 
 /// Sets up chunk `c` of a part's triangles into `out`: each triangle's vertices gathered,
@@ -450,7 +543,7 @@ fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk) {
     let forms_planes = keeps_planes && lighting.frame.at_eye;
     let model = object.model.as_dmat4();
     let origin = lighting.frame.origin;
-    out.clear(job.bands);
+    out.clear(job.bands, job.banded);
     let start = first + c * chunk;
     let end = (start + chunk).min(first + count);
     for t in start..end {
@@ -538,7 +631,7 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
     target: Target,
 ) -> usize {
     let mut flat_color = None;
-    let before = out.triangles.len();
+    let before = out.count;
     let Target { width, height, cull, part } = target;
     let class = classify(vertices[0].clip, vertices[1].clip, vertices[2].clip);
     // Decided once, when the first piece is set up; a clipped triangle's corners interpolate
@@ -578,10 +671,11 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
             // Setup swapped corners 1 and 2 to make the triangle clockwise.
             let order = if t.swapped { [0, 2, 1] } else { [0, 1, 2] };
             let range = window.first..window.first + window.len;
-            for k in order {
-                out.attributes.extend_from_slice(&tri[k].attributes[range.clone()]);
+            let mut corners = [0.0; 3 * MAX_ATTRIBUTES];
+            for (k, &corner) in order.iter().enumerate() {
+                corners[k * window.len..(k + 1) * window.len].copy_from_slice(&tri[corner].attributes[range.clone()]);
             }
-            out.push(t);
+            out.push(t, &corners[..window.stride()]);
         }
     };
     match class {
@@ -598,5 +692,5 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
             }
         }
     }
-    out.triangles.len() - before
+    out.count - before
 }
