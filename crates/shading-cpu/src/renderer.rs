@@ -398,3 +398,51 @@ struct Frame {
 pub fn render(scene: &Scene) -> Framebuffer {
     Renderer::new().render(scene)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn scene(shading: &str, height: u32) -> Scene {
+        let text = format!(
+            "shading = \"{shading}\"\n[output]\nwidth = 80\nheight = {height}\n\
+             [[lights]]\ntype = \"point\"\nposition = [2.0, 3.0, 4.0]\n\
+             [[objects]]\nmesh = \"sphere\"\nsegments = 24\nrings = 12\ntranslate = [-0.6, 0.0, 0.0]\n\
+             [[objects]]\nmesh = \"torus\"\ntranslate = [0.7, 0.2, -0.4]\nscale = 0.6\n"
+        );
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
+        scene::parse_scene(&text, &base).unwrap()
+    }
+
+    /// The band copies a banded frame keeps: per band, how many triangles.
+    fn band_copies(renderer: &Renderer) -> Vec<usize> {
+        let chunks = renderer.set_up.banded(&renderer.chunks);
+        (0..renderer.set_up.band_count())
+            .map(|band| chunks.iter().map(|c| c.band(band).triangles.len()).sum())
+            .collect()
+    }
+
+    #[test]
+    fn a_reused_renderer_keeps_each_frames_bands_and_nothing_of_the_last_frame() {
+        // Frames of changing models and sizes through one renderer: each banded frame's bands
+        // hold exactly what a fresh renderer's hold, and the image is the fresh one's.
+        let mut reused = Renderer::with_threads(2).unwrap();
+        for (shading, height) in
+            [("gouraud", 60), ("gouraud", 60), ("phong", 60), ("flat", 90), ("gouraud", 45), ("flat", 90)]
+        {
+            let scene = scene(shading, height);
+            let mut fresh = Renderer::with_threads(2).unwrap();
+            let expected = fresh.render(&scene);
+            let image = reused.render(&scene);
+            assert!(image.pixels() == expected.pixels(), "{shading} {height}: the image differs");
+            assert_eq!(reused.set_up.banded, shading != "phong", "{shading}");
+            assert_eq!(band_copies(&reused), band_copies(&fresh), "{shading} {height}");
+            assert_eq!(reused.stage_times().triangles, fresh.stage_times().triangles);
+            if shading != "phong" {
+                let copies: usize = band_copies(&reused).iter().sum();
+                assert!(copies >= reused.stage_times().triangles && reused.stage_times().triangles > 100);
+            }
+        }
+    }
+}

@@ -673,7 +673,8 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
             let range = window.first..window.first + window.len;
             let mut corners = [0.0; 3 * MAX_ATTRIBUTES];
             for (k, &corner) in order.iter().enumerate() {
-                corners[k * window.len..(k + 1) * window.len].copy_from_slice(&tri[corner].attributes[range.clone()]);
+                corners[k * window.len..(k + 1) * window.len]
+                    .copy_from_slice(&tri[corner].attributes[range.clone()]);
             }
             out.push(t, &corners[..window.stride()]);
         }

@@ -452,7 +452,14 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
         }
         let t = &inputs.triangles[id as usize];
         let corners = inputs.attributes.of(id, window);
-        forward_triangle::<P, MODEL>(inputs, (id, t, &corners), (band_start, band_end), width, depth, (ids, pixels));
+        forward_triangle::<P, MODEL>(
+            inputs,
+            (id, t, &corners),
+            (band_start, band_end),
+            width,
+            depth,
+            (ids, pixels),
+        );
     }
 }
 
@@ -624,7 +631,8 @@ crate::with_avx2! {
 /// A banded forward kernel: one instantiation of [`forward_banded`]. The arguments: inputs,
 /// the frame's chunks and the band, its rows (first, end), the width, its depth, ids (empty: flat and
 /// Gouraud keep none) and its pixels.
-pub type BandedKernel<P> = fn(&ShadeInputs, (&[Chunk], usize), (i32, i32), usize, &mut [f32], &mut [u32], &mut [P]);
+pub type BandedKernel<P> =
+    fn(&ShadeInputs, (&[Chunk], usize), (i32, i32), usize, &mut [f32], &mut [u32], &mut [P]);
 
 /// The banded forward kernel for `model`: flat and Gouraud without a texture (see
 /// [`select_forward_kernel`]).
