@@ -311,17 +311,22 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
             &mut exceptional,
         );
     }
-    for i in 0..count {
+    // Every lane at once (those past `count` are not used), then the rare exceptional ones.
+    for i in 0..LANES {
         out.x[i] = (c.x[i] * sum.x[i]).min(f32::MAX);
         out.y[i] = (c.y[i] * sum.y[i]).min(f32::MAX);
         out.z[i] = (c.z[i] * sum.z[i]).min(f32::MAX);
-        if exceptional[i] {
-            let exact = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
-                material,
-                SurfacePoint::new(p.get(i), normal.get(i), c.get(i)),
-                eye,
-            );
-            out.set(i, exact);
+    }
+    if exceptional.iter().fold(false, |any, &e| any | e) {
+        for i in 0..count {
+            if exceptional[i] {
+                let exact = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
+                    material,
+                    SurfacePoint::new(p.get(i), normal.get(i), c.get(i)),
+                    eye,
+                );
+                out.set(i, exact);
+            }
         }
     }
 }
