@@ -104,6 +104,16 @@ fn snap(c: f32) -> i64 {
     (c + 0.5f64.copysign(c)) as i64
 }
 
+/// Twice the signed area of the triangle `p`, its corners relative to corner 0, and corner 0.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn planes(p: [(f64, f64); 3]) -> (f64, [(f64, f64); 3], (f64, f64)) {
+    let (ox, oy) = p[0];
+    let q = p.map(|(x, y)| (x - ox, y - oy));
+    let area = (q[1].0 - q[0].0) * (q[2].1 - q[0].1) - (q[1].1 - q[0].1) * (q[2].0 - q[0].0);
+    (area, q, (ox, oy))
+}
+
 /// Sets up a triangle for a `width × height` viewport. Returns `None` for a triangle with
 /// no area, one covering no pixel centre's bounding box, or a face that `cull` drops.
 /// Front faces are counter-clockwise in normalized device coordinates, as in OpenGL.
@@ -154,17 +164,11 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
     };
     // Interpolation planes in f64 from the unsnapped positions, relative to vertex 0; where
     // the unsnapped triangle is (nearly) degenerate or flipped, the snapped one is used.
-    let exact = |k: usize| (v[k].x as f64, v[k].y as f64);
-    let snapped = |k: usize| (x[k] as f64 / ONE as f64, y[k] as f64 / ONE as f64);
-    let planes = |p: &dyn Fn(usize) -> (f64, f64)| {
-        let (ox, oy) = p(0);
-        let q = [0, 1, 2].map(|k| (p(k).0 - ox, p(k).1 - oy));
-        let area = (q[1].0 - q[0].0) * (q[2].1 - q[0].1) - (q[1].1 - q[0].1) * (q[2].0 - q[0].0);
-        (area, q, (ox, oy))
-    };
-    let (mut exact_area, mut q, mut origin) = planes(&exact);
+    let exact = [0, 1, 2].map(|k| (v[k].x as f64, v[k].y as f64));
+    let (mut exact_area, mut q, mut origin) = planes(exact);
     if !(exact_area > 1e-9 * (area as f64 / (ONE * ONE) as f64).max(1e-12)) {
-        (exact_area, q, origin) = planes(&snapped);
+        (exact_area, q, origin) =
+            planes([0, 1, 2].map(|k| (x[k] as f64 / ONE as f64, y[k] as f64 / ONE as f64)));
     }
     t.origin = [origin.0 as f32, origin.1 as f32];
     for k in 0..3 {

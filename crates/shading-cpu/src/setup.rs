@@ -263,7 +263,7 @@ impl Chunk {
 
     /// Appends a set-up triangle and its corners' attributes: to the list and to the bins of
     /// the bands it reaches, or (banded) to each of those bands.
-    #[inline]
+    #[inline(always)]
     fn push(&mut self, t: Triangle, corners: &[f32]) {
         let (first, last) = (t.y0 as usize / BAND_ROWS, (t.y1 as usize - 1) / BAND_ROWS);
         self.bands = (self.bands.0.min(first), self.bands.1.max(last + 1));
@@ -630,9 +630,9 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
     decide: Decide<G>,
     target: Target,
 ) -> usize {
-    let mut flat_color = None;
+    let flat_color = None;
     let before = out.count;
-    let Target { width, height, cull, part } = target;
+    let Target { width, height, .. } = target;
     let class = classify(vertices[0].clip, vertices[1].clip, vertices[2].clip);
     // Decided once, when the first piece is set up; a clipped triangle's corners interpolate
     // the colors, so there they are replaced before clipping.
@@ -653,35 +653,10 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
         attributes: v.attributes,
     };
     let screen = |v: &ClipVertex| at(project(v.clip, width, height), v);
-    let mut push = |mut tri: [ScreenVertex; 3], edges: u8| {
-        if let Some(mut t) = setup(tri, width, height, cull) {
-            t.part = part;
-            t.flat_color = *flat_color.get_or_insert_with(&flat);
-            t.edges = edges;
-            t.per_pixel = decide.phong;
-            if decide.mixed {
-                let colors = *decided.get_or_insert_with(&decide.gouraud);
-                t.per_pixel = colors.is_none();
-                if let (Some(colors), true) = (colors, recolor) {
-                    for (v, c) in tri.iter_mut().zip(colors) {
-                        v.attributes[layout::COLOR..layout::COLOR + 3].copy_from_slice(&c.to_array());
-                    }
-                }
-            }
-            // Setup swapped corners 1 and 2 to make the triangle clockwise.
-            let order = if t.swapped { [0, 2, 1] } else { [0, 1, 2] };
-            let range = window.first..window.first + window.len;
-            let mut corners = [0.0; 3 * MAX_ATTRIBUTES];
-            for (k, &corner) in order.iter().enumerate() {
-                corners[k * window.len..(k + 1) * window.len]
-                    .copy_from_slice(&tri[corner].attributes[range.clone()]);
-            }
-            out.push(t, &corners[..window.stride()]);
-        }
-    };
+    let mut pieces = Pieces { out, window, target, flat, flat_color, decide, decided, recolor };
     match class {
         None => {}
-        Some(false) => push([0, 1, 2].map(|k| at(projected[k], &vertices[k])), 7),
+        Some(false) => pieces.push([0, 1, 2].map(|k| at(projected[k], &vertices[k])), 7),
         Some(true) => {
             let mut polygon = [ClipVertex::default(); 9];
             let n = clip_triangle(vertices, &mut polygon);
@@ -689,9 +664,58 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
             // each fan triangle, wireframe draws the edges on the polygon's boundary only.
             for k in 1..n.saturating_sub(1) {
                 let edges = (k == 1) as u8 | 2 | (((k + 2 == n) as u8) << 2);
-                push([screen(&polygon[0]), screen(&polygon[k]), screen(&polygon[k + 1])], edges);
+                pieces.push([screen(&polygon[0]), screen(&polygon[k]), screen(&polygon[k + 1])], edges);
             }
         }
     }
-    out.count - before
+    pieces.out.count - before
+}
+
+/// What [`emit`] sets up the pieces of one triangle with (a struct with an inlined method,
+/// not a closure: a closure is compiled apart, without the AVX2 of the setup it runs in).
+struct Pieces<'a, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> {
+    out: &'a mut Chunk,
+    window: AttributeWindow,
+    target: Target,
+    flat: F,
+    /// The flat color, once lit.
+    flat_color: Option<Vec3>,
+    decide: Decide<G>,
+    /// The decision, once made.
+    decided: Option<Option<[Vec3; 3]>>,
+    /// Whether a decided triangle's corner colors are replaced here (not before clipping).
+    recolor: bool,
+}
+
+impl<F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> Pieces<'_, F, G> {
+    /// Sets up one piece (the triangle, or a triangle of its clipped fan) and appends it.
+    #[inline(always)]
+    fn push(&mut self, mut tri: [ScreenVertex; 3], edges: u8) {
+        let Target { width, height, cull, part } = self.target;
+        if let Some(mut t) = setup(tri, width, height, cull) {
+            t.part = part;
+            t.flat_color = *self.flat_color.get_or_insert_with(&self.flat);
+            t.edges = edges;
+            t.per_pixel = self.decide.phong;
+            if self.decide.mixed {
+                let colors = *self.decided.get_or_insert_with(&self.decide.gouraud);
+                t.per_pixel = colors.is_none();
+                if let (Some(colors), true) = (colors, self.recolor) {
+                    for (v, c) in tri.iter_mut().zip(colors) {
+                        v.attributes[layout::COLOR..layout::COLOR + 3].copy_from_slice(&c.to_array());
+                    }
+                }
+            }
+            // Setup swapped corners 1 and 2 to make the triangle clockwise.
+            let order = if t.swapped { [0, 2, 1] } else { [0, 1, 2] };
+            let window = self.window;
+            let range = window.first..window.first + window.len;
+            let mut corners = [0.0; 3 * MAX_ATTRIBUTES];
+            for (k, &corner) in order.iter().enumerate() {
+                corners[k * window.len..(k + 1) * window.len]
+                    .copy_from_slice(&tri[corner].attributes[range.clone()]);
+            }
+            self.out.push(t, &corners[..window.stride()]);
+        }
+    }
 }
