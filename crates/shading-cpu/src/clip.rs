@@ -32,7 +32,7 @@ fn distances(v: DVec4) -> [f64; 6] {
 
 /// Whether the triangle needs clipping (`Some(false)`: entirely inside; `None`: entirely
 /// outside one plane, so it can be dropped).
-#[inline]
+#[inline(always)]
 pub fn classify(a: DVec4, b: DVec4, c: DVec4) -> Option<bool> {
     let (da, db, dc) = (distances(a), distances(b), distances(c));
     let mut needs = false;

@@ -256,7 +256,7 @@ pub fn surface_color(object: &Object, v: usize) -> Vec3 {
 
 /// The three clip vertices of a triangle, with the attributes `shading` needs (adaptive: as
 /// Phong; [`gouraud_colors`] says whether its lit colors replace the surface colors).
-#[inline]
+#[inline(always)]
 pub fn triangle_vertices(
     object: &Object,
     scratch: &VertexScratch,
