@@ -79,7 +79,7 @@ fn bench_stages_prints_each_stage_per_triangle_and_pixel() {
     let triangles: f64 = counts.split_whitespace().next().unwrap().parse().unwrap();
     assert!(counts.contains("shaded per pixel"), "{out}");
     assert!(triangles > 0.0, "{out}");
-    for stage in ["setup", "binning", "shading", "lines"] {
+    for stage in ["setup", "buffers", "shading", "lines"] {
         let line = lines.iter().find(|l| l.trim_start().starts_with(stage)).expect(stage);
         assert!(
             line.contains(" ms, ") && line.contains("ns/triangle") && line.contains("ns/pixel"),

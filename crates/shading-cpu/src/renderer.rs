@@ -404,12 +404,14 @@ mod tests {
     use super::*;
     use std::path::Path;
 
-    fn scene(shading: &str, height: u32) -> Scene {
+    /// Two objects, and a cube at `offscreen` along x (far off: a part with no triangle set up).
+    fn scene(shading: &str, height: u32, offscreen: f32) -> Scene {
         let text = format!(
             "shading = \"{shading}\"\n[output]\nwidth = 80\nheight = {height}\n\
              [[lights]]\ntype = \"point\"\nposition = [2.0, 3.0, 4.0]\n\
              [[objects]]\nmesh = \"sphere\"\nsegments = 24\nrings = 12\ntranslate = [-0.6, 0.0, 0.0]\n\
-             [[objects]]\nmesh = \"torus\"\ntranslate = [0.7, 0.2, -0.4]\nscale = 0.6\n"
+             [[objects]]\nmesh = \"torus\"\ntranslate = [0.7, 0.2, -0.4]\nscale = 0.6\n\
+             [[objects]]\nmesh = \"cube\"\ntranslate = [{offscreen}, 0.0, 0.0]\n"
         );
         let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
         scene::parse_scene(&text, &base).unwrap()
@@ -428,10 +430,17 @@ mod tests {
         // Frames of changing models and sizes through one renderer: each banded frame's bands
         // hold exactly what a fresh renderer's hold, and the image is the fresh one's.
         let mut reused = Renderer::with_threads(2).unwrap();
-        for (shading, height) in
-            [("gouraud", 60), ("gouraud", 60), ("phong", 60), ("flat", 90), ("gouraud", 45), ("flat", 90)]
-        {
-            let scene = scene(shading, height);
+        for (shading, height, offscreen) in [
+            ("gouraud", 60, 0.0),
+            ("gouraud", 60, 100.0),
+            ("phong", 60, 100.0),
+            ("flat", 90, 0.0),
+            ("gouraud", 45, 100.0),
+            ("flat", 90, 100.0),
+            ("phong", 45, 0.0),
+            ("flat", 90, 0.0),
+        ] {
+            let scene = scene(shading, height, offscreen);
             let mut fresh = Renderer::with_threads(2).unwrap();
             let expected = fresh.render(&scene);
             let image = reused.render(&scene);

@@ -248,7 +248,8 @@ impl Chunk {
         self.attributes.clear();
         self.planes.clear();
         let bands_used = self.bands;
-        let used = |len: usize| bands_used.0.min(len)..bands_used.1.min(len);
+        // (An empty chunk's range is `(bands, 0)`.)
+        let used = |len: usize| bands_used.0.min(bands_used.1).min(len)..bands_used.1.min(len);
         let (in_bins, in_banded) = (used(self.bins.len()), used(self.banded.len()));
         for bin in &mut self.bins[in_bins] {
             bin.clear();
