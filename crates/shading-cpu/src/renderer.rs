@@ -313,10 +313,17 @@ impl Renderer {
         let chunks = self.set_up.banded(&self.chunks);
         let (triangles, bins, wireframe) = (self.set_up.triangles(), self.set_up.bins(), scene.wireframe);
         let band_rows = row * BAND_ROWS;
+        let (set_up, partial_clear) = (&self.set_up, !wireframe && scene.lines.is_empty());
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
             let start = (band * BAND_ROWS) as i32;
             let end = start + (colors.len() / row) as i32;
-            depth.fill(1.0);
+            // Rasterization reads depth and ids only across the band's triangles' columns; the
+            // lines and wireframe read all of depth.
+            let (low, high) = if partial_clear { set_up.columns(band) } else { (0, row) };
+            let clear = low.min(high)..high;
+            for depth in depth.chunks_exact_mut(row) {
+                depth[clear.clone()].fill(1.0);
+            }
             if let Some(kernel) = banded_kernel {
                 kernel(&inputs, (chunks, band), (start, end), row, depth, &mut [], colors);
                 return;
@@ -347,7 +354,9 @@ impl Renderer {
                 return;
             }
             // Colors need no clear: the shading pass writes every pixel.
-            ids.fill(u32::MAX);
+            for ids in ids.chunks_exact_mut(row) {
+                ids[clear.clone()].fill(u32::MAX);
+            }
             let columns = if wireframe {
                 let mut columns = (row, 0);
                 for &t in &bins[band] {
@@ -427,8 +436,9 @@ mod tests {
 
     #[test]
     fn a_reused_renderer_keeps_each_frames_bands_and_nothing_of_the_last_frame() {
-        // Frames of changing models and sizes through one renderer: each banded frame's bands
-        // hold exactly what a fresh renderer's hold, and the image is the fresh one's.
+        // Frames of changing models and sizes, with and without lines, through one renderer:
+        // each banded frame's bands hold exactly what a fresh renderer's hold, and the image
+        // is the fresh one's.
         let mut reused = Renderer::with_threads(2).unwrap();
         for (shading, height, offscreen) in [
             ("gouraud", 60, 0.0),
@@ -440,7 +450,12 @@ mod tests {
             ("phong", 45, 0.0),
             ("flat", 90, 0.0),
         ] {
-            let scene = scene(shading, height, offscreen);
+            let mut scene = scene(shading, height, offscreen);
+            // The lines read the whole depth buffer (a frame without them clears only the
+            // columns its triangles reach).
+            if offscreen == 0.0 {
+                scene.lines = scene::axes(1.5);
+            }
             let mut fresh = Renderer::with_threads(2).unwrap();
             let expected = fresh.render(&scene);
             let image = reused.render(&scene);

@@ -221,6 +221,9 @@ impl Band {
     }
 }
 
+/// A band's column range when no triangle reaches it.
+const NO_COLUMNS: (i32, i32) = (i32::MAX, 0);
+
 /// One chunk's set-up triangles, their corner attributes, where the frame keeps them their
 /// planes, and its bins (binned as they are set up, while the triangle is in cache); in a
 /// banded frame ([`SetUp::banded`]), its triangles copied per band instead.
@@ -234,6 +237,9 @@ pub(crate) struct Chunk {
     bins: Vec<Vec<u32>>,
     /// A banded frame: per band, the chunk's triangles that reach it.
     banded: Vec<Band>,
+    /// Per band, the columns `low..high` its triangles in this chunk reach (`(i32::MAX, 0)`
+    /// for none).
+    columns: Vec<(i32, i32)>,
     /// The bands `bands.0..bands.1` that some triangle of the chunk reaches.
     bands: (usize, usize),
     /// How many triangles the chunk has set up, and how many of them are shaded per pixel.
@@ -257,6 +263,8 @@ impl Chunk {
         for band in &mut self.banded[in_banded] {
             band.clear();
         }
+        self.columns.clear();
+        self.columns.resize(bands, NO_COLUMNS);
         self.bins.resize_with(if banded { 0 } else { bands }, Vec::new);
         self.banded.resize_with(if banded { bands } else { 0 }, Band::default);
         (self.bands, self.count, self.per_pixel) = ((bands, 0), 0, 0);
@@ -270,6 +278,9 @@ impl Chunk {
         self.bands = (self.bands.0.min(first), self.bands.1.max(last + 1));
         self.per_pixel += t.per_pixel as usize;
         self.count += 1;
+        for columns in &mut self.columns[first..=last] {
+            *columns = (columns.0.min(t.x0), columns.1.max(t.x1));
+        }
         if !self.banded.is_empty() {
             for band in &mut self.banded[first..=last] {
                 band.triangles.push(t);
@@ -315,6 +326,8 @@ pub(crate) struct SetUp {
     pub banded: bool,
     /// A banded frame: how many chunks (of the renderer's list) hold its triangles.
     chunks_used: usize,
+    /// Per band, the columns `low..high` its triangles reach (`(i32::MAX, 0)` for none).
+    columns: Vec<(i32, i32)>,
 }
 
 impl SetUp {
@@ -328,6 +341,15 @@ impl SetUp {
             bin.clear();
         }
         (self.banded, self.chunks_used) = (banded, 0);
+        self.columns.clear();
+        self.columns.resize(bands, NO_COLUMNS);
+    }
+
+    /// The columns `low..high` that the triangles of band `band` reach (`low ≥ high` for
+    /// none): outside them a band's depth, ids and pixels are never read by rasterization.
+    pub fn columns(&self, band: usize) -> (usize, usize) {
+        let (low, high) = self.columns[band];
+        (low.max(0) as usize, high.max(0) as usize)
     }
 
     /// The number of bands of [`BAND_ROWS`] rows this frame has.
@@ -391,6 +413,12 @@ impl SetUp {
         let bands =
             chunks.iter().fold((usize::MAX, 0), |(low, high), c| (low.min(c.bands.0), high.max(c.bands.1)));
         self.per_pixel += chunks.iter().map(|c| c.per_pixel).sum::<usize>();
+        for chunk in chunks {
+            let range = bands.0.min(bands.1)..bands.1;
+            for (columns, &of_chunk) in self.columns[range.clone()].iter_mut().zip(&chunk.columns[range]) {
+                *columns = (columns.0.min(of_chunk.0), columns.1.max(of_chunk.1));
+            }
+        }
         if self.banded {
             // The chunks keep their bands; the frame's are its chunks, in order.
             self.count += chunks.iter().map(|c| c.count).sum::<usize>();
