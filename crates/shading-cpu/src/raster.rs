@@ -383,8 +383,7 @@ fn depth_test_lanes(id: u32, row: &LaneRow, depth: &mut [f32], ids: &mut [u32]) 
 }
 
 /// Rasterizes the triangles `bin` lists (indices into `triangles`), in order, into a band's
-/// `depth` and `ids` (rows `band_start..band_end`, `width` pixels each); returns the columns
-/// they span (`(width, 0)` for none).
+/// `depth` and `ids` (rows `band_start..band_end`, `width` pixels each).
 #[inline(always)]
 fn rasterize_bin_body(
     triangles: &[Triangle],
@@ -393,17 +392,13 @@ fn rasterize_bin_body(
     width: usize,
     depth: &mut [f32],
     ids: &mut [u32],
-) -> (usize, usize) {
-    let mut columns = (width, 0);
+) {
     for (i, &id) in bin.iter().enumerate() {
         if let Some(&ahead) = bin.get(i + PREFETCH_AHEAD) {
             prefetch(&triangles[ahead as usize]);
         }
-        let triangle = &triangles[id as usize];
-        triangle.rasterize(id, band_start, band_end, width, depth, ids);
-        columns = (columns.0.min(triangle.x0 as usize), columns.1.max(triangle.x1 as usize));
+        triangles[id as usize].rasterize(id, band_start, band_end, width, depth, ids);
     }
-    columns
 }
 
 crate::with_avx2! {
@@ -415,7 +410,7 @@ crate::with_avx2! {
         width: usize,
         depth: &mut [f32],
         ids: &mut [u32],
-    ) -> (usize, usize) => rasterize_bin_body
+    ) => rasterize_bin_body
 }
 
 /// How many triangles of a bin ahead [`prefetch`] asks for: a triangle's lines arrive

@@ -310,6 +310,7 @@ impl Renderer {
         };
         let row = width as usize;
         let banded_kernel = select_banded_kernel::<P>(model, needs.textures).filter(|_| self.set_up.banded);
+        debug_assert!(!self.set_up.banded || banded_kernel.is_some(), "a banded frame without its kernel");
         let chunks = self.set_up.banded(&self.chunks);
         let (triangles, bins, wireframe) = (self.set_up.triangles(), self.set_up.bins(), scene.wireframe);
         let band_rows = row * BAND_ROWS;
@@ -357,18 +358,14 @@ impl Renderer {
             for ids in ids.chunks_exact_mut(row) {
                 ids[clear.clone()].fill(u32::MAX);
             }
-            let columns = if wireframe {
-                let mut columns = (row, 0);
+            if wireframe {
                 for &t in &bins[band] {
-                    let triangle = &triangles[t as usize];
-                    triangle.rasterize_edges(t, start, end, row, depth, ids, edges);
-                    columns = (columns.0.min(triangle.x0 as usize), columns.1.max(triangle.x1 as usize));
+                    triangles[t as usize].rasterize_edges(t, start, end, row, depth, ids, edges);
                 }
-                columns
             } else {
-                rasterize_bin(triangles, &bins[band], (start, end), row, depth, ids)
-            };
-            kernel(&inputs, start, row, columns, ids, edges, colors);
+                rasterize_bin(triangles, &bins[band], (start, end), row, depth, ids);
+            }
+            kernel(&inputs, start, row, set_up.columns(band), ids, edges, colors);
         };
         let bands = target.par_chunks_mut(band_rows).zip(self.depth.par_chunks_mut(band_rows));
         let bands = bands.zip(self.ids.par_chunks_mut(band_rows)).enumerate();

@@ -199,14 +199,6 @@ pub(crate) struct Band {
     pub attributes: Vec<f32>,
 }
 
-impl Chunk {
-    /// A banded frame's triangles of band `band` in this chunk.
-    #[inline(always)]
-    pub fn band(&self, band: usize) -> &Band {
-        &self.banded[band]
-    }
-}
-
 impl Band {
     /// Triangle `i`'s corners, for `window` (the frame's).
     #[inline(always)]
@@ -215,6 +207,7 @@ impl Band {
         Corners { values: &self.attributes[i * stride..(i + 1) * stride], first, len }
     }
 
+    /// Empties the band (its lists keep their capacity).
     fn clear(&mut self) {
         self.triangles.clear();
         self.attributes.clear();
@@ -248,6 +241,12 @@ pub(crate) struct Chunk {
 }
 
 impl Chunk {
+    /// A banded frame's triangles of band `band` in this chunk.
+    #[inline(always)]
+    pub fn band(&self, band: usize) -> &Band {
+        &self.banded[band]
+    }
+
     /// Empties the chunk for a frame of `bands` bands, banded or not.
     fn clear(&mut self, bands: usize, banded: bool) {
         self.triangles.clear();
@@ -413,9 +412,11 @@ impl SetUp {
         let bands =
             chunks.iter().fold((usize::MAX, 0), |(low, high), c| (low.min(c.bands.0), high.max(c.bands.1)));
         self.per_pixel += chunks.iter().map(|c| c.per_pixel).sum::<usize>();
+        let range = bands.0.min(bands.1)..bands.1;
         for chunk in chunks {
-            let range = bands.0.min(bands.1)..bands.1;
-            for (columns, &of_chunk) in self.columns[range.clone()].iter_mut().zip(&chunk.columns[range]) {
+            for (columns, &of_chunk) in
+                self.columns[range.clone()].iter_mut().zip(&chunk.columns[range.clone()])
+            {
                 *columns = (columns.0.min(of_chunk.0), columns.1.max(of_chunk.1));
             }
         }
@@ -442,7 +443,7 @@ impl SetUp {
         let planes = if self.keeps_planes { &mut self.planes[start..end] } else { &mut [] };
         let (triangles, attributes) =
             (&mut self.triangles[start..end], &mut self.attributes[start * stride..end * stride]);
-        let bins = &mut self.bins[bands.0.min(bands.1)..bands.1];
+        let bins = &mut self.bins[range];
         // Each band's bin gets the chunks' bins one after another, their indices offset by the
         // triangles before the chunk.
         let merge = |(band, bin): (usize, &mut Vec<u32>)| {

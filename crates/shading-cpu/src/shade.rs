@@ -467,7 +467,6 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
 /// own copies of its triangles in each of the frame's `chunks`, read in order (no ids: flat and
 /// Gouraud only).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn forward_banded_body<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
     (chunks, band): (&[Chunk], usize),
