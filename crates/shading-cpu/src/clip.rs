@@ -30,20 +30,27 @@ fn distances(v: DVec4) -> [f64; 6] {
     [v.z + v.w, v.w - v.z, g - v.x, g + v.x, g - v.y, g + v.y]
 }
 
-/// Whether the triangle needs clipping (`Some(false)`: entirely inside; `None`: entirely
-/// outside one plane, so it can be dropped).
+/// Which of the six planes a vertex is outside of (not at a distance `≥ 0`, NaN included):
+/// bit `k` for plane `k`. The vertex stage computes it once per vertex, for [`classify`].
 #[inline(always)]
-pub fn classify(a: DVec4, b: DVec4, c: DVec4) -> Option<bool> {
-    let (da, db, dc) = (distances(a), distances(b), distances(c));
-    let mut needs = false;
-    for k in 0..6 {
-        let inside = [da[k] >= 0.0, db[k] >= 0.0, dc[k] >= 0.0];
-        if inside.iter().all(|&i| !i) {
-            return None;
-        }
-        needs |= inside.iter().any(|&i| !i);
+pub fn outcode(v: DVec4) -> u8 {
+    let d = distances(v);
+    let mut code = 0;
+    for (k, d) in d.iter().enumerate() {
+        code |= (!(*d >= 0.0) as u8) << k;
     }
-    Some(needs)
+    code
+}
+
+/// Whether a triangle, its corners' [`outcode`]s given, needs clipping (`Some(false)`:
+/// entirely inside; `None`: entirely outside one plane, so it can be dropped).
+#[inline(always)]
+pub fn classify(a: u8, b: u8, c: u8) -> Option<bool> {
+    if a & b & c != 0 {
+        None
+    } else {
+        Some(a | b | c != 0)
+    }
 }
 
 /// Clips a triangle into a convex polygon (at most 9 vertices), written to `out`.
@@ -97,7 +104,7 @@ mod tests {
     #[test]
     fn inside_triangles_are_untouched() {
         let t = [v(0.0, 0.0, 0.0, 1.0), v(0.5, 0.0, 0.0, 1.0), v(0.0, 0.5, 0.0, 1.0)];
-        assert_eq!(classify(t[0].clip, t[1].clip, t[2].clip), Some(false));
+        assert_eq!(classify(outcode(t[0].clip), outcode(t[1].clip), outcode(t[2].clip)), Some(false));
         let mut out = [ClipVertex::default(); 9];
         assert_eq!(clip_triangle(t, &mut out), 3);
     }
@@ -106,7 +113,7 @@ mod tests {
     fn behind_the_eye_is_dropped_and_straddling_is_cut() {
         // All three behind the near plane (z < −w).
         let behind = [v(0.0, 0.0, -2.0, 1.0), v(1.0, 0.0, -3.0, 1.0), v(0.0, 1.0, -2.5, 1.0)];
-        assert_eq!(classify(behind[0].clip, behind[1].clip, behind[2].clip), None);
+        assert_eq!(classify(outcode(behind[0].clip), outcode(behind[1].clip), outcode(behind[2].clip)), None);
         // One vertex behind: a quad remains, every vertex on or inside the near plane.
         let straddle = [v(0.0, 0.0, 0.0, 1.0), v(0.5, 0.0, 0.0, 1.0), v(0.0, 0.0, -3.0, 1.0)];
         let mut out = [ClipVertex::default(); 9];
@@ -117,6 +124,44 @@ mod tests {
             // attribute 0 equals x: interpolated with the same weight
             assert!((p.attributes[0] as f64 - p.clip.x).abs() < 1e-6);
         }
+    }
+
+    #[test]
+    fn outcodes_classify_as_the_planes_one_by_one() {
+        // Corners on, inside and outside each plane, at w of both signs and NaN: the outcodes
+        // give what testing the three corners against each plane in turn gives.
+        let values = [-5.0, -1.0, -0.0, 0.0, 0.5, 1.0, 4.0, 5.0, f64::NAN];
+        let mut corners = Vec::new();
+        for &x in &values {
+            for &z in &values {
+                for &w in &[-1.0, 0.0, 1.0, 1.25] {
+                    corners.push(DVec4::new(x, 0.5 * x - z, z, w));
+                }
+            }
+        }
+        let by_planes = |a: DVec4, b: DVec4, c: DVec4| {
+            let (da, db, dc) = (distances(a), distances(b), distances(c));
+            let mut needs = false;
+            for k in 0..6 {
+                let inside = [da[k] >= 0.0, db[k] >= 0.0, dc[k] >= 0.0];
+                if inside.iter().all(|&i| !i) {
+                    return None;
+                }
+                needs |= inside.iter().any(|&i| !i);
+            }
+            Some(needs)
+        };
+        let mut kinds = [0; 3];
+        for (i, &a) in corners.iter().enumerate() {
+            for &b in corners.iter().skip(i % 7).step_by(7) {
+                for &c in corners.iter().skip(i % 11).step_by(11) {
+                    let expected = by_planes(a, b, c);
+                    assert_eq!(classify(outcode(a), outcode(b), outcode(c)), expected, "{a} {b} {c}");
+                    kinds[expected.map_or(0, |needs| 1 + needs as usize)] += 1;
+                }
+            }
+        }
+        assert!(kinds.iter().all(|&k| k > 100), "{kinds:?}");
     }
 
     #[test]

@@ -10,7 +10,8 @@
 //! +0.5, top-left fill rule, depth "less"), `shade` (one kernel per combination of model,
 //! texture, specular, attenuation and Blinn-Phong, chosen from what the scene needs: Phong
 //! and textures through a visibility buffer, flat and Gouraud as they rasterize), [`lanes`]
-//! (the equation over 8 pixels at once, SSE2 or AVX2), and `renderer` (bands of rows in
+//! (the equation over 8 pixels at once, SSE2 or AVX2), `strip` (flat and Gouraud set up
+//! and shaded strip by strip, no triangle list kept), and `renderer` (bands of rows in
 //! parallel with rayon, bit-identical for any thread count; the hidden back faces of closed
 //! meshes skipped). The target is linear f32 ([`Framebuffer`]) or 8-bit
 //! ([`Rgba8Framebuffer`]). All interpolation is perspective-correct.
@@ -33,6 +34,7 @@ pub(crate) mod renderer;
 mod setup;
 pub(crate) mod shade;
 mod simd;
+mod strip;
 pub(crate) mod vertex;
 
 pub use pixel::Pixel;

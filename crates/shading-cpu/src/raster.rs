@@ -70,6 +70,8 @@ pub struct Triangle {
     /// Whether the triangle is shaded per pixel (Phong; in a mixed or adaptive frame, as
     /// decided per triangle), else its corner colors are interpolated.
     pub per_pixel: bool,
+    /// Whether it [fits the lanes](Triangle::fits_lanes).
+    pub narrow: bool,
     /// Pixel bounding box: columns `x0..x1`, rows `y0..y1`, clamped to the viewport.
     pub x0: i32,
     /// See `x0`.
@@ -99,9 +101,18 @@ pub enum CullFace {
 /// A screen coordinate in fixed point: `c · 2^SUBPIXEL_BITS` rounded half away from zero,
 /// as `f32::round` (which calls libm) does; in f64 the sum is exact and the cast truncates.
 #[inline(always)]
-fn snap(c: f32) -> i64 {
+pub(crate) fn snap(c: f32) -> i64 {
     let c = (c * ONE as f32) as f64;
     (c + 0.5f64.copysign(c)) as i64
+}
+
+/// The pixels `first..end` (of `size`) whose centres lie in the snapped range `min..=max`.
+#[inline(always)]
+pub(crate) fn pixels_between(min: i64, max: i64, size: u32) -> (i32, i32) {
+    // Pixel x is a candidate when its centre x·256 + 128 lies in [min, max].
+    let first = ((min - HALF + ONE - 1).div_euclid(ONE)) as i32;
+    let end = ((max - HALF).div_euclid(ONE)) as i32 + 1;
+    (first.max(0), end.min(size as i32))
 }
 
 /// Twice the signed area of the triangle `p`, its corners relative to corner 0, and corner 0.
@@ -141,13 +152,8 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
     let area = area.abs();
     let (min_x, max_x) = (x[0].min(x[1]).min(x[2]), x[0].max(x[1]).max(x[2]));
     let (min_y, max_y) = (y[0].min(y[1]).min(y[2]), y[0].max(y[1]).max(y[2]));
-    // Pixel x is a candidate when its centre x·256 + 128 lies in [min_x, max_x].
-    let first = |min: i64| ((min - HALF + ONE - 1).div_euclid(ONE)) as i32;
-    let last = |max: i64| ((max - HALF).div_euclid(ONE)) as i32 + 1;
-    let x0 = first(min_x).max(0);
-    let x1 = last(max_x).min(width as i32);
-    let y0 = first(min_y).max(0);
-    let y1 = last(max_y).min(height as i32);
+    let (x0, x1) = pixels_between(min_x, max_x, width);
+    let (y0, y1) = pixels_between(min_y, max_y, height);
     if x0 >= x1 || y0 >= y1 {
         return None;
     }
@@ -193,6 +199,10 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
         t.depth[k] = v[k].z;
         t.inv_w[k] = v[k].inv_w;
     }
+    // Every pixel centre rasterized lies in the snapped box (w × h), so each edge function
+    // there, (v_j − v_i) × (p − v_i) (less the fill-rule bias), is at most 2·w·h in size, and
+    // so are its steps across the box: within 2^30, an i32 holds them.
+    t.narrow = x1 - x0 <= LANES as i32 && (max_x - min_x) * (max_y - min_y) < 1 << 29;
     Some(t)
 }
 
@@ -294,8 +304,16 @@ pub struct LaneRow {
 pub struct LaneRows<'a> {
     /// The rows and steps, as the span walk has them.
     spans: Spans<'a>,
-    /// The edge functions at `(x0, y)`'s centre, stepped by `edge_b · ONE` per row.
-    e: [i64; 3],
+    /// The edge functions at `(x0, y)`'s centre, stepped by `edge_b · ONE` per row (in i32:
+    /// see [`Triangle::fits_lanes`]; a lane past the triangle's columns may wrap, and is not
+    /// covered).
+    e: [i32; 3],
+    /// Per edge, the change from one row to the next (`edge_b · ONE`).
+    row_step: [i32; 3],
+    /// Per edge, the change from lane 0 to lane i (`i · step_k`), the same for every row.
+    offsets: [[i32; LANES]; 3],
+    /// `u32::MAX` in the lanes within the triangle's columns, 0 in the others.
+    within: Mask,
 }
 
 impl Iterator for LaneRows<'_> {
@@ -303,37 +321,43 @@ impl Iterator for LaneRows<'_> {
 
     #[inline(always)]
     fn next(&mut self) -> Option<LaneRow> {
-        let Spans { triangle: t, y_end, band_start, width, dz, step, z_step, .. } = self.spans;
-        let columns = (t.x1 - t.x0) as i64;
+        let Spans { triangle: t, y_end, band_start, width, dz, z_step, .. } = self.spans;
+        let (offsets, within) = (&self.offsets, &self.within);
         while self.spans.y < y_end {
             let (y, e) = (self.spans.y, self.e);
             self.spans.y += 1;
             for k in 0..3 {
-                self.e[k] += t.edge_b[k] * ONE;
+                self.e[k] = self.e[k].wrapping_add(self.row_step[k]);
             }
             // Lane i (column x0 + i) is covered when every e_k + i·step_k ≥ 0: the
             // inequalities `Spans` solves by division, tested lane by lane.
-            let mut covered: Mask = [0; LANES];
-            let mut any = 0;
-            for i in 0..LANES {
-                let i64_ = i as i64;
-                let inside = (e[0] + i64_ * step[0] >= 0)
-                    & (e[1] + i64_ * step[1] >= 0)
-                    & (e[2] + i64_ * step[2] >= 0)
-                    & (i64_ < columns);
-                covered[i] = if inside { u32::MAX } else { 0 };
-                any |= covered[i];
+            // (Edge by edge, lane-inner: each loop is one vector operation. A lane is inside
+            // every edge when no edge value is negative: when their OR's sign bit is clear.)
+            let mut signs = [0i32; LANES];
+            for k in 0..3 {
+                for i in 0..LANES {
+                    signs[i] |= e[k].wrapping_add(offsets[k][i]);
+                }
             }
-            if any == 0 {
+            let mut covered: Mask = [0; LANES];
+            for i in 0..LANES {
+                covered[i] = if signs[i] >= 0 { within[i] } else { 0 };
+            }
+            let mut lanes = 0u32;
+            for i in 0..LANES {
+                lanes |= (covered[i] >> 31) << i;
+            }
+            if lanes == 0 {
                 continue;
             }
-            // Depth from the first covered lane, as the span starting there has it.
-            let low = covered.iter().position(|&c| c != 0).unwrap_or(0) as i64;
-            let (e1, e2) = (e[1] + low * step[1], e[2] + low * step[2]);
+            // Depth from the first covered lane, as the span starting there has it (the same
+            // edge values as the span's, exact in i32 in a covered lane).
+            let low = lanes.trailing_zeros() as usize;
+            let (e1, e2) = (e[1].wrapping_add(offsets[1][low]), e[2].wrapping_add(offsets[2][low]));
             let z_start = (t.depth[0] as f64 + e1 as f64 * dz[0] + e2 as f64 * dz[1]) as f32;
             let mut z = [0.0; LANES];
             for i in 0..LANES {
-                z[i] = z_start + (LANE_INDEX[i] - low as f32) * z_step;
+                z[i] = z_start + (LANE_INDEX[i] - LANE_INDEX[low]) * z_step;
             }
             let row = (y - band_start) as usize * width;
             return Some(LaneRow { y, first: row + t.x0 as usize, covered, z });
@@ -529,11 +553,12 @@ impl Triangle {
         }
     }
 
-    /// Whether the triangle is at most [`LANES`] pixels wide: [`Triangle::lane_rows`] then
-    /// rasterizes it without solving spans.
+    /// Whether the triangle is at most [`LANES`] pixels wide and its edge functions over its
+    /// box fit an i32 (as set up, [`Triangle::narrow`]): [`Triangle::lane_rows`] then
+    /// rasterizes it without solving spans, eight lanes of i32 at once.
     #[inline(always)]
     pub fn fits_lanes(&self) -> bool {
-        self.x1 - self.x0 <= LANES as i32
+        self.narrow
     }
 
     /// Rows `band_start..band_end` of a triangle that [`fits_lanes`](Triangle::fits_lanes),
@@ -542,7 +567,19 @@ impl Triangle {
     #[inline(always)]
     pub fn lane_rows(&self, band_start: i32, band_end: i32, width: usize) -> LaneRows<'_> {
         let spans = self.spans(band_start, band_end, width);
-        LaneRows { e: self.edges_at(self.x0, spans.y), spans }
+        debug_assert!(self.fits_lanes());
+        let columns = (self.x1 - self.x0) as i64;
+        let mut offsets = [[0; LANES]; 3];
+        let mut within = [0; LANES];
+        for i in 0..LANES {
+            for k in 0..3 {
+                offsets[k][i] = (i as i64 * spans.step[k]) as i32;
+            }
+            within[i] = if (i as i64) < columns { u32::MAX } else { 0 };
+        }
+        let e = self.edges_at(self.x0, spans.y).map(|e| e as i32);
+        let row_step = self.edge_b.map(|b| (b * ONE) as i32);
+        LaneRows { e, row_step, spans, offsets, within }
     }
 
     /// Wireframe: the triangle's edges as OpenGL's one-pixel lines ([`line_pixels`]), in
@@ -633,6 +670,30 @@ mod tests {
         }
     }
 
+    /// Rasterizes `t` (which fits the lanes) in rows `start..end` of a `width`-wide band
+    /// through the lane path and through the spans; panics unless both write the same ids and
+    /// depth bits.
+    fn assert_lanes_match_spans(t: &Triangle, (start, end): (i32, i32), width: usize, what: &str) {
+        assert!(t.fits_lanes());
+        let rows = (end - start) as usize * width;
+        let (mut depth_lanes, mut ids_lanes) = (vec![0.75f32; rows], vec![u32::MAX; rows]);
+        t.rasterize(1, start, end, width, &mut depth_lanes, &mut ids_lanes);
+        let (mut depth_spans, mut ids_spans) = (vec![0.75f32; rows], vec![u32::MAX; rows]);
+        for span in t.spans(start, end, width) {
+            let range = span.first..span.first + span.count;
+            depth_test_span(
+                1,
+                span.z_start,
+                span.z_step,
+                &mut depth_spans[range.clone()],
+                &mut ids_spans[range],
+            );
+        }
+        assert_eq!(ids_lanes, ids_spans, "{what}");
+        let bits = |d: &[f32]| d.iter().map(|z| z.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&depth_lanes), bits(&depth_spans), "{what}");
+    }
+
     #[test]
     fn lane_rows_give_the_pixels_and_depths_of_spans() {
         // Small triangles at random sub-pixel positions, depths and windings, some crossing
@@ -660,28 +721,50 @@ mod tests {
             if !t.fits_lanes() {
                 continue;
             }
-            for (start, end) in [(0, height as i32), (3, 11)] {
-                let rows = (end - start) as usize * width;
-                let (mut depth_lanes, mut ids_lanes) = (vec![0.75f32; rows], vec![u32::MAX; rows]);
-                t.rasterize(1, start, end, width, &mut depth_lanes, &mut ids_lanes);
-                let (mut depth_spans, mut ids_spans) = (vec![0.75f32; rows], vec![u32::MAX; rows]);
-                for span in t.spans(start, end, width) {
-                    let range = span.first..span.first + span.count;
-                    depth_test_span(
-                        1,
-                        span.z_start,
-                        span.z_step,
-                        &mut depth_spans[range.clone()],
-                        &mut ids_spans[range],
-                    );
-                }
-                assert_eq!(ids_lanes, ids_spans, "{tri:?}");
-                let bits = |d: &[f32]| d.iter().map(|z| z.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(&depth_lanes), bits(&depth_spans), "{tri:?}");
+            for rows in [(0, height as i32), (3, 11)] {
+                assert_lanes_match_spans(&t, rows, width, &format!("{tri:?}"));
                 compared += 1;
             }
         }
         assert!(compared > 3000, "only {compared} small triangles compared");
+    }
+
+    #[test]
+    fn tall_thin_triangles_fit_the_lanes_only_while_their_edges_fit_an_i32() {
+        // Slivers 3 to 8 pixels wide and up to 16,000 rows tall: the lane path computes edge
+        // functions in i32, so it takes those whose values stay in range (and gives the spans'
+        // pixels and depths there), and leaves the tallest to the spans.
+        let (width, height) = (12u32, 16_000u32);
+        let (mut narrow, mut wide) = (0, 0);
+        for (i, tall) in [10.0f32, 100.0, 400.0, 900.0, 2000.0, 8000.0, 15_990.0].into_iter().enumerate() {
+            for across in [3.3f32, 5.7, 7.9] {
+                let x = 1.25 + i as f32 * 0.125;
+                let corners = [(x, 2.5), (x + across, 3.0 + tall * 0.5), (x + 0.5, 3.0 + tall)];
+                let tri = corners.map(|(x, y)| ScreenVertex {
+                    x,
+                    y,
+                    z: 0.25 + y / 40_000.0,
+                    inv_w: 1.0,
+                    ..ScreenVertex::default()
+                });
+                let t = setup(tri, width, height, CullFace::None).unwrap();
+                // (Boxes up to about 2^29 fixed-point units² fit: some 900 rows at 8 pixels.)
+                if tall <= 400.0 {
+                    assert!(t.fits_lanes(), "{tall} {across}");
+                }
+                if tall >= 8000.0 {
+                    assert!(!t.fits_lanes(), "{tall} {across}");
+                }
+                if !t.fits_lanes() {
+                    wide += 1;
+                    continue;
+                }
+                narrow += 1;
+                let end = t.y1.min(height as i32);
+                assert_lanes_match_spans(&t, (t.y0, end), width as usize, &format!("{tall} {across}"));
+            }
+        }
+        assert!(narrow >= 9 && wide >= 6, "{narrow} narrow, {wide} wide");
     }
 
     #[test]

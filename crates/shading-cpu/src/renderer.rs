@@ -1,8 +1,10 @@
 //! The frame, stage by stage: lights and parts gathered, vertex stage, clipping, setup and
 //! binning into bands of rows (`setup.rs`), then per band (in parallel) rasterization into
-//! the visibility buffer and shading (`shade.rs`), and the scene's lines (`line.rs`).
+//! the visibility buffer and shading (`shade.rs`), and the scene's lines (`line.rs`). Flat
+//! and Gouraud frames are immediate (`strip.rs`): the setup stage only bins the mesh
+//! triangles by strip, and each strip sets its triangles up as it shades them.
 //!
-//! Each band processes its triangles in submission order and no band reads another's
+//! Each band (or strip) processes its triangles in submission order and none reads another's
 //! pixels, so the image is bit-identical for any number of threads.
 
 use glam::DMat4;
@@ -14,8 +16,9 @@ use crate::cull::culling;
 use crate::lanes::Power;
 use crate::line::draw_lines;
 use crate::raster::{rasterize_bin, CullFace};
-use crate::setup::{setup_part, AttributeWindow, Chunk, Decisions, PartShading, SetUp, Target};
-use crate::shade::{select_banded_kernel, select_forward_kernel, select_kernel, ShadeInputs};
+use crate::setup::{setup_part, AttributeWindow, Chunk, Decisions, PartJob, PartShading, SetUp, Target};
+use crate::shade::{select_forward_kernel, select_kernel, ShadeInputs};
+use crate::strip::{select_strip_kernel, StripFrame, Strips, STRIP_ROWS};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 
@@ -23,11 +26,13 @@ use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StageTimes {
     /// Lights and parts gathered, vertex stage, clipping, triangle setup and binning into
-    /// bands (done in the setup's parallel chunks).
+    /// bands (done in the setup's parallel chunks); in an immediate frame (flat, Gouraud),
+    /// the vertex stage and the binning into strips only.
     pub setup: std::time::Duration,
     /// Sizing the buffers.
     pub bin: std::time::Duration,
-    /// Per band: clearing, rasterization, depth test and shading (and the 8-bit store).
+    /// Per band: clearing, rasterization, depth test and shading (and the 8-bit store); in
+    /// an immediate frame, per strip, the triangles' setup and clipping too.
     pub shade: std::time::Duration,
     /// The scene's lines.
     pub lines: std::time::Duration,
@@ -61,7 +66,14 @@ pub struct Renderer {
     samples: Framebuffer,
     /// The 4-sample frame averaged down, before quantization to 8 bits.
     resolved: Framebuffer,
-    scratch: VertexScratch,
+    /// Each object's transformed (and lit) vertices, reused between frames.
+    scratches: Vec<VertexScratch>,
+    /// An immediate frame's parts ([`immediate`]), reused between frames.
+    strips: Strips,
+    /// Whether this frame is immediate ([`immediate`]).
+    immediate: bool,
+    /// How many triangles an immediate frame's strips set up.
+    strip_triangles: usize,
     /// Per-chunk triangle lists, reused between frames.
     chunks: Vec<Chunk>,
     /// Each object's shading frame (reused between frames).
@@ -172,7 +184,7 @@ impl Renderer {
         self.stage_times.shade = lap();
         draw_lines(&scene.lines, view_projection, width, height, scene.output.srgb, &mut self.depth, target);
         self.stage_times.lines = lap();
-        self.stage_times.triangles = self.set_up.count();
+        self.stage_times.triangles = if self.immediate { self.strip_triangles } else { self.set_up.count() };
     }
 
     /// How long each stage of the last frame took (for profiling; a few clock reads a frame).
@@ -206,15 +218,25 @@ impl Renderer {
             && !scene.wireframe
             && self.frames[..scene.objects.len()].iter().any(|f| f.at_eye);
         let kept = if mixed { Shading::Phong } else { frame.model };
-        // The forward models keep each band's triangles apart (their kernels need no ids).
-        let banded = banded(scene.wireframe, frame.model, frame.textured);
-        self.set_up.start(AttributeWindow::of(kept, frame.textured), keeps_planes, frame.height, banded);
+        // Flat and Gouraud set their triangles up as they shade them, strip by strip.
+        self.immediate = immediate(scene.wireframe, frame.model, frame.textured);
+        let window = AttributeWindow::of(kept, frame.textured);
+        self.set_up.start(window, keeps_planes, frame.height);
+        self.strips.start(frame.height);
         let mut part_id = 0u32;
         if self.decisions.len() < scene.objects.len() {
             self.decisions.resize_with(scene.objects.len(), Decisions::default);
         }
-        for ((object, shading_frame), decisions) in
-            scene.objects.iter().zip(&self.frames).zip(&mut self.decisions)
+        if self.scratches.len() < scene.objects.len() {
+            self.scratches.resize_with(scene.objects.len(), VertexScratch::default);
+        }
+        for (o, (((object, shading_frame), decisions), scratch)) in scene
+            .objects
+            .iter()
+            .zip(&self.frames)
+            .zip(&mut self.decisions)
+            .zip(&mut self.scratches)
+            .enumerate()
         {
             let shading = scene.shading_of(object);
             if shading == Shading::Adaptive {
@@ -232,29 +254,35 @@ impl Renderer {
                 CullFace::Front if self.draw_hidden_faces => CullFace::None,
                 cull => cull,
             };
-            self.scratch.transform(
+            scratch.transform(
                 object,
                 frame.view_projection,
                 shading_frame.origin,
                 (frame.width, frame.height),
             );
             let model = PartShading { shading, mixed, budget: scene.error_budget, decisions };
-            for part in &object.parts {
+            for (p, part) in object.parts.iter().enumerate() {
                 if per_vertex {
                     let indices = &object.mesh.indices[part.indices.clone()];
-                    self.scratch.light_part(object, indices, &part.material, &lighting);
+                    scratch.light_part(object, indices, &part.material, &lighting);
                 }
-                let target = Target { width: frame.width, height: frame.height, cull, part: part_id };
-                setup_part(
-                    scene,
-                    object,
-                    part,
-                    &self.scratch,
-                    &lighting,
-                    (target, model),
-                    &mut self.chunks,
-                    &mut self.set_up,
-                );
+                let size = (frame.width, frame.height);
+                if self.immediate {
+                    self.strips.add_part((o, object, scratch), (p, part_id), (shading, cull), size);
+                } else {
+                    let target = Target { width: frame.width, height: frame.height, cull, part: part_id };
+                    let job = PartJob {
+                        scene,
+                        object,
+                        part,
+                        scratch,
+                        lighting: &lighting,
+                        target,
+                        how: model,
+                        window,
+                    };
+                    setup_part(&job, &mut self.chunks, &mut self.set_up);
+                }
                 part_id += 1;
             }
         }
@@ -309,12 +337,42 @@ impl Renderer {
             forward_shaded,
         };
         let row = width as usize;
-        let banded_kernel = select_banded_kernel::<P>(model, needs.textures).filter(|_| self.set_up.banded);
-        debug_assert!(!self.set_up.banded || banded_kernel.is_some(), "a banded frame without its kernel");
-        let chunks = self.set_up.banded(&self.chunks);
         let (triangles, bins, wireframe) = (self.set_up.triangles(), self.set_up.bins(), scene.wireframe);
         let band_rows = row * BAND_ROWS;
         let (set_up, partial_clear) = (&self.set_up, !wireframe && scene.lines.is_empty());
+        if self.immediate {
+            let height = (target.len() / row.max(1)) as u32;
+            let strip_frame = StripFrame {
+                scene,
+                strips: &self.strips,
+                scratches: &self.scratches,
+                frames: &self.frames,
+                precision: self.precision,
+                terms,
+                width,
+                height,
+            };
+            let kernel =
+                select_strip_kernel::<P>(model, needs.textures).expect("an immediate frame has a kernel");
+            let strip_rows = row * STRIP_ROWS;
+            let strips = target.par_chunks_mut(strip_rows).zip(self.depth.par_chunks_mut(strip_rows));
+            self.strip_triangles = strips
+                .enumerate()
+                .map(|(strip, (colors, depth))| {
+                    let start = (strip * STRIP_ROWS) as i32;
+                    let end = start + (colors.len() / row) as i32;
+                    // Rasterization reads depth only across the columns the strip's triangles
+                    // may reach; the lines read all of it.
+                    let (low, high) = if partial_clear { self.strips.columns(strip) } else { (0, row) };
+                    let clear = low.min(high)..high.min(row);
+                    for depth in depth.chunks_exact_mut(row) {
+                        depth[clear.clone()].fill(1.0);
+                    }
+                    kernel(&inputs, &strip_frame, (start, end), row, depth, colors)
+                })
+                .sum();
+            return;
+        }
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
             let start = (band * BAND_ROWS) as i32;
             let end = start + (colors.len() / row) as i32;
@@ -324,10 +382,6 @@ impl Renderer {
             let clear = low.min(high)..high;
             for depth in depth.chunks_exact_mut(row) {
                 depth[clear.clone()].fill(1.0);
-            }
-            if let Some(kernel) = banded_kernel {
-                kernel(&inputs, (chunks, band), (start, end), row, depth, &mut [], colors);
-                return;
             }
             if let Some(forward) = forward {
                 if !forward_shaded {
@@ -379,10 +433,9 @@ impl Renderer {
     }
 }
 
-/// Whether a frame keeps its triangles per band ([`SetUp::banded`]): where the forward
-/// kernels of flat and Gouraud shade it (no wireframe, no texture), which look no triangle up
-/// by id.
-fn banded(wireframe: bool, model: Shading, textured: bool) -> bool {
+/// Whether a frame is immediate (see `strip.rs`): where the forward kernels of flat and
+/// Gouraud shade it (no wireframe, no texture), which look no triangle up by id.
+fn immediate(wireframe: bool, model: Shading, textured: bool) -> bool {
     !wireframe && !textured && matches!(model, Shading::Flat | Shading::Gouraud)
 }
 
@@ -423,19 +476,11 @@ mod tests {
         scene::parse_scene(&text, &base).unwrap()
     }
 
-    /// The band copies a banded frame keeps: per band, how many triangles.
-    fn band_copies(renderer: &Renderer) -> Vec<usize> {
-        let chunks = renderer.set_up.banded(&renderer.chunks);
-        (0..renderer.set_up.band_count())
-            .map(|band| chunks.iter().map(|c| c.band(band).triangles.len()).sum())
-            .collect()
-    }
-
     #[test]
-    fn a_reused_renderer_keeps_each_frames_bands_and_nothing_of_the_last_frame() {
+    fn a_reused_renderer_keeps_each_frames_strips_and_nothing_of_the_last_frame() {
         // Frames of changing models and sizes, with and without lines, through one renderer:
-        // each banded frame's bands hold exactly what a fresh renderer's hold, and the image
-        // is the fresh one's.
+        // each immediate frame's strips hold exactly what a fresh renderer's hold, and the
+        // image is the fresh one's.
         let mut reused = Renderer::with_threads(2).unwrap();
         for (shading, height, offscreen) in [
             ("gouraud", 60, 0.0),
@@ -457,13 +502,71 @@ mod tests {
             let expected = fresh.render(&scene);
             let image = reused.render(&scene);
             assert!(image.pixels() == expected.pixels(), "{shading} {height}: the image differs");
-            assert_eq!(reused.set_up.banded, shading != "phong", "{shading}");
-            assert_eq!(band_copies(&reused), band_copies(&fresh), "{shading} {height}");
+            assert_eq!(reused.immediate, shading != "phong", "{shading}");
             assert_eq!(reused.stage_times().triangles, fresh.stage_times().triangles);
             if shading != "phong" {
-                let copies: usize = band_copies(&reused).iter().sum();
-                assert!(copies >= reused.stage_times().triangles && reused.stage_times().triangles > 100);
+                let bins = reused.strips.bin_sizes();
+                assert_eq!(bins, fresh.strips.bin_sizes(), "{shading} {height}");
+                assert_eq!(bins.len(), (height as usize).div_ceil(STRIP_ROWS));
+                let binned: usize = bins.iter().sum();
+                assert!(binned >= reused.stage_times().triangles && reused.stage_times().triangles > 100);
             }
         }
+    }
+
+    #[test]
+    fn tall_triangles_kept_once_are_still_drawn_in_submission_order() {
+        // Small triangles and slivers tens of strips tall (kept once, in the wide lists) in
+        // one plane facing the eye, each of its own color: every covered pixel has the same
+        // depth, so the first triangle submitted wins it ("less"), and the immediate frame
+        // must set them up in submission order. The reference is the same frame shaded
+        // through the frame's list of triangles (adaptive with an unlimited budget: every
+        // triangle interpolated, as Gouraud).
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let (mut positions, mut colors) = (Vec::new(), Vec::new());
+        for i in 0..600 {
+            let (x, y) = (random() * 3.6 - 1.8, random() * 3.6 - 1.8);
+            let (across, tall) = if i % 3 == 0 { (0.05, 1.0 + random() * 2.5) } else { (0.15, 0.15) };
+            let color = glam::Vec3::new(random(), random(), random());
+            for (dx, dy) in [(0.0, 0.0), (0.0, tall), (across, 0.3 * tall)] {
+                positions.push(glam::Vec3::new(x + dx, y - dy + tall / 2.0, 0.0));
+                colors.push(color);
+            }
+        }
+        let indices = (0..positions.len() as u32).collect();
+        let mut mesh = mesh::Mesh::new(positions, indices);
+        mesh.colors = Some(colors);
+        let text = "shading = \"gouraud\"\n[output]\nwidth = 200\nheight = 480\n\
+                    [camera]\neye = [0.0, 0.0, 5.0]\n\
+                    [[lights]]\ntype = \"ambient\"\ncolor = [1.0, 1.0, 1.0]\n\
+                    [[objects]]\nmesh = \"cube\"\n";
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
+        let mut scene = scene::parse_scene(text, &base).unwrap();
+        let object = &mut scene.objects[0];
+        object.parts[0].indices = 0..mesh.indices.len();
+        object.bounds = mesh.bounds().unwrap();
+        object.mesh = std::sync::Arc::new(mesh);
+        object.parts[0].material.ka = glam::Vec3::ONE;
+        let mut immediate = Renderer::with_threads(2).unwrap();
+        let image = immediate.render(&scene);
+        assert!(immediate.immediate);
+        let (wide, bins) = immediate.strips.entries();
+        assert!(wide > 100, "{wide} wide triangles");
+        assert!(bins + wide <= 2 * 600, "{bins} bin entries and {wide} wide for 600 triangles");
+        scene.shading = Shading::Adaptive;
+        scene.error_budget = f32::INFINITY;
+        let mut listed = Renderer::with_threads(2).unwrap();
+        let expected = listed.render(&scene);
+        assert!(!listed.immediate && listed.stage_times().per_pixel == 0);
+        let covered = expected.pixels().iter().filter(|&&p| p != scene.output.background).count();
+        assert!(covered > 20_000, "{covered} pixels covered");
+        assert!(image.pixels() == expected.pixels(), "the immediate frame differs from the listed one");
+        assert_eq!(immediate.stage_times().triangles, listed.stage_times().triangles);
     }
 }

@@ -167,6 +167,14 @@ pub(crate) struct Corners<'a> {
     len: usize,
 }
 
+impl<'a> Corners<'a> {
+    /// The corners `values` of one triangle, for `window` (`3 · window.len` floats).
+    #[inline(always)]
+    pub fn new(values: &'a [f32], window: AttributeWindow) -> Self {
+        Corners { values, first: window.first, len: window.len }
+    }
+}
+
 impl Corners<'_> {
     /// Attribute `at` of corner `k` (in the triangle's set-up vertex order).
     #[inline(always)]
@@ -187,39 +195,11 @@ impl Corners<'_> {
     }
 }
 
-/// The triangles that reach one band of [`BAND_ROWS`] rows, copied in submission order with
-/// their corner attributes (a frame of the forward models keeps its triangles so: each band
-/// then reads its own triangles one after another, no list of the whole frame indexed all
-/// over).
-#[derive(Default)]
-pub(crate) struct Band {
-    /// The triangles.
-    pub triangles: Vec<Triangle>,
-    /// Their corner attributes, triangle after triangle (see [`CornerAttributes`]).
-    pub attributes: Vec<f32>,
-}
-
-impl Band {
-    /// Triangle `i`'s corners, for `window` (the frame's).
-    #[inline(always)]
-    pub fn corners(&self, i: usize, window: AttributeWindow) -> Corners<'_> {
-        let (AttributeWindow { first, len }, stride) = (window, window.stride());
-        Corners { values: &self.attributes[i * stride..(i + 1) * stride], first, len }
-    }
-
-    /// Empties the band (its lists keep their capacity).
-    fn clear(&mut self) {
-        self.triangles.clear();
-        self.attributes.clear();
-    }
-}
-
 /// A band's column range when no triangle reaches it.
 const NO_COLUMNS: (i32, i32) = (i32::MAX, 0);
 
 /// One chunk's set-up triangles, their corner attributes, where the frame keeps them their
-/// planes, and its bins (binned as they are set up, while the triangle is in cache); in a
-/// banded frame ([`SetUp::banded`]), its triangles copied per band instead.
+/// planes, and its bins (binned as they are set up, while the triangle is in cache).
 #[derive(Default)]
 pub(crate) struct Chunk {
     triangles: Vec<Triangle>,
@@ -228,64 +208,45 @@ pub(crate) struct Chunk {
     /// Per band of [`BAND_ROWS`] rows, the chunk's triangles (indices into `triangles`) that
     /// reach it, in order.
     bins: Vec<Vec<u32>>,
-    /// A banded frame: per band, the chunk's triangles that reach it.
-    banded: Vec<Band>,
     /// Per band, the columns `low..high` its triangles in this chunk reach (`(i32::MAX, 0)`
     /// for none).
     columns: Vec<(i32, i32)>,
     /// The bands `bands.0..bands.1` that some triangle of the chunk reaches.
     bands: (usize, usize),
-    /// How many triangles the chunk has set up, and how many of them are shaded per pixel.
-    count: usize,
+    /// How many of its triangles are shaded per pixel.
     per_pixel: usize,
 }
 
 impl Chunk {
-    /// A banded frame's triangles of band `band` in this chunk.
-    #[inline(always)]
-    pub fn band(&self, band: usize) -> &Band {
-        &self.banded[band]
-    }
-
-    /// Empties the chunk for a frame of `bands` bands, banded or not.
-    fn clear(&mut self, bands: usize, banded: bool) {
+    /// Empties the chunk for a frame of `bands` bands.
+    fn clear(&mut self, bands: usize) {
         self.triangles.clear();
         self.attributes.clear();
         self.planes.clear();
         let bands_used = self.bands;
         // (An empty chunk's range is `(bands, 0)`.)
         let used = |len: usize| bands_used.0.min(bands_used.1).min(len)..bands_used.1.min(len);
-        let (in_bins, in_banded) = (used(self.bins.len()), used(self.banded.len()));
+        let in_bins = used(self.bins.len());
         for bin in &mut self.bins[in_bins] {
             bin.clear();
         }
-        for band in &mut self.banded[in_banded] {
-            band.clear();
-        }
         self.columns.clear();
         self.columns.resize(bands, NO_COLUMNS);
-        self.bins.resize_with(if banded { 0 } else { bands }, Vec::new);
-        self.banded.resize_with(if banded { bands } else { 0 }, Band::default);
-        (self.bands, self.count, self.per_pixel) = ((bands, 0), 0, 0);
+        self.bins.resize_with(bands, Vec::new);
+        (self.bands, self.per_pixel) = ((bands, 0), 0);
     }
+}
 
-    /// Appends a set-up triangle and its corners' attributes: to the list and to the bins of
-    /// the bands it reaches, or (banded) to each of those bands.
+impl Sink for Chunk {
+    /// Appends a set-up triangle and its corners' attributes to the list and to the bins of
+    /// the bands it reaches.
     #[inline(always)]
     fn push(&mut self, t: Triangle, corners: &[f32]) {
         let (first, last) = (t.y0 as usize / BAND_ROWS, (t.y1 as usize - 1) / BAND_ROWS);
         self.bands = (self.bands.0.min(first), self.bands.1.max(last + 1));
         self.per_pixel += t.per_pixel as usize;
-        self.count += 1;
         for columns in &mut self.columns[first..=last] {
             *columns = (columns.0.min(t.x0), columns.1.max(t.x1));
-        }
-        if !self.banded.is_empty() {
-            for band in &mut self.banded[first..=last] {
-                band.triangles.push(t);
-                band.attributes.extend_from_slice(corners);
-            }
-            return;
         }
         let local = self.triangles.len() as u32;
         for bin in &mut self.bins[first..=last] {
@@ -320,26 +281,19 @@ pub(crate) struct SetUp {
     bins: Vec<Vec<u32>>,
     /// How many of the frame's triangles are shaded per pixel.
     per_pixel: usize,
-    /// Whether this frame keeps its triangles per band, in its chunks ([`SetUp::banded`]),
-    /// rather than in one list with bins of indices.
-    pub banded: bool,
-    /// A banded frame: how many chunks (of the renderer's list) hold its triangles.
-    chunks_used: usize,
     /// Per band, the columns `low..high` its triangles reach (`(i32::MAX, 0)` for none).
     columns: Vec<(i32, i32)>,
 }
 
 impl SetUp {
-    /// Starts a frame `height` rows tall: no triangles, corners keeping `window`; `banded`
-    /// keeps the triangles per band (for the forward kernels, which need no triangle by id).
-    pub fn start(&mut self, window: AttributeWindow, keeps_planes: bool, height: u32, banded: bool) {
+    /// Starts a frame `height` rows tall: no triangles, corners keeping `window`.
+    pub fn start(&mut self, window: AttributeWindow, keeps_planes: bool, height: u32) {
         (self.count, self.window, self.keeps_planes, self.per_pixel) = (0, window, keeps_planes, 0);
         let bands = (height as usize).div_ceil(BAND_ROWS);
         self.bins.resize_with(bands, Vec::new);
         for bin in &mut self.bins {
             bin.clear();
         }
-        (self.banded, self.chunks_used) = (banded, 0);
         self.columns.clear();
         self.columns.resize(bands, NO_COLUMNS);
     }
@@ -354,18 +308,6 @@ impl SetUp {
     /// The number of bands of [`BAND_ROWS`] rows this frame has.
     pub fn band_count(&self) -> usize {
         self.bins.len()
-    }
-
-    /// A banded frame's chunks, in submission order: of `chunks`, the renderer's list (empty
-    /// for a frame that is not banded).
-    pub fn banded<'a>(&self, chunks: &'a [Chunk]) -> &'a [Chunk] {
-        &chunks[..self.chunks_used]
-    }
-
-    /// Where the next part's chunks start in the renderer's list: after the frame's so far
-    /// in a banded frame, else at the start (a part's chunks are copied out before the next).
-    fn first_chunk(&self) -> usize {
-        self.chunks_used
     }
 
     /// How many triangles the frame has set up.
@@ -384,23 +326,19 @@ impl SetUp {
         self.per_pixel
     }
 
-    /// The frame's set-up triangles (empty in a banded frame: see [`SetUp::banded`]).
+    /// The frame's set-up triangles.
     pub fn triangles(&self) -> &[Triangle] {
-        if self.banded {
-            return &[];
-        }
         &self.triangles[..self.count]
     }
 
     /// Their corner attributes.
     pub fn attributes(&self) -> CornerAttributes<'_> {
-        let count = if self.banded { 0 } else { self.count };
-        CornerAttributes { data: &self.attributes[..count * self.window.stride()], window: self.window }
+        CornerAttributes { data: &self.attributes[..self.count * self.window.stride()], window: self.window }
     }
 
     /// Their planes (empty unless [`SetUp::keeps_planes`]).
     pub fn planes(&self) -> &[[f32; 4]] {
-        if self.keeps_planes && !self.banded {
+        if self.keeps_planes {
             &self.planes[..self.count]
         } else {
             &[]
@@ -419,12 +357,6 @@ impl SetUp {
             {
                 *columns = (columns.0.min(of_chunk.0), columns.1.max(of_chunk.1));
             }
-        }
-        if self.banded {
-            // The chunks keep their bands; the frame's are its chunks, in order.
-            self.count += chunks.iter().map(|c| c.count).sum::<usize>();
-            self.chunks_used += chunks.len();
-            return;
         }
         let added = chunks.iter().map(|c| c.triangles.len()).sum::<usize>();
         let (start, end) = (self.count, self.count + added);
@@ -493,42 +425,24 @@ fn concatenate(
 }
 
 /// Sets up one part's triangles (their vertices transformed, and lit where per-vertex, in
-/// `scratch`) and appends them to `set_up`; `chunks` are the per-chunk lists, reused.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn setup_part(
-    scene: &Scene,
-    object: &scene::Object,
-    part: &scene::Part,
-    scratch: &VertexScratch,
-    lighting: &Lighting,
-    (target, how): (Target, PartShading),
-    chunks: &mut Vec<Chunk>,
-    set_up: &mut SetUp,
-) {
+/// the job's scratch) and appends them to `set_up`; `chunks` are the per-chunk lists, reused.
+pub(crate) fn setup_part(job: &PartJob, chunks: &mut Vec<Chunk>, set_up: &mut SetUp) {
+    let part = job.part;
     let first = part.indices.start / 3;
     let count = part.indices.end / 3 - first;
-    let chunk = if how.shading == Shading::Adaptive { BOUNDED_SETUP_CHUNK } else { SETUP_CHUNK };
+    let chunk = if job.how.shading == Shading::Adaptive { BOUNDED_SETUP_CHUNK } else { SETUP_CHUNK };
     let used = count.div_ceil(chunk);
-    let base = set_up.first_chunk();
-    if chunks.len() < base + used {
-        chunks.resize_with(base + used, Chunk::default);
+    if chunks.len() < used {
+        chunks.resize_with(used, Chunk::default);
     }
-    let chunks = &mut chunks[base..base + used];
+    let chunks = &mut chunks[..used];
     let job = ChunkJob {
-        scene,
-        object,
-        part,
-        scratch,
-        lighting,
-        target,
-        how,
+        part: *job,
         first,
         count,
         chunk,
-        window: set_up.window,
         keeps_planes: set_up.keeps_planes,
         bands: set_up.band_count(),
-        banded: set_up.banded,
     };
     let set_up_chunk = |(c, out): (usize, &mut Chunk)| set_up_chunk(&job, c, out);
     // One chunk runs on the calling thread (handing it to the pool would only add a wait).
@@ -540,80 +454,66 @@ pub(crate) fn setup_part(
     set_up.append(chunks);
 }
 
+/// What setting up one part's triangles needs.
+#[derive(Clone, Copy)]
+pub(crate) struct PartJob<'a> {
+    /// The scene (its flat source and specular model).
+    pub scene: &'a Scene,
+    /// The part's object.
+    pub object: &'a scene::Object,
+    /// The part.
+    pub part: &'a scene::Part,
+    /// The object's transformed (and, where per-vertex, lit) vertices.
+    pub scratch: &'a VertexScratch,
+    /// The object's lighting.
+    pub lighting: &'a Lighting<'a>,
+    /// Where its triangles go.
+    pub target: Target,
+    /// How they are shaded.
+    pub how: PartShading<'a>,
+    /// The corner attributes the frame keeps.
+    pub window: AttributeWindow,
+}
+
+/// Where set-up triangles go: a chunk's lists, or a kernel that shades them at once.
+pub(crate) trait Sink {
+    /// Takes one set-up triangle (a piece of a mesh triangle) and its corners' attributes
+    /// (the frame's [`AttributeWindow`], in the triangle's vertex order).
+    fn push(&mut self, t: Triangle, corners: &[f32]);
+}
+
 /// What every chunk of one part's setup shares.
 struct ChunkJob<'a> {
-    scene: &'a Scene,
-    object: &'a scene::Object,
-    part: &'a scene::Part,
-    scratch: &'a VertexScratch,
-    lighting: &'a Lighting<'a>,
-    target: Target,
-    how: PartShading<'a>,
+    part: PartJob<'a>,
     /// The part's first triangle and its number of triangles.
     first: usize,
     count: usize,
     /// Triangles per chunk.
     chunk: usize,
-    window: AttributeWindow,
     keeps_planes: bool,
     bands: usize,
-    banded: bool,
 }
 
 /// Sets up chunk `c` of a part's triangles into `out`: each triangle's vertices gathered,
 /// lit where the model needs it, clipped, projected, set up and binned.
 #[inline(always)]
 fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk) {
-    let ChunkJob { scene, object, part, scratch, lighting, target, how, first, count, chunk, window, .. } =
-        *job;
-    let (shading, flat_source) = (how.shading, scene.flat_source);
-    // A mixed frame keeps Phong's attributes for every triangle.
-    let fetched = if how.mixed { Shading::Phong } else { shading };
-    let keeps_planes = job.keeps_planes;
+    let ChunkJob { part: ref part_job, first, count, chunk, keeps_planes, .. } = *job;
+    let PartJob { object, lighting, .. } = *part_job;
     let forms_planes = keeps_planes && lighting.frame.at_eye;
     let model = object.model.as_dmat4();
     let origin = lighting.frame.origin;
-    out.clear(job.bands, job.banded);
+    out.clear(job.bands);
     let start = first + c * chunk;
     let end = (start + chunk).min(first + count);
     for t in start..end {
         if t + PREFETCH_AHEAD < end {
-            // The vertices of a triangle a few ahead: meshes index them all over.
-            for v in object.mesh.triangle(t + PREFETCH_AHEAD) {
-                scratch.prefetch(v, if how.mixed { Shading::Adaptive } else { shading });
-            }
+            prefetch_triangle(part_job, t + PREFETCH_AHEAD);
         }
-        let corners = object.mesh.triangle(t);
-        let vertices = triangle_vertices(object, scratch, corners, fetched);
-        // Lit (and decided) only if some of it is set up (not for a culled or clipped-away face).
-        let flat = || {
-            if how.mixed {
-                Vec3::ZERO
-            } else {
-                flat_color(object, scratch, corners, &part.material, (shading, flat_source), lighting)
-            }
-        };
-        let gouraud = || {
-            let decision = how.decisions.get(t);
-            match decision.map(|d| d.load(Ordering::Relaxed)) {
-                Some(0) => return Some(corners.map(|v| scratch.lit[v])),
-                Some(1) => return None,
-                _ => {}
-            }
-            let (material, specular) = (&part.material, scene.specular);
-            let models = (shading, flat_source);
-            let colors =
-                gouraud_colors(object, scratch, corners, material, models, specular, how.budget, lighting);
-            if let Some(decision) = decision {
-                decision.store(colors.is_none() as u8, Ordering::Relaxed);
-            }
-            colors
-        };
-        let decide = Decide { mixed: how.mixed, phong: shading == Shading::Phong, gouraud };
-        let projected = corners.map(|v| scratch.screen[v]);
-        let emitted = emit(out, window, (vertices, projected), flat, decide, target);
+        let emitted = set_up_triangle(part_job, t, object.mesh.triangle(t), out);
         if keeps_planes {
             let plane = if forms_planes {
+                let corners = object.mesh.triangle(t);
                 mesh::triangle_plane(
                     corners.map(|v| model.transform_point3(object.mesh.positions[v].as_dvec3()) - origin),
                 )
@@ -628,6 +528,63 @@ fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk) {
 crate::with_avx2! {
     /// [`set_up_chunk_body`], with AVX2 where the CPU has it.
     fn set_up_chunk[][](job: &ChunkJob, c: usize, out: &mut Chunk) => set_up_chunk_body
+}
+
+/// Asks the CPU to bring in the vertices of mesh triangle `t` (a few ahead of the one being
+/// set up: meshes index them all over).
+#[inline(always)]
+fn prefetch_triangle(job: &PartJob, t: usize) {
+    prefetch_corners(job, job.object.mesh.triangle(t));
+}
+
+/// Asks the CPU to bring in the vertices `corners` of a triangle (see [`prefetch_triangle`]).
+#[inline(always)]
+pub(crate) fn prefetch_corners(job: &PartJob, corners: [usize; 3]) {
+    let shading = if job.how.mixed { Shading::Adaptive } else { job.how.shading };
+    for v in corners {
+        job.scratch.prefetch(v, shading);
+    }
+}
+
+/// Sets up mesh triangle `t` of a part (its vertices `corners`) into `out`: its vertices
+/// gathered, lit where the model needs it, clipped, projected and set up; returns how many
+/// triangles it gave `out` (a clipped triangle becomes a fan, a hidden one none).
+#[inline(always)]
+pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize; 3], out: &mut S) -> usize {
+    let PartJob { scene, object, part, scratch, lighting, target, how, window } = *job;
+    let (shading, flat_source) = (how.shading, scene.flat_source);
+    // A mixed frame keeps Phong's attributes for every triangle.
+    let fetched = if how.mixed { Shading::Phong } else { shading };
+    let vertices = triangle_vertices(object, scratch, corners, fetched);
+    // Lit (and decided) only if some of it is set up (not for a culled or clipped-away face).
+    let flat = || {
+        if how.mixed || shading != Shading::Flat {
+            Vec3::ZERO
+        } else {
+            flat_color(object, scratch, corners, &part.material, (shading, flat_source), lighting)
+        }
+    };
+    let gouraud = || {
+        let decision = how.decisions.get(t);
+        match decision.map(|d| d.load(Ordering::Relaxed)) {
+            Some(0) => return Some(corners.map(|v| scratch.lit[v])),
+            Some(1) => return None,
+            _ => {}
+        }
+        let (material, specular) = (&part.material, scene.specular);
+        let models = (shading, flat_source);
+        let colors =
+            gouraud_colors(object, scratch, corners, material, models, specular, how.budget, lighting);
+        if let Some(decision) = decision {
+            decision.store(colors.is_none() as u8, Ordering::Relaxed);
+        }
+        colors
+    };
+    let decide = Decide { mixed: how.mixed, phong: shading == Shading::Phong, gouraud };
+    let projected = corners.map(|v| scratch.screen[v]);
+    let outcodes = corners.map(|v| scratch.outcodes[v]);
+    let class = classify(outcodes[0], outcodes[1], outcodes[2]);
+    emit(out, window, (vertices, projected, class), flat, decide, target)
 }
 
 /// How [`emit`] decides whether a triangle is shaded per pixel.
@@ -647,23 +604,22 @@ fn replace_colors(vertices: &mut [ClipVertex], colors: [Vec3; 3]) {
     }
 }
 
-/// Clips (where needed), projects and sets up one triangle (its corners, and their screen
-/// positions from [`project`], used where it needs no clipping), appending the result and its
+/// Clips (where needed), projects and sets up one triangle (its corners, their screen
+/// positions from [`project`], used where it needs no clipping, and its [`classify`]),
+/// appending the result and its
 /// corners' `window` of attributes; returns how many triangles it appended (a clipped
 /// triangle becomes a fan, a hidden one none).
 #[inline(always)]
-fn emit<G: Fn() -> Option<[Vec3; 3]>>(
-    out: &mut Chunk,
+fn emit<S: Sink, G: Fn() -> Option<[Vec3; 3]>>(
+    out: &mut S,
     window: AttributeWindow,
-    (mut vertices, projected): ([ClipVertex; 3], [[f32; 4]; 3]),
+    (mut vertices, projected, class): ([ClipVertex; 3], [[f32; 4]; 3], Option<bool>),
     flat: impl Fn() -> Vec3,
     decide: Decide<G>,
     target: Target,
 ) -> usize {
     let flat_color = None;
-    let before = out.count;
     let Target { width, height, .. } = target;
-    let class = classify(vertices[0].clip, vertices[1].clip, vertices[2].clip);
     // Decided once, when the first piece is set up; a clipped triangle's corners interpolate
     // the colors, so there they are replaced before clipping.
     let mut decided: Option<Option<[Vec3; 3]>> = None;
@@ -683,7 +639,7 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
         attributes: v.attributes,
     };
     let screen = |v: &ClipVertex| at(project(v.clip, width, height), v);
-    let mut pieces = Pieces { out, window, target, flat, flat_color, decide, decided, recolor };
+    let mut pieces = Pieces { out, window, target, flat, flat_color, decide, decided, recolor, pushed: 0 };
     match class {
         None => {}
         Some(false) => pieces.push([0, 1, 2].map(|k| at(projected[k], &vertices[k])), 7),
@@ -698,13 +654,13 @@ fn emit<G: Fn() -> Option<[Vec3; 3]>>(
             }
         }
     }
-    pieces.out.count - before
+    pieces.pushed
 }
 
 /// What [`emit`] sets up the pieces of one triangle with (a struct with an inlined method,
 /// not a closure: a closure is compiled apart, without the AVX2 of the setup it runs in).
-struct Pieces<'a, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> {
-    out: &'a mut Chunk,
+struct Pieces<'a, S: Sink, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> {
+    out: &'a mut S,
     window: AttributeWindow,
     target: Target,
     flat: F,
@@ -715,9 +671,11 @@ struct Pieces<'a, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> {
     decided: Option<Option<[Vec3; 3]>>,
     /// Whether a decided triangle's corner colors are replaced here (not before clipping).
     recolor: bool,
+    /// How many pieces it has set up.
+    pushed: usize,
 }
 
-impl<F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> Pieces<'_, F, G> {
+impl<S: Sink, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> Pieces<'_, S, F, G> {
     /// Sets up one piece (the triangle, or a triangle of its clipped fan) and appends it.
     #[inline(always)]
     fn push(&mut self, mut tri: [ScreenVertex; 3], edges: u8) {
@@ -746,6 +704,7 @@ impl<F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> Pieces<'_, F, G> {
                     .copy_from_slice(&tri[corner].attributes[range.clone()]);
             }
             self.out.push(t, &corners[..window.stride()]);
+            self.pushed += 1;
         }
     }
 }

@@ -13,7 +13,7 @@ use scene::{Shading, TextureFilter};
 
 use crate::lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::raster::{prefetch, LaneRow, Triangle, PREFETCH_AHEAD};
-use crate::setup::{AttributeWindow, Chunk, CornerAttributes, Corners};
+use crate::setup::{AttributeWindow, CornerAttributes, Corners};
 use crate::vertex::{layout, Precision, ShadingFrame};
 use crate::Pixel;
 use lighting_math::{SurfacePoint, Terms};
@@ -463,34 +463,10 @@ fn forward_band_body<P: Pixel, const MODEL: u8>(
     }
 }
 
-/// [`forward_band_body`] for a banded frame ([`crate::setup::SetUp::banded`]): band `band`'s
-/// own copies of its triangles in each of the frame's `chunks`, read in order (no ids: flat and
-/// Gouraud only).
-#[inline(always)]
-fn forward_banded_body<P: Pixel, const MODEL: u8>(
-    inputs: &ShadeInputs,
-    (chunks, band): (&[Chunk], usize),
-    rows: (i32, i32),
-    width: usize,
-    depth: &mut [f32],
-    ids: &mut [u32],
-    pixels: &mut [P],
-) {
-    pixels.fill(P::from_linear(inputs.background, inputs.srgb));
-    let window = model::window(MODEL, false);
-    for chunk in chunks {
-        let band = chunk.band(band);
-        for (i, t) in band.triangles.iter().enumerate() {
-            let corners = band.corners(i, window);
-            forward_triangle::<P, MODEL>(inputs, (i as u32, t, &corners), rows, width, depth, (ids, pixels));
-        }
-    }
-}
-
 /// Depth-tests and shades triangle `t` (`id`, with its `corners`) in one band as it is
 /// rasterized (see [`forward_band_body`]).
 #[inline(always)]
-fn forward_triangle<P: Pixel, const MODEL: u8>(
+pub(crate) fn forward_triangle<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
     (id, t, corners): (u32, &Triangle, &Corners),
     (band_start, band_end): (i32, i32),
@@ -612,36 +588,6 @@ crate::with_avx2! {
 /// the band's rows (first, end), the width, the band's depth, ids (adaptive, in a band with
 /// per-pixel triangles; else empty) and pixels.
 pub type ForwardKernel<P> = fn(&ShadeInputs, &[u32], (i32, i32), usize, &mut [f32], &mut [u32], &mut [P]);
-
-crate::with_avx2! {
-    /// [`forward_banded_body`], with AVX2 where the CPU has it.
-    #[inline(never)]
-    pub fn forward_banded[P: Pixel, const MODEL: u8][P, MODEL](
-        inputs: &ShadeInputs,
-        band: (&[Chunk], usize),
-        rows: (i32, i32),
-        width: usize,
-        depth: &mut [f32],
-        ids: &mut [u32],
-        pixels: &mut [P],
-    ) => forward_banded_body
-}
-
-/// A banded forward kernel: one instantiation of [`forward_banded`]. The arguments: inputs,
-/// the frame's chunks and the band, its rows (first, end), the width, its depth, ids (empty: flat and
-/// Gouraud keep none) and its pixels.
-pub type BandedKernel<P> =
-    fn(&ShadeInputs, (&[Chunk], usize), (i32, i32), usize, &mut [f32], &mut [u32], &mut [P]);
-
-/// The banded forward kernel for `model`: flat and Gouraud without a texture (see
-/// [`select_forward_kernel`]).
-pub fn select_banded_kernel<P: Pixel>(shading: Shading, texture: bool) -> Option<BandedKernel<P>> {
-    match (shading, texture) {
-        (Shading::Flat, false) => Some(forward_banded::<P, { model::FLAT }>),
-        (Shading::Gouraud, false) => Some(forward_banded::<P, { model::GOURAUD }>),
-        _ => None,
-    }
-}
 
 /// The forward kernel for `model`, where the model has one: flat and Gouraud without a
 /// texture (a per-pixel model, or a texture fetch, is cheaper shaded once per pixel after

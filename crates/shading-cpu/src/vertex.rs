@@ -131,6 +131,11 @@ pub struct VertexScratch {
     /// Screen positions `[x, y, z, 1/w]` ([`project`]), used where a triangle needs no
     /// clipping (then every corner has `w > 0`).
     pub screen: Vec<[f32; 4]>,
+    /// The planes each vertex is outside of ([`crate::clip::outcode`]).
+    pub outcodes: Vec<u8>,
+    /// Each screen position's x and y snapped to fixed point ([`crate::raster::snap`]), as
+    /// setup snaps them (exact where a triangle needs no clipping; meaningless elsewhere).
+    pub snapped: Vec<[i32; 2]>,
     /// Lit color per vertex (Gouraud, provoking flat).
     pub lit: Vec<Vec3>,
     /// Marks the vertices [`VertexScratch::light_part`] must light (0) or has lit.
@@ -149,32 +154,39 @@ impl VertexScratch {
     ) {
         let mesh = &object.mesh;
         let n = mesh.positions.len();
-        let normal_matrix = mesh::normal_matrix(object.model);
-        self.world.clear();
-        let model = object.model.as_dmat4();
-        let world = |&p: &glam::Vec3| (model.transform_point3(p.as_dvec3()) - origin).as_vec3();
-        let normal = |&n: &glam::Vec3| lighting_math::normalize(normal_matrix * n).unwrap_or(Vec3::ZERO);
         // Positions to clip space in f64, from the model-space positions (not the f32 world
         // positions), so that huge coordinates keep their precision for rasterization.
-        let model_view_projection = view_projection * object.model.as_dmat4();
-        let clip = |&p: &glam::Vec3| model_view_projection * p.as_dvec3().extend(1.0);
-        self.normals.clear();
-        self.clip.clear();
-        self.screen.clear();
-        let screen = |clip: &DVec4| project(*clip, width, height);
+        let job = TransformJob {
+            object,
+            model: object.model.as_dmat4(),
+            origin,
+            normal_matrix: mesh::normal_matrix(object.model),
+            model_view_projection: view_projection * object.model.as_dmat4(),
+            width,
+            height,
+        };
+        // Every list is overwritten: resized only when the mesh changes.
+        self.world.resize(n, Vec3::ZERO);
+        self.normals.resize(n, Vec3::ZERO);
+        self.clip.resize(n, DVec4::ZERO);
+        self.screen.resize(n, [0.0; 4]);
+        self.outcodes.resize(n, 0);
+        self.snapped.resize(n, [0; 2]);
+        let chunk = |(c, ((((world, normals), clip), screen), (outcodes, snapped))): VertexChunk| {
+            let out = VertexOut { world, normals, clip, screen, outcodes, snapped };
+            transform_chunk(&job, c * TRANSFORM_CHUNK, out);
+        };
+        let lists =
+            self.world.par_chunks_mut(TRANSFORM_CHUNK).zip(self.normals.par_chunks_mut(TRANSFORM_CHUNK));
+        let lists = lists.zip(self.clip.par_chunks_mut(TRANSFORM_CHUNK));
+        let lists = lists.zip(self.screen.par_chunks_mut(TRANSFORM_CHUNK));
+        let codes =
+            self.outcodes.par_chunks_mut(TRANSFORM_CHUNK).zip(self.snapped.par_chunks_mut(TRANSFORM_CHUNK));
+        let lists = lists.zip(codes).enumerate();
         if n < PARALLEL_VERTICES {
-            self.world.extend(mesh.positions.iter().map(world));
-            self.clip.extend(mesh.positions.iter().map(clip));
-            self.screen.extend(self.clip.iter().map(screen));
+            lists.with_min_len(usize::MAX).for_each(chunk);
         } else {
-            self.world.par_extend(mesh.positions.par_iter().map(world));
-            self.clip.par_extend(mesh.positions.par_iter().map(clip));
-            self.screen.par_extend(self.clip.par_iter().map(screen));
-        }
-        match &mesh.normals {
-            Some(normals) if n < PARALLEL_VERTICES => self.normals.extend(normals.iter().map(normal)),
-            Some(normals) => self.normals.par_extend(normals.par_iter().map(normal)),
-            None => self.normals.resize(n, Vec3::ZERO),
+            lists.for_each(chunk);
         }
         self.lit.clear();
         self.lit.resize(n, Vec3::ZERO);
@@ -182,13 +194,26 @@ impl VertexScratch {
         self.lit_by.resize(n, u32::MAX);
     }
 
+    /// Asks the CPU to bring in what binning reads of vertex `v` (its outcode and snapped
+    /// position; a hint).
+    #[inline(always)]
+    pub fn prefetch_snapped(&self, v: usize) {
+        if let (Some(outcode), Some(snapped)) = (self.outcodes.get(v), self.snapped.get(v)) {
+            crate::simd::prefetch_lines(outcode);
+            crate::simd::prefetch_lines(snapped);
+        }
+    }
+
     /// Asks the CPU to bring in what [`triangle_vertices`] reads of vertex `v` for `shading`
     /// (a hint, no effect on results).
     #[inline(always)]
     pub fn prefetch(&self, v: usize, shading: Shading) {
-        if let (Some(clip), Some(screen)) = (self.clip.get(v), self.screen.get(v)) {
+        if let (Some(clip), Some(screen), Some(outcode)) =
+            (self.clip.get(v), self.screen.get(v), self.outcodes.get(v))
+        {
             crate::simd::prefetch_lines(clip);
             crate::simd::prefetch_lines(screen);
+            crate::simd::prefetch_lines(outcode);
         }
         match shading {
             Shading::Gouraud => {
@@ -214,8 +239,13 @@ impl VertexScratch {
     /// Lights every vertex that `indices` (one part's triangles) refer to, in parallel, for
     /// the per-vertex models (Gouraud, provoking flat).
     pub fn light_part(&mut self, object: &Object, indices: &[u32], material: &Material, lighting: &Lighting) {
-        for &v in indices {
-            self.lit_by[v as usize] = 0;
+        if indices.len() == object.mesh.indices.len() {
+            // The part is the whole mesh: every vertex (one no triangle uses is never read).
+            self.lit_by.fill(0);
+        } else {
+            for &v in indices {
+                self.lit_by[v as usize] = 0;
+            }
         }
         let (world, normals) = (&self.world, &self.normals);
         let light = |(v, (lit, used)): (usize, (&mut Vec3, &mut u32))| {
@@ -231,6 +261,70 @@ impl VertexScratch {
             self.lit.par_iter_mut().zip(self.lit_by.par_iter_mut()).enumerate().for_each(light);
         }
     }
+}
+
+/// Vertices per chunk of the vertex stage.
+const TRANSFORM_CHUNK: usize = 1024;
+
+/// One chunk of the vertex stage's lists, as rayon hands it out.
+type VertexChunk<'a> = (
+    usize,
+    (
+        (((&'a mut [Vec3], &'a mut [Vec3]), &'a mut [DVec4]), &'a mut [[f32; 4]]),
+        (&'a mut [u8], &'a mut [[i32; 2]]),
+    ),
+);
+
+/// What transforming one object's vertices needs.
+struct TransformJob<'a> {
+    object: &'a Object,
+    model: DMat4,
+    origin: DVec3,
+    normal_matrix: glam::Mat3,
+    model_view_projection: DMat4,
+    width: u32,
+    height: u32,
+}
+
+/// One chunk of [`VertexScratch`]'s per-vertex lists.
+struct VertexOut<'a> {
+    world: &'a mut [Vec3],
+    normals: &'a mut [Vec3],
+    clip: &'a mut [DVec4],
+    screen: &'a mut [[f32; 4]],
+    outcodes: &'a mut [u8],
+    snapped: &'a mut [[i32; 2]],
+}
+
+/// Transforms the vertices from `first` on (as many as `out` holds): world position and
+/// normal, clip and screen position, outcode and snapped position, in one pass.
+#[inline(always)]
+fn transform_chunk_body(job: &TransformJob, first: usize, out: VertexOut) {
+    let mesh = &job.object.mesh;
+    let positions = &mesh.positions[first..first + out.world.len()];
+    for (i, &p) in positions.iter().enumerate() {
+        out.world[i] = (job.model.transform_point3(p.as_dvec3()) - job.origin).as_vec3();
+        let clip = job.model_view_projection * p.as_dvec3().extend(1.0);
+        out.clip[i] = clip;
+        let screen = project(clip, job.width, job.height);
+        out.screen[i] = screen;
+        out.outcodes[i] = crate::clip::outcode(clip);
+        // (Within the guard band a snapped coordinate fits an i32; outside, it is not used.)
+        out.snapped[i] = [crate::raster::snap(screen[0]) as i32, crate::raster::snap(screen[1]) as i32];
+    }
+    match &mesh.normals {
+        Some(normals) => {
+            for (out, &n) in out.normals.iter_mut().zip(&normals[first..]) {
+                *out = lighting_math::normalize(job.normal_matrix * n).unwrap_or(Vec3::ZERO);
+            }
+        }
+        None => out.normals.fill(Vec3::ZERO),
+    }
+}
+
+crate::with_avx2! {
+    /// [`transform_chunk_body`], with AVX2 where the CPU has it.
+    fn transform_chunk[][](job: &TransformJob, first: usize, out: VertexOut) => transform_chunk_body
 }
 
 /// A clip-space position after the perspective divide and the viewport transform of a

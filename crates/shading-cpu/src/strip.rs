@@ -1,0 +1,418 @@
+//! Immediate frames: flat and Gouraud (no texture, no wireframe) set up and shaded strip by
+//! strip of rows, each triangle rasterized as soon as it is set up, while it is still in
+//! registers: no list of set-up triangles is written to memory and read back.
+//!
+//! The setup stage transforms (and lights) the vertices and records, per mesh triangle, the
+//! rows its pixels may lie on (from its projected corners; every row where it needs clipping),
+//! and per group of [`GROUP`] triangles the rows and columns they may reach. Each strip then
+//! walks the frame's parts in submission order and sets up, exactly as a frame with a list
+//! would, the triangles that may reach it. A triangle that crosses strips is set up once in
+//! each, identically, so the image is bit-identical for any number of threads.
+
+use rayon::prelude::*;
+use scene::{Scene, Shading};
+
+use crate::clip::classify;
+use crate::pixel::Pixel;
+use crate::raster::{pixels_between, CullFace, Triangle};
+use crate::setup::{
+    prefetch_corners, set_up_triangle, AttributeWindow, Corners, PartJob, PartShading, Sink, Target,
+};
+use crate::shade::{forward_triangle, model, ShadeInputs};
+use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
+
+/// Rows per strip: the unit of parallel work of an immediate frame.
+pub(crate) const STRIP_ROWS: usize = 32;
+
+/// Mesh triangles per chunk of the parallel binning.
+const CHUNK: usize = 2048;
+
+/// How many triangles ahead a strip asks for their vertices.
+const PREFETCH_AHEAD: usize = 8;
+
+/// Rows or columns `low..high` (`low ≥ high`: none).
+type Reach = (u32, u32);
+
+/// Nothing reached.
+const NOWHERE: Reach = (u32::MAX, 0);
+
+/// The union of two reaches.
+#[inline(always)]
+fn union(a: Reach, b: Reach) -> Reach {
+    (a.0.min(b.0), a.1.max(b.1))
+}
+
+/// One part of an immediate frame, as its strips set it up.
+#[derive(Clone, Copy)]
+struct StripPart {
+    /// The object and the part within it.
+    object: u32,
+    part: u32,
+    /// Its part id ([`Triangle::part`]).
+    part_id: u32,
+    /// Its object's model (flat or Gouraud).
+    shading: Shading,
+    /// The faces its object culls.
+    cull: CullFace,
+    /// Its chunks in [`Strips::chunks`].
+    chunks: (usize, usize),
+}
+
+/// A triangle reaching more strips than this is kept once, in its chunk's wide list, rather
+/// than in the bin of each strip: a triangle then takes at most this many bin entries, however
+/// tall it is (memory stays within [`scene::TRIANGLE_BYTES`] a triangle).
+const MOST_BINS: usize = 2;
+
+/// One binned mesh triangle: its index and its three vertices (read in order by the strip,
+/// not looked up in the mesh).
+type Entry = [u32; 4];
+
+/// One chunk of a part's triangles, binned by the strips they may reach.
+#[derive(Default)]
+struct StripChunk {
+    /// Per strip, the chunk's mesh triangles that may reach it (and at most
+    /// [`MOST_BINS`] strips), in order.
+    bins: Vec<Vec<Entry>>,
+    /// The chunk's triangles that may reach more strips, in order, each with the strips
+    /// `low..high` it may reach.
+    wide: Vec<(Entry, (u32, u32))>,
+    /// Per strip, the columns those triangles may reach.
+    columns: Vec<Reach>,
+    /// The strips `strips.0..strips.1` that some triangle of the chunk may reach.
+    strips: (usize, usize),
+}
+
+impl StripChunk {
+    /// Empties the chunk for a frame of `strips` strips (its lists keep their capacity).
+    fn clear(&mut self, strips: usize) {
+        let used = self.strips.0.min(self.strips.1).min(self.bins.len())..self.strips.1.min(self.bins.len());
+        for bin in &mut self.bins[used] {
+            bin.clear();
+        }
+        self.bins.resize_with(strips, Vec::new);
+        self.wide.clear();
+        self.columns.clear();
+        self.columns.resize(strips, NOWHERE);
+        self.strips = (strips, 0);
+    }
+}
+
+/// An immediate frame's parts and their triangles binned by strip, reused between frames
+/// (the lists keep their capacity).
+#[derive(Default)]
+pub(crate) struct Strips {
+    parts: Vec<StripPart>,
+    chunks: Vec<StripChunk>,
+    /// How many of `chunks` the frame uses.
+    used: usize,
+    /// Per strip, the columns its triangles may reach.
+    columns: Vec<Reach>,
+}
+
+impl Strips {
+    /// Starts a frame of `height` rows: no parts.
+    pub fn start(&mut self, height: u32) {
+        self.parts.clear();
+        self.used = 0;
+        self.columns.clear();
+        self.columns.resize((height as usize).div_ceil(STRIP_ROWS), NOWHERE);
+    }
+
+    /// Adds part `p` of `object` (index `o`, its vertices transformed in `scratch` for a
+    /// `width × height` target), binning its triangles by the strips they may reach, in
+    /// parallel chunks.
+    pub fn add_part(
+        &mut self,
+        (o, object, scratch): (usize, &scene::Object, &VertexScratch),
+        (p, part_id): (usize, u32),
+        (shading, cull): (Shading, CullFace),
+        (width, height): (u32, u32),
+    ) {
+        let part = &object.parts[p];
+        let first = part.indices.start / 3;
+        let count = part.indices.end / 3 - first;
+        let strips = self.columns.len();
+        let (start, end) = (self.used, self.used + count.div_ceil(CHUNK));
+        if self.chunks.len() < end {
+            self.chunks.resize_with(end, StripChunk::default);
+        }
+        let bin = |(c, chunk): (usize, &mut StripChunk)| {
+            chunk.clear(strips);
+            let triangles = (first + c * CHUNK, first + ((c + 1) * CHUNK).min(count));
+            bin_chunk(object, scratch, triangles, (width, height), chunk);
+        };
+        let chunks = &mut self.chunks[start..end];
+        if chunks.len() == 1 {
+            bin((0, &mut chunks[0]));
+        } else {
+            chunks.par_iter_mut().enumerate().for_each(bin);
+        }
+        for chunk in &*chunks {
+            for (reach, &of_chunk) in self.columns.iter_mut().zip(&chunk.columns) {
+                *reach = union(*reach, of_chunk);
+            }
+        }
+        self.used = end;
+        self.parts.push(StripPart {
+            object: o as u32,
+            part: p as u32,
+            part_id,
+            shading,
+            cull,
+            chunks: (start, end),
+        });
+    }
+
+    /// How many triangles the frame keeps in its chunks' wide lists, and how many bin
+    /// entries in all (for tests).
+    #[cfg(test)]
+    pub fn entries(&self) -> (usize, usize) {
+        let used = &self.chunks[..self.used];
+        let bins = used.iter().map(|c| c.bins.iter().map(Vec::len).sum::<usize>()).sum();
+        (used.iter().map(|c| c.wide.len()).sum(), bins)
+    }
+
+    /// Per strip, how many triangles the frame's bins hold (for tests).
+    #[cfg(test)]
+    pub fn bin_sizes(&self) -> Vec<usize> {
+        let used = &self.chunks[..self.used];
+        let wide = |c: &StripChunk, strip: usize| {
+            c.wide.iter().filter(|(_, (low, high))| *low as usize <= strip && strip < *high as usize).count()
+        };
+        (0..self.columns.len())
+            .map(|strip| used.iter().map(|c| c.bins[strip].len() + wide(c, strip)).sum())
+            .collect()
+    }
+
+    /// The columns that the triangles of strip `strip` may reach (`low ≥ high`: none):
+    /// outside them the strip's depth is never read by rasterization.
+    pub fn columns(&self, strip: usize) -> (usize, usize) {
+        let (low, high) = self.columns[strip];
+        (low as usize, high as usize)
+    }
+}
+
+/// Bins triangles `triangles.0..triangles.1` of `object` into `chunk` by the strips they reach.
+#[inline(always)]
+fn bin_chunk_body(
+    object: &scene::Object,
+    scratch: &VertexScratch,
+    triangles: (usize, usize),
+    size: (u32, u32),
+    chunk: &mut StripChunk,
+) {
+    for t in triangles.0..triangles.1 {
+        if t + PREFETCH_AHEAD < triangles.1 {
+            for v in object.mesh.triangle(t + PREFETCH_AHEAD) {
+                scratch.prefetch_snapped(v);
+            }
+        }
+        let corners = object.mesh.triangle(t);
+        let (rows, columns) = triangle_reach(scratch, corners, size);
+        if rows.0 >= rows.1 || columns.0 >= columns.1 {
+            continue;
+        }
+        let (low, high) = (rows.0 as usize / STRIP_ROWS, (rows.1 as usize - 1) / STRIP_ROWS);
+        chunk.strips = (chunk.strips.0.min(low), chunk.strips.1.max(high + 1));
+        let entry = [t as u32, corners[0] as u32, corners[1] as u32, corners[2] as u32];
+        for reach in &mut chunk.columns[low..=high] {
+            *reach = union(*reach, columns);
+        }
+        if high - low < MOST_BINS {
+            for bin in &mut chunk.bins[low..=high] {
+                bin.push(entry);
+            }
+        } else {
+            chunk.wide.push((entry, (low as u32, high as u32 + 1)));
+        }
+    }
+}
+
+crate::with_avx2! {
+    /// [`bin_chunk_body`], with AVX2 where the CPU has it.
+    fn bin_chunk[][](
+        object: &scene::Object,
+        scratch: &VertexScratch,
+        triangles: (usize, usize),
+        size: (u32, u32),
+        chunk: &mut StripChunk,
+    ) => bin_chunk_body
+}
+
+/// The rows and columns a mesh triangle (its vertices `corners`) may reach on a `width × height` target:
+/// its bounding box as setup finds it (from the same snapped corners) where it needs no
+/// clipping, every row and column where it does, none where it is entirely outside a clip
+/// plane.
+#[inline(always)]
+fn triangle_reach(
+    scratch: &VertexScratch,
+    corners: [usize; 3],
+    (width, height): (u32, u32),
+) -> (Reach, Reach) {
+    let outcodes = corners.map(|v| scratch.outcodes[v]);
+    match classify(outcodes[0], outcodes[1], outcodes[2]) {
+        None => (NOWHERE, NOWHERE),
+        Some(true) => ((0, height), (0, width)),
+        Some(false) => {
+            let [a, b, c] = corners.map(|v| scratch.snapped[v]);
+            let span = |k: usize, size: u32| -> Reach {
+                let (a, b, c) = (a[k] as i64, b[k] as i64, c[k] as i64);
+                let (first, end) = pixels_between(a.min(b).min(c), a.max(b).max(c), size);
+                if first >= end {
+                    return NOWHERE;
+                }
+                (first as u32, end as u32)
+            };
+            (span(1, height), span(0, width))
+        }
+    }
+}
+
+/// What a strip's kernel reads besides the shading inputs.
+pub(crate) struct StripFrame<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// The frame's parts and their reach.
+    pub strips: &'a Strips,
+    /// Each object's transformed (and lit) vertices.
+    pub scratches: &'a [VertexScratch],
+    /// Each object's shading frame.
+    pub frames: &'a [ShadingFrame],
+    /// The lighting's arithmetic and terms.
+    pub precision: Precision,
+    pub terms: lighting_math::Terms,
+    /// The target's size.
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Shades each triangle a strip's setup gives it at once, into the strip's depth and pixels.
+struct ForwardSink<'a, 'b, P: Pixel, const MODEL: u8> {
+    inputs: &'a ShadeInputs<'b>,
+    rows: (i32, i32),
+    width: usize,
+    depth: &'a mut [f32],
+    pixels: &'a mut [P],
+    window: AttributeWindow,
+    /// How many triangles whose first row is in the strip it has set up.
+    count: usize,
+}
+
+impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
+    #[inline(always)]
+    fn push(&mut self, t: Triangle, corners: &[f32]) {
+        if t.y1 <= self.rows.0 || t.y0 >= self.rows.1 {
+            return;
+        }
+        // Counted once: in the strip of its first row (which sets it up too).
+        self.count += (t.y0 >= self.rows.0) as usize;
+        let corners = Corners::new(corners, self.window);
+        let (depth, pixels) = (&mut *self.depth, &mut *self.pixels);
+        forward_triangle::<P, MODEL>(
+            self.inputs,
+            (0, &t, &corners),
+            self.rows,
+            self.width,
+            depth,
+            (&mut [], pixels),
+        );
+    }
+}
+
+/// Sets up, in submission order, the triangles binned for strip `strip` of `frame`, each
+/// into `sink` (corners keeping `window`).
+#[inline(always)]
+fn walk_strip<S: Sink>(frame: &StripFrame, strip: usize, window: AttributeWindow, sink: &mut S) {
+    let strips = frame.strips;
+    let scene = frame.scene;
+    for part in &strips.parts {
+        let o = part.object as usize;
+        let object = &scene.objects[o];
+        let lighting = Lighting { frame: &frame.frames[o], precision: frame.precision, terms: frame.terms };
+        let job = PartJob {
+            scene,
+            object,
+            part: &object.parts[part.part as usize],
+            scratch: &frame.scratches[o],
+            lighting: &lighting,
+            target: Target { width: frame.width, height: frame.height, cull: part.cull, part: part.part_id },
+            how: PartShading {
+                shading: part.shading,
+                mixed: false,
+                budget: scene.error_budget,
+                decisions: &[],
+            },
+            window,
+        };
+        let corners = |[_, a, b, c]: Entry| [a as usize, b as usize, c as usize];
+        let here = strip as u32;
+        for chunk in &strips.chunks[part.chunks.0..part.chunks.1] {
+            // The strip's bin and the chunk's wide triangles that reach it, merged in order.
+            let (bin, wide) = (&chunk.bins[strip], &chunk.wide);
+            let mut w = 0;
+            for (i, &entry) in bin.iter().enumerate() {
+                if let Some(&ahead) = bin.get(i + PREFETCH_AHEAD) {
+                    prefetch_corners(&job, corners(ahead));
+                }
+                while let Some(&(wide_entry, (low, high))) = wide.get(w).filter(|(e, _)| e[0] < entry[0]) {
+                    if low <= here && here < high {
+                        set_up_triangle(&job, wide_entry[0] as usize, corners(wide_entry), sink);
+                    }
+                    w += 1;
+                }
+                set_up_triangle(&job, entry[0] as usize, corners(entry), sink);
+            }
+            for &(wide_entry, (low, high)) in &wide[w..] {
+                if low <= here && here < high {
+                    set_up_triangle(&job, wide_entry[0] as usize, corners(wide_entry), sink);
+                }
+            }
+        }
+    }
+}
+
+/// Sets up and shades rows `rows` (first, end) of an immediate frame into the strip's `depth`
+/// (cleared where read) and `pixels` (filled with the background first); returns how many
+/// triangles it set up whose first row is in the strip.
+#[inline(always)]
+fn forward_strip_body<P: Pixel, const MODEL: u8>(
+    inputs: &ShadeInputs,
+    frame: &StripFrame,
+    rows: (i32, i32),
+    width: usize,
+    depth: &mut [f32],
+    pixels: &mut [P],
+) -> usize {
+    pixels.fill(P::from_linear(inputs.background, inputs.srgb));
+    let window = model::window(MODEL, false);
+    let mut sink = ForwardSink::<P, MODEL> { inputs, rows, width, depth, pixels, window, count: 0 };
+    walk_strip(frame, rows.0 as usize / STRIP_ROWS, window, &mut sink);
+    sink.count
+}
+
+crate::with_avx2! {
+    /// Sets up and shades one strip of an immediate frame ([`forward_strip_body`]), with AVX2
+    /// where the CPU has it.
+    #[inline(never)]
+    pub fn forward_strip[P: Pixel, const MODEL: u8][P, MODEL](
+        inputs: &ShadeInputs,
+        frame: &StripFrame,
+        rows: (i32, i32),
+        width: usize,
+        depth: &mut [f32],
+        pixels: &mut [P],
+    ) -> usize => forward_strip_body
+}
+
+/// A strip kernel: one instantiation of [`forward_strip`].
+pub(crate) type StripKernel<P> =
+    fn(&ShadeInputs, &StripFrame, (i32, i32), usize, &mut [f32], &mut [P]) -> usize;
+
+/// The strip kernel of an immediate frame of `shading`: flat and Gouraud, without a texture.
+pub(crate) fn select_strip_kernel<P: Pixel>(shading: Shading, texture: bool) -> Option<StripKernel<P>> {
+    match (shading, texture) {
+        (Shading::Flat, false) => Some(forward_strip::<P, { model::FLAT }>),
+        (Shading::Gouraud, false) => Some(forward_strip::<P, { model::GOURAUD }>),
+        _ => None,
+    }
+}
