@@ -289,11 +289,16 @@ impl Renderer {
     }
 
     /// Sizes the depth, id and edge buffers; they are cleared band by band while shading
-    /// (in parallel, while the band is in cache).
+    /// (in parallel, while the band is in cache). An immediate frame keeps no ids (its
+    /// kernels shade as they rasterize): the buffer is freed.
     fn size_buffers(&mut self, width: u32, height: u32, wireframe: bool) {
         let pixels = width as usize * height as usize;
         self.depth.resize(pixels, 1.0);
-        self.ids.resize(pixels, u32::MAX);
+        if self.immediate {
+            self.ids = Vec::new();
+        } else {
+            self.ids.resize(pixels, u32::MAX);
+        }
         if wireframe {
             self.edges.resize(pixels, 0);
         } else {
