@@ -211,6 +211,27 @@ fn attenuation(distance: &Lanes, k: &lighting_math::Attenuation) -> Lanes {
     f
 }
 
+/// The unit vectors from the lanes' points `p` to a light at `position`, and the distances.
+#[inline(always)]
+fn to_light_body(position: Vec3, p: &Vec3Lanes, exceptional: &mut [bool; LANES]) -> (Vec3Lanes, Lanes) {
+    let mut l = Vec3Lanes::default();
+    for i in 0..LANES {
+        l.x[i] = position.x - p.x[i];
+        l.y[i] = position.y - p.y[i];
+        l.z[i] = position.z - p.z[i];
+    }
+    let d = normalize(&mut l, exceptional);
+    (l, d)
+}
+
+crate::with_avx2! {
+    /// [`to_light_body`], with AVX2 where the CPU has it: a function of its own (inlined into
+    /// the kernels it makes them slower, sphere Phong +6%, spot +14%, by the registers it
+    /// takes), but not compiled apart without AVX2 as a closure would be.
+    #[inline(never)]
+    fn to_light[][](position: Vec3, p: &Vec3Lanes, exceptional: &mut [bool; LANES]) -> (Vec3Lanes, Lanes) => to_light_body
+}
+
 /// Shades `count` lanes (`count ≤ LANES`): writes `C ⊙ (ambient + Σ direct)` for point `p`,
 /// normal `n` (any length) and surface color `c` into `out`, with the eye at `eye`.
 /// `power` must be `Power::new(material.shininess)`.
@@ -240,18 +261,8 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
     }
     let ambient = lights.ambient(material);
     let mut sum = Vec3Lanes { x: [ambient.x; LANES], y: [ambient.y; LANES], z: [ambient.z; LANES] };
-    let to_light = |position: Vec3, exceptional: &mut [bool; LANES]| {
-        let mut l = Vec3Lanes::default();
-        for i in 0..LANES {
-            l.x[i] = position.x - p.x[i];
-            l.y[i] = position.y - p.y[i];
-            l.z[i] = position.z - p.z[i];
-        }
-        let d = normalize(&mut l, exceptional);
-        (l, d)
-    };
     for light in &lights.points {
-        let (l, d) = to_light(light.position, &mut exceptional);
+        let (l, d) = to_light(light.position, p, &mut exceptional);
         let f = if ATTENUATION { Some(attenuation(&d, &light.attenuation)) } else { None };
         let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
         add_direct::<SPECULAR, BLINN>(
@@ -276,7 +287,7 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
         add_direct::<SPECULAR, BLINN>(&mut sum, &n, &l, &v, kd_ld, ks_ls, power, None, &mut exceptional);
     }
     for light in &lights.spots {
-        let (l, d) = to_light(light.position, &mut exceptional);
+        let (l, d) = to_light(light.position, p, &mut exceptional);
         let cone = &light.cone;
         // cosθ = −l·s, and max(cosθ, 0) for the falloff's power.
         let mut cosine = [0.0; LANES];
