@@ -2,12 +2,14 @@
 //! strip of rows, each triangle rasterized as soon as it is set up, while it is still in
 //! registers: no list of set-up triangles is written to memory and read back.
 //!
-//! The setup stage transforms (and lights) the vertices and records, per mesh triangle, the
-//! rows its pixels may lie on (from its projected corners; every row where it needs clipping),
-//! and per group of [`GROUP`] triangles the rows and columns they may reach. Each strip then
-//! walks the frame's parts in submission order and sets up, exactly as a frame with a list
-//! would, the triangles that may reach it. A triangle that crosses strips is set up once in
-//! each, identically, so the image is bit-identical for any number of threads.
+//! The setup stage transforms (and lights) the vertices and bins each mesh triangle, in
+//! parallel chunks of [`CHUNK`], by the strips of [`STRIP_ROWS`] rows its bounding box reaches
+//! (found from the snapped vertices as setup finds it; every strip where it needs clipping):
+//! into each strip's bin where it reaches at most [`MOST_BINS`] strips, else once into the
+//! chunk's wide list. Each strip then walks the frame's parts and chunks in submission order,
+//! its bin merged with the wide triangles that reach it, and sets up, exactly as a frame with a
+//! list would, each of those triangles. A triangle that crosses strips is set up once in each,
+//! identically, so the image is bit-identical for any number of threads.
 
 use rayon::prelude::*;
 use scene::{Scene, Shading};
