@@ -46,6 +46,18 @@ pub use vertex::Precision;
 /// dependency and both agree on its version.
 pub use scene;
 
+/// Numbers in `[0, 1)` from `seed` (xorshift64), the same on every run: the unit tests'
+/// random triangles.
+#[cfg(test)]
+pub(crate) fn test_numbers(mut seed: u64) -> impl FnMut() -> f32 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
 /// The README's examples, compiled and run as doctests (the README is the package's front page).
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]

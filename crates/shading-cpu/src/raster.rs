@@ -699,13 +699,7 @@ mod tests {
         // Small triangles at random sub-pixel positions, depths and windings, some crossing
         // the band's edges and the image's right edge: the lane path (no division) must
         // write the same depth bits and ids as the span path, which solves each row.
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut random = crate::test_numbers(0x9e37_79b9_7f4a_7c15);
         let (width, height) = (21usize, 19usize);
         let mut compared = 0;
         for _ in 0..4000 {

@@ -527,13 +527,7 @@ mod tests {
         // must set them up in submission order. The reference is the same frame shaded
         // through the frame's list of triangles (adaptive with an unlimited budget: every
         // triangle interpolated, as Gouraud).
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut random = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut random = crate::test_numbers(0x2545_f491_4f6c_dd1d);
         let (mut positions, mut colors) = (Vec::new(), Vec::new());
         for i in 0..600 {
             let (x, y) = (random() * 3.6 - 1.8, random() * 3.6 - 1.8);

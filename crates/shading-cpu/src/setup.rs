@@ -15,9 +15,9 @@ use crate::vertex::{
     flat_color, gouraud_colors, layout, project, triangle_vertices, Lighting, VertexScratch,
 };
 
-/// How many triangles ahead the setup asks for their vertices (see
-/// [`VertexScratch::prefetch`]).
-const PREFETCH_AHEAD: usize = 8;
+/// How many triangles ahead the setup (and binning, and an immediate frame's strips) asks
+/// for their vertices (see [`VertexScratch::prefetch`]).
+pub(crate) const PREFETCH_AHEAD: usize = 8;
 
 /// Triangles per chunk of the parallel setup.
 const SETUP_CHUNK: usize = 2048;

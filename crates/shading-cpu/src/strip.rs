@@ -19,6 +19,7 @@ use crate::pixel::Pixel;
 use crate::raster::{pixels_between, CullFace, Triangle};
 use crate::setup::{
     prefetch_corners, set_up_triangle, AttributeWindow, Corners, PartJob, PartShading, Sink, Target,
+    PREFETCH_AHEAD,
 };
 use crate::shade::{forward_triangle, model, ShadeInputs};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
@@ -28,9 +29,6 @@ pub(crate) const STRIP_ROWS: usize = 32;
 
 /// Mesh triangles per chunk of the parallel binning.
 const CHUNK: usize = 2048;
-
-/// How many triangles ahead a strip asks for their vertices.
-const PREFETCH_AHEAD: usize = 8;
 
 /// Rows or columns `low..high` (`low ≥ high`: none).
 type Reach = (u32, u32);
