@@ -10,6 +10,7 @@ use glam::Vec3;
 use crate::clip::MAX_ATTRIBUTES;
 use crate::lanes::{Lanes, Mask, LANES};
 use crate::line::line_pixels;
+use crate::simd::sign_bits;
 
 /// Sub-pixel precision: 8 bits (1/256 pixel), as GPUs commonly use.
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -312,6 +313,8 @@ pub struct LaneRows<'a> {
     row_step: [i32; 3],
     /// Per edge, the change from lane 0 to lane i (`i · step_k`), the same for every row.
     offsets: [[i32; LANES]; 3],
+    /// Per edge, the change from one column to the next (`step_k`).
+    step: [i32; 3],
     /// `u32::MAX` in the lanes within the triangle's columns, 0 in the others.
     within: Mask,
 }
@@ -343,21 +346,21 @@ impl Iterator for LaneRows<'_> {
             for i in 0..LANES {
                 covered[i] = if signs[i] >= 0 { within[i] } else { 0 };
             }
-            let mut lanes = 0u32;
-            for i in 0..LANES {
-                lanes |= (covered[i] >> 31) << i;
-            }
+            let lanes = sign_bits(&covered);
             if lanes == 0 {
                 continue;
             }
             // Depth from the first covered lane, as the span starting there has it (the same
-            // edge values as the span's, exact in i32 in a covered lane).
-            let low = lanes.trailing_zeros() as usize;
-            let (e1, e2) = (e[1].wrapping_add(offsets[1][low]), e[2].wrapping_add(offsets[2][low]));
+            // edge values as the span's, exact in i32 in a covered lane: `offsets[k][low]`,
+            // from a scalar multiply rather than a lane picked out of a vector).
+            let low = lanes.trailing_zeros() as i32;
+            let at_low = |k: usize| e[k].wrapping_add(low.wrapping_mul(self.step[k]));
+            let (e1, e2) = (at_low(1), at_low(2));
             let z_start = (t.depth[0] as f64 + e1 as f64 * dz[0] + e2 as f64 * dz[1]) as f32;
             let mut z = [0.0; LANES];
             for i in 0..LANES {
-                z[i] = z_start + (LANE_INDEX[i] - LANE_INDEX[low]) * z_step;
+                // `low as f32` is `LANE_INDEX[low]`, exactly.
+                z[i] = z_start + (LANE_INDEX[i] - low as f32) * z_step;
             }
             let row = (y - band_start) as usize * width;
             return Some(LaneRow { y, first: row + t.x0 as usize, covered, z });
@@ -569,17 +572,21 @@ impl Triangle {
         let spans = self.spans(band_start, band_end, width);
         debug_assert!(self.fits_lanes());
         let columns = (self.x1 - self.x0) as i64;
+        // `i · step_k` in i32 (wrapping): the low 32 bits of the i64 product, as exact in
+        // every lane within the columns (see `fits_lanes`); an i64 multiply per lane does not
+        // vectorize.
+        let step = spans.step.map(|s| s as i32);
         let mut offsets = [[0; LANES]; 3];
         let mut within = [0; LANES];
         for i in 0..LANES {
             for k in 0..3 {
-                offsets[k][i] = (i as i64 * spans.step[k]) as i32;
+                offsets[k][i] = (i as i32).wrapping_mul(step[k]);
             }
             within[i] = if (i as i64) < columns { u32::MAX } else { 0 };
         }
         let e = self.edges_at(self.x0, spans.y).map(|e| e as i32);
         let row_step = self.edge_b.map(|b| (b * ONE) as i32);
-        LaneRows { e, row_step, spans, offsets, within }
+        LaneRows { e, row_step, spans, offsets, step, within }
     }
 
     /// Wireframe: the triangle's edges as OpenGL's one-pixel lines ([`line_pixels`]), in

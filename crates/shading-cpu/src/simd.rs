@@ -1,5 +1,8 @@
-//! The one place the crate chooses AVX2 at run time ([`with_avx2!`](crate::with_avx2)) and
-//! asks for memory ahead of use ([`prefetch_lines`]): its only `unsafe` calls.
+//! The one place the crate chooses AVX2 at run time ([`with_avx2!`](crate::with_avx2)), asks
+//! for memory ahead of use ([`prefetch_lines`]) and names an x86-64 vector instruction
+//! ([`sign_bits`]): its only `unsafe` calls.
+
+use crate::lanes::Mask;
 
 /// Asks the CPU to start loading the cache lines of `value` (a hint: it reads nothing the
 /// program sees and cannot fault), where the order of the loads is one no hardware
@@ -22,6 +25,30 @@ pub fn prefetch_lines<T>(value: &T) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = value;
+}
+
+/// The sign bits of a mask's lanes, lane `i` in bit `i` (one `movmskps` per four lanes on
+/// x86-64, where a loop of shifts and ORs compiles to a chain of shuffles).
+#[inline(always)]
+pub fn sign_bits(mask: &Mask) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_castsi128_ps, _mm_movemask_ps, _mm_set_epi32};
+        let half = |m: &[u32]| {
+            // SAFETY: these intrinsics need SSE and SSE2, which every x86-64 CPU has (they
+            // are in the baseline target); they read only their arguments.
+            #[allow(unsafe_code)]
+            unsafe {
+                let lanes = _mm_set_epi32(m[3] as i32, m[2] as i32, m[1] as i32, m[0] as i32);
+                _mm_movemask_ps(_mm_castsi128_ps(lanes)) as u32
+            }
+        };
+        half(&mask[..4]) | half(&mask[4..]) << 4
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        mask.iter().enumerate().fold(0, |bits, (i, &m)| bits | (m >> 31) << i)
+    }
 }
 
 /// Defines a function that runs `$body` (an `#[inline(always)]` function of the same
