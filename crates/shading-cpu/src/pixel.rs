@@ -95,6 +95,13 @@ impl Pixel for [u8; 4] {
             return;
         }
         let packed = pack(lanes);
+        // A whole chunk of lanes (all but a row's last pixels): fixed-size loads, blends and
+        // stores, where a loop over a slice's length stays scalar.
+        // (A bitwise blend: a select here becomes a load from one of two addresses per lane.)
+        if let Ok(out) = <&mut [Self; LANES]>::try_from(&mut *out) {
+            *out = crate::simd::blend(mask, &packed, &out.map(u32::from_le_bytes)).map(u32::to_le_bytes);
+            return;
+        }
         let mut old = [0u32; LANES];
         for (old, out) in old.iter_mut().zip(out.iter()) {
             *old = u32::from_le_bytes(*out);

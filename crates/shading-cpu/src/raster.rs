@@ -10,7 +10,7 @@ use glam::Vec3;
 use crate::clip::MAX_ATTRIBUTES;
 use crate::lanes::{Lanes, Mask, LANES};
 use crate::line::line_pixels;
-use crate::simd::sign_bits;
+use crate::simd::{inside_edges, sign_bits};
 
 /// Sub-pixel precision: 8 bits (1/256 pixel), as GPUs commonly use.
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -178,6 +178,8 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
             planes([0, 1, 2].map(|k| (x[k] as f64 / ONE as f64, y[k] as f64 / ONE as f64)));
     }
     t.origin = [origin.0 as f32, origin.1 as f32];
+    // One division (the weights are rounded to f32 from f64 products).
+    let inv_area = 1.0 / exact_area;
     for k in 0..3 {
         // Edge opposite vertex k runs from vertex i to vertex j.
         let (i, j) = ((k + 1) % 3, (k + 2) % 3);
@@ -194,9 +196,9 @@ pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) 
         let (qi, qj) = (q[i], q[j]);
         // λ_k(d) = ((qj − qi) × (d − qi)) / area, with d relative to vertex 0.
         let (ex, ey) = (qj.0 - qi.0, qj.1 - qi.1);
-        t.weight_a[k] = (-ey / exact_area) as f32;
-        t.weight_b[k] = (ex / exact_area) as f32;
-        t.weight_c[k] = ((ey * qi.0 - ex * qi.1) / exact_area) as f32;
+        t.weight_a[k] = (-ey * inv_area) as f32;
+        t.weight_b[k] = (ex * inv_area) as f32;
+        t.weight_c[k] = ((ey * qi.0 - ex * qi.1) * inv_area) as f32;
         t.depth[k] = v[k].z;
         t.inv_w[k] = v[k].inv_w;
     }
@@ -334,18 +336,7 @@ impl Iterator for LaneRows<'_> {
             }
             // Lane i (column x0 + i) is covered when every e_k + i·step_k ≥ 0: the
             // inequalities `Spans` solves by division, tested lane by lane.
-            // (Edge by edge, lane-inner: each loop is one vector operation. A lane is inside
-            // every edge when no edge value is negative: when their OR's sign bit is clear.)
-            let mut signs = [0i32; LANES];
-            for k in 0..3 {
-                for i in 0..LANES {
-                    signs[i] |= e[k].wrapping_add(offsets[k][i]);
-                }
-            }
-            let mut covered: Mask = [0; LANES];
-            for i in 0..LANES {
-                covered[i] = if signs[i] >= 0 { within[i] } else { 0 };
-            }
+            let covered = inside_edges(e, offsets, within);
             let lanes = sign_bits(&covered);
             if lanes == 0 {
                 continue;

@@ -526,7 +526,7 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
         depth_test_row(row, &mut d, &mut mask);
         depth[first..].copy_from_slice(&d[..n]);
     }
-    if mask.iter().fold(0, |any, &m| any | m) == 0 {
+    if crate::simd::sign_bits(&mask) == 0 {
         return;
     }
     // Adaptive, in a band with per-pixel triangles (else `ids` is empty).
@@ -561,11 +561,7 @@ const LANE_INDEX: Lanes = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
 /// Depth test "less" of a [`LaneRow`]'s covered lanes, in place; `mask` says which passed.
 #[inline(always)]
 fn depth_test_row(row: &LaneRow, depth: &mut [f32; LANES], mask: &mut Mask) {
-    for i in 0..LANES {
-        let nearer = (row.z[i] < depth[i]) & (row.covered[i] != 0);
-        mask[i] = if nearer { u32::MAX } else { 0 };
-        depth[i] = if nearer { row.z[i] } else { depth[i] };
-    }
+    *mask = crate::simd::depth_test_less(&row.z, &row.covered, depth);
 }
 
 crate::with_avx2! {

@@ -2,7 +2,7 @@
 //! for memory ahead of use ([`prefetch_lines`]) and names an x86-64 vector instruction
 //! ([`sign_bits`]): its only `unsafe` calls.
 
-use crate::lanes::Mask;
+use crate::lanes::{Lanes, Mask, LANES};
 
 /// Asks the CPU to start loading the cache lines of `value` (a hint: it reads nothing the
 /// program sees and cannot fault), where the order of the loads is one no hardware
@@ -33,21 +33,135 @@ pub fn prefetch_lines<T>(value: &T) {
 pub fn sign_bits(mask: &Mask) -> u32 {
     #[cfg(target_arch = "x86_64")]
     {
-        use std::arch::x86_64::{_mm_castsi128_ps, _mm_movemask_ps, _mm_set_epi32};
-        let half = |m: &[u32]| {
-            // SAFETY: these intrinsics need SSE and SSE2, which every x86-64 CPU has (they
-            // are in the baseline target); they read only their arguments.
+        let half = |h: usize| {
+            // SAFETY: SSE2 is in the x86-64 baseline; `half_i` reads within `mask`.
             #[allow(unsafe_code)]
             unsafe {
-                let lanes = _mm_set_epi32(m[3] as i32, m[2] as i32, m[1] as i32, m[0] as i32);
-                _mm_movemask_ps(_mm_castsi128_ps(lanes)) as u32
+                sse::_mm_movemask_ps(sse::_mm_castsi128_ps(sse::half_i(mask, h))) as u32
             }
         };
-        half(&mask[..4]) | half(&mask[4..]) << 4
+        half(0) | half(1) << 4
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
         mask.iter().enumerate().fold(0, |bits, (i, &m)| bits | (m >> 31) << i)
+    }
+}
+
+/// The lanes inside three edges: `u32::MAX` where every `e[k] + offsets[k][i]` (wrapping) is
+/// non-negative and `within[i]` is set, else 0.
+///
+/// This and the other lane helpers below are written with SSE2 intrinsics on x86-64: as
+/// plain loops over lanes, inlined in a kernel, the compiler's vectorizer spreads their
+/// masks over scalar registers and lane shuffles.
+#[inline(always)]
+pub fn inside_edges(e: [i32; 3], offsets: &[[i32; LANES]; 3], within: &Mask) -> Mask {
+    let mut out = [0; LANES];
+    #[cfg(target_arch = "x86_64")]
+    for h in 0..2 {
+        // SAFETY: SSE2 is in the x86-64 baseline; the loads and the store stay within their
+        // arrays (`half_*` take half 0 or 1 of eight lanes).
+        #[allow(unsafe_code)]
+        unsafe {
+            use sse::*;
+            let edge = |k: usize| _mm_add_epi32(_mm_set1_epi32(e[k]), half_i(&offsets[k], h));
+            let signs = _mm_or_si128(_mm_or_si128(edge(0), edge(1)), edge(2));
+            let inside = _mm_andnot_si128(_mm_srai_epi32::<31>(signs), half_i(within, h));
+            store_half_i(&mut out, h, inside);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for i in 0..LANES {
+        let signs = (0..3).fold(0, |signs, k| signs | e[k].wrapping_add(offsets[k][i]));
+        out[i] = !((signs >> 31) as u32) & within[i];
+    }
+    out
+}
+
+/// Depth test "less" of the `covered` lanes of `z` against `depth`, in place: the lanes
+/// that pass (`u32::MAX`) take their `z`.
+#[inline(always)]
+pub fn depth_test_less(z: &Lanes, covered: &Mask, depth: &mut [f32; LANES]) -> Mask {
+    let mut passed = [0; LANES];
+    #[cfg(target_arch = "x86_64")]
+    for h in 0..2 {
+        // SAFETY: SSE2 is in the x86-64 baseline; the loads and stores stay within their
+        // arrays.
+        #[allow(unsafe_code)]
+        unsafe {
+            use sse::*;
+            let (z, old) = (half_f(z, h), half_f(depth, h));
+            let nearer = _mm_and_ps(_mm_cmplt_ps(z, old), _mm_castsi128_ps(half_i(covered, h)));
+            store_half_f(depth, h, _mm_or_ps(_mm_and_ps(nearer, z), _mm_andnot_ps(nearer, old)));
+            store_half_i(&mut passed, h, _mm_castps_si128(nearer));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for i in 0..LANES {
+        let nearer = z[i] < depth[i] && covered[i] != 0;
+        passed[i] = if nearer { u32::MAX } else { 0 };
+        depth[i] = if nearer { z[i] } else { depth[i] };
+    }
+    passed
+}
+
+/// Lane `i` of `new` where `mask[i]` is set, else of `old`.
+#[inline(always)]
+pub fn blend(mask: &Mask, new: &[u32; LANES], old: &[u32; LANES]) -> [u32; LANES] {
+    let mut out = [0; LANES];
+    for i in 0..LANES {
+        out[i] = new[i] & mask[i] | old[i] & !mask[i];
+    }
+    out
+}
+
+/// Half-vector loads and stores of eight lanes (SSE2).
+#[cfg(target_arch = "x86_64")]
+mod sse {
+    pub use std::arch::x86_64::*;
+
+    /// Lanes `4h..4h + 4` of `a` (`h` is 0 or 1).
+    ///
+    /// # Safety
+    /// `h < 2`.
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    pub unsafe fn half_i<T: Copy>(a: &[T; 8], h: usize) -> __m128i {
+        debug_assert!(h < 2 && size_of::<T>() == 4);
+        unsafe { _mm_loadu_si128(a.as_ptr().add(4 * h) as *const __m128i) }
+    }
+
+    /// Lanes `4h..4h + 4` of `a` (`h` is 0 or 1).
+    ///
+    /// # Safety
+    /// `h < 2`.
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    pub unsafe fn half_f(a: &[f32; 8], h: usize) -> __m128 {
+        debug_assert!(h < 2);
+        unsafe { _mm_loadu_ps(a.as_ptr().add(4 * h)) }
+    }
+
+    /// Stores `v` into lanes `4h..4h + 4` of `a`.
+    ///
+    /// # Safety
+    /// `h < 2`.
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    pub unsafe fn store_half_i<T: Copy>(a: &mut [T; 8], h: usize, v: __m128i) {
+        debug_assert!(h < 2 && size_of::<T>() == 4);
+        unsafe { _mm_storeu_si128(a.as_mut_ptr().add(4 * h) as *mut __m128i, v) }
+    }
+
+    /// Stores `v` into lanes `4h..4h + 4` of `a`.
+    ///
+    /// # Safety
+    /// `h < 2`.
+    #[inline(always)]
+    #[allow(unsafe_code)]
+    pub unsafe fn store_half_f(a: &mut [f32; 8], h: usize, v: __m128) {
+        debug_assert!(h < 2);
+        unsafe { _mm_storeu_ps(a.as_mut_ptr().add(4 * h), v) }
     }
 }
 
