@@ -10,7 +10,7 @@ use glam::Vec3;
 use crate::clip::MAX_ATTRIBUTES;
 use crate::lanes::{Lanes, Mask, LANES};
 use crate::line::line_pixels;
-use crate::simd::{inside_edges, sign_bits};
+use crate::simd::{blend, depth_test_less, inside_edges, sign_bits};
 
 /// Sub-pixel precision: 8 bits (1/256 pixel), as GPUs commonly use.
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -385,11 +385,8 @@ fn depth_test_lanes(id: u32, row: &LaneRow, depth: &mut [f32], ids: &mut [u32]) 
     if first + LANES <= depth.len() {
         let depth: &mut [f32; LANES] = (&mut depth[first..first + LANES]).try_into().unwrap();
         let ids: &mut [u32; LANES] = (&mut ids[first..first + LANES]).try_into().unwrap();
-        for i in 0..LANES {
-            let nearer = (row.z[i] < depth[i]) & (row.covered[i] != 0);
-            depth[i] = if nearer { row.z[i] } else { depth[i] };
-            ids[i] = if nearer { id } else { ids[i] };
-        }
+        let passed = depth_test_less(&row.z, &row.covered, depth);
+        *ids = blend(&passed, &[id; LANES], ids);
     } else {
         for i in 0..LANES.min(depth.len() - first) {
             if row.covered[i] != 0 && row.z[i] < depth[first + i] {
