@@ -14,6 +14,8 @@ use glam::Vec3;
 use lighting_math::SurfacePoint;
 use lighting_math::{LightSet, Material, Vector3, ATTENUATION_FLOOR};
 
+use crate::simd::{above, between, blend_f32, sign_bits};
+
 /// Pixels shaded together.
 pub const LANES: usize = 8;
 
@@ -115,14 +117,18 @@ const SAFE_MAX_SQUARED: f32 = 1.0e30;
 /// Normalizes each lane, returning the lengths; lanes outside the plain range are flagged
 /// in `exceptional` (and get a harmless unit-length placeholder).
 #[inline(always)]
-fn normalize(v: &mut Vec3Lanes, exceptional: &mut [bool; LANES]) -> Lanes {
+fn normalize(v: &mut Vec3Lanes, exceptional: &mut Mask) -> Lanes {
+    let mut squared = [0.0; LANES];
+    for i in 0..LANES {
+        squared[i] = v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i];
+    }
+    // (Masks from the SSE2 helpers: as `bool`s, each lane became a branch.)
+    let plain = between(&squared, SAFE_MIN_SQUARED, SAFE_MAX_SQUARED);
+    let squared = blend_f32(&plain, &squared, &[1.0; LANES]);
     let mut length = [0.0; LANES];
     for i in 0..LANES {
-        let squared = v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i];
-        let plain = squared > SAFE_MIN_SQUARED && squared < SAFE_MAX_SQUARED;
-        exceptional[i] |= !plain;
-        let squared = if plain { squared } else { 1.0 };
-        length[i] = squared.sqrt();
+        exceptional[i] |= !plain[i];
+        length[i] = squared[i].sqrt();
         let inverse = 1.0 / length[i];
         v.x[i] *= inverse;
         v.y[i] *= inverse;
@@ -143,7 +149,7 @@ fn add_direct<const SPECULAR: bool, const BLINN: bool>(
     ks_ls: Vec3,
     power: Power,
     factor: Option<&Lanes>,
-    exceptional: &mut [bool; LANES],
+    exceptional: &mut Mask,
 ) {
     let mut n_dot_l = [0.0; LANES];
     for i in 0..LANES {
@@ -152,14 +158,23 @@ fn add_direct<const SPECULAR: bool, const BLINN: bool>(
     let mut specular = [0.0; LANES];
     if SPECULAR {
         let mut cosine = [0.0; LANES];
+        let mut h = Vec3Lanes::default();
+        let mut squared = [0.0; LANES];
+        if BLINN {
+            for i in 0..LANES {
+                (h.x[i], h.y[i], h.z[i]) = (l.x[i] + v.x[i], l.y[i] + v.y[i], l.z[i] + v.z[i]);
+                squared[i] = h.x[i] * h.x[i] + h.y[i] * h.y[i] + h.z[i] * h.z[i];
+            }
+            let plain = above(&squared, SAFE_MIN_SQUARED);
+            squared = blend_f32(&plain, &squared, &[1.0; LANES]);
+            for i in 0..LANES {
+                exceptional[i] |= !plain[i];
+            }
+        }
         for i in 0..LANES {
             let c = if BLINN {
-                let (hx, hy, hz) = (l.x[i] + v.x[i], l.y[i] + v.y[i], l.z[i] + v.z[i]);
-                let squared = hx * hx + hy * hy + hz * hz;
-                let plain = squared > SAFE_MIN_SQUARED;
-                exceptional[i] |= !plain;
-                let inverse = 1.0 / (if plain { squared } else { 1.0 }).sqrt();
-                n.x[i] * (hx * inverse) + n.y[i] * (hy * inverse) + n.z[i] * (hz * inverse)
+                let inverse = 1.0 / squared[i].sqrt();
+                n.x[i] * (h.x[i] * inverse) + n.y[i] * (h.y[i] * inverse) + n.z[i] * (h.z[i] * inverse)
             } else {
                 let twice = 2.0 * n_dot_l[i];
                 let (rx, ry, rz) =
@@ -213,7 +228,7 @@ fn attenuation(distance: &Lanes, k: &lighting_math::Attenuation) -> Lanes {
 
 /// The unit vectors from the lanes' points `p` to a light at `position`, and the distances.
 #[inline(always)]
-fn to_light_body(position: Vec3, p: &Vec3Lanes, exceptional: &mut [bool; LANES]) -> (Vec3Lanes, Lanes) {
+fn to_light_body(position: Vec3, p: &Vec3Lanes, exceptional: &mut Mask) -> (Vec3Lanes, Lanes) {
     let mut l = Vec3Lanes::default();
     for i in 0..LANES {
         l.x[i] = position.x - p.x[i];
@@ -229,7 +244,7 @@ crate::with_avx2! {
     /// the kernels it makes them slower, sphere Phong +6%, spot +14%, by the registers it
     /// takes), but not compiled apart without AVX2 as a closure would be.
     #[inline(never)]
-    fn to_light[][](position: Vec3, p: &Vec3Lanes, exceptional: &mut [bool; LANES]) -> (Vec3Lanes, Lanes) => to_light_body
+    fn to_light[][](position: Vec3, p: &Vec3Lanes, exceptional: &mut Mask) -> (Vec3Lanes, Lanes) => to_light_body
 }
 
 /// Shades `count` lanes (`count ≤ LANES`): writes `C ⊙ (ambient + Σ direct)` for point `p`,
@@ -247,7 +262,7 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
     count: usize,
     out: &mut Vec3Lanes,
 ) {
-    let mut exceptional = [false; LANES];
+    let mut exceptional: Mask = [0; LANES];
     let mut n = *normal;
     normalize(&mut n, &mut exceptional);
     let mut v = Vec3Lanes::default();
@@ -328,9 +343,9 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
         out.y[i] = (c.y[i] * sum.y[i]).min(f32::MAX);
         out.z[i] = (c.z[i] * sum.z[i]).min(f32::MAX);
     }
-    if exceptional.iter().fold(false, |any, &e| any | e) {
+    if sign_bits(&exceptional) != 0 {
         for i in 0..count {
-            if exceptional[i] {
+            if exceptional[i] != 0 {
                 let exact = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
                     material,
                     SurfacePoint::new(p.get(i), normal.get(i), c.get(i)),

@@ -105,6 +105,74 @@ pub fn depth_test_less(z: &Lanes, covered: &Mask, depth: &mut [f32; LANES]) -> M
     passed
 }
 
+/// `u32::MAX` in the lanes where `low < x` (not for a NaN), else 0.
+#[inline(always)]
+pub fn above(x: &Lanes, low: f32) -> Mask {
+    let mut out = [0; LANES];
+    #[cfg(target_arch = "x86_64")]
+    for h in 0..2 {
+        // SAFETY: SSE2 is in the x86-64 baseline; the load and the store stay within their
+        // arrays.
+        #[allow(unsafe_code)]
+        unsafe {
+            use sse::*;
+            let above = _mm_cmpgt_ps(half_f(x, h), _mm_set1_ps(low));
+            store_half_i(&mut out, h, _mm_castps_si128(above));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for i in 0..LANES {
+        out[i] = if low < x[i] { u32::MAX } else { 0 };
+    }
+    out
+}
+
+/// `u32::MAX` in the lanes where `low < x < high` (not for a NaN), else 0.
+#[inline(always)]
+pub fn between(x: &Lanes, low: f32, high: f32) -> Mask {
+    let mut out = [0; LANES];
+    #[cfg(target_arch = "x86_64")]
+    for h in 0..2 {
+        // SAFETY: SSE2 is in the x86-64 baseline; the load and the store stay within their
+        // arrays.
+        #[allow(unsafe_code)]
+        unsafe {
+            use sse::*;
+            let x = half_f(x, h);
+            let inside = _mm_and_ps(_mm_cmpgt_ps(x, _mm_set1_ps(low)), _mm_cmplt_ps(x, _mm_set1_ps(high)));
+            store_half_i(&mut out, h, _mm_castps_si128(inside));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for i in 0..LANES {
+        out[i] = if low < x[i] && x[i] < high { u32::MAX } else { 0 };
+    }
+    out
+}
+
+/// Lane `i` of `new` where `mask[i]` is set, else of `old` (floats, bit for bit).
+#[inline(always)]
+pub fn blend_f32(mask: &Mask, new: &Lanes, old: &Lanes) -> Lanes {
+    let mut out = [0.0; LANES];
+    #[cfg(target_arch = "x86_64")]
+    for h in 0..2 {
+        // SAFETY: SSE2 is in the x86-64 baseline; the loads and the store stay within their
+        // arrays.
+        #[allow(unsafe_code)]
+        unsafe {
+            use sse::*;
+            let mask = _mm_castsi128_ps(half_i(mask, h));
+            let (new, old) = (half_f(new, h), half_f(old, h));
+            store_half_f(&mut out, h, _mm_or_ps(_mm_and_ps(mask, new), _mm_andnot_ps(mask, old)));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for i in 0..LANES {
+        out[i] = if mask[i] != 0 { new[i] } else { old[i] };
+    }
+    out
+}
+
 /// Lane `i` of `new` where `mask[i]` is set, else of `old`.
 #[inline(always)]
 pub fn blend(mask: &Mask, new: &[u32; LANES], old: &[u32; LANES]) -> [u32; LANES] {
