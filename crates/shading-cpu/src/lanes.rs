@@ -14,7 +14,7 @@ use glam::Vec3;
 use lighting_math::SurfacePoint;
 use lighting_math::{LightSet, Material, Vector3, ATTENUATION_FLOOR};
 
-use crate::simd::{above, between, blend_f32, sign_bits};
+use crate::simd::{above, at_least, between, blend_f32, sign_bits};
 
 /// Pixels shaded together.
 pub const LANES: usize = 8;
@@ -314,6 +314,7 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
         }
         let falloff = Power::new(cone.exponent).apply(&positive);
         let mut factor = if ATTENUATION { attenuation(&d, &light.attenuation) } else { [1.0; LANES] };
+        let mut spot = [0.0; LANES];
         for i in 0..LANES {
             let c = cosine[i];
             let ramp = if cone.cos_inner > cone.cos_cutoff {
@@ -321,9 +322,14 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
             } else {
                 1.0
             };
-            let spot = if c >= cone.cos_cutoff { ramp * falloff[i] } else { 0.0 };
-            factor[i] = if spot > 0.0 { factor[i] * spot } else { 0.0 };
+            spot[i] = ramp * falloff[i];
         }
+        let spot = blend_f32(&at_least(&cosine, cone.cos_cutoff), &spot, &[0.0; LANES]);
+        let mut attenuated = [0.0; LANES];
+        for i in 0..LANES {
+            attenuated[i] = factor[i] * spot[i];
+        }
+        factor = blend_f32(&above(&spot, 0.0), &attenuated, &[0.0; LANES]);
         let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
         add_direct::<SPECULAR, BLINN>(
             &mut sum,

@@ -127,6 +127,28 @@ pub fn above(x: &Lanes, low: f32) -> Mask {
     out
 }
 
+/// `u32::MAX` in the lanes where `low ≤ x` (not for a NaN), else 0.
+#[inline(always)]
+pub fn at_least(x: &Lanes, low: f32) -> Mask {
+    let mut out = [0; LANES];
+    #[cfg(target_arch = "x86_64")]
+    for h in 0..2 {
+        // SAFETY: SSE2 is in the x86-64 baseline; the load and the store stay within their
+        // arrays.
+        #[allow(unsafe_code)]
+        unsafe {
+            use sse::*;
+            let at_least = _mm_cmpge_ps(half_f(x, h), _mm_set1_ps(low));
+            store_half_i(&mut out, h, _mm_castps_si128(at_least));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    for i in 0..LANES {
+        out[i] = if low <= x[i] { u32::MAX } else { 0 };
+    }
+    out
+}
+
 /// `u32::MAX` in the lanes where `low < x < high` (not for a NaN), else 0.
 #[inline(always)]
 pub fn between(x: &Lanes, low: f32, high: f32) -> Mask {
