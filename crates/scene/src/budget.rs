@@ -21,8 +21,9 @@ pub fn framebuffer_bytes(width: u32, height: u32, samples: u32) -> u64 {
 }
 
 /// The most memory one triangle takes to render, in bytes: the CPU renderer's set-up
-/// triangle (208 bytes) twice (its per-chunk list and the frame's), its vertices' transformed
-/// positions and normals, and its bins.
+/// triangle (208 bytes) twice (its slot in the frame's list, and room for the extra pieces of
+/// a clipped triangle, kept in its chunk's list and then the frame's), its vertices'
+/// transformed positions and normals, and its bins.
 pub const TRIANGLE_BYTES: u64 = 790;
 
 /// The memory triangles need while rendering, in bytes ([`TRIANGLE_BYTES`] each).

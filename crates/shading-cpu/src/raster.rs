@@ -628,8 +628,9 @@ mod tests {
 
     #[test]
     fn the_memory_budget_counts_a_triangle_as_it_is() {
-        // scene::TRIANGLE_BYTES counts the set-up triangle twice (the chunk's list and the
-        // frame's) plus its vertices and bins: it must grow with the struct.
+        // scene::TRIANGLE_BYTES counts the set-up triangle twice (its slot in the frame's list
+        // and room for a clipped triangle's extra pieces, copied from the chunk's list) plus its
+        // vertices and bins: it must grow with the struct.
         let triangle = std::mem::size_of::<Triangle>() as u64;
         assert!(2 * triangle + 64 <= scene::TRIANGLE_BYTES, "{triangle} bytes a triangle");
     }

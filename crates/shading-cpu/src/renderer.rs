@@ -568,4 +568,44 @@ mod tests {
         assert!(image.pixels() == expected.pixels(), "the immediate frame differs from the listed one");
         assert_eq!(immediate.stage_times().triangles, listed.stage_times().triangles);
     }
+
+    #[test]
+    fn clipped_pieces_and_culled_holes_in_the_frame_list_draw_as_the_strips_do() {
+        // A sphere of 9024 triangles (five setup chunks) that the near plane cuts (fans of
+        // several pieces, the extras appended after the part's slots) and the far plane
+        // through its back, its back faces culled (holes in the slots). The frame
+        // list's frame (adaptive, unlimited budget: every triangle interpolated) must draw the
+        // immediate Gouraud frame's image (the strips set up on their own), its bins naming
+        // every set-up triangle and no hole.
+        let text = "shading = \"gouraud\"\ncull = \"back\"\n[output]\nwidth = 160\nheight = 120\n\
+                    [camera]\neye = [0.5, 0.3, 2.9]\ntarget = [0.0, 0.0, 0.0]\nnear = 2.2\nfar = 3.5\n\
+                    [[lights]]\ntype = \"point\"\nposition = [2.0, 3.0, 4.0]\n\
+                    [[objects]]\nmesh = \"sphere\"\nsegments = 96\nrings = 48\n";
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
+        let mut scene = scene::parse_scene(text, &base).unwrap();
+        let mut immediate = Renderer::with_threads(2).unwrap();
+        let image = immediate.render(&scene);
+        assert!(immediate.immediate);
+        scene.shading = Shading::Adaptive;
+        scene.error_budget = f32::INFINITY;
+        let mut listed = Renderer::with_threads(2).unwrap();
+        let expected = listed.render(&scene);
+        assert!(!listed.immediate);
+        let (set_up, slots) = (listed.stage_times().triangles, scene.objects[0].mesh.indices.len() / 3);
+        let len = listed.set_up.triangles().len();
+        assert!(len > slots, "no extra pieces: {len} slots used for {slots} triangles");
+        assert!(set_up < slots, "no holes: {set_up} triangles set up of {slots}");
+        let mut named = vec![false; len];
+        for &t in listed.set_up.bins().iter().flatten() {
+            named[t as usize] = true;
+        }
+        assert_eq!(
+            named.iter().filter(|&&n| n).count(),
+            set_up,
+            "the bins name other than the set-up triangles"
+        );
+        assert!(named[slots..].iter().all(|&n| n), "an extra piece is named by no bin");
+        assert!(image.pixels() == expected.pixels(), "the listed frame differs from the immediate one");
+        assert_eq!(immediate.stage_times().triangles, set_up);
+    }
 }

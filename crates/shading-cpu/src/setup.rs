@@ -1,6 +1,9 @@
 //! Primitive assembly: a part's triangles lit (per face, or from the lit vertices), clipped,
-//! projected, set up for rasterization and binned into bands of rows, in parallel chunks
-//! concatenated in submission order (so the image is the same for any number of threads).
+//! projected, set up for rasterization and binned into bands of rows, in parallel chunks.
+//! Each chunk writes its triangles straight into their own slots of the frame's list (one a
+//! mesh triangle; the rare extra pieces of a clipped triangle are appended after the part),
+//! and the bins are merged in submission order (so the image is the same for any number of
+//! threads).
 
 use std::sync::atomic::{AtomicU8, Ordering};
 
@@ -198,15 +201,22 @@ impl Corners<'_> {
 /// A band's column range when no triangle reaches it.
 const NO_COLUMNS: (i32, i32) = (i32::MAX, 0);
 
-/// One chunk's set-up triangles, their corner attributes, where the frame keeps them their
-/// planes, and its bins (binned as they are set up, while the triangle is in cache).
+/// Marks a chunk's bin entry as an extra piece (an index into [`Chunk`]'s extra lists, not a
+/// slot).
+const EXTRA: u32 = 1 << 31;
+
+/// One chunk's bins (binned as its triangles are set up, while each is in cache) and the
+/// pieces of its clipped triangles past each one's first (with their corner attributes and,
+/// where the frame keeps them, planes): the first piece goes into the triangle's own slot of
+/// the frame's list ([`Slots`]).
 #[derive(Default)]
 pub(crate) struct Chunk {
-    triangles: Vec<Triangle>,
-    attributes: Vec<f32>,
-    planes: Vec<[f32; 4]>,
-    /// Per band of [`BAND_ROWS`] rows, the chunk's triangles (indices into `triangles`) that
-    /// reach it, in order.
+    extra_triangles: Vec<Triangle>,
+    extra_attributes: Vec<f32>,
+    extra_planes: Vec<[f32; 4]>,
+    /// Per band of [`BAND_ROWS`] rows, the chunk's triangles that reach it, in order: each a
+    /// slot (the mesh triangle's offset in the chunk) or `EXTRA |` an index into
+    /// `extra_triangles`.
     bins: Vec<Vec<u32>>,
     /// Per band, the columns `low..high` its triangles in this chunk reach (`(i32::MAX, 0)`
     /// for none).
@@ -215,14 +225,16 @@ pub(crate) struct Chunk {
     bands: (usize, usize),
     /// How many of its triangles are shaded per pixel.
     per_pixel: usize,
+    /// How many triangles it set up.
+    count: usize,
 }
 
 impl Chunk {
     /// Empties the chunk for a frame of `bands` bands.
     fn clear(&mut self, bands: usize) {
-        self.triangles.clear();
-        self.attributes.clear();
-        self.planes.clear();
+        self.extra_triangles.clear();
+        self.extra_attributes.clear();
+        self.extra_planes.clear();
         let bands_used = self.bands;
         // (An empty chunk's range is `(bands, 0)`.)
         let used = |len: usize| bands_used.0.min(bands_used.1).min(len)..bands_used.1.min(len);
@@ -233,27 +245,69 @@ impl Chunk {
         self.columns.clear();
         self.columns.resize(bands, NO_COLUMNS);
         self.bins.resize_with(bands, Vec::new);
-        (self.bands, self.per_pixel) = ((bands, 0), 0);
+        (self.bands, self.per_pixel, self.count) = ((bands, 0), 0, 0);
     }
 }
 
-impl Sink for Chunk {
-    /// Appends a set-up triangle and its corners' attributes to the list and to the bins of
-    /// the bands it reaches.
+/// A chunk's slots in the frame's lists: one triangle, its corners' attributes and (where the
+/// frame keeps them; else empty) its plane per mesh triangle of the chunk.
+struct Slots<'a> {
+    triangles: &'a mut [Triangle],
+    attributes: &'a mut [f32],
+    planes: &'a mut [[f32; 4]],
+}
+
+impl<'a> Slots<'a> {
+    /// The first `n` slots and the rest (`stride` floats of attributes a slot).
+    fn split_at(self, n: usize, stride: usize) -> (Slots<'a>, Slots<'a>) {
+        let (t0, t1) = self.triangles.split_at_mut(n);
+        let (a0, a1) = self.attributes.split_at_mut(n * stride);
+        let (p0, p1) = self.planes.split_at_mut(n.min(self.planes.len()));
+        (
+            Slots { triangles: t0, attributes: a0, planes: p0 },
+            Slots { triangles: t1, attributes: a1, planes: p1 },
+        )
+    }
+}
+
+/// Where a chunk sets its triangles up: the triangle being set up's slot, then the chunk's
+/// extra pieces.
+struct ChunkSink<'a, 'b> {
+    chunk: &'b mut Chunk,
+    slots: &'b mut Slots<'a>,
+    /// The slot of the mesh triangle being set up, and whether a piece of it has filled it.
+    slot: usize,
+    filled: bool,
+}
+
+impl Sink for ChunkSink<'_, '_> {
+    /// Writes a set-up triangle and its corners' attributes into its slot (or, past its
+    /// triangle's first piece, the chunk's extra lists) and bins it into the bands it reaches.
     #[inline(always)]
     fn push(&mut self, t: Triangle, corners: &[f32]) {
+        let chunk = &mut *self.chunk;
         let (first, last) = (t.y0 as usize / BAND_ROWS, (t.y1 as usize - 1) / BAND_ROWS);
-        self.bands = (self.bands.0.min(first), self.bands.1.max(last + 1));
-        self.per_pixel += t.per_pixel as usize;
-        for columns in &mut self.columns[first..=last] {
+        chunk.bands = (chunk.bands.0.min(first), chunk.bands.1.max(last + 1));
+        chunk.per_pixel += t.per_pixel as usize;
+        chunk.count += 1;
+        for columns in &mut chunk.columns[first..=last] {
             *columns = (columns.0.min(t.x0), columns.1.max(t.x1));
         }
-        let local = self.triangles.len() as u32;
-        for bin in &mut self.bins[first..=last] {
+        let local = if self.filled {
+            let extra = chunk.extra_triangles.len() as u32;
+            chunk.extra_triangles.push(t);
+            chunk.extra_attributes.extend_from_slice(corners);
+            EXTRA | extra
+        } else {
+            self.filled = true;
+            let stride = corners.len();
+            self.slots.attributes[self.slot * stride..][..stride].copy_from_slice(corners);
+            self.slots.triangles[self.slot] = t;
+            self.slot as u32
+        };
+        for bin in &mut chunk.bins[first..=last] {
             bin.push(local);
         }
-        self.triangles.push(t);
-        self.attributes.extend_from_slice(corners);
     }
 }
 
@@ -262,14 +316,18 @@ impl Sink for Chunk {
 /// (formed in f64; zero for objects shaded from their centre): Phong rebuilds those objects'
 /// positions from the view rays.
 ///
-/// The lists keep their length between frames (their first `count` triangles are this
-/// frame's), so that the chunks are copied in without a pass that fills them first.
+/// Each part takes one slot a mesh triangle, then its clipped triangles' extra pieces; a
+/// culled triangle's slot is a hole that no bin names. The lists keep their length between
+/// frames (their first `len` slots are this frame's), so that the chunks write into them
+/// without a pass that fills them first.
 #[derive(Default)]
 pub(crate) struct SetUp {
     triangles: Vec<Triangle>,
     /// The corner attributes of `triangles` (see [`CornerAttributes`]).
     attributes: Vec<f32>,
     planes: Vec<[f32; 4]>,
+    /// How many slots this frame uses so far.
+    len: usize,
     /// How many triangles this frame has set up so far.
     count: usize,
     /// Which attributes `attributes` keeps.
@@ -288,7 +346,8 @@ pub(crate) struct SetUp {
 impl SetUp {
     /// Starts a frame `height` rows tall: no triangles, corners keeping `window`.
     pub fn start(&mut self, window: AttributeWindow, keeps_planes: bool, height: u32) {
-        (self.count, self.window, self.keeps_planes, self.per_pixel) = (0, window, keeps_planes, 0);
+        (self.len, self.count, self.window, self.keeps_planes, self.per_pixel) =
+            (0, 0, window, keeps_planes, 0);
         let bands = (height as usize).div_ceil(BAND_ROWS);
         self.bins.resize_with(bands, Vec::new);
         for bin in &mut self.bins {
@@ -316,7 +375,7 @@ impl SetUp {
     }
 
     /// Per band of [`BAND_ROWS`] rows, the triangles (indices into [`SetUp::triangles`]) that
-    /// reach it, in submission order.
+    /// reach it, in submission order (never a hole).
     pub fn bins(&self) -> &[Vec<u32>] {
         &self.bins
     }
@@ -326,106 +385,112 @@ impl SetUp {
         self.per_pixel
     }
 
-    /// The frame's set-up triangles.
+    /// The frame's set-up triangles, by slot (the holes hold stale triangles: only the bins
+    /// say which are this frame's).
     pub fn triangles(&self) -> &[Triangle] {
-        &self.triangles[..self.count]
+        &self.triangles[..self.len]
     }
 
     /// Their corner attributes.
     pub fn attributes(&self) -> CornerAttributes<'_> {
-        CornerAttributes { data: &self.attributes[..self.count * self.window.stride()], window: self.window }
+        CornerAttributes { data: &self.attributes[..self.len * self.window.stride()], window: self.window }
     }
 
     /// Their planes (empty unless [`SetUp::keeps_planes`]).
     pub fn planes(&self) -> &[[f32; 4]] {
         if self.keeps_planes {
-            &self.planes[..self.count]
+            &self.planes[..self.len]
         } else {
             &[]
         }
     }
 
-    /// Appends `chunks`, in order, copying them and merging their bins in parallel.
-    fn append(&mut self, chunks: &[Chunk]) {
-        let bands =
-            chunks.iter().fold((usize::MAX, 0), |(low, high), c| (low.min(c.bands.0), high.max(c.bands.1)));
-        self.per_pixel += chunks.iter().map(|c| c.per_pixel).sum::<usize>();
-        let range = bands.0.min(bands.1)..bands.1;
-        for chunk in chunks {
-            for (columns, &of_chunk) in
-                self.columns[range.clone()].iter_mut().zip(&chunk.columns[range.clone()])
-            {
-                *columns = (columns.0.min(of_chunk.0), columns.1.max(of_chunk.1));
-            }
-        }
-        let added = chunks.iter().map(|c| c.triangles.len()).sum::<usize>();
-        let (start, end) = (self.count, self.count + added);
+    /// Makes the lists at least `end` slots long. Grown, never shrunk: only new room is
+    /// filled.
+    fn grow(&mut self, end: usize) {
         let stride = self.window.stride();
-        let planes = if self.keeps_planes { end } else { 0 };
-        // Grown, never shrunk: only new room is filled before the copy.
         if self.triangles.len() < end {
             self.triangles.resize(end, Triangle::default());
         }
         if self.attributes.len() < end * stride {
             self.attributes.resize(end * stride, 0.0);
         }
-        if self.planes.len() < planes {
-            self.planes.resize(planes, [0.0; 4]);
+        if self.keeps_planes && self.planes.len() < end {
+            self.planes.resize(end, [0.0; 4]);
         }
-        let planes = if self.keeps_planes { &mut self.planes[start..end] } else { &mut [] };
-        let (triangles, attributes) =
-            (&mut self.triangles[start..end], &mut self.attributes[start * stride..end * stride]);
-        let bins = &mut self.bins[range];
-        // Each band's bin gets the chunks' bins one after another, their indices offset by the
-        // triangles before the chunk.
+    }
+
+    /// The slots `range`, for the chunks to set up into.
+    fn slots(&mut self, range: std::ops::Range<usize>) -> Slots<'_> {
+        let stride = self.window.stride();
+        let planes = if self.keeps_planes { &mut self.planes[range.clone()] } else { &mut [] };
+        Slots {
+            attributes: &mut self.attributes[range.start * stride..range.end * stride],
+            triangles: &mut self.triangles[range],
+            planes,
+        }
+    }
+
+    /// Takes in a part's `chunks`, set up into the `slots` slots from `self.len` on (`chunk`
+    /// a chunk): their extra pieces appended after, their bins merged in parallel.
+    fn append(&mut self, chunks: &[Chunk], slots: usize, chunk: usize) {
+        let bands =
+            chunks.iter().fold((usize::MAX, 0), |(low, high), c| (low.min(c.bands.0), high.max(c.bands.1)));
+        self.per_pixel += chunks.iter().map(|c| c.per_pixel).sum::<usize>();
+        self.count += chunks.iter().map(|c| c.count).sum::<usize>();
+        let range = bands.0.min(bands.1)..bands.1;
+        for c in chunks {
+            for (columns, &of_chunk) in self.columns[range.clone()].iter_mut().zip(&c.columns[range.clone()])
+            {
+                *columns = (columns.0.min(of_chunk.0), columns.1.max(of_chunk.1));
+            }
+        }
+        let start = self.len;
+        // The extra pieces (rare: a triangle cut by the near or far plane) after the slots.
+        let extras = chunks.iter().map(|c| c.extra_triangles.len()).sum::<usize>();
+        let end = start + slots + extras;
+        if extras > 0 {
+            self.grow(end);
+            let stride = self.window.stride();
+            let mut at = start + slots;
+            for c in chunks {
+                let n = c.extra_triangles.len();
+                self.triangles[at..at + n].copy_from_slice(&c.extra_triangles);
+                self.attributes[at * stride..(at + n) * stride].copy_from_slice(&c.extra_attributes);
+                if self.keeps_planes {
+                    self.planes[at..at + n].copy_from_slice(&c.extra_planes);
+                }
+                at += n;
+            }
+        }
+        // Each band's bin gets the chunks' bins one after another, each entry its slot's or
+        // its extra piece's index in the frame's list.
         let merge = |(band, bin): (usize, &mut Vec<u32>)| {
-            let mut offset = start as u32;
-            for chunk in chunks {
-                bin.extend(chunk.bins[bands.0 + band].iter().map(|&local| local + offset));
-                offset += chunk.triangles.len() as u32;
+            let mut extra = (start + slots) as u32;
+            for (c, of_chunk) in chunks.iter().enumerate() {
+                let slot = (start + c * chunk) as u32;
+                bin.extend(of_chunk.bins[bands.0 + band].iter().map(|&local| {
+                    if local & EXTRA == 0 {
+                        slot + local
+                    } else {
+                        extra + (local & !EXTRA)
+                    }
+                }));
+                extra += of_chunk.extra_triangles.len() as u32;
             }
         };
+        let bins = &mut self.bins[range];
         if chunks.len() == 1 {
-            concatenate(chunks, triangles, attributes, planes);
             bins.iter_mut().enumerate().for_each(merge);
         } else {
-            rayon::join(
-                || concatenate(chunks, triangles, attributes, planes),
-                || bins.par_iter_mut().enumerate().for_each(merge),
-            );
+            bins.par_iter_mut().enumerate().for_each(merge);
         }
-        self.count = end;
-    }
-}
-
-/// Copies `chunks` one after another into `triangles`, `attributes` and `planes` (each
-/// exactly as long as the chunks' together), halves in parallel.
-fn concatenate(
-    chunks: &[Chunk],
-    triangles: &mut [Triangle],
-    attributes: &mut [f32],
-    planes: &mut [[f32; 4]],
-) {
-    match chunks {
-        [] => {}
-        [chunk] => {
-            triangles.copy_from_slice(&chunk.triangles);
-            attributes.copy_from_slice(&chunk.attributes);
-            planes.copy_from_slice(&chunk.planes);
-        }
-        _ => {
-            let (left, right) = chunks.split_at(chunks.len() / 2);
-            let sum = |f: fn(&Chunk) -> usize| left.iter().map(f).sum::<usize>();
-            let (t0, t1) = triangles.split_at_mut(sum(|c| c.triangles.len()));
-            let (a0, a1) = attributes.split_at_mut(sum(|c| c.attributes.len()));
-            let (p0, p1) = planes.split_at_mut(sum(|c| c.planes.len()));
-            rayon::join(|| concatenate(left, t0, a0, p0), || concatenate(right, t1, a1, p1));
-        }
+        self.len = end;
     }
 }
 
 /// Sets up one part's triangles (their vertices transformed, and lit where per-vertex, in
-/// the job's scratch) and appends them to `set_up`; `chunks` are the per-chunk lists, reused.
+/// the job's scratch) into `set_up`; `chunks` are the per-chunk bins and extra lists, reused.
 pub(crate) fn setup_part(job: &PartJob, chunks: &mut Vec<Chunk>, set_up: &mut SetUp) {
     let part = job.part;
     let first = part.indices.start / 3;
@@ -444,14 +509,23 @@ pub(crate) fn setup_part(job: &PartJob, chunks: &mut Vec<Chunk>, set_up: &mut Se
         keeps_planes: set_up.keeps_planes,
         bands: set_up.band_count(),
     };
-    let set_up_chunk = |(c, out): (usize, &mut Chunk)| set_up_chunk(&job, c, out);
-    // One chunk runs on the calling thread (handing it to the pool would only add a wait).
-    if used == 1 {
-        set_up_chunk((0, &mut chunks[0]));
-    } else {
-        chunks.par_iter_mut().enumerate().for_each(set_up_chunk);
+    let start = set_up.len;
+    set_up.grow(start + count);
+    set_up_chunks(&job, chunks, 0, set_up.slots(start..start + count));
+    set_up.append(chunks, count, chunk);
+}
+
+/// Sets up `chunks` (the first chunk `c`) into their `slots`, halves in parallel (one chunk
+/// runs on the calling thread: handing it to the pool would only add a wait).
+fn set_up_chunks(job: &ChunkJob, chunks: &mut [Chunk], c: usize, slots: Slots) {
+    if let [out] = chunks {
+        set_up_chunk(job, c, out, slots);
+        return;
     }
-    set_up.append(chunks);
+    let half = chunks.len() / 2;
+    let (left, right) = chunks.split_at_mut(half);
+    let (first, rest) = slots.split_at(half * job.chunk, job.part.window.stride());
+    rayon::join(|| set_up_chunks(job, left, c, first), || set_up_chunks(job, right, c + half, rest));
 }
 
 /// What setting up one part's triangles needs.
@@ -494,10 +568,10 @@ struct ChunkJob<'a> {
     bands: usize,
 }
 
-/// Sets up chunk `c` of a part's triangles into `out`: each triangle's vertices gathered,
-/// lit where the model needs it, clipped, projected, set up and binned.
+/// Sets up chunk `c` of a part's triangles into its `slots` and `out`: each triangle's
+/// vertices gathered, lit where the model needs it, clipped, projected, set up and binned.
 #[inline(always)]
-fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk) {
+fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk, mut slots: Slots) {
     let ChunkJob { part: ref part_job, first, count, chunk, keeps_planes, .. } = *job;
     let PartJob { object, lighting, .. } = *part_job;
     let forms_planes = keeps_planes && lighting.frame.at_eye;
@@ -506,12 +580,14 @@ fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk) {
     out.clear(job.bands);
     let start = first + c * chunk;
     let end = (start + chunk).min(first + count);
+    let mut sink = ChunkSink { chunk: out, slots: &mut slots, slot: 0, filled: false };
     for t in start..end {
         if t + PREFETCH_AHEAD < end {
             prefetch_triangle(part_job, t + PREFETCH_AHEAD);
         }
-        let emitted = set_up_triangle(part_job, t, object.mesh.triangle(t), out);
-        if keeps_planes {
+        (sink.slot, sink.filled) = (t - start, false);
+        let emitted = set_up_triangle(part_job, t, object.mesh.triangle(t), &mut sink);
+        if keeps_planes && emitted > 0 {
             let plane = if forms_planes {
                 let corners = object.mesh.triangle(t);
                 mesh::triangle_plane(
@@ -520,14 +596,15 @@ fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk) {
             } else {
                 [0.0; 4]
             };
-            out.planes.extend(std::iter::repeat_n(plane, emitted));
+            sink.slots.planes[t - start] = plane;
+            sink.chunk.extra_planes.extend(std::iter::repeat_n(plane, emitted - 1));
         }
     }
 }
 
 crate::with_avx2! {
     /// [`set_up_chunk_body`], with AVX2 where the CPU has it.
-    fn set_up_chunk[][](job: &ChunkJob, c: usize, out: &mut Chunk) => set_up_chunk_body
+    fn set_up_chunk[][](job: &ChunkJob, c: usize, out: &mut Chunk, slots: Slots) => set_up_chunk_body
 }
 
 /// Asks the CPU to bring in the vertices of mesh triangle `t` (a few ahead of the one being
