@@ -7,6 +7,8 @@
 //! Each band (or strip) processes its triangles in submission order and none reads another's
 //! pixels, so the image is bit-identical for any number of threads.
 
+use std::sync::{Mutex, MutexGuard, PoisonError, TryLockError};
+
 use glam::DMat4;
 use lighting_math::Terms;
 use rayon::prelude::*;
@@ -60,7 +62,9 @@ pub struct Renderer {
     /// The frame's set-up triangles (and planes), reused between frames.
     set_up: SetUp,
     depth: Vec<f32>,
-    ids: Vec<u32>,
+    /// Per pool thread (and one for the calling thread), one band's triangle ids: a band
+    /// rasterizes its ids and shades them at once, so none outlives its band.
+    ids: Vec<Mutex<Vec<u32>>>,
     /// Wireframe: which edge of its triangle each pixel belongs to (empty otherwise).
     edges: Vec<u8>,
     samples: Framebuffer,
@@ -288,16 +292,24 @@ impl Renderer {
         }
     }
 
-    /// Sizes the depth, id and edge buffers; they are cleared band by band while shading
-    /// (in parallel, while the band is in cache). An immediate frame keeps no ids (its
-    /// kernels shade as they rasterize): the buffer is freed.
+    /// Sizes the depth and edge buffers and each thread's band of ids; they are cleared band
+    /// by band while shading (in parallel, while the band is in cache). An immediate frame
+    /// keeps no ids (its kernels shade as they rasterize).
     fn size_buffers(&mut self, width: u32, height: u32, wireframe: bool) {
         let pixels = width as usize * height as usize;
         self.depth.resize(pixels, 1.0);
-        if self.immediate {
-            self.ids = Vec::new();
-        } else {
-            self.ids.resize(pixels, u32::MAX);
+        if !self.immediate {
+            let threads = rayon::current_num_threads() + 1;
+            if self.ids.len() < threads {
+                self.ids.resize_with(threads, Mutex::default);
+            }
+            let band = width as usize * BAND_ROWS.min(height as usize);
+            for ids in &mut self.ids {
+                let ids = ids.get_mut().unwrap_or_else(PoisonError::into_inner);
+                if ids.len() < band {
+                    ids.resize(band, u32::MAX);
+                }
+            }
         }
         if wireframe {
             self.edges.resize(pixels, 0);
@@ -426,16 +438,36 @@ impl Renderer {
             }
             kernel(&inputs, start, row, set_up.columns(band), ids, edges, colors);
         };
-        let bands = target.par_chunks_mut(band_rows).zip(self.depth.par_chunks_mut(band_rows));
-        let bands = bands.zip(self.ids.par_chunks_mut(band_rows)).enumerate();
+        let band_ids = &self.ids;
+        let shade = |band: usize, colors: &mut [P], depth: &mut [f32], edges: &mut [u8]| match thread_band_ids(
+            band_ids,
+        ) {
+            Some(mut ids) => shade(band, colors, depth, &mut ids[..colors.len()], edges),
+            // (Only were bands ever to nest.)
+            None => shade(band, colors, depth, &mut vec![u32::MAX; colors.len()], edges),
+        };
+        let bands = target.par_chunks_mut(band_rows).zip(self.depth.par_chunks_mut(band_rows)).enumerate();
         if wireframe {
             bands
                 .zip(self.edges.par_chunks_mut(band_rows))
-                .for_each(|((band, ((colors, depth), ids)), edges)| shade(band, colors, depth, ids, edges));
+                .for_each(|((band, (colors, depth)), edges)| shade(band, colors, depth, edges));
         } else {
-            bands.for_each(|(band, ((colors, depth), ids))| shade(band, colors, depth, ids, &mut []));
+            bands.for_each(|(band, (colors, depth))| shade(band, colors, depth, &mut []));
         }
     }
+}
+
+/// The calling thread's band of ids (of `ids`, one per pool thread and one for a thread
+/// outside the pool). A band never waits on other work, so its thread's buffer is free; were
+/// it not, the first free one is taken, and `None` if none is.
+fn thread_band_ids(ids: &[Mutex<Vec<u32>>]) -> Option<MutexGuard<'_, Vec<u32>>> {
+    let own = rayon::current_thread_index().unwrap_or(usize::MAX).min(ids.len().checked_sub(1)?);
+    let free = |i: usize| match ids[i].try_lock() {
+        Ok(guard) => Some(guard),
+        Err(TryLockError::Poisoned(poisoned)) => Some(poisoned.into_inner()),
+        Err(TryLockError::WouldBlock) => None,
+    };
+    free(own).or_else(|| (0..ids.len()).find_map(free))
 }
 
 /// Whether a frame is immediate (see `strip.rs`): where the forward kernels of flat and
@@ -479,6 +511,19 @@ mod tests {
         );
         let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
         scene::parse_scene(&text, &base).unwrap()
+    }
+
+    #[test]
+    fn a_band_takes_its_threads_ids_or_the_first_free_ones() {
+        let ids: Vec<Mutex<Vec<u32>>> = (0..3).map(|i| Mutex::new(vec![i])).collect();
+        // Outside a pool: the last buffer.
+        assert_eq!(thread_band_ids(&ids).map(|g| g[0]), Some(2));
+        let held = ids[2].lock().unwrap();
+        assert_eq!(thread_band_ids(&ids).map(|g| g[0]), Some(0));
+        let others = (ids[0].lock().unwrap(), ids[1].lock().unwrap());
+        assert!(thread_band_ids(&ids).is_none());
+        drop((held, others));
+        assert!(thread_band_ids(&[]).is_none());
     }
 
     #[test]
