@@ -631,16 +631,19 @@ pub fn shade_band_f64<P: Pixel>(
     inputs: &ShadeInputs,
     band_start: i32,
     width: usize,
-    _columns: (usize, usize),
+    columns: (usize, usize),
     ids: &[u32],
     edges: &[u8],
     pixels: &mut [P],
 ) {
     let background = P::from_linear(inputs.background, inputs.srgb);
+    // Outside `columns` the ids are not this band's (rasterization neither clears nor writes
+    // them there): those pixels are background, unread.
+    let (first, last) = (columns.0.min(width), columns.1.min(width));
     for (row, (ids, pixels)) in ids.chunks_exact(width).zip(pixels.chunks_exact_mut(width)).enumerate() {
         let y = band_start + row as i32;
         for (x, (&id, pixel)) in ids.iter().zip(pixels.iter_mut()).enumerate() {
-            if id == u32::MAX {
+            if id == u32::MAX || x < first || x >= last {
                 *pixel = background;
                 continue;
             }
