@@ -61,10 +61,12 @@ pub struct Renderer {
     pool: Option<rayon::ThreadPool>,
     /// The frame's set-up triangles (and planes), reused between frames.
     set_up: SetUp,
+    /// The frame's depth, where the lines or the wireframe read it after the bands (else
+    /// empty: each band's depth is its thread's, in `scratch`).
     depth: Vec<f32>,
-    /// Per pool thread (and one for the calling thread), one band's triangle ids: a band
-    /// rasterizes its ids and shades them at once, so none outlives its band.
-    ids: Vec<Mutex<Vec<u32>>>,
+    /// Per pool thread (and one for the calling thread), one band's (or strip's) depth and
+    /// triangle ids: a band rasterizes and shades them at once, so none outlives its band.
+    scratch: Vec<Mutex<BandScratch>>,
     /// Wireframe: which edge of its triangle each pixel belongs to (empty otherwise).
     edges: Vec<u8>,
     samples: Framebuffer,
@@ -182,7 +184,7 @@ impl Renderer {
         self.setup_triangles(scene, &frame);
         self.stage_times.setup = lap();
         self.stage_times.per_pixel = self.set_up.per_pixel();
-        self.size_buffers(width, height, scene.wireframe);
+        self.size_buffers(width, height, !scene.lines.is_empty(), scene.wireframe);
         self.stage_times.bin = lap();
         self.shade_bands(scene, &needs, (terms, model), width, target);
         self.stage_times.shade = lap();
@@ -292,23 +294,30 @@ impl Renderer {
         }
     }
 
-    /// Sizes the depth and edge buffers and each thread's band of ids; they are cleared band
-    /// by band while shading (in parallel, while the band is in cache). An immediate frame
-    /// keeps no ids (its kernels shade as they rasterize).
-    fn size_buffers(&mut self, width: u32, height: u32, wireframe: bool) {
+    /// Sizes the frame's depth (where the lines or the wireframe read it after the bands),
+    /// the edge buffer and each thread's band of depth and ids; they are cleared band by band
+    /// while shading (in parallel, while the band is in cache). An immediate frame keeps no
+    /// ids (its kernels shade as they rasterize).
+    fn size_buffers(&mut self, width: u32, height: u32, lines: bool, wireframe: bool) {
         let pixels = width as usize * height as usize;
-        self.depth.resize(pixels, 1.0);
-        if !self.immediate {
-            let threads = rayon::current_num_threads() + 1;
-            if self.ids.len() < threads {
-                self.ids.resize_with(threads, Mutex::default);
+        if lines || wireframe {
+            self.depth.resize(pixels, 1.0);
+        } else {
+            self.depth = Vec::new();
+        }
+        let threads = rayon::current_num_threads() + 1;
+        if self.scratch.len() < threads {
+            self.scratch.resize_with(threads, Mutex::default);
+        }
+        let rows = if self.immediate { STRIP_ROWS } else { BAND_ROWS };
+        let band = width as usize * rows.min(height as usize);
+        for scratch in &mut self.scratch {
+            let scratch = scratch.get_mut().unwrap_or_else(PoisonError::into_inner);
+            if self.depth.is_empty() && scratch.depth.len() < band {
+                scratch.depth.resize(band, 1.0);
             }
-            let band = width as usize * BAND_ROWS.min(height as usize);
-            for ids in &mut self.ids {
-                let ids = ids.get_mut().unwrap_or_else(PoisonError::into_inner);
-                if ids.len() < band {
-                    ids.resize(band, u32::MAX);
-                }
+            if !self.immediate && scratch.ids.len() < band {
+                scratch.ids.resize(band, u32::MAX);
             }
         }
         if wireframe {
@@ -372,22 +381,31 @@ impl Renderer {
             let kernel =
                 select_strip_kernel::<P>(model, needs.textures).expect("an immediate frame has a kernel");
             let strip_rows = row * STRIP_ROWS;
-            let strips = target.par_chunks_mut(strip_rows).zip(self.depth.par_chunks_mut(strip_rows));
-            self.strip_triangles = strips
-                .enumerate()
-                .map(|(strip, (colors, depth))| {
-                    let start = (strip * STRIP_ROWS) as i32;
-                    let end = start + (colors.len() / row) as i32;
-                    // Rasterization reads depth only across the columns the strip's triangles
-                    // may reach; the lines read all of it.
-                    let (low, high) = if partial_clear { self.strips.columns(strip) } else { (0, row) };
-                    let clear = low.min(high)..high.min(row);
-                    for depth in depth.chunks_exact_mut(row) {
-                        depth[clear.clone()].fill(1.0);
-                    }
-                    kernel(&inputs, &strip_frame, (start, end), row, depth, colors)
-                })
-                .sum();
+            let shade = |strip: usize, colors: &mut [P], depth: &mut [f32]| {
+                let start = (strip * STRIP_ROWS) as i32;
+                let end = start + (colors.len() / row) as i32;
+                // Rasterization reads depth only across the columns the strip's triangles
+                // may reach; the lines read all of it.
+                let (low, high) = if partial_clear { self.strips.columns(strip) } else { (0, row) };
+                let clear = low.min(high)..high.min(row);
+                for depth in depth.chunks_exact_mut(row) {
+                    depth[clear.clone()].fill(1.0);
+                }
+                kernel(&inputs, &strip_frame, (start, end), row, depth, colors)
+            };
+            let (strips, scratch) = (target.par_chunks_mut(strip_rows).enumerate(), &self.scratch);
+            self.strip_triangles = if self.depth.is_empty() {
+                strips
+                    .map(|(strip, colors)| {
+                        with_band_scratch(scratch, colors.len(), |depth, _| shade(strip, colors, depth))
+                    })
+                    .sum()
+            } else {
+                strips
+                    .zip(self.depth.par_chunks_mut(strip_rows))
+                    .map(|((strip, colors), depth)| shade(strip, colors, depth))
+                    .sum()
+            };
             return;
         }
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
@@ -438,36 +456,65 @@ impl Renderer {
             }
             kernel(&inputs, start, row, set_up.columns(band), ids, edges, colors);
         };
-        let band_ids = &self.ids;
-        let shade = |band: usize, colors: &mut [P], depth: &mut [f32], edges: &mut [u8]| match thread_band_ids(
-            band_ids,
-        ) {
-            Some(mut ids) => shade(band, colors, depth, &mut ids[..colors.len()], edges),
-            // (Only were bands ever to nest.)
-            None => shade(band, colors, depth, &mut vec![u32::MAX; colors.len()], edges),
+        let (bands, scratch) = (target.par_chunks_mut(band_rows).enumerate(), &self.scratch);
+        if self.depth.is_empty() {
+            bands.for_each(|(band, colors)| {
+                with_band_scratch(scratch, colors.len(), |depth, ids| {
+                    shade(band, colors, depth, ids, &mut [])
+                })
+            });
+            return;
+        }
+        let bands = bands.zip(self.depth.par_chunks_mut(band_rows));
+        let shade = |band: usize, colors: &mut [P], depth: &mut [f32], edges: &mut [u8]| {
+            with_band_scratch(scratch, colors.len(), |_, ids| shade(band, colors, depth, ids, edges))
         };
-        let bands = target.par_chunks_mut(band_rows).zip(self.depth.par_chunks_mut(band_rows)).enumerate();
         if wireframe {
             bands
                 .zip(self.edges.par_chunks_mut(band_rows))
-                .for_each(|((band, (colors, depth)), edges)| shade(band, colors, depth, edges));
+                .for_each(|(((band, colors), depth), edges)| shade(band, colors, depth, edges));
         } else {
-            bands.for_each(|(band, (colors, depth))| shade(band, colors, depth, &mut []));
+            bands.for_each(|((band, colors), depth)| shade(band, colors, depth, &mut []));
         }
     }
 }
 
-/// The calling thread's band of ids (of `ids`, one per pool thread and one for a thread
+/// One thread's depth and triangle ids for one band or strip (see [`Renderer::scratch`]).
+#[derive(Default)]
+struct BandScratch {
+    depth: Vec<f32>,
+    ids: Vec<u32>,
+}
+
+/// Runs `f` with the calling thread's band of depth and ids, `pixels` long each (empty where
+/// the frame keeps none there: its depth is the frame's, or an immediate frame's ids).
+fn with_band_scratch<R>(
+    scratch: &[Mutex<BandScratch>],
+    pixels: usize,
+    f: impl FnOnce(&mut [f32], &mut [u32]) -> R,
+) -> R {
+    match thread_band_scratch(scratch) {
+        Some(mut own) => {
+            let BandScratch { depth, ids } = &mut *own;
+            let (depth_len, ids_len) = (pixels.min(depth.len()), pixels.min(ids.len()));
+            f(&mut depth[..depth_len], &mut ids[..ids_len])
+        }
+        // (Only were bands ever to nest.)
+        None => f(&mut vec![1.0; pixels], &mut vec![u32::MAX; pixels]),
+    }
+}
+
+/// The calling thread's band scratch (of `scratch`, one per pool thread and one for a thread
 /// outside the pool). A band never waits on other work, so its thread's buffer is free; were
 /// it not, the first free one is taken, and `None` if none is.
-fn thread_band_ids(ids: &[Mutex<Vec<u32>>]) -> Option<MutexGuard<'_, Vec<u32>>> {
-    let own = rayon::current_thread_index().unwrap_or(usize::MAX).min(ids.len().checked_sub(1)?);
-    let free = |i: usize| match ids[i].try_lock() {
+fn thread_band_scratch<T>(scratch: &[Mutex<T>]) -> Option<MutexGuard<'_, T>> {
+    let own = rayon::current_thread_index().unwrap_or(usize::MAX).min(scratch.len().checked_sub(1)?);
+    let free = |i: usize| match scratch[i].try_lock() {
         Ok(guard) => Some(guard),
         Err(TryLockError::Poisoned(poisoned)) => Some(poisoned.into_inner()),
         Err(TryLockError::WouldBlock) => None,
     };
-    free(own).or_else(|| (0..ids.len()).find_map(free))
+    free(own).or_else(|| (0..scratch.len()).find_map(free))
 }
 
 /// Whether a frame is immediate (see `strip.rs`): where the forward kernels of flat and
@@ -514,16 +561,16 @@ mod tests {
     }
 
     #[test]
-    fn a_band_takes_its_threads_ids_or_the_first_free_ones() {
+    fn a_band_takes_its_threads_scratch_or_the_first_free_one() {
         let ids: Vec<Mutex<Vec<u32>>> = (0..3).map(|i| Mutex::new(vec![i])).collect();
         // Outside a pool: the last buffer.
-        assert_eq!(thread_band_ids(&ids).map(|g| g[0]), Some(2));
+        assert_eq!(thread_band_scratch(&ids).map(|g| g[0]), Some(2));
         let held = ids[2].lock().unwrap();
-        assert_eq!(thread_band_ids(&ids).map(|g| g[0]), Some(0));
+        assert_eq!(thread_band_scratch(&ids).map(|g| g[0]), Some(0));
         let others = (ids[0].lock().unwrap(), ids[1].lock().unwrap());
-        assert!(thread_band_ids(&ids).is_none());
+        assert!(thread_band_scratch(&ids).is_none());
         drop((held, others));
-        assert!(thread_band_ids(&[]).is_none());
+        assert!(thread_band_scratch::<Vec<u32>>(&[]).is_none());
     }
 
     #[test]
