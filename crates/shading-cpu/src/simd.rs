@@ -108,28 +108,18 @@ pub fn depth_test_less(z: &Lanes, covered: &Mask, depth: &mut [f32; LANES]) -> M
 /// `u32::MAX` in the lanes where `low < x` (not for a NaN), else 0.
 #[inline(always)]
 pub fn above(x: &Lanes, low: f32) -> Mask {
-    let mut out = [0; LANES];
-    #[cfg(target_arch = "x86_64")]
-    for h in 0..2 {
-        // SAFETY: SSE2 is in the x86-64 baseline; the load and the store stay within their
-        // arrays.
-        #[allow(unsafe_code)]
-        unsafe {
-            use sse::*;
-            let above = _mm_cmpgt_ps(half_f(x, h), _mm_set1_ps(low));
-            store_half_i(&mut out, h, _mm_castps_si128(above));
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    for i in 0..LANES {
-        out[i] = if low < x[i] { u32::MAX } else { 0 };
-    }
-    out
+    beyond::<false>(x, low)
 }
 
 /// `u32::MAX` in the lanes where `low ≤ x` (not for a NaN), else 0.
 #[inline(always)]
 pub fn at_least(x: &Lanes, low: f32) -> Mask {
+    beyond::<true>(x, low)
+}
+
+/// [`above`] (`OR_EQUAL` false) or [`at_least`] (true).
+#[inline(always)]
+fn beyond<const OR_EQUAL: bool>(x: &Lanes, low: f32) -> Mask {
     let mut out = [0; LANES];
     #[cfg(target_arch = "x86_64")]
     for h in 0..2 {
@@ -138,13 +128,14 @@ pub fn at_least(x: &Lanes, low: f32) -> Mask {
         #[allow(unsafe_code)]
         unsafe {
             use sse::*;
-            let at_least = _mm_cmpge_ps(half_f(x, h), _mm_set1_ps(low));
-            store_half_i(&mut out, h, _mm_castps_si128(at_least));
+            let (x, low) = (half_f(x, h), _mm_set1_ps(low));
+            let beyond = if OR_EQUAL { _mm_cmpge_ps(x, low) } else { _mm_cmpgt_ps(x, low) };
+            store_half_i(&mut out, h, _mm_castps_si128(beyond));
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
     for i in 0..LANES {
-        out[i] = if low <= x[i] { u32::MAX } else { 0 };
+        out[i] = if low < x[i] || (OR_EQUAL && low == x[i]) { u32::MAX } else { 0 };
     }
     out
 }
@@ -286,4 +277,96 @@ macro_rules! with_avx2 {
             $body::<$($use)*>($($arg),*)
         }
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Eight lanes of values around `low` and `high` (equal, one ulp off, signed zeros,
+    /// infinities, NaN) and random ones, many times over.
+    fn lane_sets() -> Vec<Lanes> {
+        let mut random = crate::test_numbers(0x9e37_79b9_7f4a_7c15);
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            f32::from_bits(1.0f32.to_bits() + 1),
+            f32::from_bits(1.0f32.to_bits() - 1),
+            -1.0,
+            0.5,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            f32::MIN_POSITIVE,
+            1e-30,
+        ];
+        (0..400)
+            .map(|_| {
+                std::array::from_fn(|_| {
+                    let r = random();
+                    if r < 0.5 {
+                        special[(random() * special.len() as f32) as usize % special.len()]
+                    } else {
+                        random() * 4.0 - 2.0
+                    }
+                })
+            })
+            .collect()
+    }
+
+    fn mask_of(f: impl Fn(usize) -> bool) -> Mask {
+        std::array::from_fn(|i| if f(i) { u32::MAX } else { 0 })
+    }
+
+    #[test]
+    fn the_float_masks_are_their_scalar_comparisons() {
+        for x in lane_sets() {
+            for (low, high) in [(0.0, 1.0), (-0.0, 0.5), (1.0, f32::INFINITY), (f32::MIN_POSITIVE, 1e-30)] {
+                assert_eq!(above(&x, low), mask_of(|i| low < x[i]), "{x:?} > {low}");
+                assert_eq!(at_least(&x, low), mask_of(|i| low <= x[i]), "{x:?} >= {low}");
+                assert_eq!(between(&x, low, high), mask_of(|i| low < x[i] && x[i] < high), "{x:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn sign_bits_and_blends_take_each_lane_as_it_is() {
+        let sets = lane_sets();
+        for (k, pair) in sets.windows(2).enumerate() {
+            let mask = mask_of(|i| (k >> i) & 1 == 1 || pair[0][i].is_nan());
+            let bits = (0..LANES).fold(0, |bits, i| bits | ((mask[i] >> 31) << i));
+            assert_eq!(sign_bits(&mask), bits);
+            let blended = blend_f32(&mask, &pair[0], &pair[1]);
+            for i in 0..LANES {
+                let expected = if mask[i] != 0 { pair[0][i] } else { pair[1][i] };
+                assert_eq!(blended[i].to_bits(), expected.to_bits(), "lane {i}");
+            }
+            let (new, old) = (pair[0].map(f32::to_bits), pair[1].map(f32::to_bits));
+            let expected: [u32; LANES] = std::array::from_fn(|i| if mask[i] != 0 { new[i] } else { old[i] });
+            assert_eq!(blend(&mask, &new, &old), expected);
+        }
+    }
+
+    #[test]
+    fn the_edge_and_depth_tests_are_their_scalar_definitions() {
+        let mut random = crate::test_numbers(0x2545_f491_4f6c_dd1d);
+        let mut int = || ((random() * 2.0 - 1.0) * i32::MAX as f32) as i32;
+        let sets = lane_sets();
+        for (k, z) in sets.iter().enumerate() {
+            let within = mask_of(|i| ((k * 7) >> i) & 1 == 0);
+            let e = [int(), int(), int()];
+            let offsets: [[i32; LANES]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| int()));
+            let inside = mask_of(|i| within[i] != 0 && (0..3).all(|j| e[j].wrapping_add(offsets[j][i]) >= 0));
+            assert_eq!(inside_edges(e, &offsets, &within), inside);
+            let old = sets[(k + 1) % sets.len()];
+            let mut depth = old;
+            let passed = depth_test_less(z, &within, &mut depth);
+            assert_eq!(passed, mask_of(|i| within[i] != 0 && z[i] < old[i]));
+            for i in 0..LANES {
+                let expected = if passed[i] != 0 { z[i] } else { old[i] };
+                assert_eq!(depth[i].to_bits(), expected.to_bits(), "lane {i}");
+            }
+        }
+    }
 }
