@@ -662,6 +662,21 @@ mod tests {
     }
 
     #[test]
+    fn a_part_without_triangles_sets_up_nothing() {
+        // The torus's part emptied: every model still draws the sphere, and the same pixels
+        // as a scene without the torus.
+        for shading in ["phong", "gouraud", "adaptive", "flat"] {
+            let mut scene = scene(shading, 60, 100.0);
+            scene.objects[1].parts[0].indices = 0..0;
+            let image = Renderer::with_threads(2).unwrap().render(&scene);
+            scene.objects.remove(1);
+            let expected = Renderer::with_threads(2).unwrap().render(&scene);
+            assert!(image.pixels() == expected.pixels(), "{shading}");
+            assert!(image.pixels().iter().any(|&p| p != scene.output.background), "{shading}: nothing drawn");
+        }
+    }
+
+    #[test]
     fn clipped_pieces_and_culled_holes_in_the_frame_list_draw_as_the_strips_do() {
         // A sphere of 9024 triangles (five setup chunks) that the near plane cuts (fans of
         // several pieces, the extras appended after the part's slots) and the far plane

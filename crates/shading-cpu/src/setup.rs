@@ -518,9 +518,11 @@ pub(crate) fn setup_part(job: &PartJob, chunks: &mut Vec<Chunk>, set_up: &mut Se
 /// Sets up `chunks` (the first chunk `c`) into their `slots`, halves in parallel (one chunk
 /// runs on the calling thread: handing it to the pool would only add a wait).
 fn set_up_chunks(job: &ChunkJob, chunks: &mut [Chunk], c: usize, slots: Slots) {
-    if let [out] = chunks {
-        set_up_chunk(job, c, out, slots);
-        return;
+    match chunks {
+        // A part without triangles.
+        [] => return,
+        [out] => return set_up_chunk(job, c, out, slots),
+        _ => {}
     }
     let half = chunks.len() / 2;
     let (left, right) = chunks.split_at_mut(half);

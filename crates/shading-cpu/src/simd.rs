@@ -1,6 +1,7 @@
 //! The one place the crate chooses AVX2 at run time ([`with_avx2!`](crate::with_avx2)), asks
-//! for memory ahead of use ([`prefetch_lines`]) and names an x86-64 vector instruction
-//! ([`sign_bits`]): its only `unsafe` calls.
+//! for memory ahead of use ([`prefetch_lines`]) and names x86-64 vector instructions (the
+//! lane helpers: [`sign_bits`], [`inside_edges`], [`depth_test_less`], the comparisons and
+//! the blends): its only `unsafe` calls.
 
 use crate::lanes::{Lanes, Mask, LANES};
 
