@@ -66,7 +66,7 @@ pub struct Failure {
 impl Failure {
     /// Prints `error: MESSAGE` on standard error and gives the failure's exit status.
     pub fn report(&self) -> std::process::ExitCode {
-        eprintln!("error: {}", mesh::input::escape_control(&self.message));
+        complain(&format!("error: {}", bounded(&self.message)));
         std::process::ExitCode::from(self.code as u8)
     }
 
@@ -78,6 +78,63 @@ impl Failure {
     /// Any other failure: exit status 1.
     pub fn other(message: impl Into<String>) -> Self {
         Self { code: EXIT_FAILURE, message: message.into() }
+    }
+}
+
+/// The most characters of one message the programs print: a message that echoes a huge
+/// value (a 10 MB key) is cut, with the count of what was left out.
+pub const MESSAGE_CHARACTERS: usize = 2000;
+
+/// The most warnings printed one by one; the rest are counted in one line.
+pub const WARNINGS_SHOWN: usize = 10;
+
+/// `message` for standard error: control, bidirectional and zero-width characters escaped,
+/// and cut at [`MESSAGE_CHARACTERS`].
+pub fn bounded(message: &str) -> String {
+    let escaped = mesh::input::escape_control(message);
+    mesh::input::shorten(&escaped, MESSAGE_CHARACTERS).into_owned()
+}
+
+/// Writes one line on standard error; a standard error that cannot be written (full, closed)
+/// is ignored: the exit status still tells.
+pub fn complain(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
+}
+
+/// Prints `warnings` on standard error, [`WARNINGS_SHOWN`] of them and a count of the rest
+/// (100,000 missing textures are one screen, not 100,000 lines).
+pub fn warn_all(warnings: &[String]) {
+    for warning in warnings.iter().take(WARNINGS_SHOWN) {
+        complain(&format!("warning: {}", bounded(warning)));
+    }
+    if warnings.len() > WARNINGS_SHOWN {
+        complain(&format!("warning: … and {} more warnings like these", warnings.len() - WARNINGS_SHOWN));
+    }
+}
+
+/// Whether standard output was found closed (a reader such as `| head` went away).
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Prints one line on standard output. A closed pipe ends the printing quietly (what is left
+/// to say is dropped; nothing else changes); any other failure to write (`>/dev/full`) is a
+/// [`Failure`] with exit status 1, never a panic.
+pub fn say(text: impl std::fmt::Display) -> Result<(), Failure> {
+    use std::io::Write;
+    use std::sync::atomic::Ordering;
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        Err(e) => {
+            Err(Failure::other(format!("cannot write to standard output: {}", mesh::input::io_reason(&e))))
+        }
     }
 }
 
@@ -274,6 +331,27 @@ pub fn quiet_gpu_probe() {
         // The process is still single-threaded here (the programs call this first).
         std::env::set_var("NODEVICE_SELECT", "1");
     }
+    bound_threads();
+}
+
+/// Clamps rayon's global pool to [`shading_cpu::MAX_THREADS`] when `RAYON_NUM_THREADS` asks
+/// for more (100,000 threads take minutes to start or refuse), with a warning; called first
+/// thing, before the pool exists.
+fn bound_threads() {
+    let Some(asked) = std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.trim().parse::<u64>().ok())
+    else {
+        return;
+    };
+    if asked > shading_cpu::MAX_THREADS as u64 {
+        let built = rayon::ThreadPoolBuilder::new().num_threads(shading_cpu::MAX_THREADS).build_global();
+        if built.is_ok() {
+            complain(&format!(
+                "warning: RAYON_NUM_THREADS={asked} is more than {} threads; using {}",
+                shading_cpu::MAX_THREADS,
+                shading_cpu::MAX_THREADS
+            ));
+        }
+    }
 }
 
 /// Runs an example's body: prints `wrote PATH` for each file it wrote, or the failure on
@@ -283,7 +361,9 @@ pub fn run_example(body: impl FnOnce() -> Result<Vec<PathBuf>, Failure>) -> std:
     match body() {
         Ok(written) => {
             for path in &written {
-                println!("wrote {}", path.display());
+                if let Err(failure) = say(format_args!("wrote {}", shown_path(path))) {
+                    return failure.report();
+                }
             }
             std::process::ExitCode::SUCCESS
         }

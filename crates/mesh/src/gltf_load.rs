@@ -171,9 +171,9 @@ fn read_uri(
     let decoded = percent_encoding::percent_decode_str(uri)
         .decode_utf8()
         .map_err(|_| "is not valid UTF-8 once percent-decoded".to_string())?;
-    let file =
-        folder.resolve(&decoded).map_err(|reason| format!("`{}` {reason}", escape_control(&decoded)))?;
-    let bytes = read_input(&file, budget, "referenced file").map_err(|e| e.to_string())?;
+    let (bytes, file) = folder
+        .read(&decoded, budget, "referenced file")
+        .map_err(|reason| format!("`{}` {reason}", escape_control(&decoded)))?;
     files.push(file);
     Ok(bytes)
 }
@@ -327,6 +327,19 @@ fn check_accessor(
 fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loaded, MeshError> {
     let gltf::Gltf { document, blob } = gltf::Gltf::from_slice(&bytes).map_err(|e| gltf_error(path, e))?;
     drop(bytes);
+    // glTF 2.x only: a major version this loader does not know may mean anything.
+    let version = &document.as_json().asset.version;
+    let major = version.split('.').next().and_then(|m| m.parse::<u32>().ok());
+    if major != Some(2) {
+        return Err(MeshError::element(
+            "asset.version",
+            format!(
+                "`{}` is not a glTF 2.x version (this loader reads glTF 2.0)",
+                crate::input::shown(version)
+            ),
+        )
+        .in_file(path));
+    }
     let folder = ModelFolder::of(path);
     let document = &document;
     let mut files = vec![path.to_path_buf()];
@@ -382,7 +395,8 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
     // glTF's hierarchy is a disjoint union of strict trees: each node is reached once.
     let mut visited = vec![false; document.nodes().len()];
     while let Some((node, parent, depth)) = stack.pop() {
-        let element = || format!("nodes[{}]", node.index());
+        let node_element = || format!("nodes[{}]", node.index());
+        let element = node_element;
         if depth > 64 {
             return Err(MeshError::element(element(), "node hierarchy deeper than 64").in_file(path));
         }
@@ -397,6 +411,13 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
             }
         }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        if !world.is_finite() {
+            return Err(MeshError::element(
+                element(),
+                "its transform (matrix, or translation, rotation and scale), with its parents', is not finite",
+            )
+            .in_file(path));
+        }
         if let Some(light) = node.light() {
             loaded.lights.push(convert_light(&light, world, &mut loaded.warnings).map_err(|e| {
                 MeshError::element(format!("KHR_lights_punctual.lights[{}]", light.index()), e.to_string())
@@ -413,6 +434,19 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
                     continue;
                 };
                 part.transform(world);
+                if !part.positions.iter().all(|p| p.is_finite()) {
+                    return Err(MeshError::element(
+                        node_element(),
+                        format!("its transform takes {element}'s vertices beyond the range of 32-bit floats"),
+                    )
+                    .in_file(path));
+                }
+                // Each instance of a primitive is a part the renderers keep.
+                budget.reserve_for(
+                    path,
+                    crate::obj::OBJ_BYTES_PER_PART,
+                    format!("{element} in {}", node_element()),
+                )?;
                 if world.determinant() < 0.0 {
                     // A mirroring transform reverses the winding.
                     for t in 0..part.triangle_count() {
@@ -608,6 +642,21 @@ fn convert_light(
         )?
         .into(),
         Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+            // glTF's domain (0 ≤ inner < outer ≤ π/2), as the scene file's `cutoff` and
+            // `inner`: a cone outside it is refused, not bent into it.
+            let outer_ok = outer_cone_angle > 0.0 && outer_cone_angle <= std::f32::consts::FRAC_PI_2 + 1e-6;
+            if !outer_ok {
+                return Err(lighting_math::ParameterError::new(
+                    lighting_math::Parameter::Cutoff,
+                    "(glTF spot.outerConeAngle) must lie in (0, π/2] radians",
+                ));
+            }
+            if !(0.0..=outer_cone_angle).contains(&inner_cone_angle) {
+                return Err(lighting_math::ParameterError::new(
+                    lighting_math::Parameter::Inner,
+                    "(glTF spot.innerConeAngle) must lie in [0, outerConeAngle] radians",
+                ));
+            }
             let cutoff = outer_cone_angle.to_degrees().clamp(0.01, 90.0);
             let inner = inner_cone_angle.to_degrees().clamp(0.01, cutoff);
             SpotLight::new(

@@ -197,6 +197,11 @@ pub fn io_reason(error: &std::io::Error) -> String {
     }
 }
 
+/// Bytes a file may hold past the size `stat` reported before it is refused: a file that
+/// reports less than it holds is a pseudo-file (`/proc/self/pagemap` reports 0) or one being
+/// appended to, and is never read to the budget.
+pub const UNREPORTED_BYTES: u64 = 1 << 20;
+
 /// Reads a whole regular file through a limit: at most what the budget has left, counted in
 /// it (give it back with [`Budget::release`] once the bytes are parsed and dropped).
 pub fn read_input(path: &Path, budget: &Budget, what: &str) -> Result<Vec<u8>, MeshError> {
@@ -204,20 +209,50 @@ pub fn read_input(path: &Path, budget: &Budget, what: &str) -> Result<Vec<u8>, M
         message: e.message.replacen("cannot read", &format!("cannot read the {what}"), 1),
         ..e
     })?;
+    read_opened(file, path, budget, what)
+}
+
+/// Reads an opened regular file within the budget: its size from `stat` is checked first (a
+/// sparse 100 GB file is refused before a byte is read), then at most that size (plus
+/// [`UNREPORTED_BYTES`]) is read.
+pub fn read_opened(
+    file: std::fs::File,
+    path: &Path,
+    budget: &Budget,
+    what: &str,
+) -> Result<Vec<u8>, MeshError> {
+    let reported =
+        file.metadata().map_err(|e| MeshError::file(path, format!("cannot read: {}", io_reason(&e))))?.len();
     let limit = budget.remaining();
-    let mut bytes = Vec::new();
-    // One byte past the limit tells "too large" from "exactly the limit".
-    file.take(limit.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(|e| MeshError::file(path, format!("cannot read: {}", io_reason(&e))))?;
-    let length = bytes.len() as u64;
-    if length > limit {
-        return Err(MeshError::file(
+    let too_large = |limit: u64| {
+        MeshError::file(
             path,
             format!(
                 "the {what} is larger than the memory budget allows ({} left of {})",
                 mebibytes(limit),
                 mebibytes(budget.limit())
+            ),
+        )
+    };
+    if reported > limit {
+        return Err(too_large(limit));
+    }
+    let most = reported.saturating_add(UNREPORTED_BYTES).min(limit);
+    let mut bytes = Vec::with_capacity(reported as usize);
+    // One byte past the limit tells "too large" from "exactly the limit".
+    file.take(most.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| MeshError::file(path, format!("cannot read: {}", io_reason(&e))))?;
+    let length = bytes.len() as u64;
+    if length > most {
+        if most == limit {
+            return Err(too_large(limit));
+        }
+        return Err(MeshError::file(
+            path,
+            format!(
+                "the {what} holds more than the {} its file system reports (a special or growing file)",
+                mebibytes(reported)
             ),
         ));
     }
@@ -225,51 +260,70 @@ pub fn read_input(path: &Path, budget: &Budget, what: &str) -> Result<Vec<u8>, M
     Ok(bytes)
 }
 
+/// Why [`ModelFolder::open`] gave no file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum FolderError {
+    /// No such file in the folder.
+    NotFound,
+    /// The name is refused (it leaves the folder, is absolute, is a URI, …) or the file
+    /// cannot be read; the text says why.
+    Refused(String),
+}
+
+impl fmt::Display for FolderError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FolderError::NotFound => f.write_str("cannot read: No such file or directory"),
+            FolderError::Refused(reason) => f.write_str(reason),
+        }
+    }
+}
+
 /// The folder of a model file, which every file the model names must lie inside.
+///
+/// On Linux the folder is opened once, and each file is opened relative to that descriptor
+/// with `openat2(RESOLVE_BENEATH | RESOLVE_NO_MAGICLINKS)`: the kernel itself refuses a `..`
+/// or a symbolic link that leaves the folder while it resolves the name, so a link swapped in
+/// between a check and the open cannot lead outside (there is no separate check). Where
+/// `openat2` is missing (kernels before 5.6), each component is opened with `O_NOFOLLOW`
+/// and every symbolic link is refused.
 #[derive(Clone, Debug)]
 pub struct ModelFolder {
     /// The folder as given (for messages and joins).
     folder: PathBuf,
-    /// The folder with symbolic links resolved (for containment).
+    /// The folder with symbolic links resolved (for containment where no descriptor is kept).
     canonical: Option<PathBuf>,
+    /// The folder, opened.
+    #[cfg(target_os = "linux")]
+    directory: Option<std::sync::Arc<std::os::fd::OwnedFd>>,
 }
 
 impl ModelFolder {
     /// The folder of `model` (a file path).
     pub fn of(model: &Path) -> Self {
         let folder = model.parent().map(Path::to_path_buf).unwrap_or_default();
-        let canonical =
-            std::fs::canonicalize(if folder.as_os_str().is_empty() { Path::new(".") } else { &folder }).ok();
-        Self { folder, canonical }
+        let here = if folder.as_os_str().is_empty() { Path::new(".") } else { folder.as_path() };
+        let canonical = std::fs::canonicalize(here).ok();
+        #[cfg(target_os = "linux")]
+        let directory = {
+            use rustix::fs::{Mode, OFlags};
+            rustix::fs::open(here, OFlags::RDONLY | OFlags::DIRECTORY | OFlags::CLOEXEC, Mode::empty())
+                .ok()
+                .map(std::sync::Arc::new)
+        };
+        Self {
+            folder,
+            canonical,
+            #[cfg(target_os = "linux")]
+            directory,
+        }
     }
 
-    /// Resolves `name`, a path the model gives (already percent-decoded where the format
-    /// encodes it), to a file inside the folder. The error says why it is refused, without
-    /// touching anything outside the folder.
+    /// Checks `name`, a path the model gives (already percent-decoded where the format
+    /// encodes it), lexically, and joins it to the folder. The error says why it is refused,
+    /// without touching anything outside the folder. [`ModelFolder::open`] is what reads.
     pub fn resolve(&self, name: &str) -> Result<PathBuf, String> {
-        if name.is_empty() {
-            return Err("is an empty path".into());
-        }
-        if name.contains('\0') {
-            return Err("contains a NUL byte".into());
-        }
-        if has_scheme(name) {
-            return Err("is a URI with a scheme; only paths relative to the model's folder are read".into());
-        }
-        let relative = Path::new(name);
-        if relative.has_root() || name.starts_with('\\') {
-            return Err("is an absolute path; only paths relative to the model's folder are read".into());
-        }
-        // Lexically first: a `..` above the folder is refused before any lookup.
-        let mut depth = 0usize;
-        for component in relative.components() {
-            match component {
-                Component::Normal(_) => depth += 1,
-                Component::CurDir => {}
-                Component::ParentDir if depth > 0 => depth -= 1,
-                _ => return Err("leaves the model's folder".into()),
-            }
-        }
+        let relative = check_relative(name)?;
         let joined = self.folder.join(relative);
         // Then through symbolic links: the file itself must lie inside the folder.
         if let (Some(root), Ok(real)) = (&self.canonical, std::fs::canonicalize(&joined)) {
@@ -279,6 +333,136 @@ impl ModelFolder {
         }
         Ok(joined)
     }
+
+    /// Opens the regular file `name` inside the folder (see the type's docs for how), without
+    /// blocking on a FIFO; gives it with its path (the folder joined with `name`) for messages.
+    pub fn open(&self, name: &str) -> Result<(std::fs::File, PathBuf), FolderError> {
+        let relative = check_relative(name).map_err(FolderError::Refused)?;
+        let joined = self.folder.join(relative);
+        let file = self.open_beneath(relative, &joined)?;
+        let metadata = file
+            .metadata()
+            .map_err(|e| FolderError::Refused(format!("cannot be read: {}", io_reason(&e))))?;
+        if !metadata.is_file() {
+            return Err(FolderError::Refused(format!("is {}, not a regular file", file_kind(&metadata))));
+        }
+        Ok((file, joined))
+    }
+
+    /// [`ModelFolder::open`] and [`read_opened`]: the file's bytes, counted in `budget`, and
+    /// its path.
+    pub fn read(&self, name: &str, budget: &Budget, what: &str) -> Result<(Vec<u8>, PathBuf), FolderError> {
+        let (file, path) = self.open(name)?;
+        let bytes = read_opened(file, &path, budget, what).map_err(|e| FolderError::Refused(e.message))?;
+        Ok((bytes, path))
+    }
+
+    #[cfg(target_os = "linux")]
+    fn open_beneath(&self, relative: &Path, _joined: &Path) -> Result<std::fs::File, FolderError> {
+        use rustix::fs::{Mode, OFlags, ResolveFlags};
+        use rustix::io::Errno;
+        let Some(directory) = &self.directory else {
+            return Err(FolderError::Refused("cannot be read: the model's folder cannot be opened".into()));
+        };
+        let flags = OFlags::RDONLY | OFlags::NONBLOCK | OFlags::CLOEXEC | OFlags::NOCTTY;
+        let reason = |e: Errno| match e {
+            Errno::NOENT | Errno::NOTDIR => FolderError::NotFound,
+            Errno::XDEV => {
+                FolderError::Refused("leads outside the model's folder (through a symbolic link)".into())
+            }
+            Errno::LOOP => FolderError::Refused("is a loop of symbolic links".into()),
+            other => {
+                FolderError::Refused(format!("cannot be read: {}", io_reason(&std::io::Error::from(other))))
+            }
+        };
+        match rustix::fs::openat2(
+            directory.as_ref(),
+            relative,
+            flags,
+            Mode::empty(),
+            ResolveFlags::BENEATH | ResolveFlags::NO_MAGICLINKS,
+        ) {
+            Ok(fd) => Ok(std::fs::File::from(fd)),
+            // No openat2 (or a sandbox that forbids it): one component at a time, no links.
+            Err(Errno::NOSYS | Errno::PERM) => {
+                let mut current: Option<std::os::fd::OwnedFd> = None;
+                let components: Vec<_> = relative.components().collect();
+                for (k, component) in components.iter().enumerate() {
+                    let Component::Normal(part) = component else {
+                        if matches!(component, Component::CurDir) {
+                            continue;
+                        }
+                        // `..` cannot be followed safely component by component.
+                        return Err(FolderError::Refused(
+                            "goes through `..`, which is not followed on this system".into(),
+                        ));
+                    };
+                    let last = k + 1 == components.len();
+                    let at: &std::os::fd::OwnedFd = current.as_ref().unwrap_or(directory.as_ref());
+                    let here =
+                        if last { flags } else { OFlags::RDONLY | OFlags::DIRECTORY | OFlags::CLOEXEC };
+                    let opened = rustix::fs::openat(at, *part, here | OFlags::NOFOLLOW, Mode::empty())
+                        .map_err(|e| match e {
+                            // O_NOFOLLOW on a link.
+                            Errno::LOOP => FolderError::Refused(
+                                "is or goes through a symbolic link, which is not followed on this system"
+                                    .into(),
+                            ),
+                            other => reason(other),
+                        })?;
+                    current = Some(opened);
+                }
+                current.map(std::fs::File::from).ok_or(FolderError::Refused("is not a file name".into()))
+            }
+            Err(e) => Err(reason(e)),
+        }
+    }
+
+    #[cfg(not(target_os = "linux"))]
+    fn open_beneath(&self, _relative: &Path, joined: &Path) -> Result<std::fs::File, FolderError> {
+        // Without a descriptor-relative open: the name is checked, then opened (a link
+        // swapped in between is not caught on these systems).
+        if let (Some(root), Ok(real)) = (&self.canonical, std::fs::canonicalize(joined)) {
+            if !real.starts_with(root) {
+                return Err(FolderError::Refused(
+                    "leads outside the model's folder (through a symbolic link)".into(),
+                ));
+            }
+        }
+        if !joined.exists() {
+            return Err(FolderError::NotFound);
+        }
+        open_regular(joined).map_err(|e| FolderError::Refused(e.message))
+    }
+}
+
+/// The lexical rules for a name a model gives: not empty, no NUL, no URI scheme, not
+/// absolute, no `..` above the folder.
+fn check_relative(name: &str) -> Result<&Path, String> {
+    if name.is_empty() {
+        return Err("is an empty path".into());
+    }
+    if name.contains('\0') {
+        return Err("contains a NUL byte".into());
+    }
+    if has_scheme(name) {
+        return Err("is a URI with a scheme; only paths relative to the model's folder are read".into());
+    }
+    let relative = Path::new(name);
+    if relative.has_root() || name.starts_with('\\') {
+        return Err("is an absolute path; only paths relative to the model's folder are read".into());
+    }
+    // Lexically first: a `..` above the folder is refused before any lookup.
+    let mut depth = 0usize;
+    for component in relative.components() {
+        match component {
+            Component::Normal(_) => depth += 1,
+            Component::CurDir => {}
+            Component::ParentDir if depth > 0 => depth -= 1,
+            _ => return Err("leaves the model's folder".into()),
+        }
+    }
+    Ok(relative)
 }
 
 /// Whether `name` starts with a URI scheme (`file:`, `http:`; not a one-letter drive).
@@ -289,17 +473,49 @@ fn has_scheme(name: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || "+-.".contains(c))
 }
 
-/// `text` with control characters (terminal escapes, NUL, newlines) written as `\u{…}`,
-/// for messages that echo what a file or its name contains.
+/// Whether `c` must not reach a terminal as it is: a control character (terminal escapes,
+/// NUL, newlines), a bidirectional override or isolate (U+202A–U+202E, U+2066–U+2069, the
+/// marks U+200E, U+200F, U+061C: they reorder what follows) or a zero-width character
+/// (U+200B–U+200D, U+2060, U+FEFF: they hide).
+pub fn is_hidden_or_reordering(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' | '\u{200e}' | '\u{200f}' | '\u{061c}')
+        || matches!(c, '\u{200b}'..='\u{200d}' | '\u{2060}' | '\u{feff}')
+}
+
+/// `text` with the characters of [`is_hidden_or_reordering`] written as `\u{…}`, for
+/// messages that echo what a file or its name contains.
 pub fn escape_control(text: &str) -> std::borrow::Cow<'_, str> {
-    if !text.chars().any(char::is_control) {
+    if !text.chars().any(is_hidden_or_reordering) {
         return std::borrow::Cow::Borrowed(text);
     }
     std::borrow::Cow::Owned(
         text.chars()
-            .map(|c| if c.is_control() { c.escape_unicode().to_string() } else { c.to_string() })
+            .map(|c| if is_hidden_or_reordering(c) { c.escape_unicode().to_string() } else { c.to_string() })
             .collect(),
     )
+}
+
+/// The most characters of a value a file gives (a key, a name, a string) that a message
+/// echoes ([`shown`]).
+pub const SHOWN_CHARACTERS: usize = 80;
+
+/// `text` cut after `most` characters, with an ellipsis and the count of the rest.
+pub fn shorten(text: &str, most: usize) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(most) {
+        None => std::borrow::Cow::Borrowed(text),
+        Some((end, _)) => {
+            let rest = text[end..].chars().count();
+            std::borrow::Cow::Owned(format!("{}… ({rest} more characters)", &text[..end]))
+        }
+    }
+}
+
+/// A value from a file for a message: escaped ([`escape_control`]) and cut at
+/// [`SHOWN_CHARACTERS`].
+pub fn shown(value: &str) -> String {
+    let cut = shorten(value, SHOWN_CHARACTERS);
+    escape_control(&cut).into_owned()
 }
 
 #[cfg(test)]
@@ -381,8 +597,119 @@ mod tests {
     }
 
     #[test]
+    fn files_open_beneath_the_folder_only() {
+        let dir = std::env::temp_dir().join(format!("ilumina-beneath-{}", std::process::id()));
+        let model = dir.join("model");
+        std::fs::create_dir_all(model.join("textures")).unwrap();
+        std::fs::write(dir.join("secret.bin"), b"SECRET").unwrap();
+        std::fs::write(model.join("textures/inside.bin"), b"inside").unwrap();
+        std::os::unix::fs::symlink("textures/inside.bin", model.join("near.bin")).unwrap();
+        std::os::unix::fs::symlink("../secret.bin", model.join("far.bin")).unwrap();
+        std::os::unix::fs::symlink("..", model.join("up")).unwrap();
+        let folder = ModelFolder::of(&model.join("model.gltf"));
+        let budget = Budget::new(1 << 20);
+        let (bytes, path) = folder.read("textures/inside.bin", &budget, "buffer").unwrap();
+        assert_eq!((bytes.as_slice(), path), (&b"inside"[..], model.join("textures/inside.bin")));
+        // A link that stays inside is followed; one that leaves is refused, as is a folder link.
+        assert_eq!(folder.read("near.bin", &budget, "buffer").unwrap().0, b"inside");
+        for outside in ["far.bin", "up/secret.bin", "../secret.bin", "textures/../../secret.bin"] {
+            let e = folder.read(outside, &budget, "buffer").unwrap_err();
+            assert!(matches!(e, FolderError::Refused(_)), "{outside}: {e:?}");
+        }
+        assert_eq!(folder.read("missing.bin", &budget, "buffer").unwrap_err(), FolderError::NotFound);
+        let e = folder.read("textures", &budget, "buffer").unwrap_err();
+        assert!(e.to_string().contains("a directory"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_link_swapped_while_reading_never_leads_outside() {
+        // The check-then-open race: another process swaps `buffer.bin` between a link inside
+        // the folder and one to a file outside, as fast as it can, while the model's buffer
+        // is read 600 times. Opened beneath the folder's descriptor, the outside file is never
+        // read (each read gives the inside bytes or an error).
+        let dir = std::env::temp_dir().join(format!("ilumina-race-{}", std::process::id()));
+        let model = dir.join("model");
+        std::fs::create_dir_all(&model).unwrap();
+        std::fs::write(dir.join("secret.bin"), b"SECRET").unwrap();
+        std::fs::write(model.join("inside.bin"), b"inside").unwrap();
+        let link = model.join("buffer.bin");
+        std::os::unix::fs::symlink("inside.bin", &link).unwrap();
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let swapper = {
+            let (stop, model) = (stop.clone(), model.clone());
+            std::thread::spawn(move || {
+                let mut swaps = 0u64;
+                while !stop.load(Ordering::Relaxed) {
+                    let target = if swaps % 2 == 0 { "../secret.bin" } else { "inside.bin" };
+                    let fresh = model.join("fresh.bin");
+                    std::fs::remove_file(&fresh).ok();
+                    std::os::unix::fs::symlink(target, &fresh).unwrap();
+                    std::fs::rename(&fresh, model.join("buffer.bin")).unwrap();
+                    swaps += 1;
+                }
+                swaps
+            })
+        };
+        let folder = ModelFolder::of(&model.join("model.gltf"));
+        let (mut inside, mut refused) = (0, 0);
+        for _ in 0..600 {
+            match folder.read("buffer.bin", &Budget::new(1 << 20), "buffer") {
+                Ok((bytes, _)) => {
+                    assert_eq!(bytes, b"inside", "read a file outside the model's folder");
+                    inside += 1;
+                }
+                Err(_) => refused += 1,
+            }
+        }
+        stop.store(true, Ordering::Relaxed);
+        let swaps = swapper.join().unwrap();
+        assert!(swaps > 10 && inside + refused == 600, "swaps {swaps}, inside {inside}, refused {refused}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_size_from_stat_is_checked_before_reading() {
+        let dir = std::env::temp_dir().join(format!("ilumina-sparse-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // 100 GB, sparse: refused at once, nothing read.
+        let sparse = dir.join("sparse.obj");
+        std::fs::File::create(&sparse).unwrap().set_len(100 << 30).unwrap();
+        let start = std::time::Instant::now();
+        let e = read_input(&sparse, &Budget::new(2 << 30), "OBJ file").unwrap_err();
+        assert!(e.message.contains("larger than the memory budget"), "{e}");
+        assert!(start.elapsed() < std::time::Duration::from_secs(5));
+        std::fs::remove_dir_all(&dir).ok();
+        // A pseudo-file reports 0 bytes and holds many: read no further than the slack past it.
+        let start = std::time::Instant::now();
+        assert!(read_input(Path::new("/proc/self/pagemap"), &Budget::new(2 << 30), "OBJ file").is_err());
+        assert!(start.elapsed() < std::time::Duration::from_secs(5));
+        // kallsyms reports 0 bytes and holds megabytes (where it can be read at all).
+        if std::fs::File::open("/proc/kallsyms").is_ok() {
+            let e = read_input(Path::new("/proc/kallsyms"), &Budget::new(2 << 30), "OBJ file").unwrap_err();
+            assert!(e.message.contains("holds more than") || e.message.contains("cannot read"), "{e}");
+        }
+    }
+
+    #[test]
     fn control_characters_are_escaped() {
         assert_eq!(escape_control("plain"), "plain");
         assert_eq!(escape_control("a\u{1b}[31mb\0"), "a\\u{1b}[31mb\\u{0}");
+        assert_eq!(escape_control("txt.\u{202e}gnp"), "txt.\\u{202e}gnp");
+        assert_eq!(escape_control("a\u{200b}b\u{2067}"), "a\\u{200b}b\\u{2067}");
+        assert_eq!(escape_control("ñandú → 光"), "ñandú → 光");
+    }
+
+    #[test]
+    fn long_values_are_cut() {
+        assert_eq!(shorten("short", 80), "short");
+        let long = "é".repeat(1000);
+        let cut = shown(&long);
+        assert!(cut.starts_with(&"é".repeat(80)), "{cut}");
+        assert!(cut.ends_with("… (920 more characters)"), "{cut}");
+        assert_eq!(
+            shown(&format!("{}\u{202e}", "x".repeat(100))),
+            format!("{}… (21 more characters)", "x".repeat(80))
+        );
     }
 }

@@ -46,7 +46,7 @@ pub use normals::{
     centroid_face, face_normal, face_normals, flatten, normal_matrix, smooth_normals, triangle_plane,
     vertex_normals, weld_positions, NormalOptions, Weighting,
 };
-pub use obj::{check_obj, load_obj, load_obj_with, ObjSummary, OBJ_BYTES_PER_CORNER};
+pub use obj::{check_obj, load_obj, load_obj_with, ObjSummary, OBJ_BYTES_PER_CORNER, OBJ_BYTES_PER_PART};
 pub use texture::{MipLevel, Texture, MAX_TEXTURE_SIDE};
 pub use winding::{inconsistent_faces, is_closed, orient_consistently, signed_volume, CLOSED_TOLERANCE};
 

@@ -16,23 +16,31 @@ use glam::{Vec2, Vec3};
 use crate::input::{escape_control, read_input, Budget, ModelFolder};
 use crate::{FileMaterial, Loaded, Mesh, MeshError, NormalOptions, SubMesh, Texture, Weighting};
 
-/// Parses the numbers after the keyword: at least `minimum`, at most `maximum`, finite.
-fn floats(fields: &[&str], minimum: usize, maximum: usize, what: &str) -> Result<Vec<f32>, String> {
+/// Parses the numbers after the keyword: at least `minimum`, at most `maximum`, finite. Reads
+/// at most `maximum + 1` fields, however long the line.
+fn floats<'a>(
+    fields: impl Iterator<Item = &'a str>,
+    minimum: usize,
+    maximum: usize,
+    what: &str,
+) -> Result<Vec<f32>, String> {
+    let fields: Vec<&str> = fields.take(maximum + 1).collect();
     if fields.len() < minimum {
         return Err(format!("`{what}` needs {minimum} numbers, found {}", fields.len()));
     }
     if fields.len() > maximum {
-        return Err(format!("`{what}` takes at most {maximum} numbers, found {}", fields.len()));
+        return Err(format!("`{what}` takes at most {maximum} numbers, found more"));
     }
     fields
         .iter()
         .map(|f| match f.parse::<f32>() {
             Ok(x) if x.is_finite() => Ok(x),
             Ok(_) => match f.parse::<f64>() {
-                Ok(x) if x.is_finite() => {
-                    Err(format!("`{what}` has `{f}`, beyond the range of a 32-bit float (±3.4e38)"))
-                }
-                _ => Err(format!("`{what}` has a non-finite number `{f}`")),
+                Ok(x) if x.is_finite() => Err(format!(
+                    "`{what}` has `{}`, beyond the range of a 32-bit float (±3.4e38)",
+                    escape_control(f)
+                )),
+                _ => Err(format!("`{what}` has a non-finite number `{}`", escape_control(f))),
             },
             Err(_) => Err(format!("`{what}` has `{}`, which is not a number", escape_control(f))),
         })
@@ -43,13 +51,17 @@ fn floats(fields: &[&str], minimum: usize, maximum: usize, what: &str) -> Result
 /// the text as tobj should read it.
 #[derive(Clone, Debug, Default)]
 pub struct ObjSummary {
-    /// `(line, name)` of each `mtllib`.
+    /// `(line, name)` of each distinct `mtllib` (a library named again is read once).
     pub libraries: Vec<(usize, String)>,
     /// Face corners (each a vertex tobj may create).
     pub corners: u64,
     /// Triangles after fan triangulation.
     pub triangles: u64,
-    /// The text with comments removed (tobj takes a `#` after a vertex for a fourth number).
+    /// Parts tobj may start: one, and one more for each `o`, `g` and `usemtl` line.
+    pub parts: u64,
+    /// The text as tobj reads it: comments (tobj takes a `#` after a vertex for a fourth
+    /// number), a byte-order mark and repeated `mtllib` lines blanked with spaces, so that
+    /// line numbers and lengths stay.
     pub text: String,
 }
 
@@ -58,31 +70,76 @@ pub struct ObjSummary {
 /// file has none (measured: a 6-million-corner fan peaks below 270).
 pub const OBJ_BYTES_PER_CORNER: u64 = 300;
 
+/// The memory counted for each part an OBJ may start (`o`, `g`, `usemtl`) and each material
+/// its libraries define: tobj's model or material with its name and vectors, our sub-mesh or
+/// material, and what a renderer keeps per part.
+pub const OBJ_BYTES_PER_PART: u64 = 1024;
+
 impl ObjSummary {
     /// The most memory loading the file can take besides its text, in bytes.
     pub fn bytes(&self) -> u64 {
-        self.corners.saturating_mul(OBJ_BYTES_PER_CORNER)
+        self.corners
+            .saturating_mul(OBJ_BYTES_PER_CORNER)
+            .saturating_add(self.parts.saturating_mul(OBJ_BYTES_PER_PART))
     }
 }
 
 /// Checks an OBJ text line by line with tobj's rules: numbers parse and are finite (`v` 3, 4
 /// or 6 of them, `vt` 2 or 3, `vn` 3), every face has at least three vertices, every index
 /// refers to a `v`/`vt`/`vn` that comes before it, and either every `v` or none has a color.
-pub fn check_obj(path: &Path, text: &str) -> Result<ObjSummary, MeshError> {
-    let mut summary = ObjSummary { text: String::with_capacity(text.len()), ..ObjSummary::default() };
+///
+/// The scan stops at the first line where what the file has asked for so far (its corners
+/// and parts, and `budget`'s cost per triangle) no longer fits what `budget` has left, with
+/// an error naming that line: a huge file is refused as soon as it is known to be too large.
+pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummary, MeshError> {
+    let mut summary = ObjSummary { parts: 1, ..ObjSummary::default() };
     let (mut v, mut vt, mut vn) = (0i64, 0i64, 0i64);
     let mut colored: Option<(bool, usize)> = None;
-    for (number, raw) in text.lines().enumerate() {
+    // Byte ranges to blank before tobj reads the text.
+    let mut blank: Vec<std::ops::Range<usize>> = Vec::new();
+    let mut seen_libraries = std::collections::HashSet::new();
+    let available = budget.remaining();
+    let cost = |summary: &ObjSummary| {
+        summary.bytes().saturating_add(summary.triangles.saturating_mul(budget.triangle_cost()))
+    };
+    let over = |summary: &ObjSummary, line_no: usize| {
+        let needed = cost(summary);
+        MeshError::line(
+            path,
+            line_no,
+            format!(
+                "the file's faces up to this line already need about {} to load and render, over the {} the memory budget has left",
+                crate::input::mebibytes(needed),
+                crate::input::mebibytes(available)
+            ),
+        )
+    };
+    let mut offset = 0usize;
+    for (number, raw_with_end) in text.split_inclusive('\n').enumerate() {
+        let line_start = offset;
+        offset += raw_with_end.len();
+        let raw = raw_with_end.trim_end_matches(['\n', '\r']);
+        // A byte-order mark (an editor's) before the first line is not part of it.
+        let mark = if number == 0 { raw.len() - raw.trim_start_matches('\u{feff}').len() } else { 0 };
+        if mark > 0 {
+            blank.push(0..mark);
+        }
+        let raw = &raw[mark..];
+        let raw_start = line_start + mark;
         let line_no = number + 1;
-        let line = raw.split('#').next().unwrap_or("");
-        summary.text.push_str(line);
-        summary.text.push('\n');
-        let fields: Vec<&str> = line.split_whitespace().collect();
-        let Some((&keyword, rest)) = fields.split_first() else { continue };
+        let line = match raw.find('#') {
+            Some(hash) => {
+                blank.push(raw_start + hash..raw_start + raw.len());
+                &raw[..hash]
+            }
+            None => raw,
+        };
+        let mut fields = line.split_whitespace();
+        let Some(keyword) = fields.next() else { continue };
         let error = |message: String| MeshError::line(path, line_no, message);
         match keyword {
             "v" => {
-                let numbers = floats(rest, 3, 6, "v").map_err(error)?;
+                let numbers = floats(fields, 3, 6, "v").map_err(error)?;
                 if numbers.len() == 5 {
                     return Err(error("`v` takes 3 numbers, 4 (with w) or 6 (with a color), found 5".into()));
                 }
@@ -104,68 +161,119 @@ pub fn check_obj(path: &Path, text: &str) -> Result<ObjSummary, MeshError> {
                 v += 1;
             }
             "vt" => {
-                floats(rest, 2, 3, "vt").map_err(error)?;
+                floats(fields, 2, 3, "vt").map_err(error)?;
                 vt += 1;
             }
             "vn" => {
-                floats(rest, 3, 3, "vn").map_err(error)?;
+                floats(fields, 3, 3, "vn").map_err(error)?;
                 vn += 1;
             }
             "f" | "l" => {
                 let least = if keyword == "f" { 3 } else { 2 };
-                if rest.len() < least {
-                    return Err(error(format!(
-                        "{} needs at least {least} vertices, found {}",
-                        if keyword == "f" { "a face" } else { "a line" },
-                        rest.len()
-                    )));
-                }
-                for corner in rest {
-                    let parts: Vec<&str> = corner.split('/').collect();
-                    if parts.len() > 3 || parts[0].is_empty() {
+                let mut count = 0u64;
+                for corner in fields {
+                    count += 1;
+                    let mut parts = corner.split('/');
+                    let seen = [("v", v), ("vt", vt), ("vn", vn)];
+                    let mut k = 0;
+                    for part in parts.by_ref().take(3) {
+                        if k == 0 && part.is_empty() {
+                            break;
+                        }
+                        if !part.is_empty() {
+                            let (name, before) = seen[k];
+                            let index: i64 = part.parse().map_err(|_| {
+                                error(format!(
+                                    "`{}` in `{}` is not an index",
+                                    escape_control(part),
+                                    escape_control(corner)
+                                ))
+                            })?;
+                            let resolved = if index < 0 { before + index } else { index - 1 };
+                            if index == 0 || resolved < 0 || resolved >= before {
+                                return Err(error(format!(
+                                    "{name} index {index} is out of range (the file has {before} `{name}` lines before this one)"
+                                )));
+                            }
+                        }
+                        k += 1;
+                    }
+                    if k == 0 || parts.next().is_some() {
                         return Err(error(format!(
                             "`{}` is not a face vertex (v, v/vt, v//vn or v/vt/vn)",
                             escape_control(corner)
                         )));
                     }
-                    let seen = [("v", v), ("vt", vt), ("vn", vn)];
-                    for (k, part) in parts.iter().enumerate() {
-                        if part.is_empty() {
-                            continue;
-                        }
-                        let (name, before) = seen[k];
-                        let index: i64 = part.parse().map_err(|_| {
-                            error(format!(
-                                "`{}` in `{}` is not an index",
-                                escape_control(part),
-                                escape_control(corner)
-                            ))
-                        })?;
-                        let resolved = if index < 0 { before + index } else { index - 1 };
-                        if index == 0 || resolved < 0 || resolved >= before {
-                            return Err(error(format!(
-                                "{name} index {index} is out of range (the file has {before} `{name}` lines before this one)"
-                            )));
+                    // A face of millions of corners on one line: refused while it is read.
+                    if keyword == "f" && count % 65_536 == 0 {
+                        let mut so_far = summary.clone_counts();
+                        so_far.corners += count;
+                        so_far.triangles += count - 2;
+                        if cost(&so_far) > available {
+                            return Err(over(&so_far, line_no));
                         }
                     }
                 }
+                if count < least {
+                    return Err(error(format!(
+                        "{} needs at least {least} vertices, found {count}",
+                        if keyword == "f" { "a face" } else { "a line" },
+                    )));
+                }
                 if keyword == "f" {
-                    summary.corners += rest.len() as u64;
-                    summary.triangles += rest.len() as u64 - 2;
+                    summary.corners += count;
+                    summary.triangles += count - 2;
+                    if cost(&summary) > available {
+                        return Err(over(&summary, line_no));
+                    }
                 }
             }
-            "usemtl" if rest.is_empty() => return Err(error("`usemtl` needs a material name".into())),
+            "o" | "g" | "usemtl" => {
+                if keyword == "usemtl" && fields.next().is_none() {
+                    return Err(error("`usemtl` needs a material name".into()));
+                }
+                summary.parts += 1;
+                if cost(&summary) > available {
+                    return Err(over(&summary, line_no));
+                }
+            }
             "mtllib" => {
                 let name = line.trim_start()[keyword.len()..].trim();
                 if name.is_empty() {
                     return Err(error("`mtllib` needs a file name".into()));
                 }
-                summary.libraries.push((line_no, name.to_string()));
+                // Named again: read once (tobj would read and append it again).
+                if seen_libraries.insert(name.to_string()) {
+                    summary.libraries.push((line_no, name.to_string()));
+                } else {
+                    blank.push(raw_start..raw_start + raw.len());
+                }
             }
             _ => {}
         }
     }
+    drop(seen_libraries);
+    let mut bytes = text.into_bytes();
+    for range in blank {
+        bytes[range].fill(b' ');
+    }
+    // Whole characters were blanked (from an ASCII `#` or a line start to the line's end, or
+    // the 3 bytes of the byte-order mark): still UTF-8.
+    summary.text = String::from_utf8(bytes)
+        .map_err(|_| MeshError::file(path, "is not UTF-8 once its comments are removed"))?;
     Ok(summary)
+}
+
+impl ObjSummary {
+    /// The counts alone (no text, no libraries).
+    fn clone_counts(&self) -> ObjSummary {
+        ObjSummary {
+            corners: self.corners,
+            triangles: self.triangles,
+            parts: self.parts,
+            ..ObjSummary::default()
+        }
+    }
 }
 
 /// The 1-based line at which `parse` first fails on the prefixes of `text` (tobj stops at its
@@ -211,23 +319,54 @@ pub fn load_obj(path: &Path) -> Result<Loaded, MeshError> {
 pub fn load_obj_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> {
     let bytes = read_input(path, budget, "OBJ file")?;
     let length = bytes.len() as u64;
-    let text = String::from_utf8_lossy(&bytes).into_owned();
-    drop(bytes);
-    let summary = check_obj(path, &text)?;
-    drop(text);
+    // UTF-8 as it is, without a copy; anything else read lossily (a copy, counted).
+    let (text, copy) = match String::from_utf8(bytes) {
+        Ok(text) => (text, 0),
+        Err(e) => {
+            budget
+                .reserve_for(path, length, "its text (not UTF-8)")
+                .inspect_err(|_| budget.release(length))?;
+            (String::from_utf8_lossy(e.as_bytes()).into_owned(), length)
+        }
+    };
+    let summary = check_obj(path, text, budget);
+    budget.release(copy);
+    let summary = summary.inspect_err(|_| budget.release(length))?;
     let working = summary.bytes();
     let rendering = summary.triangles.saturating_mul(budget.triangle_cost());
-    budget.reserve_for(
-        path,
-        working.saturating_add(rendering),
-        format!("loading and rendering its {} triangles", summary.triangles),
-    )?;
+    budget
+        .reserve_for(
+            path,
+            working.saturating_add(rendering),
+            format!("loading and rendering its {} triangles", summary.triangles),
+        )
+        .inspect_err(|_| budget.release(length))?;
     let loaded = parse(path, &summary, budget);
+    drop(summary);
     budget.release(working);
     budget.release(length);
     let loaded = loaded?;
     budget.reserve_for(path, loaded.mesh.bytes(), "the mesh")?;
     Ok(loaded)
+}
+
+/// A material library read for tobj: its path, text and the line of each `newmtl`.
+struct Library {
+    path: PathBuf,
+    text: String,
+}
+
+impl Library {
+    /// The 1-based line of `newmtl NAME` in the library.
+    fn line_of(&self, name: &str) -> Option<usize> {
+        self.text
+            .lines()
+            .position(|l| {
+                let l = l.trim();
+                l.strip_prefix("newmtl").is_some_and(|rest| rest.trim() == name)
+            })
+            .map(|i| i + 1)
+    }
 }
 
 fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, MeshError> {
@@ -242,35 +381,78 @@ fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, M
         libraries.push((name.clone(), resolved));
     }
     // tobj's material callback is a `Fn`: what it finds goes through cells.
-    let library_files = std::cell::RefCell::new(Vec::new());
+    let library_files = std::cell::RefCell::new(Vec::<Library>::new());
     let library_warnings = std::cell::RefCell::new(Vec::new());
+    // Each file read once, however many names lead to it (`m.mtl`, `./m.mtl`, a link).
+    let read_files = std::cell::RefCell::new(std::collections::HashSet::new());
+    let materials_counted = std::cell::Cell::new(0u64);
     let mut reader = std::io::Cursor::new(summary.text.as_bytes());
-    let (models, materials) = tobj::load_obj_buf(&mut reader, &TOBJ_OPTIONS, |mtl| {
+    let parsed = tobj::load_obj_buf(&mut reader, &TOBJ_OPTIONS, |mtl| {
         let name = mtl.to_string_lossy();
-        let Some((_, resolved)) = libraries.iter().find(|(n, _)| *n == name) else {
-            return Ok((Vec::new(), Default::default()));
+        let empty = || Ok((Vec::new(), Default::default()));
+        if !libraries.iter().any(|(n, _)| *n == name) {
+            return empty();
+        }
+        let (file, resolved) = match folder.open(&name) {
+            Ok(opened) => opened,
+            Err(e) => {
+                library_warnings.borrow_mut().push(format!(
+                    "material library `{}` {e}; rendering without its materials",
+                    escape_control(&name)
+                ));
+                return empty();
+            }
         };
-        match read_input(resolved, budget, "material library") {
+        if let Some(identity) = file_identity(&file) {
+            if !read_files.borrow_mut().insert(identity) {
+                return empty();
+            }
+        }
+        match crate::input::read_opened(file, &resolved, budget, "material library") {
             Ok(bytes) => {
-                library_files.borrow_mut().push(resolved.clone());
                 let length = bytes.len() as u64;
                 let text = String::from_utf8_lossy(&bytes).into_owned();
+                drop(bytes);
+                let text = text.strip_prefix('\u{feff}').map(str::to_string).unwrap_or(text);
                 let result = tobj::load_mtl_buf(&mut std::io::Cursor::new(text.as_bytes()));
-                if let Err(e) = &result {
-                    let line = failing_line(&text, |t| {
-                        tobj::load_mtl_buf(&mut std::io::Cursor::new(t.as_bytes())).is_ok()
-                    });
-                    let at = line.map_or(String::new(), |l| format!(":{l}"));
-                    library_warnings
-                        .borrow_mut()
-                        .push(format!("{}{at}: {e}; its materials are not used", resolved.display()));
-                }
                 budget.release(length);
-                result.or_else(|_| Ok((Vec::new(), Default::default())))
+                let result = match result {
+                    Ok((materials, map)) => {
+                        // Materials stay with the mesh: counted, and the load refused past the budget.
+                        let count = materials.len() as u64;
+                        match budget.reserve(
+                            count.saturating_mul(OBJ_BYTES_PER_PART),
+                            format!("the {count} materials of {}", resolved.display()),
+                        ) {
+                            Ok(()) => {
+                                materials_counted.set(materials_counted.get() + count);
+                                Ok((materials, map))
+                            }
+                            Err(e) => {
+                                library_warnings
+                                    .borrow_mut()
+                                    .push(format!("{}: {e}; its materials are not used", resolved.display()));
+                                empty()
+                            }
+                        }
+                    }
+                    Err(e) => {
+                        let line = failing_line(&text, |t| {
+                            tobj::load_mtl_buf(&mut std::io::Cursor::new(t.as_bytes())).is_ok()
+                        });
+                        let at = line.map_or(String::new(), |l| format!(":{l}"));
+                        library_warnings
+                            .borrow_mut()
+                            .push(format!("{}{at}: {e}; its materials are not used", resolved.display()));
+                        empty()
+                    }
+                };
+                library_files.borrow_mut().push(Library { path: resolved, text });
+                result
             }
             Err(e) => {
                 library_warnings.borrow_mut().push(format!("{e}; rendering without its materials"));
-                Ok((Vec::new(), Default::default()))
+                empty()
             }
         }
     })
@@ -285,21 +467,64 @@ fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, M
             Some(line) => MeshError::line(path, line, format!("OBJ parse error: {e}")),
             None => MeshError::file(path, format!("OBJ parse error: {e}")),
         }
-    })?;
-    files.extend(library_files.into_inner());
-    let mut warnings = library_warnings.into_inner();
+    });
+    let parsed = parsed.map(|(models, materials)| {
+        (models, materials, library_files.into_inner(), library_warnings.into_inner())
+    });
+    let result = build(path, &folder, &libraries, parsed, budget, &mut files);
+    // The materials' count moves to the mesh's own bytes once it is built.
+    budget.release(materials_counted.get().saturating_mul(OBJ_BYTES_PER_PART));
+    result.map(|(mesh, warnings)| Loaded { mesh, lights: Vec::new(), warnings, files })
+}
+
+/// The device and inode of an open file, to read each file once.
+fn file_identity(file: &std::fs::File) -> Option<(u64, u64)> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        file.metadata().ok().map(|m| (m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = file;
+        None
+    }
+}
+
+type Parsed = (Vec<tobj::Model>, Result<Vec<tobj::Material>, tobj::LoadError>, Vec<Library>, Vec<String>);
+
+/// The mesh from tobj's models and materials, with the warnings of what was left out.
+fn build(
+    path: &Path,
+    folder: &ModelFolder,
+    libraries: &[(String, PathBuf)],
+    parsed: Result<Parsed, MeshError>,
+    budget: &Budget,
+    files: &mut Vec<PathBuf>,
+) -> Result<(Mesh, Vec<String>), MeshError> {
+    let (models, materials, library_files, mut warnings) = parsed?;
+    files.extend(library_files.iter().map(|l| l.path.clone()));
     let materials = materials.unwrap_or_else(|e| {
         warnings.push(format!("{}: material library: {e}", path.display()));
         Vec::new()
     });
-
     let mut mesh = Mesh::default();
     for m in &materials {
         let material = convert_material(m).map_err(|e| {
-            MeshError::element(format!("material `{}`", escape_control(&m.name)), e.to_string()).in_file(path)
+            // The library and line that define it, where it is found.
+            let defined = library_files.iter().find_map(|l| l.line_of(&m.name).map(|line| (l, line)));
+            match defined {
+                Some((library, line)) => MeshError::line(
+                    &library.path,
+                    line,
+                    format!("material `{}`: {e}", escape_control(&m.name)),
+                ),
+                None => MeshError::element(format!("material `{}`", escape_control(&m.name)), e.to_string())
+                    .in_file(path),
+            }
         })?;
         let texture = m.diffuse_texture.as_ref().and_then(|name| {
-            let texture = find_texture(&folder, &libraries, name, budget);
+            let texture = find_texture(folder, libraries, name, budget);
             match texture {
                 Ok((t, file)) => {
                     files.push(file);
@@ -344,7 +569,7 @@ fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, M
         return Err(MeshError::file(path, "no triangles (no `f` lines with 3 or more vertices)"));
     }
     mesh.validate().map_err(|e| e.in_file(path))?;
-    Ok(Loaded { mesh, lights: Vec::new(), warnings, files })
+    Ok((mesh, warnings))
 }
 
 /// A `map_Kd` texture: relative to its material library's folder, then to the OBJ's, inside
@@ -355,7 +580,7 @@ fn find_texture(
     name: &str,
     budget: &Budget,
 ) -> Result<(Texture, PathBuf), String> {
-    let name = clean_texture_name(name);
+    let name = clean_texture_name(texture_file_name(name));
     let shown = escape_control(&name).into_owned();
     let candidates: Vec<String> = libraries
         .iter()
@@ -367,20 +592,52 @@ fn find_texture(
         .collect();
     let mut refused = None;
     for candidate in &candidates {
-        match folder.resolve(candidate) {
-            Ok(path) if path.is_file() => {
-                return Texture::load(&path, budget)
-                    .map(|t| (t, path))
-                    .map_err(|e| format!("texture `{shown}`: {e}"))
+        match folder.read(candidate, budget, "texture") {
+            Ok((bytes, path)) => {
+                let length = bytes.len() as u64;
+                let decoded = Texture::decode(&bytes, budget);
+                drop(bytes);
+                budget.release(length);
+                return decoded
+                    .map(|mut t| {
+                        t.source = Some(path.clone());
+                        (t, path)
+                    })
+                    .map_err(|e| format!("texture `{shown}`: {}", e.message));
             }
-            Ok(_) => {}
-            Err(reason) => refused = Some(reason),
+            Err(crate::input::FolderError::NotFound) => {}
+            Err(crate::input::FolderError::Refused(reason)) => refused = Some(reason),
         }
     }
     Err(match refused {
         Some(reason) => format!("texture `{shown}` {reason}"),
         None => format!("texture `{shown}` not found"),
     })
+}
+
+/// The file name of an MTL texture statement's value, without its options (`-s 1 1 1`,
+/// `-bm 0.5`, `-clamp on`, …: each option and its arguments as the MTL format defines them).
+fn texture_file_name(value: &str) -> &str {
+    let mut rest = value.trim_start();
+    loop {
+        let Some(option) = rest.strip_prefix('-') else { return rest.trim_end() };
+        let (name, after) = option.split_once(char::is_whitespace).unwrap_or((option, ""));
+        // (fewest, most) arguments; numbers past the fewest are taken while they parse.
+        let (fewest, most) = match name {
+            "blendu" | "blendv" | "cc" | "clamp" | "imfchan" | "type" | "texres" | "boost" | "bm" => (1, 1),
+            "mm" => (2, 2),
+            "o" | "s" | "t" => (1, 3),
+            _ => return rest.trim_end(),
+        };
+        rest = after.trim_start();
+        for k in 0..most {
+            let (argument, after) = rest.split_once(char::is_whitespace).unwrap_or((rest, ""));
+            if argument.is_empty() || (k >= fewest && argument.parse::<f32>().is_err()) {
+                break;
+            }
+            rest = after.trim_start();
+        }
+    }
 }
 
 fn convert_model(model: &tobj::Model) -> Mesh {
@@ -416,7 +673,7 @@ mod tests {
     use super::*;
 
     fn check(text: &str) -> Result<ObjSummary, MeshError> {
-        check_obj(Path::new("test.obj"), text)
+        check_obj(Path::new("test.obj"), text.to_string(), &Budget::default())
     }
 
     #[test]
@@ -479,6 +736,51 @@ mod tests {
         assert_eq!(failing_line(text, |t| !t.contains("BAD")), Some(4));
         assert_eq!(failing_line(text, |_| true), None);
         assert_eq!(failing_line("BAD", |t| !t.contains("BAD")), Some(1));
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_part_of_the_first_line() {
+        let summary = check("\u{feff}v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        assert_eq!(summary.triangles, 1);
+        assert!(summary.text.starts_with("   v 0 0 0\n"), "{:?}", &summary.text[..12]);
+    }
+
+    #[test]
+    fn a_library_named_again_is_read_once() {
+        let summary = check("mtllib m.mtl\nmtllib m.mtl # again\nmtllib other.mtl\nmtllib m.mtl\n").unwrap();
+        assert_eq!(summary.libraries, vec![(1, "m.mtl".to_string()), (3, "other.mtl".to_string())]);
+        assert_eq!(summary.text.matches("mtllib").count(), 2);
+        assert_eq!(summary.text.lines().count(), 4, "line numbers stay");
+    }
+
+    #[test]
+    fn parts_count_against_the_budget_as_the_file_is_scanned() {
+        let mut text = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+        for k in 0..2000 {
+            text.push_str(&format!("o part{k}\nf 1 2 3\n"));
+        }
+        let summary = check(&text).unwrap();
+        assert_eq!(summary.parts, 2001);
+        let budget = Budget::new(100 * OBJ_BYTES_PER_PART);
+        let e = check_obj(Path::new("test.obj"), text.clone(), &budget).unwrap_err();
+        let crate::Location::Line(line) = e.location else { panic!("{e}") };
+        assert!(line < 300, "refused at line {line}: {e}");
+        assert!(e.message.contains("memory budget"), "{e}");
+        // One face of many corners is refused while its line is read.
+        let mut fan = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
+        fan.push_str(&" 1 2 3".repeat(100_000));
+        let e = check_obj(Path::new("fan.obj"), fan, &Budget::new(1 << 20)).unwrap_err();
+        assert_eq!(e.location, crate::Location::Line(4));
+    }
+
+    #[test]
+    fn texture_options_are_not_part_of_the_file_name() {
+        assert_eq!(texture_file_name("-s 1 1 1 tex.png"), "tex.png");
+        assert_eq!(texture_file_name("-s 2 tex.png"), "tex.png");
+        assert_eq!(texture_file_name("-clamp on -bm 0.5 -o 0 0 wood grain.jpg"), "wood grain.jpg");
+        assert_eq!(texture_file_name("-mm 0 1 -imfchan r a.png"), "a.png");
+        assert_eq!(texture_file_name("plain.png"), "plain.png");
+        assert_eq!(texture_file_name("-odd.png"), "-odd.png");
     }
 
     #[test]

@@ -46,6 +46,9 @@ pub use vertex::Precision;
 /// dependency and both agree on its version.
 pub use scene;
 
+/// The most render threads a [`Renderer`] starts ([`Renderer::with_threads`] clamps to it).
+pub const MAX_THREADS: usize = 256;
+
 /// Numbers in `[0, 1)` from `seed` (xorshift64), the same on every run: the unit tests'
 /// random triangles.
 #[cfg(test)]

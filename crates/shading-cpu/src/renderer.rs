@@ -100,9 +100,12 @@ impl Renderer {
         Self::default()
     }
 
-    /// A renderer with its own pool of `threads` threads (1 renders on a single thread).
+    /// A renderer with its own pool of `threads` threads (1 renders on a single thread),
+    /// at most [`MAX_THREADS`](crate::MAX_THREADS): a larger count is clamped to it (an OS
+    /// asked for 100,000 threads takes minutes to refuse).
     pub fn with_threads(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build()?;
+        let threads = threads.clamp(1, crate::MAX_THREADS);
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         Ok(Self { pool: Some(pool), ..Self::default() })
     }
 

@@ -147,9 +147,7 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
             .map_err(|e| Failure::bad_input(e.to_string()))?;
         (scene, None)
     };
-    for warning in &scene.warnings {
-        eprintln!("warning: {}", mesh::input::escape_control(warning));
-    }
+    crate::warn_all(&scene.warnings);
     apply_flags(&mut scene, arguments)?;
     // The output must not be any file the scene read: meshes, material libraries, buffers,
     // textures.
@@ -177,7 +175,7 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
             if let Some(e) = failure {
                 return Err(Failure::other(e.to_string()));
             }
-            println!("{times}");
+            crate::say(times)?;
         }
         if let (Some(output), Some(format)) = (&arguments.output, format) {
             write_image(&image, output, format, scene.output.srgb)?;
@@ -185,6 +183,12 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         return Ok(());
     }
     let mut renderer = match arguments.threads {
+        Some(n) if n == 0 || n > shading_cpu::MAX_THREADS => {
+            return Err(Failure::bad_input(format!(
+                "--threads must be 1 to {}, got {n}",
+                shading_cpu::MAX_THREADS
+            )))
+        }
         Some(n) => {
             shading_cpu::Renderer::with_threads(n).map_err(|e| Failure::other(format!("threads: {e}")))?
         }
@@ -197,7 +201,7 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     // the linear floats.
     if format == Some(shading_cpu::ImageFormat::Exr) {
         let mut image = shading_cpu::Framebuffer::default();
-        render_or_bench(arguments.bench, || renderer.render_into(&scene, &mut image));
+        render_or_bench(arguments.bench, || renderer.render_into(&scene, &mut image))?;
         if let Some(output) = &arguments.output {
             write_image(&image, output, shading_cpu::ImageFormat::Exr, scene.output.srgb)?;
         }
@@ -212,11 +216,11 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
             renderer.render_rgba8_into(&scene, &mut image);
             stages.push(renderer.stage_times());
         });
-        println!("{times}");
-        println!("{}", crate::stage_report(&stages, scene.output.width as u64 * scene.output.height as u64));
+        crate::say(times)?;
+        crate::say(crate::stage_report(&stages, scene.output.width as u64 * scene.output.height as u64))?;
         return Ok(());
     }
-    render_or_bench(arguments.bench, || renderer.render_rgba8_into(&scene, &mut image));
+    render_or_bench(arguments.bench, || renderer.render_rgba8_into(&scene, &mut image))?;
     if let Some(output) = &arguments.output {
         write_png8(&image, output)?;
     }
@@ -255,10 +259,13 @@ fn write_scene(
 }
 
 /// Renders one frame, or with `--bench N` times N after a warm-up and prints the times.
-fn render_or_bench(frames: Option<usize>, mut frame: impl FnMut()) {
+fn render_or_bench(frames: Option<usize>, mut frame: impl FnMut()) -> Result<(), Failure> {
     match frames {
-        Some(frames) => println!("{}", bench(frames, frame)),
-        None => frame(),
+        Some(frames) => crate::say(bench(frames, frame)),
+        None => {
+            frame();
+            Ok(())
+        }
     }
 }
 
