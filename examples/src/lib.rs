@@ -206,41 +206,54 @@ fn clean_up_on_interrupt() {
     });
 }
 
-/// Writes a file atomically: `encode` writes into a temporary file created exclusively, with
-/// an unpredictable name, in `path`'s folder; every write, the final flush and `sync_all` are
-/// checked, and only then is it renamed over `path`. On any failure (a full disk) the
-/// temporary file is removed and an existing `path` is left untouched; on SIGINT or SIGTERM
-/// too.
+/// Writes a file atomically: `encode` writes into memory first; only then is a temporary file
+/// created exclusively, with an unpredictable name, in `path`'s folder (as late as possible,
+/// so that a kill leaves nothing behind in all but the last moment), written, flushed and
+/// `sync_all`ed, every step checked, and renamed over `path`, which keeps the permissions an
+/// existing file had. On any failure (a full disk) the temporary file is removed and an
+/// existing `path` is left untouched; on SIGINT or SIGTERM too.
 pub fn write_atomically(
     path: &Path,
-    encode: impl FnOnce(&mut std::io::BufWriter<&std::fs::File>) -> Result<(), image::ImageError>,
+    encode: impl FnOnce(&mut std::io::Cursor<Vec<u8>>) -> Result<(), image::ImageError>,
 ) -> Result<(), Failure> {
     use std::io::Write;
     let shown = shown_path(path);
     let directory = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let reason = |e: &dyn std::fmt::Display| bounded(&e.to_string());
+    let mut encoded = std::io::Cursor::new(Vec::new());
+    encode(&mut encoded)
+        .map_err(|e| Failure::other(format!("{shown}: cannot encode the image: {}", reason(&e))))?;
+    let bytes = encoded.into_inner();
+    // An existing file's permissions stay (0444 stays 0444); a new file is 0644.
+    let mode = std::fs::metadata(path)
+        .ok()
+        .filter(|m| m.is_file())
+        .map_or(0o644, |m| m.permissions().mode() & 0o7777);
     clean_up_on_interrupt();
-    let reason = |e: &dyn std::fmt::Display| mesh::input::escape_control(&e.to_string()).into_owned();
     let temporary = tempfile::Builder::new()
         .prefix(".ilumina-")
         .suffix(".tmp")
-        .permissions(std::fs::Permissions::from_mode(0o644))
+        .permissions(std::fs::Permissions::from_mode(0o600))
         .tempfile_in(directory)
         .map_err(|e| Failure::other(format!("{shown}: cannot create a file beside it: {}", reason(&e))))?;
     if let Ok(mut slot) = IN_FLIGHT.lock() {
         *slot = Some(temporary.path().to_path_buf());
     }
     let written = (|| -> Result<(), String> {
-        let mut writer = std::io::BufWriter::new(temporary.as_file());
-        encode(&mut writer).map_err(|e| reason(&e))?;
-        writer.flush().map_err(|e| reason(&e))?;
-        drop(writer);
-        temporary.as_file().sync_all().map_err(|e| reason(&e))
+        let mut file = temporary.as_file();
+        file.write_all(&bytes).map_err(|e| reason(&mesh::input::io_reason(&e)))?;
+        file.flush().map_err(|e| reason(&mesh::input::io_reason(&e)))?;
+        file.set_permissions(std::fs::Permissions::from_mode(mode))
+            .map_err(|e| reason(&mesh::input::io_reason(&e)))?;
+        file.sync_all().map_err(|e| reason(&mesh::input::io_reason(&e)))
     })();
     let result = match written {
-        Ok(()) => temporary
-            .persist(path)
-            .map(|_| ())
-            .map_err(|e| Failure::other(format!("{shown}: cannot replace it: {}", reason(&e.error)))),
+        Ok(()) => temporary.persist(path).map(|_| ()).map_err(|e| {
+            Failure::other(format!(
+                "{shown}: cannot replace it: {}",
+                reason(&mesh::input::io_reason(&e.error))
+            ))
+        }),
         // Dropping the temporary file removes it.
         Err(e) => Err(Failure::other(format!("{shown}: cannot write: {e}; the file is unchanged"))),
     };

@@ -338,7 +338,7 @@ fn budgets_are_counted_before_allocating() {
     drop(fan);
     scene_with(&dir, "fan.obj", "");
     let outcome = render(&dir, &["scene.toml", "-o", "out.png", "--memory-budget", "512"]);
-    expect(&outcome, 2, "loading and rendering its 5000000 triangles needs about", 512);
+    expect(&outcome, 2, "to load and render, over the", 512);
     // A 492 KB PNG declaring 5000×5000 under a 50 MiB budget.
     std::fs::write(dir.join("big.png"), png(5_000, 5_000, 2, &vec![0u8; 500_000])).unwrap();
     scene_with(&dir, "cube", "texture = \"big.png\"\n");
@@ -621,4 +621,306 @@ fn gltf_structure_errors_name_the_element_and_print_no_panic() {
             "{outcome:?}"
         );
     }
+}
+
+// The second round (issue #28): one group per class of the issue.
+
+/// Runs `render` with standard output sent to `stdout`.
+fn render_to(dir: &Path, arguments: &[&str], stdout: Stdio) -> Outcome {
+    render_with(dir, arguments, |command| command.stdout(stdout))
+}
+
+#[test]
+fn material_libraries_are_read_once_and_parts_are_counted() {
+    let dir = folder("mtllib-repeat");
+    let mut mtl = String::new();
+    for k in 0..100 {
+        mtl.push_str(&format!("newmtl m{k}\nKd 0.{k:02} 0.5 0.5\n"));
+    }
+    std::fs::write(dir.join("m.mtl"), mtl).unwrap();
+    let mut obj = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    for _ in 0..300_000 {
+        obj.push_str("mtllib m.mtl\n");
+    }
+    obj.push_str("usemtl m7\nf 1 2 3\n");
+    std::fs::write(dir.join("many.obj"), obj).unwrap();
+    let outcome = render(&dir, &["many.obj", "-o", "out.png", "--size", "64x64"]);
+    expect(&outcome, 0, "", 2048);
+    assert!(outcome.seconds < 30.0, "{:.1} s", outcome.seconds);
+    // Objects past the budget are refused at their line, within the budget.
+    let mut obj = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    for k in 0..200_000 {
+        obj.push_str(&format!("o part{k}\nf 1 2 3\n"));
+    }
+    std::fs::write(dir.join("parts.obj"), obj).unwrap();
+    let outcome = render(&dir, &["parts.obj", "-o", "parts.png", "--memory-budget", "64"]);
+    expect(&outcome, 2, "parts.obj:", 64);
+    assert!(outcome.stderr.contains("memory budget"), "{}", outcome.stderr);
+    // A one-line fan far past the budget: refused before it is parsed.
+    let mut fan = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
+    fan.push_str(&" 1 2 3".repeat(3_000_000));
+    std::fs::write(dir.join("fan.obj"), fan).unwrap();
+    let outcome = render(&dir, &["fan.obj", "-o", "fan.png", "--memory-budget", "100"]);
+    expect(&outcome, 2, "fan.obj:4:", 100);
+}
+
+#[test]
+fn thread_counts_are_bounded_at_once() {
+    let dir = folder("threads");
+    let scene = scene_with(&dir, "cube", "");
+    let scene = scene.to_str().unwrap();
+    for n in ["100000", "0"] {
+        let outcome = render(&dir, &[scene, "-o", "out.png", "--threads", n]);
+        expect(&outcome, 2, "--threads must be 1 to", 2048);
+        assert!(outcome.seconds < 10.0);
+    }
+    let outcome = render_with(&dir, &[scene, "-o", "out.png"], |c| c.env("RAYON_NUM_THREADS", "100000"));
+    expect(&outcome, 0, "RAYON_NUM_THREADS=100000", 2048);
+    assert!(outcome.seconds < 20.0, "{:.1} s", outcome.seconds);
+}
+
+#[test]
+fn huge_colours_give_finite_pixels_in_every_model_precision_and_sample_count() {
+    let dir = folder("finite-models");
+    let text = "[output]\nwidth = 32\nheight = 32\n[[objects]]\nmesh = \"sphere\"\n[objects.material]\nambient = [3e38, 3e38, 3e38]\ndiffuse = [3e38, 3e38, 3e38]\nspecular = [3e38, 3e38, 3e38]\n[[lights]]\ntype = \"ambient\"\ncolor = [3e38, 3e38, 3e38]\n[[lights]]\ntype = \"point\"\nposition = [1.0, 1.0, 4.0]\ndiffuse = [3e38, 3e38, 3e38]\nspecular = [3e38, 3e38, 3e38]\n";
+    std::fs::write(dir.join("scene.toml"), text).unwrap();
+    for shading in ["flat", "gouraud", "phong", "adaptive"] {
+        for precision in ["f32", "f64"] {
+            for samples in ["1", "4"] {
+                let out = format!("{shading}-{precision}-{samples}.exr");
+                let arguments = [
+                    "scene.toml",
+                    "-o",
+                    &out,
+                    "--shading",
+                    shading,
+                    "--precision",
+                    precision,
+                    "--samples",
+                    samples,
+                ];
+                expect(&render(&dir, &arguments), 0, "", 2048);
+                let image = image::open(dir.join(&out)).unwrap().to_rgb32f();
+                assert!(
+                    image.pixels().all(|p| p.0.iter().all(|c| c.is_finite())),
+                    "{shading} {precision} {samples}: non-finite pixels"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn failed_writes_to_standard_output_and_error_never_panic() {
+    let dir = folder("output-streams");
+    let scene = scene_with(&dir, "cube", "");
+    let scene = scene.to_str().unwrap();
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let outcome = render_to(&dir, &[scene, "--bench", "2"], Stdio::from(full));
+    expect(&outcome, 1, "cannot write to standard output", 2048);
+    // A reader that went away: the program ends quietly.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_render"))
+        .args([scene, "--bench", "2"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // An error message to a full standard error: the exit status still says it, no panic.
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let status = Command::new(env!("CARGO_BIN_EXE_render"))
+        .args(["no-such-scene.toml", "-o", "out.png"])
+        .current_dir(&dir)
+        .stderr(Stdio::from(full))
+        .status()
+        .unwrap();
+    assert_eq!(status.code(), Some(2));
+}
+
+#[test]
+fn sizes_come_from_stat_before_anything_is_read() {
+    let dir = folder("sparse");
+    for name in ["sparse.obj", "sparse.toml"] {
+        std::fs::File::create(dir.join(name)).unwrap().set_len(100 << 30).unwrap();
+        let outcome = render(&dir, &[name, "-o", "out.png"]);
+        expect(&outcome, 2, "larger than the memory budget", 2048);
+        assert!(outcome.seconds < 5.0, "{name}: {:.1} s", outcome.seconds);
+        assert!(outcome.peak_kib < 200 * 1024, "{name}: {} KiB", outcome.peak_kib);
+    }
+}
+
+#[test]
+fn messages_are_bounded_and_escape_reordering_characters() {
+    let dir = folder("bounded");
+    std::fs::write(dir.join("long.toml"), format!("{} = 1\n", "k".repeat(10_000_000))).unwrap();
+    let outcome = render(&dir, &["long.toml", "-o", "out.png"]);
+    expect(&outcome, 2, "more characters", 2048);
+    assert!(outcome.stderr.len() < 4000, "{} bytes of stderr", outcome.stderr.len());
+    // 20,000 materials with missing textures: ten warnings and a count.
+    let mut mtl = String::new();
+    for k in 0..20_000 {
+        mtl.push_str(&format!("newmtl m{k}\nmap_Kd missing{k}.png\n"));
+    }
+    std::fs::write(dir.join("m.mtl"), mtl).unwrap();
+    std::fs::write(dir.join("t.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m1\nf 1 2 3\n")
+        .unwrap();
+    let outcome = render(&dir, &["t.obj", "-o", "t.png", "--size", "32x32"]);
+    expect(&outcome, 0, "19990 more warnings", 2048);
+    assert!(outcome.stderr.lines().count() <= 12, "{}", outcome.stderr);
+    // A right-to-left override in a name is escaped like a control byte.
+    let outcome = render(&dir, &["evil\u{202e}gnp.toml", "-o", "out.png"]);
+    expect(&outcome, 2, "\\u{202e}", 2048);
+    assert!(!outcome.stderr.contains('\u{202e}'));
+}
+
+#[test]
+fn errors_name_the_file_the_user_gave() {
+    let dir = folder("named");
+    std::fs::write(dir.join("bad.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
+    let outcome = render(&dir, &["bad.obj", "-o", "out.png"]);
+    expect(&outcome, 2, "error: bad.obj:4: v index 9", 2048);
+    assert!(!outcome.stderr.contains("scene.toml"), "{}", outcome.stderr);
+    // An MTL's bad material: the MTL file and the line of its `newmtl`.
+    std::fs::write(dir.join("m.mtl"), "# one\nnewmtl red\nKd -1 0 0\n").unwrap();
+    std::fs::write(dir.join("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n")
+        .unwrap();
+    let outcome = render(&dir, &["m.obj", "-o", "out.png"]);
+    expect(&outcome, 2, "m.mtl:2: material `red`", 2048);
+    // A glTF node whose matrix is not finite names the node.
+    let text = gltf(|json| {
+        json["nodes"][0]["matrix"] =
+            serde_json::json!([1e38, 0, 0, 0, 0, 1e38, 0, 0, 0, 0, 1e38, 0, 0, 0, 0, 1e38]);
+        json["nodes"][0]["children"] = serde_json::json!([1]);
+        json["nodes"][0].as_object_mut().unwrap().remove("mesh");
+        json["nodes"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!({"mesh": 0, "matrix": [1e38, 0, 0, 0, 0, 1e38, 0, 0, 0, 0, 1e38, 0, 0, 0, 0, 1]}));
+    });
+    std::fs::write(dir.join("matrix.gltf"), text).unwrap();
+    let outcome = render(&dir, &["matrix.gltf", "-o", "out.png"]);
+    expect(&outcome, 2, "nodes[1]", 2048);
+    // A cube over the budget names its mesh, not a `segments` it does not have.
+    let scene = scene_with(&dir, "cube", "");
+    let outcome = render(&dir, &[scene.to_str().unwrap(), "-o", "out.png", "--memory-budget", "0"]);
+    assert!(!outcome.stderr.contains("segments"), "{}", outcome.stderr);
+}
+
+#[test]
+fn a_right_picture_or_an_error_never_a_wrong_picture() {
+    let dir = folder("right-picture");
+    let triangle = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n";
+    std::fs::write(dir.join("plain.obj"), triangle).unwrap();
+    std::fs::write(dir.join("bom.obj"), format!("\u{feff}{triangle}")).unwrap();
+    for name in ["plain", "bom"] {
+        expect(
+            &render(&dir, &[&format!("{name}.obj"), "-o", &format!("{name}.png"), "--size", "48x48"]),
+            0,
+            "",
+            2048,
+        );
+    }
+    let (plain, bom) =
+        (image::open(dir.join("plain.png")).unwrap(), image::open(dir.join("bom.png")).unwrap());
+    assert_eq!(plain.as_bytes(), bom.as_bytes(), "the byte-order mark changed the picture");
+    std::fs::write(dir.join("huge.obj"), "v -3e38 -3e38 0\nv 3e38 -3e38 0\nv 0 3e38 0\nf 1 2 3\n").unwrap();
+    expect(&render(&dir, &["huge.obj", "-o", "huge.png"]), 2, "too large to frame", 2048);
+    assert!(!dir.join("huge.png").exists());
+}
+
+#[test]
+fn a_model_in_a_folder_whose_name_is_not_utf8_loads() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = folder("not-utf8");
+    let odd = dir.join(std::ffi::OsStr::from_bytes(b"mod\xffels"));
+    std::fs::create_dir_all(&odd).unwrap();
+    std::fs::write(odd.join("t.obj"), "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let model = odd.join("t.obj");
+    let out = odd.join("t.png");
+    let mut command = Command::new(env!("CARGO_BIN_EXE_render"));
+    let output = command.arg(&model).arg("-o").arg(&out).args(["--size", "32x32"]).output().unwrap();
+    assert_eq!(output.status.code(), Some(0), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(out.exists());
+}
+
+#[test]
+fn every_binary_keeps_its_inputs_and_its_budget() {
+    let dir = folder("binaries");
+    let scene = scene_with(&dir, "cube", "");
+    let before = std::fs::read(&scene).unwrap();
+    let status = Command::new(env!("CARGO_BIN_EXE_oracle_scene"))
+        .arg(&scene)
+        .arg("-o")
+        .arg(&scene)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert_eq!(status.status.code(), Some(2), "{}", String::from_utf8_lossy(&status.stderr));
+    assert_eq!(std::fs::read(&scene).unwrap(), before, "oracle_scene changed its input");
+    let output = Command::new(env!("CARGO_BIN_EXE_frame_memory"))
+        .arg(&scene)
+        .args(["--size", "32768x32768"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("memory budget") && !stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn smaller_rules_of_the_second_round() {
+    let dir = folder("smaller");
+    let scene = scene_with(&dir, "cube", "");
+    let scene = scene.to_str().unwrap();
+    // A replaced output keeps its permissions.
+    expect(&render(&dir, &[scene, "-o", "out.png"]), 0, "", 2048);
+    std::fs::set_permissions(dir.join("out.png"), std::os::unix::fs::PermissionsExt::from_mode(0o444))
+        .unwrap();
+    expect(&render(&dir, &[scene, "-o", "out.png", "--shading", "flat"]), 0, "", 2048);
+    let mode = std::os::unix::fs::PermissionsExt::mode(
+        &std::fs::metadata(dir.join("out.png")).unwrap().permissions(),
+    );
+    assert_eq!(mode & 0o777, 0o444);
+    // Flags that would do nothing are refused.
+    expect(&render(&dir, &[scene, "-o", "x.png", "--gpu-generic"]), 2, "--gpu-generic", 2048);
+    expect(&render(&dir, &[scene, "--bench", "1", "--stages", "--backend", "gpu"]), 2, "--stages", 2048);
+    // MTL texture options are not part of the file name.
+    std::fs::write(dir.join("tex.png"), png(1, 1, 2, &[0, 255, 0, 0])).unwrap();
+    std::fs::write(dir.join("m.mtl"), "newmtl t\nmap_Kd -s 1 1 1 tex.png\n").unwrap();
+    std::fs::write(
+        dir.join("t.obj"),
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl t\nf 1/1 2/1 3/1\n",
+    )
+    .unwrap();
+    let outcome = render(&dir, &["t.obj", "-o", "t.png", "--size", "32x32"]);
+    expect(&outcome, 0, "", 2048);
+    assert!(!outcome.stderr.contains("warning"), "{}", outcome.stderr);
+    // glTF spot cones outside glTF's domain, and a glTF 3.0, are refused.
+    for (name, edit) in [
+        ("outer", serde_json::json!({"type": "spot", "spot": {"outerConeAngle": 3.0}})),
+        (
+            "inner",
+            serde_json::json!({"type": "spot", "spot": {"innerConeAngle": 0.7, "outerConeAngle": 0.5}}),
+        ),
+    ] {
+        let text = gltf(|json| {
+            json["extensionsUsed"] = serde_json::json!(["KHR_lights_punctual"]);
+            json["extensions"] = serde_json::json!({"KHR_lights_punctual": {"lights": [edit]}});
+            json["nodes"][0]["extensions"] = serde_json::json!({"KHR_lights_punctual": {"light": 0}});
+        });
+        std::fs::write(dir.join(format!("{name}.gltf")), text).unwrap();
+        expect(
+            &render(&dir, &[&format!("{name}.gltf"), "-o", "x.png"]),
+            2,
+            "KHR_lights_punctual.lights[0]",
+            2048,
+        );
+    }
+    let text = gltf(|json| json["asset"]["version"] = serde_json::json!("3.0"));
+    std::fs::write(dir.join("v3.gltf"), text).unwrap();
+    expect(&render(&dir, &["v3.gltf", "-o", "x.png"]), 2, "asset.version", 2048);
 }

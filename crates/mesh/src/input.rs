@@ -511,6 +511,29 @@ pub fn shorten(text: &str, most: usize) -> std::borrow::Cow<'_, str> {
     }
 }
 
+/// `message` with each value it quotes between backticks cut at [`SHOWN_CHARACTERS`] (a
+/// serde message that echoes a 10 MB key).
+pub fn shorten_quoted(message: &str) -> std::borrow::Cow<'_, str> {
+    let long =
+        message.split('`').skip(1).step_by(2).any(|quoted| quoted.chars().nth(SHOWN_CHARACTERS).is_some());
+    if !long {
+        return std::borrow::Cow::Borrowed(message);
+    }
+    let pieces: Vec<std::borrow::Cow<'_, str>> =
+        message
+            .split('`')
+            .enumerate()
+            .map(|(k, piece)| {
+                if k % 2 == 1 {
+                    shorten(piece, SHOWN_CHARACTERS)
+                } else {
+                    std::borrow::Cow::Borrowed(piece)
+                }
+            })
+            .collect();
+    std::borrow::Cow::Owned(pieces.join("`"))
+}
+
 /// A value from a file for a message: escaped ([`escape_control`]) and cut at
 /// [`SHOWN_CHARACTERS`].
 pub fn shown(value: &str) -> String {
@@ -698,6 +721,14 @@ mod tests {
         assert_eq!(escape_control("txt.\u{202e}gnp"), "txt.\\u{202e}gnp");
         assert_eq!(escape_control("a\u{200b}b\u{2067}"), "a\\u{200b}b\\u{2067}");
         assert_eq!(escape_control("ñandú → 光"), "ñandú → 光");
+    }
+
+    #[test]
+    fn long_quoted_values_are_cut() {
+        let message = format!("unknown field `{}`, expected `color`", "k".repeat(10_000));
+        let cut = shorten_quoted(&message);
+        assert!(cut.len() < 200 && cut.ends_with("more characters)`, expected `color`"), "{cut}");
+        assert_eq!(shorten_quoted("plain `short`"), "plain `short`");
     }
 
     #[test]

@@ -16,6 +16,9 @@ pub(crate) struct Context<'a> {
     pub budget: Budget,
     /// Every file read so far.
     pub inputs: std::cell::RefCell<Vec<PathBuf>>,
+    /// A model given directly: the mesh name its scene text spells, and the model's own path
+    /// (which may not be UTF-8, so the text cannot hold it).
+    pub model: Option<(String, PathBuf)>,
 }
 
 impl Context<'_> {
@@ -67,6 +70,11 @@ impl Context<'_> {
 
     /// A path of the file, relative to the scene file's folder.
     pub fn resolve(&self, relative: &str) -> PathBuf {
+        if let Some((spelled, path)) = &self.model {
+            if spelled == relative {
+                return path.clone();
+            }
+        }
         self.directory.join(relative)
     }
 

@@ -39,6 +39,7 @@ fn context(file: &Path) -> Context<'_> {
         directory: file.parent().map(Path::to_path_buf).unwrap_or_default(),
         budget: Budget::new(u64::MAX),
         inputs: Default::default(),
+        model: None,
     }
 }
 

@@ -19,7 +19,7 @@ pub struct SceneError {
     pub file: PathBuf,
     /// The key path (`lights[2].attenuation`, `objects[0].material.shininess`), where known.
     pub key: Option<String>,
-    /// 1-based line and column, where known.
+    /// 1-based line and column, where known (column 0: the line only).
     pub position: Option<(usize, usize)>,
     /// What is wrong.
     pub message: String,
@@ -57,13 +57,15 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let escape = mesh::input::escape_control;
         write!(f, "{}", escape(&self.file.display().to_string()))?;
-        if let Some((line, column)) = self.position {
-            write!(f, ":{line}:{column}")?;
+        match self.position {
+            Some((line, 0)) => write!(f, ":{line}")?,
+            Some((line, column)) => write!(f, ":{line}:{column}")?,
+            None => {}
         }
         if let Some(key) = &self.key {
-            write!(f, ": {}", escape(key))?;
+            write!(f, ": {}", mesh::input::shown(key))?;
         }
-        write!(f, ": {}", escape(&self.message))
+        write!(f, ": {}", escape(&mesh::input::shorten_quoted(&self.message)))
     }
 }
 

@@ -110,11 +110,27 @@ impl Framebuffer {
         for y in 0..h as usize {
             for x in 0..w as usize {
                 let i = 2 * y * stride + 2 * x;
-                let sum = self.pixels[i]
-                    + self.pixels[i + 1]
-                    + self.pixels[i + stride]
-                    + self.pixels[i + stride + 1];
-                pixels[y * w as usize + x] = sum * 0.25;
+                // Each quarter first: the same sum (a power of two scales exactly), and four
+                // samples near f32::MAX do not overflow to infinity.
+                let sum = self.pixels[i] * 0.25
+                    + self.pixels[i + 1] * 0.25
+                    + self.pixels[i + stride] * 0.25
+                    + self.pixels[i + stride + 1] * 0.25;
+                pixels[y * w as usize + x] = sum;
+            }
+        }
+    }
+
+    /// Makes every channel finite, as the lighting saturates ([SPEC §1](lighting_math#defined-at-the-extremes)):
+    /// `+∞` and NaN (which only sums and differences of values near `f32::MAX` produce) become
+    /// `f32::MAX`, and `−∞` or a negative value 0. A frame with nothing to change is only read.
+    pub fn saturate(&mut self) {
+        if self.pixels.iter().all(|p| p.is_finite() && p.min_element() >= 0.0) {
+            return;
+        }
+        for p in &mut self.pixels {
+            for c in [&mut p.x, &mut p.y, &mut p.z] {
+                *c = if c.is_nan() { f32::MAX } else { c.clamp(0.0, f32::MAX) };
             }
         }
     }
@@ -200,6 +216,19 @@ mod tests {
         let srgb = fb.to_rgb8(true);
         // srgb(0.5) = 0.7353569 → floor(187.52 + 0.5) = 188
         assert_eq!(srgb.get_pixel(0, 0)[0], 188);
+    }
+
+    #[test]
+    fn huge_values_saturate_instead_of_overflowing() {
+        let big = Vec3::splat(3e38);
+        let mut image = Framebuffer::from_pixels(2, 2, vec![big; 4]).unwrap();
+        assert_eq!(image.downsample_2x2().get(0, 0), big);
+        image.pixels_mut()[0] = Vec3::new(f32::INFINITY, f32::NAN, f32::NEG_INFINITY);
+        image.pixels_mut()[1] = Vec3::new(-1.0, 0.5, 2.0);
+        image.saturate();
+        assert_eq!(image.get(0, 0), Vec3::new(f32::MAX, f32::MAX, 0.0));
+        assert_eq!(image.get(1, 0), Vec3::new(0.0, 0.5, 2.0));
+        assert_eq!(image.get(0, 1), big);
     }
 
     #[test]

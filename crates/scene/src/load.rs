@@ -2,7 +2,7 @@
 //! → validated [`Scene`], every SPEC §3 rule checked with an error naming the file and key
 //! path. The parts live beside it: `budget.rs`, `syntax.rs`, `context.rs`, `resolve.rs`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use mesh::Budget;
 
@@ -37,11 +37,26 @@ pub fn parse_scene(text: &str, file: &Path) -> Result<Scene, SceneError> {
 
 /// [`parse_scene`] with options (the memory budget).
 pub fn parse_scene_with(text: &str, file: &Path, options: &LoadOptions) -> Result<Scene, SceneError> {
-    parse_within(text, file, budget_of(options))
+    parse_within(text, file, budget_of(options), None)
+}
+
+/// [`parse_scene_with`] for a model's scene: the mesh named `spelled` is read from `model`.
+pub(crate) fn parse_model_scene(
+    text: &str,
+    file: &Path,
+    options: &LoadOptions,
+    (spelled, model): (&str, &Path),
+) -> Result<Scene, SceneError> {
+    parse_within(text, file, budget_of(options), Some((spelled.to_string(), model.to_path_buf())))
 }
 
 /// Parses `text` drawing from `budget` (the parse's own memory is released after it).
-fn parse_within(text: &str, file: &Path, budget: Budget) -> Result<Scene, SceneError> {
+fn parse_within(
+    text: &str,
+    file: &Path,
+    budget: Budget,
+    model: Option<(String, PathBuf)>,
+) -> Result<Scene, SceneError> {
     let parsing = (text.len() as u64).saturating_mul(TOML_BYTES_PER_BYTE);
     budget
         .reserve(parsing, "parsing the scene file")
@@ -50,7 +65,7 @@ fn parse_within(text: &str, file: &Path, budget: Budget) -> Result<Scene, SceneE
     budget.release(parsing);
     let raw = raw.map_err(|e| syntax_error(text, file, e))?;
     let directory = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let context = Context { file, directory, budget, inputs: Default::default() };
+    let context = Context { file, directory, budget, inputs: Default::default(), model };
     let mut scene = resolve_scene(&context, raw)?;
     scene.inputs.extend(context.inputs.into_inner());
     Ok(scene)
@@ -74,7 +89,8 @@ pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<Scene, Scen
             format!("the scene file is not UTF-8 text (invalid byte at offset {offset})"),
         )
     })?;
-    let result = parse_within(&text, path, budget);
+    // An editor's byte-order mark is not part of the first line.
+    let result = parse_within(text.strip_prefix('\u{feff}').unwrap_or(&text), path, budget, None);
     drop(text);
     let mut scene = result?;
     scene.source = Some(path.to_path_buf());

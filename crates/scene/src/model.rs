@@ -67,24 +67,80 @@ pub fn load_model_with(
     options: &LoadOptions,
 ) -> Result<ModelScene, SceneError> {
     let model = std::path::absolute(path).map_err(|e| SceneError::in_file(path, e.to_string()))?;
-    // The scene's own path: beside the model, so that the model is its only file.
+    // The scene's own path: beside the model, so that the model is its only file. It is never
+    // read or written, and errors name the model instead.
     let anchor = scene_path_beside(&model);
-    let object = format!("[[objects]]\nmesh = {}\n", quoted(&model.to_string_lossy()));
-    let probe = crate::parse_scene_with(&object, &anchor, options)?;
-    let (low, high) = probe.objects.iter().fold((glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY), |b, o| {
-        let (l, h) = o.bounds;
-        (b.0.min(o.model.transform_point3(l)), b.1.max(o.model.transform_point3(h)))
-    });
-    let (center, radius) = if low.cmple(high).all() && (high - low).is_finite() {
-        ((low + high) * 0.5, ((high - low).length() * 0.5).max(1e-6))
+    // The text names the model by its absolute path (what `--write-scene` saves); the load
+    // reads the model's own path, which need not be UTF-8.
+    let spelled = model.to_string_lossy().into_owned();
+    let object = format!("[[objects]]\nmesh = {}\n", quoted(&spelled));
+    let named = |e: SceneError| model_error(e, path, &model, &anchor);
+    let probe =
+        crate::load::parse_model_scene(&object, &anchor, options, (&spelled, &model)).map_err(named)?;
+    let (low, high) =
+        probe.objects.iter().fold((glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY), |b, o| {
+            let (l, h) = o.bounds;
+            let (l, h) = (o.model.transform_point3(l).as_dvec3(), o.model.transform_point3(h).as_dvec3());
+            (b.0.min(l).min(h), b.1.max(h).max(l))
+        });
+    let (center, radius) = if low.cmple(high).all() {
+        // In f64: a box from -3e38 to 3e38 has an extent past f32's range.
+        let center = (low + high) * 0.5;
+        let radius = ((high - low).length() * 0.5).max(1e-6);
+        (center, radius)
     } else {
-        (glam::Vec3::ZERO, 1.0)
+        (glam::DVec3::ZERO, 1.0)
     };
-    let text = scene_text(&object, center, radius, probe.lights.is_empty(), settings);
-    let mut scene = crate::parse_scene_with(&text, &anchor, options)?;
+    // The camera must stand outside the bounding sphere in 32-bit floats.
+    let fits = |x: f64| x.is_finite() && x.abs() < f32::MAX as f64 / 16.0;
+    if !(fits(center.x) && fits(center.y) && fits(center.z) && fits(radius * 4.0)) {
+        return Err(SceneError::in_file(
+            path,
+            format!(
+                "the model spans from {:e} to {:e}, too large to frame with a 32-bit camera (a scene file can place one)",
+                low.min_element(),
+                high.max_element()
+            ),
+        ));
+    }
+    let text = scene_text(&object, center.as_vec3(), radius as f32, probe.lights.is_empty(), settings);
+    let mut scene =
+        crate::load::parse_model_scene(&text, &anchor, options, (&spelled, &model)).map_err(named)?;
     scene.source = Some(path.to_path_buf());
     scene.inputs.insert(0, path.to_path_buf());
     Ok(ModelScene { text, scene })
+}
+
+/// An error of a model's scene, named as the user gave the model: the scene beside it is
+/// made up, so its key (`objects[0].mesh`) and the model's absolute path give way to the
+/// path given, with the line or element inside the model (or another file it names, such as
+/// an MTL library) the message gives.
+fn model_error(mut error: SceneError, given: &Path, model: &Path, anchor: &Path) -> SceneError {
+    if error.file != anchor {
+        return error;
+    }
+    let absolute = model.display().to_string();
+    let message = std::mem::take(&mut error.message);
+    let (position, message) = match message.strip_prefix(&absolute) {
+        Some(rest) => {
+            // `:LINE: …` or `: element: …`.
+            let rest = rest.strip_prefix(':').unwrap_or(rest);
+            match rest.split_once(':') {
+                Some((line, after)) if line.parse::<usize>().is_ok() => {
+                    (Some((line.parse().unwrap_or(0), 1)), after.trim_start().to_string())
+                }
+                _ => (None, rest.trim_start().to_string()),
+            }
+        }
+        None => (None, message),
+    };
+    SceneError {
+        file: given.to_path_buf(),
+        key: None,
+        position: position.map(|(line, _)| (line, 0)),
+        message,
+        kind: error.kind,
+    }
 }
 
 /// [`load_model_with`] with the default budget and settings.

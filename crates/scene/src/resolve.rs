@@ -257,7 +257,12 @@ fn primitive(context: &Context, key: &str, raw: &ObjectFile) -> Result<Option<Me
     };
     // The mesh (about 100 bytes a triangle: a vertex per two, with every attribute), and its
     // triangles to render.
-    let key = if raw.mesh == "icosphere" { "subdivisions" } else { "segments" };
+    // The key that sets the count; a cube has none, so its error names the mesh.
+    let key = match raw.mesh.as_str() {
+        "icosphere" => "subdivisions",
+        "sphere" | "plane" | "torus" => "segments",
+        _ => "mesh",
+    };
     let bytes = triangles.saturating_mul(100).saturating_add(triangle_bytes(triangles));
     context.reserve(&k(key), bytes, format!("the {} of {triangles} triangles", raw.mesh))?;
     Ok(Some(match raw.mesh.as_str() {

@@ -137,6 +137,9 @@ impl Renderer {
         } else {
             *out = samples;
         }
+        // Sums of huge vertex colours (Gouraud's plane, in f32 or f64) may leave finite input;
+        // the output saturates as the lighting does.
+        out.saturate();
     }
 
     /// Renders `scene` into an 8-bit image of `scene.output`'s size, quantizing (and

@@ -205,7 +205,11 @@ impl GpuRenderer {
         self.context.queue.submit([encoder.finish()]);
         let image = targets.read(&self.context)?;
         self.context.take_error()?;
-        Ok(if prepared.supersample { image.downsample_2x2() } else { image })
+        let mut image = if prepared.supersample { image.downsample_2x2() } else { image };
+        // A float target holds what the shader's sums overflowed to; the output saturates as
+        // the lighting does.
+        image.saturate();
+        Ok(image)
     }
 
     /// Uploads and draws `scene` once.

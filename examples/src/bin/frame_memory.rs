@@ -63,18 +63,33 @@ fn peak_rss_mib() -> Option<u64> {
 
 fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
+    let fail = |message: String| {
+        examples::complain(&format!("error: {}", examples::bounded(&message)));
+        std::process::ExitCode::from(2)
+    };
     let mut scene = match scene::load_scene(&arguments.scene) {
         Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return std::process::ExitCode::from(2);
-        }
+        Err(e) => return fail(e.to_string()),
     };
-    if let Some((w, h)) = arguments.size.as_deref().and_then(|s| s.split_once('x')) {
-        if let (Ok(w), Ok(h)) = (w.parse(), h.parse()) {
-            scene.output.width = w;
-            scene.output.height = h;
-        }
+    if let Some(size) = arguments.size.as_deref() {
+        let parsed =
+            size.split_once('x').and_then(|(w, h)| Some((w.parse::<u32>().ok()?, h.parse::<u32>().ok()?)));
+        let Some((w, h)) = parsed else {
+            return fail(format!("--size `{}` is not WIDTHxHEIGHT", mesh::input::shown(size)));
+        };
+        scene.output.width = w;
+        scene.output.height = h;
+    }
+    // The same budget as `render`: a size past it is refused, not allocated.
+    let o = &scene.output;
+    if let Err(e) = scene::check_budget(
+        o.width,
+        o.height,
+        o.samples,
+        scene.triangle_count() as u64,
+        scene::DEFAULT_MEMORY_BUDGET,
+    ) {
+        return fail(format!("--size: {e}"));
     }
     let mut renderer = shading_cpu::Renderer::new();
     let mut image = shading_cpu::Rgba8Framebuffer::default();
@@ -91,13 +106,16 @@ fn main() -> std::process::ExitCode {
     let o = &scene.output;
     let estimate = scene::framebuffer_bytes(o.width, o.height, o.samples)
         + scene::triangle_bytes(scene.triangle_count() as u64);
-    println!(
+    let said = examples::say(format_args!(
         "allocations_per_frame={median} max={most} peak_rss_mib={} estimate_mib={} size={}x{} triangles={}",
         peak_rss_mib().map_or("unknown".into(), |m| m.to_string()),
         estimate >> 20,
         o.width,
         o.height,
         scene.triangle_count()
-    );
-    std::process::ExitCode::SUCCESS
+    ));
+    match said {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(failure) => failure.report(),
+    }
 }

@@ -157,7 +157,28 @@ fn run(arguments: &Arguments) -> Result<(), String> {
         flat = if scene.flat_source == FlatSource::Provoking { "provoking" } else { "centroid" },
         specular = if scene.specular == SpecularModel::BlinnPhong { "blinn" } else { "phong" },
     );
-    std::fs::write(&arguments.output, json).map_err(|e| format!("{}: {e}", arguments.output.display()))
+    // Never over one of the files the scene read (the scene file itself, its meshes).
+    let mut inputs = vec![arguments.scene.clone()];
+    inputs.extend(scene.inputs.iter().cloned());
+    let same = |input: &std::path::Path| {
+        use std::os::unix::fs::MetadataExt;
+        match (std::fs::metadata(&arguments.output), std::fs::metadata(input)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        }
+    };
+    if let Some(input) = inputs.iter().find(|input| same(input)) {
+        return Err(format!(
+            "{}: the output would overwrite {}, an input",
+            examples::shown_path(&arguments.output),
+            examples::shown_path(input)
+        ));
+    }
+    examples::write_atomically(&arguments.output, |writer| {
+        use std::io::Write;
+        writer.write_all(json.as_bytes()).map_err(image::ImageError::IoError)
+    })
+    .map_err(|failure| failure.message)
 }
 
 fn main() -> ExitCode {
@@ -165,7 +186,7 @@ fn main() -> ExitCode {
     match run(&arguments) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            examples::complain(&format!("error: {}", examples::bounded(&e)));
             ExitCode::from(2)
         }
     }

@@ -121,6 +121,20 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     if arguments.output.is_none() && arguments.bench.is_none() {
         return Err(Failure::bad_input("an output is required: -o OUT.png (optional only with --bench)"));
     }
+    if arguments.backend == Backend::Cpu && arguments.gpu_generic {
+        return Err(Failure::bad_input("--gpu-generic is the GPU renderer's only (add --backend gpu)"));
+    }
+    if arguments.backend == Backend::Gpu && arguments.stages {
+        return Err(Failure::bad_input(
+            "--stages times the CPU renderer's stages only (the GPU has none to show)",
+        ));
+    }
+    if let Some(n) = arguments.threads.filter(|&n| n == 0 || n > shading_cpu::MAX_THREADS) {
+        return Err(Failure::bad_input(format!(
+            "--threads must be 1 to {}, got {n}",
+            shading_cpu::MAX_THREADS
+        )));
+    }
     let mut inputs = vec![arguments.scene.clone()];
     let format = match &arguments.output {
         Some(output) => Some(check_output(output, &inputs)?),
@@ -183,12 +197,6 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         return Ok(());
     }
     let mut renderer = match arguments.threads {
-        Some(n) if n == 0 || n > shading_cpu::MAX_THREADS => {
-            return Err(Failure::bad_input(format!(
-                "--threads must be 1 to {}, got {n}",
-                shading_cpu::MAX_THREADS
-            )))
-        }
         Some(n) => {
             shading_cpu::Renderer::with_threads(n).map_err(|e| Failure::other(format!("threads: {e}")))?
         }

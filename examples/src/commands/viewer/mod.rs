@@ -610,7 +610,7 @@ impl App {
         match written {
             Ok(()) => {
                 self.message = format!("wrote {}", path.display());
-                println!("wrote the scene {}", path.display());
+                let _ = crate::say(format_args!("wrote the scene {}", crate::shown_path(&path)));
             }
             Err(e) => {
                 self.message = format!("cannot save the scene: {}", e.message);
