@@ -11,24 +11,29 @@ override TEXTURED: bool = false;
 // Wireframe with culling: edges of back faces are not drawn (the triangle pipeline culls itself).
 override CULL_BACK: bool = false;
 
+// A batch of an object's consecutive parts that share a pipeline and a texture, drawn at once
+// from one vertex buffer: their materials, each triangle naming its own (`triangles`).
+const BATCH_MATERIALS: u32 = 256u;
+
 struct Object {
     model: mat4x4<f32>,
     // The normal matrix (inverse-transpose of the model's 3×3), as three columns.
     normal0: vec4<f32>,
     normal1: vec4<f32>,
     normal2: vec4<f32>,
-    material: Material,
     // x: 1 where the object is shaded from the eye (see `rebuilt_position`).
     flags: vec4<u32>,
+    materials: array<Material, BATCH_MATERIALS>,
 }
 
 @group(1) @binding(0) var<uniform> object: Object;
 // Per triangle, its plane n·p = d as (n, d) in the frame centred on the eye, formed in f64:
 // for objects shaded from the eye (one unused entry otherwise).
 @group(1) @binding(1) var<storage, read> planes: array<vec4<f32>>;
-// Adaptive: per triangle, 1 where it is shaded per pixel, 0 where its lit corners are
-// interpolated (decided on the CPU from lighting-math's error bound; one unused entry otherwise).
-@group(1) @binding(2) var<storage, read> per_pixel: array<u32>;
+// Per triangle: bit 0, for adaptive shading, 1 where it is shaded per pixel, 0 where its lit
+// corners are interpolated (decided on the CPU from lighting-math's error bound); the other
+// bits, its material's index in `object.materials`.
+@group(1) @binding(2) var<storage, read> triangles: array<u32>;
 @group(2) @binding(0) var surface_texture: texture_2d<f32>;
 @group(2) @binding(1) var surface_sampler: sampler;
 
@@ -56,6 +61,8 @@ struct VertexOut {
     @location(6) @interpolate(flat) plane: vec4<f32>,
     // Adaptive: whether the triangle is shaded per pixel.
     @location(7) @interpolate(flat) per_pixel: u32,
+    // The triangle's material in `object.materials`.
+    @location(8) @interpolate(flat) material: u32,
 }
 
 fn normal_matrix() -> mat3x3<f32> {
@@ -73,8 +80,9 @@ fn world_normal(n: vec3<f32>) -> vec3<f32> {
 
 // The vertex stage of one vertex: clip position, world position and normal, and the lit
 // color of the per-vertex models.
-fn vertex(v: VertexIn) -> VertexOut {
+fn vertex(v: VertexIn, material: u32) -> VertexOut {
     var out: VertexOut;
+    out.material = material;
     let world = to_world(v.position);
     out.clip = frame.view_projection * vec4<f32>(world, 1.0);
     out.world = world;
@@ -86,23 +94,24 @@ fn vertex(v: VertexIn) -> VertexOut {
     out.plane = vec4<f32>(0.0);
     out.per_pixel = 0u;
     if SHADING == 1u || SHADING == 3u {
-        out.lit = shade(object.material, world, out.normal, v.color);
+        out.lit = shade(object.materials[material], world, out.normal, v.color);
     }
     if SHADING == 0u {
         // The face normal comes un-normalized (its direction is all that matters).
-        out.flat_lit = shade(object.material, to_world(v.flat_position), normal_matrix() * v.flat_normal, v.flat_color);
+        out.flat_lit = shade(object.materials[material], to_world(v.flat_position), normal_matrix() * v.flat_normal, v.flat_color);
     }
     return out;
 }
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32, v: VertexIn) -> VertexOut {
-    var out = vertex(v);
+    let triangle = triangles[index / 3u];
+    var out = vertex(v, triangle >> 1u);
     if SHADING >= 2u && object.flags.x != 0u {
         out.plane = planes[index / 3u];
     }
     if SHADING == 3u {
-        out.per_pixel = per_pixel[index / 3u];
+        out.per_pixel = triangle & 1u;
     }
     return out;
 }
@@ -121,10 +130,10 @@ fn rebuilt_position(pixel: vec2<f32>, plane: vec4<f32>, interpolated: vec3<f32>)
 }
 
 // The lit color of a fragment, in every model.
-fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>, per_pixel: u32) -> vec3<f32> {
+fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>, per_pixel: u32, material: u32) -> vec3<f32> {
     var lit: vec3<f32>;
     if SHADING == 2u || (SHADING == 3u && per_pixel != 0u) {
-        lit = shade(object.material, world, normal, color);
+        lit = shade(object.materials[material], world, normal, color);
     } else if SHADING == 1u || SHADING == 3u {
         lit = lit_vertex;
     } else {
@@ -139,7 +148,7 @@ fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>,
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let world = rebuilt_position(in.clip.xy, in.plane, in.world);
-    return vec4<f32>(surface(world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.per_pixel), 1.0);
+    return vec4<f32>(surface(world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.per_pixel, in.material), 1.0);
 }
 
 // Wireframe: one instance per triangle edge, its two ends (the flat source is the
@@ -171,12 +180,16 @@ struct EdgeOut {
     @location(6) @interpolate(flat) ends: vec4<f32>,
     @location(7) @interpolate(flat) major: u32,
     @location(8) @interpolate(flat) per_pixel: u32,
+    @location(9) @interpolate(flat) material: u32,
 }
 
 @vertex
 fn vs_edge(@builtin(vertex_index) index: u32, @builtin(instance_index) instance: u32, e: EdgeIn) -> EdgeOut {
-    let a = vertex(VertexIn(e.position, e.normal, e.color, e.uv, e.flat_position, e.flat_normal, e.flat_color));
-    let b = vertex(VertexIn(e.end_position, e.end_normal, e.end_color, e.end_uv, e.flat_position, e.flat_normal, e.flat_color));
+    // One instance per triangle edge, three per triangle.
+    let triangle = triangles[instance / 3u];
+    let material = triangle >> 1u;
+    let a = vertex(VertexIn(e.position, e.normal, e.color, e.uv, e.flat_position, e.flat_normal, e.flat_color), material);
+    let b = vertex(VertexIn(e.end_position, e.end_normal, e.end_color, e.end_uv, e.flat_position, e.flat_normal, e.flat_color), material);
     var corner = line_corner(a.clip, b.clip, index);
     // A back face (clockwise seen from the eye) draws none of its edges: the same test as the
     // screen's winding, wherever the triangle is clipped.
@@ -196,9 +209,9 @@ fn vs_edge(@builtin(vertex_index) index: u32, @builtin(instance_index) instance:
     out.major = edge_major(corner.screen_a, corner.screen_b);
     out.per_pixel = 0u;
     if SHADING == 3u {
-        // One instance per triangle edge, three per triangle.
-        out.per_pixel = per_pixel[instance / 3u];
+        out.per_pixel = triangle & 1u;
     }
+    out.material = material;
     return out;
 }
 
@@ -210,7 +223,7 @@ struct EdgeFragment {
 @fragment
 fn fs_edge(in: EdgeOut) -> EdgeFragment {
     var out: EdgeFragment;
-    out.color = vec4<f32>(surface(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.per_pixel), 1.0);
+    out.color = vec4<f32>(surface(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.per_pixel, in.material), 1.0);
     out.depth = clamp(edge_depth(in.clip.xy, in.ends, in.major), 0.0, 1.0);
     return out;
 }

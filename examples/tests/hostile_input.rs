@@ -924,3 +924,56 @@ fn smaller_rules_of_the_second_round() {
     std::fs::write(dir.join("v3.gltf"), text).unwrap();
     expect(&render(&dir, &["v3.gltf", "-o", "x.png"]), 2, "asset.version", 2048);
 }
+
+#[test]
+fn many_objects_and_materials_share_the_gpu_s_buffers() {
+    let dir = folder("many-objects");
+    if !gpu_available(&dir) {
+        assert!(
+            std::env::var_os(shading_gpu::REQUIRE_ADAPTER_VARIABLE).is_none(),
+            "ILUMINA_REQUIRE_GPU is set but there is no adapter"
+        );
+        eprintln!("skipped: no adapter");
+        return;
+    }
+    // 20,000 one-triangle objects; then each with a material of its own.
+    let count = 20_000;
+    let mut vertices = String::new();
+    for k in 0..count {
+        let (x, y) = ((k % 200) as f32 / 100.0 - 1.0, (k / 200) as f32 / 100.0 - 1.0);
+        vertices.push_str(&format!("v {x} {y} 0\nv {} {y} 0\nv {x} {} 0\n", x + 0.009, y + 0.009));
+    }
+    let (mut objects, mut materials, mut library) =
+        (vertices.clone(), format!("mtllib m.mtl\n{vertices}"), String::new());
+    for k in 0..count {
+        objects.push_str(&format!("o o{k}\nf {} {} {}\n", 3 * k + 1, 3 * k + 2, 3 * k + 3));
+        materials.push_str(&format!("o o{k}\nusemtl m{k}\nf {} {} {}\n", 3 * k + 1, 3 * k + 2, 3 * k + 3));
+        library.push_str(&format!(
+            "newmtl m{k}\nKd {:.3} 0.5 {:.3}\n",
+            (k % 97) as f32 / 97.0,
+            (k % 13) as f32 / 13.0
+        ));
+    }
+    std::fs::write(dir.join("objects.obj"), objects).unwrap();
+    std::fs::write(dir.join("materials.obj"), materials).unwrap();
+    std::fs::write(dir.join("m.mtl"), library).unwrap();
+    for name in ["objects", "materials"] {
+        let model = format!("{name}.obj");
+        let (cpu, gpu) = (format!("{name}-cpu.png"), format!("{name}-gpu.png"));
+        expect(&render(&dir, &[&model, "-o", &cpu, "--size", "320x320"]), 0, "", 2048);
+        let outcome = render(&dir, &[&model, "-o", &gpu, "--size", "320x320", "--backend", "gpu"]);
+        expect(&outcome, 0, "", 2048);
+        assert!(outcome.seconds < 30.0, "{name}: {:.1} s on the GPU", outcome.seconds);
+        let (a, b) =
+            (image::open(dir.join(&cpu)).unwrap().to_rgb8(), image::open(dir.join(&gpu)).unwrap().to_rgb8());
+        let off = a
+            .pixels()
+            .zip(b.pixels())
+            .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2))
+            .count();
+        assert!(
+            off * 1000 <= (a.width() * a.height()) as usize,
+            "{name}: {off} pixels differ from the CPU's by more than 2/255"
+        );
+    }
+}

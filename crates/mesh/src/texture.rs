@@ -91,6 +91,13 @@ impl PartialEq for Texture {
 pub const MAX_TEXTURE_SIDE: u32 = 32_768;
 
 impl Texture {
+    /// Whether `other` is a clone of this texture (the same decoded image in memory), which a
+    /// renderer may upload once: cheaper than comparing texels.
+    #[must_use]
+    pub fn same_image(&self, other: &Texture) -> bool {
+        Arc::ptr_eq(&self.base, &other.base)
+    }
+
     /// Builds a texture from 8-bit texels (row-major, top row first).
     pub fn new(width: u32, height: u32, texels: Vec<[u8; 3]>) -> Result<Self, MeshError> {
         if width == 0 || height == 0 || texels.len() as u64 != width as u64 * height as u64 {

@@ -95,13 +95,15 @@ pub(crate) fn frame_uniform(
 
 /// Everything group 0 holds for a draw shaded relative to `origin`: the uniform and the
 /// light arrays (points and spots shifted to `origin` in f64, then rounded).
+/// `summary` is `scene.needs().lights`, found once by the caller (it reads every part).
 pub(crate) fn frame_contents(
     scene: &Scene,
+    summary: &LightSummary,
     width: u32,
     height: u32,
     origin: DVec3,
 ) -> (GpuFrame, Vec<GpuPositionalLight>, Vec<GpuDirectionalLight>) {
-    let frame = frame_uniform(scene, width, height, &scene.needs().lights, origin);
+    let frame = frame_uniform(scene, width, height, summary, origin);
     let (positional, directional, _) = light_buffers(&relative_lights(scene, origin));
     (frame, positional, directional)
 }

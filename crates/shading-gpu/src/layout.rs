@@ -157,29 +157,38 @@ pub struct GpuFrame {
 
 /// WGSL `Object`.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct GpuObject {
     /// The model matrix.
     pub model: [[f32; 4]; 4],
     /// The normal matrix's columns, padded.
     pub normal: [[f32; 4]; 3],
-    /// The part's material.
-    pub material: GpuMaterial,
     /// `x`: 1 where the object is shaded from the eye (Phong rebuilds positions from the
     /// view rays and the triangles' planes), else 0; the rest unused.
     pub flags: [u32; 4],
+    /// The materials of the batch's parts (a triangle names its own), unused ones zero.
+    pub materials: [GpuMaterial; BATCH_MATERIALS],
 }
 
+/// The most distinct materials one batch draws at once: WGSL `BATCH_MATERIALS` (256 of
+/// 48 bytes keep the uniform within the 16 KiB every adapter binds).
+pub const BATCH_MATERIALS: usize = 256;
+
 impl GpuObject {
-    /// The uniform for an object's part (shaded from its centre; see [`GpuObject::flags`]).
-    pub fn new(model: Mat4, material: &Material) -> Self {
+    /// The uniform for a batch of an object's parts (shaded from its centre; see
+    /// [`GpuObject::flags`]), with at most [`BATCH_MATERIALS`] `materials`.
+    pub fn new(model: Mat4, materials: &[Material]) -> Self {
         let n: Mat3 = mesh::normal_matrix(model);
         let column = |c: Vec3| [c.x, c.y, c.z, 0.0];
+        let mut gpu_materials = [GpuMaterial::default(); BATCH_MATERIALS];
+        for (slot, material) in gpu_materials.iter_mut().zip(materials) {
+            *slot = material.into();
+        }
         Self {
             model: model.to_cols_array_2d(),
             normal: [column(n.x_axis), column(n.y_axis), column(n.z_axis)],
-            material: material.into(),
             flags: [0; 4],
+            materials: gpu_materials,
         }
     }
 }

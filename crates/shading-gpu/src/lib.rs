@@ -37,7 +37,7 @@ mod targets;
 pub use compare::ShadeCase;
 pub use context::{check_limit, GpuContext, GpuError};
 pub use pipelines::PipelineKey;
-pub use prepare::GpuScene;
+pub use prepare::{memory_estimate, GpuScene, GPU_DRAW_BYTES};
 pub use renderer::GpuRenderer;
 pub use targets::{COLOR_FORMAT, DEPTH_FORMAT};
 

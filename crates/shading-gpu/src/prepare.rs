@@ -9,7 +9,7 @@ use wgpu::util::DeviceExt;
 
 use crate::context::check_limit;
 use crate::frame::{frame_contents, line_vertices, relative_model, FrameBindings};
-use crate::layout::{GpuEdge, GpuObject, GpuVertex};
+use crate::layout::{GpuEdge, GpuObject, GpuVertex, BATCH_MATERIALS};
 use crate::pipelines::PipelineKey;
 use crate::targets::Targets;
 use crate::{GpuContext, GpuError, GpuRenderer, COLOR_FORMAT};
@@ -29,21 +29,22 @@ pub struct GpuScene {
     pub(crate) targets: Targets,
 }
 
-/// One part of an object: its buffers, bind groups and pipeline.
+/// A batch: a run of an object's consecutive parts that share a pipeline and a texture,
+/// drawn at once from shared buffers (a file of 20,000 one-triangle objects is one draw, not
+/// 20,000 draws, buffers and bind groups), with at most [`BATCH_MATERIALS`] materials.
 pub(crate) struct GpuPart {
     /// Its object's index (in [`GpuScene::objects`]).
     pub object: usize,
-    /// Its index among its object's parts.
-    pub index: usize,
-    /// The part's range in its mesh's indices.
-    pub indices: std::ops::Range<usize>,
+    /// Its parts' indices among its object's parts (consecutive).
+    pub parts: std::ops::Range<usize>,
     /// Shaded from the eye: the triangles' planes, rewritten when the eye moves.
     pub planes: Option<wgpu::Buffer>,
-    /// Adaptive: which triangles are shaded per pixel, rewritten when the view or the lights move.
-    pub per_pixel: Option<wgpu::Buffer>,
+    /// Per triangle, its material's index in the batch and (adaptive) whether it is shaded
+    /// per pixel; rewritten when the view or the lights move, for adaptive shading.
+    pub triangles: wgpu::Buffer,
     pub object_buffer: wgpu::Buffer,
     pub model: Mat4,
-    pub material: lighting_math::Material,
+    pub materials: Vec<lighting_math::Material>,
     pub vertices: wgpu::Buffer,
     pub count: u32,
     /// Wireframe: one instance per triangle edge.
@@ -51,6 +52,49 @@ pub(crate) struct GpuPart {
     pub object_group: wgpu::BindGroup,
     pub texture_group: wgpu::BindGroup,
     pub key: PipelineKey,
+    /// Adaptive: per-pixel decisions are rewritten in `update_frame`.
+    pub adaptive: bool,
+}
+
+/// The memory a draw (a batch, or an object's frame) takes in the GPU stack besides its
+/// vertices, lights and textures: its buffers, bind groups and the driver's descriptors
+/// (measured on lavapipe: 5,000 one-cube objects take about 1 GB, 200 KiB an object).
+pub const GPU_DRAW_BYTES: u64 = 100 << 10;
+
+/// The memory [`GpuRenderer::prepare`] will take for `scene`, in bytes, without touching the
+/// GPU: per object its frame and light arrays, per batch of parts ([`GPU_DRAW_BYTES`] each)
+/// its vertices (edges for wireframe), triangle data and uniform, the textures with their
+/// mip chains, and the render targets. A program compares it with its memory budget before
+/// preparing (a scene of 100,000 objects would exhaust a CPU-emulated GPU).
+#[must_use]
+pub fn memory_estimate(scene: &Scene) -> u64 {
+    let summary = scene.needs().lights;
+    let factor: u64 = if scene.output.samples >= 4 { 4 } else { 1 };
+    let pixels = scene.output.width as u64 * scene.output.height as u64 * factor;
+    // Color, depth and the read-back copy.
+    let targets = pixels.saturating_mul(16 + 4 + 16);
+    let positional = (summary.points + summary.spots).max(1) as u64
+        * std::mem::size_of::<crate::layout::GpuPositionalLight>() as u64;
+    let directional =
+        summary.directionals.max(1) as u64 * std::mem::size_of::<crate::layout::GpuDirectionalLight>() as u64;
+    let vertex = std::mem::size_of::<GpuVertex>() as u64
+        * if scene.wireframe { 1 + std::mem::size_of::<GpuEdge>() as u64 / 80 } else { 1 };
+    let mut total = targets;
+    // The lines' frame.
+    total = total.saturating_add(GPU_DRAW_BYTES + positional + directional);
+    for object in &scene.objects {
+        total = total.saturating_add(GPU_DRAW_BYTES + positional + directional);
+        let triangles = object.mesh.triangle_count() as u64;
+        total = total.saturating_add(triangles.saturating_mul(3 * vertex + 4 + 16));
+        for batch in batches(scene, &summary, object, false) {
+            total = total.saturating_add(GPU_DRAW_BYTES + std::mem::size_of::<GpuObject>() as u64);
+            // Each batch uploads its texture (RGBA, with its mip chain).
+            if let Some(t) = &object.parts[batch.start].texture {
+                total = total.saturating_add(mesh::Texture::bytes_for(t.width(), t.height(), true) / 3 * 4);
+            }
+        }
+    }
+    total
 }
 
 impl GpuRenderer {
@@ -71,7 +115,7 @@ impl GpuRenderer {
         let summary = scene.needs().lights;
         // The lines are drawn relative to the eye; each object relative to its centre.
         let eye = scene.camera.eye.as_dvec3();
-        let (frame, positional, directional) = frame_contents(scene, width, height, eye);
+        let (frame, positional, directional) = frame_contents(scene, &summary, width, height, eye);
         for (what, bytes) in [
             ("point and spot lights", std::mem::size_of_val(positional.as_slice())),
             ("directional lights", std::mem::size_of_val(directional.as_slice())),
@@ -93,7 +137,8 @@ impl GpuRenderer {
                 // As the CPU renderer shades: relative to the object's centre, or to the eye
                 // when it is near (see `Object::shading_origin`).
                 let origin = object.shading_origin(eye);
-                let (frame, positional, directional) = frame_contents(scene, width, height, origin.point);
+                let (frame, positional, directional) =
+                    frame_contents(scene, &summary, width, height, origin.point);
                 (origin, FrameBindings::new(device, layout, &frame, &positional, &directional))
             })
             .collect::<Vec<_>>();
@@ -108,10 +153,15 @@ impl GpuRenderer {
         });
         let mut parts = Vec::new();
         for (index, object) in scene.objects.iter().enumerate() {
-            for (part_index, part) in object.parts.iter().enumerate() {
-                let origin = objects[index].0;
-                let at = (index, part_index, origin);
-                parts.extend(self.prepare_part(scene, &summary, at, (object, part), &limits)?);
+            let origin = objects[index].0;
+            for batch in batches(scene, &summary, object, self.generic) {
+                parts.extend(self.prepare_batch(
+                    scene,
+                    &summary,
+                    (index, origin),
+                    (object, batch),
+                    &limits,
+                )?);
             }
         }
         let targets = Targets::new(&self.context.device, width, height);
@@ -129,34 +179,42 @@ impl GpuRenderer {
         })
     }
 
-    /// Uploads one part (none for a part without triangles) and builds its pipeline.
-    fn prepare_part(
+    /// Uploads one batch of an object's parts (none for parts without triangles) and builds
+    /// its pipeline.
+    fn prepare_batch(
         &mut self,
         scene: &Scene,
         summary: &LightSummary,
-        (object_index, part_index, origin): (usize, usize, ShadingOrigin),
-        (object, part): (&scene::Object, &scene::Part),
+        (object_index, origin): (usize, ShadingOrigin),
+        (object, batch): (&scene::Object, std::ops::Range<usize>),
         limits: &wgpu::Limits,
     ) -> Result<Option<GpuPart>, GpuError> {
-        let vertices = deindex(object, part, scene.flat_source);
-        if vertices.is_empty() {
+        let parts = &object.parts[batch.clone()];
+        let first = &parts[0];
+        let triangle_count: usize = parts.iter().map(|p| p.indices.len() / 3).sum();
+        if triangle_count == 0 {
             return Ok(None);
         }
-        let buffer_bytes = std::mem::size_of_val(vertices.as_slice()) as u64
-            * if scene.wireframe { 1 + std::mem::size_of::<GpuEdge>() as u64 / 80 } else { 1 };
+        let vertex_bytes = (3 * triangle_count * std::mem::size_of::<GpuVertex>()) as u64;
+        let buffer_bytes =
+            vertex_bytes * if scene.wireframe { 1 + std::mem::size_of::<GpuEdge>() as u64 / 80 } else { 1 };
         check_limit(
             || format!("{}'s vertices", object.name),
             "max_buffer_size",
             buffer_bytes,
             limits.max_buffer_size,
         )?;
-        if let Some(t) = &part.texture {
+        if let Some(t) = &first.texture {
             check_limit(
                 || format!("{}'s {}x{} texture", object.name, t.width(), t.height()),
                 "max_texture_dimension_2d",
                 t.width().max(t.height()) as u64,
                 limits.max_texture_dimension_2d as u64,
             )?;
+        }
+        let mut vertices = Vec::with_capacity(3 * triangle_count);
+        for part in parts {
+            vertices.extend(deindex(object, part, scene.flat_source));
         }
         let device = &self.context.device;
         let layouts = &self.pipelines.layouts;
@@ -165,27 +223,22 @@ impl GpuRenderer {
             contents: bytemuck::cast_slice(&vertices),
             usage: wgpu::BufferUsages::VERTEX,
         });
+        let (materials, _) = batch_materials(parts);
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("object"),
-            contents: bytemuck::bytes_of(&object_uniform(object.model, &part.material, origin)),
+            contents: bytemuck::bytes_of(&object_uniform(object.model, &materials, origin)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let shading = scene.shading_of(object);
         let rebuilds = rebuilds_positions(scene, shading, origin);
-        let flags = per_pixel_triangles(scene, object, part, origin.point);
-        let per_pixel = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("per-pixel triangles"),
-            contents: bytemuck::cast_slice(&flags),
+        let triangles = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("triangles"),
+            contents: bytemuck::cast_slice(&batch_triangles(scene, object, batch.clone(), origin.point)),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         });
         let planes = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("triangle planes"),
-            contents: bytemuck::cast_slice(&triangle_planes(
-                object,
-                part.indices.clone(),
-                origin.point,
-                rebuilds,
-            )),
+            contents: bytemuck::cast_slice(&batch_planes(object, batch.clone(), origin.point, rebuilds)),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         });
         let object_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -194,11 +247,11 @@ impl GpuRenderer {
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: planes.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: per_pixel.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: triangles.as_entire_binding() },
             ],
         });
         let trilinear = scene.texture_filter == scene::TextureFilter::Trilinear;
-        let texture_view = match &part.texture {
+        let texture_view = match &first.texture {
             Some(t) => {
                 let rgba = |level: &mesh::MipLevel| {
                     let bytes = level.texels.iter().flat_map(|&[r, g, b]| [r, g, b, 255]).collect();
@@ -234,25 +287,131 @@ impl GpuRenderer {
                 usage: wgpu::BufferUsages::VERTEX,
             })
         });
-        let key = PipelineKey::for_scene(scene, summary, (shading, part.texture.is_some()), self.generic);
+        let key = PipelineKey::for_scene(scene, summary, (shading, first.texture.is_some()), self.generic);
         self.pipelines.build(&self.context.device, key, COLOR_FORMAT);
         Ok(Some(GpuPart {
             object: object_index,
-            index: part_index,
-            indices: part.indices.clone(),
+            parts: batch,
             planes: rebuilds.then_some(planes),
-            per_pixel: (shading == Shading::Adaptive).then_some(per_pixel),
+            triangles,
             object_buffer: uniform,
             model: object.model,
-            material: part.material,
+            materials,
             vertices: buffer,
             count: vertices.len() as u32,
             edges,
             object_group,
             texture_group,
             key,
+            adaptive: shading == Shading::Adaptive,
         }))
     }
+}
+
+/// An object's parts as batches: runs of consecutive parts with the same pipeline and the
+/// same texture (the same decoded image, not merely equal texels), at most
+/// [`BATCH_MATERIALS`] a run. Consecutive, so the draw order, and which of two triangles at
+/// the same depth wins, stays the submission order.
+pub(crate) fn batches(
+    scene: &Scene,
+    summary: &LightSummary,
+    object: &scene::Object,
+    generic: bool,
+) -> Vec<std::ops::Range<usize>> {
+    let shading = scene.shading_of(object);
+    let key = |part: &scene::Part| {
+        PipelineKey::for_scene(scene, summary, (shading, part.texture.is_some()), generic)
+    };
+    let same_texture = |a: &scene::Part, b: &scene::Part| match (&a.texture, &b.texture) {
+        (None, None) => true,
+        (Some(a), Some(b)) => a.same_image(b),
+        _ => false,
+    };
+    let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+    // The distinct materials of the run being built.
+    let mut materials: Vec<lighting_math::Material> = Vec::new();
+    for (index, part) in object.parts.iter().enumerate() {
+        let fits = |materials: &[lighting_math::Material]| {
+            materials.len() < BATCH_MATERIALS || materials.contains(&part.material)
+        };
+        match out.last_mut() {
+            Some(run)
+                if fits(&materials)
+                    && key(&object.parts[run.start]) == key(part)
+                    && same_texture(&object.parts[run.start], part) =>
+            {
+                run.end = index + 1
+            }
+            _ => {
+                out.push(index..index + 1);
+                materials.clear();
+            }
+        }
+        if !materials.contains(&part.material) {
+            materials.push(part.material);
+        }
+    }
+    out
+}
+
+/// The distinct materials of a batch, in order of first use, and each part's slot among them.
+pub(crate) fn batch_materials(parts: &[scene::Part]) -> (Vec<lighting_math::Material>, Vec<u32>) {
+    let mut materials: Vec<lighting_math::Material> = Vec::new();
+    let slots = parts
+        .iter()
+        .map(|part| match materials.iter().position(|m| *m == part.material) {
+            Some(slot) => slot as u32,
+            None => {
+                materials.push(part.material);
+                (materials.len() - 1) as u32
+            }
+        })
+        .collect();
+    (materials, slots)
+}
+
+/// Per triangle of a batch: its material's slot in the batch (shifted left by one) and, for
+/// adaptive shading, bit 0 set where it is shaded per pixel.
+pub(crate) fn batch_triangles(
+    scene: &Scene,
+    object: &scene::Object,
+    batch: std::ops::Range<usize>,
+    origin: DVec3,
+) -> Vec<u32> {
+    let mut out = Vec::new();
+    let (_, slots) = batch_materials(&object.parts[batch.clone()]);
+    for (&slot, part) in slots.iter().zip(&object.parts[batch]) {
+        let count = part.indices.len() / 3;
+        if scene.shading_of(object) == Shading::Adaptive {
+            out.extend(
+                per_pixel_triangles(scene, object, part, origin)
+                    .into_iter()
+                    .map(|flag| (slot as u32) << 1 | flag),
+            );
+        } else {
+            out.extend(std::iter::repeat_n((slot as u32) << 1, count));
+        }
+    }
+    if out.is_empty() {
+        out.push(0);
+    }
+    out
+}
+
+/// The planes of a batch's triangles ([`triangle_planes`] of each part, in order).
+pub(crate) fn batch_planes(
+    object: &scene::Object,
+    batch: std::ops::Range<usize>,
+    origin: DVec3,
+    rebuilds: bool,
+) -> Vec<[f32; 4]> {
+    if !rebuilds {
+        return vec![[0.0; 4]];
+    }
+    object.parts[batch]
+        .iter()
+        .flat_map(|part| triangle_planes(object, part.indices.clone(), origin, true))
+        .collect()
 }
 
 /// Uploads a texture's levels (width, height, RGBA8 bytes), largest first: the same texels,
@@ -346,10 +505,10 @@ fn deindex(object: &scene::Object, part: &scene::Part, flat_source: FlatSource) 
 /// The object uniform of a part shaded relative to `origin`.
 pub(crate) fn object_uniform(
     model: Mat4,
-    material: &lighting_math::Material,
+    materials: &[lighting_math::Material],
     origin: ShadingOrigin,
 ) -> GpuObject {
-    let mut uniform = GpuObject::new(relative_model(model, origin.point), material);
+    let mut uniform = GpuObject::new(relative_model(model, origin.point), materials);
     uniform.flags[0] = origin.at_eye as u32;
     uniform
 }

@@ -7,7 +7,7 @@ use scene::{Framebuffer, Scene, ShadingOrigin};
 use crate::frame::{frame_contents, line_vertices, FrameBindings};
 use crate::pipelines::{Layouts, Pipelines};
 use crate::prepare::upload_texture;
-use crate::prepare::{object_uniform, per_pixel_triangles, triangle_planes};
+use crate::prepare::{batch_planes, batch_triangles, object_uniform};
 use crate::{GpuContext, GpuError, GpuScene, COLOR_FORMAT};
 
 /// The wgpu renderer.
@@ -76,8 +76,9 @@ impl GpuRenderer {
     pub fn update_frame(&self, prepared: &GpuScene, scene: &Scene) {
         let queue = &self.context.queue;
         let (width, height) = (prepared.width, prepared.height);
+        let summary = scene.needs().lights;
         let write = |bindings: &FrameBindings, origin| {
-            let (frame, positional, _) = frame_contents(scene, width, height, origin);
+            let (frame, positional, _) = frame_contents(scene, &summary, width, height, origin);
             queue.write_buffer(&bindings.uniform, 0, bytemuck::bytes_of(&frame));
             if std::mem::size_of_val(positional.as_slice()) as u64 == bindings.positional.size() {
                 queue.write_buffer(&bindings.positional, 0, bytemuck::cast_slice(&positional));
@@ -99,20 +100,23 @@ impl GpuRenderer {
         }
         for part in &prepared.parts {
             let origin = moved(prepared.objects[part.object].0);
-            let object = object_uniform(part.model, &part.material, origin);
+            let object = object_uniform(part.model, &part.materials, origin);
             queue.write_buffer(&part.object_buffer, 0, bytemuck::bytes_of(&object));
-            if let (Some(buffer), Some(object)) = (&part.planes, scene.objects.get(part.object)) {
-                let planes = triangle_planes(object, part.indices.clone(), origin.point, true);
+            let Some(scene_object) = scene.objects.get(part.object) else { continue };
+            if part.parts.end > scene_object.parts.len() {
+                continue;
+            }
+            if let Some(buffer) = &part.planes {
+                let planes = batch_planes(scene_object, part.parts.clone(), origin.point, true);
                 if std::mem::size_of_val(planes.as_slice()) as u64 == buffer.size() {
                     queue.write_buffer(buffer, 0, bytemuck::cast_slice(&planes));
                 }
             }
             // Adaptive: the decision depends on the eye and the lights.
-            let scene_part = scene.objects.get(part.object).and_then(|o| Some((o, o.parts.get(part.index)?)));
-            if let (Some(buffer), Some((object, scene_part))) = (&part.per_pixel, scene_part) {
-                let flags = per_pixel_triangles(scene, object, scene_part, origin.point);
-                if std::mem::size_of_val(flags.as_slice()) as u64 == buffer.size() {
-                    queue.write_buffer(buffer, 0, bytemuck::cast_slice(&flags));
+            if part.adaptive {
+                let triangles = batch_triangles(scene, scene_object, part.parts.clone(), origin.point);
+                if std::mem::size_of_val(triangles.as_slice()) as u64 == part.triangles.size() {
+                    queue.write_buffer(&part.triangles, 0, bytemuck::cast_slice(&triangles));
                 }
             }
         }

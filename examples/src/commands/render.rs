@@ -176,6 +176,17 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         return Err(Failure::bad_input("--precision f64 is the CPU renderer's only (the GPU lights in f32)"));
     }
     if arguments.backend == Backend::Gpu {
+        // The GPU's own copy of the scene, within the budget too (before any upload).
+        let budget = arguments.memory_budget.saturating_mul(1 << 20);
+        let needed = shading_gpu::memory_estimate(&scene);
+        if needed > budget {
+            return Err(Failure::bad_input(format!(
+                "the GPU renderer needs about {} for this scene ({} objects), over the memory budget of {}; the CPU renderer (--backend cpu) needs less",
+                mesh::input::mebibytes(needed),
+                scene.objects.len(),
+                mesh::input::mebibytes(budget)
+            )));
+        }
         let mut gpu = shading_gpu::GpuRenderer::new().map_err(|e| Failure::other(e.to_string()))?;
         gpu.generic = arguments.gpu_generic;
         let prepared = gpu.prepare(&scene).map_err(|e| Failure::other(e.to_string()))?;
