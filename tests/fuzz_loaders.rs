@@ -5,6 +5,11 @@
 //!
 //! `cargo run --release -p ilumina-tests --bin fuzz_loaders -- --target obj --seconds 600`
 //!
+//! Targets: `scene`, `obj`, `gltf`; `mtl` (a mutated material library behind a fixed OBJ
+//! that names it, including `map_Kd` options); `objects` (OBJ files of many objects,
+//! materials and repeated `mtllib` lines); `gpu` (a mutated scene or OBJ loaded within the
+//! fuzz budget and, where its GPU estimate fits that budget too, drawn on the GPU at 32×32).
+//!
 //! Every panic (or an input slower than 5 s) is written to `tests/fuzz/regressions/<target>/`
 //! (which `tests/fuzz_regressions.rs` replays) and counted. The input in flight is first written
 //! to `target/fuzz-<target>-current` so that an abort (out of memory) leaves it behind.
@@ -30,10 +35,20 @@ fn seeds(name: &str) -> Vec<(PathBuf, Vec<u8>)> {
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "toml"))
             .collect(),
-        "obj" => ["cornell_box/cornell_box.obj", "textured_cube/cube.obj", "suzanne/suzanne.obj"]
+        "obj" | "gpu" => ["cornell_box/cornell_box.obj", "textured_cube/cube.obj", "suzanne/suzanne.obj"]
+            .iter()
+            .map(|p| r.join("tests/assets/obj").join(p))
+            .chain(if name == "gpu" {
+                seeds("scene").into_iter().map(|(p, _)| p).collect()
+            } else {
+                Vec::new()
+            })
+            .collect(),
+        "mtl" => ["cornell_box/cornell_box.mtl", "textured_cube/cube.mtl"]
             .iter()
             .map(|p| r.join("tests/assets/obj").join(p))
             .collect(),
+        "objects" => Vec::new(),
         _ => [
             "Box/Box.gltf",
             "Box/Box.glb",
@@ -47,12 +62,19 @@ fn seeds(name: &str) -> Vec<(PathBuf, Vec<u8>)> {
     };
     // The hostile classes (tests/fuzz/seeds): bombs, shared children, sparse accessors,
     // URIs out of the folder, special files, numbers beyond f32.
-    let hostile: Vec<PathBuf> = std::fs::read_dir(r.join("tests/fuzz/seeds").join(name))
+    let folder = match name {
+        "objects" | "gpu" => "obj",
+        other => other,
+    };
+    let hostile: Vec<PathBuf> = std::fs::read_dir(r.join("tests/fuzz/seeds").join(folder))
         .into_iter()
         .flatten()
         .flatten()
         .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| ["toml", "obj", "gltf", "glb"].iter().any(|e| x == *e)))
+        .filter(|p| {
+            p.extension().is_some_and(|x| ["toml", "obj", "gltf", "glb", "mtl"].iter().any(|e| x == *e))
+        })
+        .filter(|p| (name == "mtl") == p.extension().is_some_and(|x| x == "mtl"))
         .collect();
     paths.into_iter().chain(hostile).filter_map(|p| std::fs::read(&p).ok().map(|b| (p, b))).collect()
 }
@@ -179,17 +201,58 @@ fn mutate(random: &mut Random, data: &mut Vec<u8>, other: &[u8], binary: bool) {
     }
 }
 
+/// The OBJ the `mtl` target loads: a triangle with texture coordinates naming `fuzz.mtl` and
+/// the materials the seeds define.
+pub const MTL_HOST: &str = "mtllib fuzz.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl a\nf 1/1 2/2 3/3\nusemtl light\nf 1/1 2/2 3/3\nusemtl m1\nf 1/1 2/2 3/3\n";
+
 /// Loads one input within the fuzz budget: the hostile seeds' special files live in `work`.
-fn run_one(target: &str, seed_path: &Path, data: &[u8], work: &Path) {
+fn run_one(
+    target: &str,
+    seed_path: &Path,
+    data: &[u8],
+    work: &Path,
+    gpu: &mut Option<shading_gpu::GpuRenderer>,
+) {
     let hostile = seed_path.components().any(|c| c.as_os_str() == "seeds");
     match target {
+        "mtl" => {
+            std::fs::write(work.join("fuzz.mtl"), data).ok();
+            let path = work.join("fuzz_host.obj");
+            std::fs::write(&path, MTL_HOST).ok();
+            let _ = mesh::load_with(&path, &ilumina_tests::fuzz_budget());
+        }
+        "gpu" => {
+            let toml = seed_path.extension().is_some_and(|e| e == "toml");
+            let options = scene::LoadOptions { memory_budget: 256 << 20 };
+            let loaded = if toml {
+                let anchor = if hostile { work.join("fuzz.toml") } else { seed_path.to_path_buf() };
+                scene::parse_scene_with(&String::from_utf8_lossy(data), &anchor, &options)
+            } else {
+                let path = work.join("fuzz.obj");
+                std::fs::write(&path, data).ok();
+                scene::load_model_with(
+                    &path,
+                    &scene::ModelSettings { size: Some((32, 32)), ..Default::default() },
+                    &options,
+                )
+                .map(|m| m.scene)
+            };
+            let (Ok(mut scene), Some(gpu)) = (loaded, gpu.as_mut()) else { return };
+            scene.output.width = 32;
+            scene.output.height = 32;
+            if shading_gpu::memory_estimate(&scene) <= 256 << 20 {
+                if let Ok(prepared) = gpu.prepare(&scene) {
+                    let _ = gpu.draw(&prepared);
+                }
+            }
+        }
         "scene" => {
             let text = String::from_utf8_lossy(data);
             let anchor = if hostile { work.join("fuzz.toml") } else { seed_path.to_path_buf() };
             let options = scene::LoadOptions { memory_budget: 256 << 20 };
             let _ = scene::parse_scene_with(&text, &anchor, &options);
         }
-        "obj" => {
+        "obj" | "objects" => {
             let path = work.join("fuzz.obj");
             std::fs::write(&path, data).ok();
             let _ = mesh::load_with(&path, &ilumina_tests::fuzz_budget());
@@ -219,7 +282,11 @@ fn main() {
         if let Some(dir) = path.parent() {
             for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
                 let p = entry.path();
-                if p.is_file() && !p.extension().is_some_and(|e| e == "gltf" || e == "glb" || e == "obj") {
+                if p.is_file()
+                    && !p.extension().is_some_and(|e| {
+                        e == "gltf" || e == "glb" || e == "obj" || (name == "mtl" && e == "mtl")
+                    })
+                {
                     std::fs::copy(&p, work.join(entry.file_name())).ok();
                 }
             }
@@ -236,6 +303,17 @@ fn main() {
             *m = info.to_string();
         }
     }));
+    let mut gpu = if name == "gpu" {
+        match shading_gpu::GpuRenderer::new() {
+            Ok(renderer) => Some(renderer),
+            Err(e) => {
+                eprintln!("\n*** gpu target: skipped: no adapter ({e}) ***\n");
+                None
+            }
+        }
+    } else {
+        None
+    };
     let mut random = Random(seed | 1);
     let (start, deadline) = (Instant::now(), Duration::from_secs(seconds));
     let (mut executions, mut crashes, mut slow) = (0u64, 0u64, 0u64);
@@ -250,7 +328,8 @@ fn main() {
         std::fs::write(&current, &data).ok();
         let began = Instant::now();
         let caught_before = mesh::caught_panics();
-        let result = catch_unwind(AssertUnwindSafe(|| run_one(target.name, seed_path, &data, &work)));
+        let result =
+            catch_unwind(AssertUnwindSafe(|| run_one(target.name, seed_path, &data, &work, &mut gpu)));
         let took = began.elapsed();
         executions += 1;
         let finding = match result {

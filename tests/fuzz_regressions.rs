@@ -8,6 +8,9 @@ use std::time::{Duration, Instant};
 
 use ilumina_tests::{fuzz_budget, make_special_files, root};
 
+/// The OBJ a material library is replayed behind (the fuzzer's `mtl` target's).
+const MTL_HOST: &str = "mtllib fuzz.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl a\nf 1/1 2/2 3/3\nusemtl light\nf 1/1 2/2 3/3\nusemtl m1\nf 1/1 2/2 3/3\n";
+
 #[test]
 fn every_regression_input_and_hostile_seed_loads_or_errors() {
     let work = std::env::temp_dir().join(format!("ilumina-replay-{}", std::process::id()));
@@ -15,12 +18,12 @@ fn every_regression_input_and_hostile_seed_loads_or_errors() {
     make_special_files(&work);
     let mut replayed = 0;
     for folder in ["regressions", "seeds"] {
-        for target in ["scene", "obj", "gltf"] {
+        for target in ["scene", "obj", "gltf", "mtl"] {
             let dir = root().join("tests/fuzz").join(folder).join(target);
             // The files a seed names beside it (bomb.png, bomb.mtl).
             for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
                 let path = entry.path();
-                if path.extension().is_some_and(|e| e == "png" || e == "mtl") {
+                if path.extension().is_some_and(|e| e == "png" || (e == "mtl" && target != "mtl")) {
                     std::fs::copy(&path, work.join(entry.file_name())).unwrap();
                 }
             }
@@ -29,12 +32,22 @@ fn every_regression_input_and_hostile_seed_loads_or_errors() {
                 let Some(extension) = path.extension().and_then(|e| e.to_str()).map(str::to_string) else {
                     continue;
                 };
-                if !["toml", "obj", "gltf", "glb"].contains(&extension.as_str()) {
+                let library = target == "mtl" && extension == "mtl";
+                if !["toml", "obj", "gltf", "glb"].contains(&extension.as_str()) && !library {
                     continue;
                 }
                 let bytes = std::fs::read(&path).unwrap();
-                let copy = work.join(format!("replay.{extension}"));
-                std::fs::write(&copy, &bytes).unwrap();
+                // A material library is loaded behind the fuzzer's fixed OBJ that names it.
+                let copy = if library {
+                    std::fs::write(work.join("fuzz.mtl"), &bytes).unwrap();
+                    let host = work.join("replay_host.obj");
+                    std::fs::write(&host, MTL_HOST).unwrap();
+                    host
+                } else {
+                    let copy = work.join(format!("replay.{extension}"));
+                    std::fs::write(&copy, &bytes).unwrap();
+                    copy
+                };
                 let caught = mesh::caught_panics();
                 let start = Instant::now();
                 let outcome = std::panic::catch_unwind(|| match target {

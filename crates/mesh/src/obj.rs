@@ -414,7 +414,19 @@ fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, M
                 let text = String::from_utf8_lossy(&bytes).into_owned();
                 drop(bytes);
                 let text = text.strip_prefix('\u{feff}').map(str::to_string).unwrap_or(text);
-                let result = tobj::load_mtl_buf(&mut std::io::Cursor::new(text.as_bytes()));
+                // tobj panics on a color with fewer than three numbers: refused first.
+                let result = match short_color(&text) {
+                    Some(line) => {
+                        library_warnings.borrow_mut().push(format!(
+                            "{}:{line}: a color needs three numbers; its materials are not used",
+                            resolved.display()
+                        ));
+                        budget.release(length);
+                        library_files.borrow_mut().push(Library { path: resolved, text });
+                        return empty();
+                    }
+                    None => tobj::load_mtl_buf(&mut std::io::Cursor::new(text.as_bytes())),
+                };
                 budget.release(length);
                 let result = match result {
                     Ok((materials, map)) => {
@@ -475,6 +487,17 @@ fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, M
     // The materials' count moves to the mesh's own bytes once it is built.
     budget.release(materials_counted.get().saturating_mul(OBJ_BYTES_PER_PART));
     result.map(|(mesh, warnings)| Loaded { mesh, lights: Vec::new(), warnings, files })
+}
+
+/// The 1-based line of the first `Ka`, `Kd`, `Ks` or `Ke` with fewer than three values, as
+/// tobj splits an MTL line (tobj unwraps them: the fuzzer found the panic).
+fn short_color(text: &str) -> Option<usize> {
+    text.lines()
+        .position(|line| {
+            let mut words = line.split_whitespace();
+            matches!(words.next(), Some("Ka" | "Kd" | "Ks" | "Ke")) && words.take(3).count() < 3
+        })
+        .map(|i| i + 1)
 }
 
 /// The device and inode of an open file, to read each file once.
@@ -771,6 +794,13 @@ mod tests {
         fan.push_str(&" 1 2 3".repeat(100_000));
         let e = check_obj(Path::new("fan.obj"), fan, &Budget::new(1 << 20)).unwrap_err();
         assert_eq!(e.location, crate::Location::Line(4));
+    }
+
+    #[test]
+    fn a_short_color_is_found_before_tobj_reads_it() {
+        assert_eq!(short_color("newmtl a\nKd 1 1 1\nKs 0 0\n"), Some(3));
+        assert_eq!(short_color("newmtl a\n  Ka 0.2 0.2 0.2 # grey\nKe 1 1 1\n"), None);
+        assert_eq!(short_color("Ke\n"), Some(1));
     }
 
     #[test]

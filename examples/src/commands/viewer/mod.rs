@@ -139,6 +139,10 @@ struct PlainWindow {
     image: Framebuffer,
 }
 
+/// The most lights the viewer shades on a CPU-emulated GPU (lavapipe) before it draws with
+/// the CPU renderer instead.
+const MAX_EMULATED_LIGHTS: usize = 64;
+
 /// A pixel of a linear framebuffer as the screen shows it: encoded where `srgb`, 8-bit.
 fn display_pixel(color: glam::Vec3, srgb: bool) -> [u8; 3] {
     color.to_array().map(|c| {
@@ -162,6 +166,31 @@ impl PanelWindow {
         let queue = self.gpu.context().queue.clone();
         let mut encoder = device.create_command_encoder(&Default::default());
         let (width, height) = (display.output.width, display.output.height);
+        if !self.use_cpu && (view.changed || self.prepared.is_none()) {
+            // The GPU's copy of the scene within the budget (two may live at once: the
+            // window's and a screenshot's); past it, the CPU renderer draws.
+            let needed = shading_gpu::memory_estimate(display);
+            if needed.saturating_mul(2) > scene::DEFAULT_MEMORY_BUDGET {
+                self.use_cpu = true;
+                self.prepared = None;
+                crate::complain(&format!(
+                    "warning: the GPU renderer would need about {} for this scene, over the memory budget; drawing with the CPU renderer",
+                    mesh::input::mebibytes(needed)
+                ));
+            }
+            // A CPU-emulated GPU shades every light of every pixel in its one shader: past a few
+            // dozen lights a frame takes minutes there, where the CPU renderer takes seconds.
+            let emulated = self.gpu.context().adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+            if !self.use_cpu && emulated && display.lights.len() > MAX_EMULATED_LIGHTS {
+                self.use_cpu = true;
+                self.prepared = None;
+                crate::complain(&format!(
+                    "warning: {} lights on a CPU-emulated GPU ({}); drawing with the CPU renderer",
+                    display.lights.len(),
+                    self.gpu.context().describe()
+                ));
+            }
+        }
         let texture = if self.use_cpu {
             self.cpu.render_into(display, &mut self.cpu_image);
             let pixels = self
@@ -204,6 +233,8 @@ impl PanelWindow {
                 self.prepared = None;
             }
             if view.changed || self.prepared.is_none() {
+                // The old copy goes before the new one is made.
+                self.prepared = None;
                 self.prepared = Some(self.gpu.prepare(display).map_err(|e| e.to_string())?);
             }
             let (Some(prepared), Some(picture)) = (&self.prepared, &self.picture) else { return Ok(None) };
@@ -572,7 +603,7 @@ impl App {
         let path = self.arguments.screenshot.clone().unwrap_or_else(|| default_name("png"));
         if let Err(e) = self.save(scene, &path) {
             self.message = format!("cannot save the screenshot: {e}");
-            eprintln!("warning: {}", self.message);
+            crate::complain(&format!("warning: {}", crate::bounded(&self.message)));
         }
     }
 
@@ -580,6 +611,8 @@ impl App {
     fn save(&mut self, scene: &Scene, path: &Path) -> Result<(), String> {
         let image = match self.presenter.as_mut() {
             Some(Presenter::Panel(p)) if !p.use_cpu => {
+                // The window's copy of the scene goes first: one copy at a time.
+                p.prepared = None;
                 let prepared = p.gpu.prepare(scene).map_err(|e| e.to_string())?;
                 p.gpu.draw(&prepared).map_err(|e| e.to_string())?
             }
@@ -588,7 +621,7 @@ impl App {
         };
         write_image(&image, path, ImageFormat::Png, scene.output.srgb).map_err(|f| f.message)?;
         self.message = format!("wrote {}", path.display());
-        println!("wrote {} after {} frames", path.display(), self.frames);
+        let _ = crate::say(format_args!("wrote {} after {} frames", crate::shown_path(path), self.frames));
         Ok(())
     }
 
@@ -614,7 +647,7 @@ impl App {
             }
             Err(e) => {
                 self.message = format!("cannot save the scene: {}", e.message);
-                eprintln!("warning: {}", self.message);
+                crate::complain(&format!("warning: {}", crate::bounded(&self.message)));
             }
         }
     }
@@ -631,7 +664,7 @@ impl App {
             KeyCode::KeyH => {
                 self.view.key(code);
                 if matches!(self.presenter, Some(Presenter::Plain(_))) {
-                    println!("{KEY_HELP}");
+                    let _ = crate::say(KEY_HELP);
                 }
             }
             _ => {
@@ -669,7 +702,10 @@ impl ApplicationHandler for App {
             Ok(p) => Ok(Presenter::Panel(Box::new(p))),
             Err(e) => {
                 if self.arguments.backend == Backend::Gpu {
-                    eprintln!("warning: GPU renderer unavailable ({e}); falling back to the CPU renderer");
+                    crate::complain(&format!(
+                        "warning: GPU renderer unavailable ({}); falling back to the CPU renderer",
+                        crate::bounded(&e.to_string())
+                    ));
                 }
                 self.open_plain(&window).map(|c| Presenter::Plain(Box::new(c)))
             }
@@ -760,7 +796,7 @@ impl ApplicationHandler for App {
                     }
                     Err(e) => {
                         self.message = format!("cannot open the dropped file: {}", e.message);
-                        eprintln!("warning: {}", self.message);
+                        crate::complain(&format!("warning: {}", crate::bounded(&self.message)));
                     }
                 }
                 Ok(())
