@@ -396,15 +396,14 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
     let mut visited = vec![false; document.nodes().len()];
     while let Some((node, parent, depth)) = stack.pop() {
         let node_element = || format!("nodes[{}]", node.index());
-        let element = node_element;
         if depth > 64 {
-            return Err(MeshError::element(element(), "node hierarchy deeper than 64").in_file(path));
+            return Err(MeshError::element(node_element(), "node hierarchy deeper than 64").in_file(path));
         }
         match visited.get_mut(node.index()) {
             Some(seen) if !*seen => *seen = true,
             _ => {
                 return Err(MeshError::element(
-                    element(),
+                    node_element(),
                     "is reached twice (a child of two nodes, a root that is also a child, or a cycle): glTF nodes form trees",
                 )
                 .in_file(path))
@@ -413,7 +412,7 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         if !world.is_finite() {
             return Err(MeshError::element(
-                element(),
+                node_element(),
                 "its transform (matrix, or translation, rotation and scale), with its parents', is not finite",
             )
             .in_file(path));

@@ -671,7 +671,7 @@ pub fn shade_band_f64<P: Pixel>(
             let part = &inputs.scene.objects[o as usize].parts[part as usize];
             let frame = &inputs.frames[o as usize];
             let mut lit = if inputs.mixed && !t.per_pixel {
-                mix(layout::COLOR).as_vec3()
+                mix(layout::COLOR).as_vec3().min(Vec3::splat(f32::MAX))
             } else {
                 frame
                     .lights64
@@ -682,6 +682,7 @@ pub fn shade_band_f64<P: Pixel>(
                         frame.eye64,
                     )
                     .as_vec3()
+                    .min(Vec3::splat(f32::MAX))
             };
             if let Some(texture) = &part.texture {
                 let uv = |k: usize| corners.vec2(k, layout::UV).as_dvec2();

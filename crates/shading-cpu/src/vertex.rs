@@ -108,7 +108,10 @@ impl Lighting<'_> {
             Precision::F64 => {
                 let SurfacePoint { position, normal, color } = surface;
                 let surface = SurfacePoint::new(position.as_dvec3(), normal.as_dvec3(), color.as_dvec3());
-                frame.lights64.shade(self.terms, &material.convert(), surface, frame.eye64).as_vec3()
+                // Rounded to f32 saturating: a sum past f32::MAX is not infinity (Gouraud would
+                // interpolate it into NaN).
+                let lit = frame.lights64.shade(self.terms, &material.convert(), surface, frame.eye64);
+                lit.as_vec3().min(Vec3::splat(f32::MAX))
             }
         }
     }

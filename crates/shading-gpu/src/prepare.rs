@@ -384,12 +384,10 @@ pub(crate) fn batch_triangles(
         let count = part.indices.len() / 3;
         if scene.shading_of(object) == Shading::Adaptive {
             out.extend(
-                per_pixel_triangles(scene, object, part, origin)
-                    .into_iter()
-                    .map(|flag| (slot as u32) << 1 | flag),
+                per_pixel_triangles(scene, object, part, origin).into_iter().map(|flag| slot << 1 | flag),
             );
         } else {
-            out.extend(std::iter::repeat_n((slot as u32) << 1, count));
+            out.extend(std::iter::repeat_n(slot << 1, count));
         }
     }
     if out.is_empty() {

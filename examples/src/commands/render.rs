@@ -145,6 +145,14 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     if arguments.write_scene.is_some() && !model_file {
         return Err(Failure::bad_input("--write-scene needs a model file (.obj, .gltf, .glb) as input"));
     }
+    if arguments.write_scene.is_some()
+        && std::path::absolute(&arguments.scene).ok().and_then(|p| p.to_str().map(str::len)).is_none()
+    {
+        return Err(Failure::bad_input(format!(
+            "{}: --write-scene cannot name this model: its path is not UTF-8, and a scene file (TOML) holds UTF-8 text only",
+            shown_path(&arguments.scene)
+        )));
+    }
     let (mut scene, model_text) = if model_file {
         let settings = scene::ModelSettings {
             shading: arguments.shading,
