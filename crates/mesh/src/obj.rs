@@ -108,8 +108,9 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
             path,
             line_no,
             format!(
-                "the file's faces up to this line already need about {} to load and render, over the {} the memory budget has left",
+                "the file's faces up to this line already need about {} to load and render, over the memory budget of {} ({} left)",
                 crate::input::mebibytes(needed),
+                crate::input::mebibytes(budget.limit()),
                 crate::input::mebibytes(available)
             ),
         )
