@@ -616,7 +616,10 @@ impl App {
                 let prepared = p.gpu.prepare(scene).map_err(|e| e.to_string())?;
                 p.gpu.draw(&prepared).map_err(|e| e.to_string())?
             }
-            Some(_) => shading_cpu::render(scene),
+            // The window's own renderer: its buffers are reused, not doubled (a scene of
+            // 100,000 objects would otherwise hold two renderers' worth at once).
+            Some(Presenter::Panel(p)) => p.cpu.render(scene),
+            Some(Presenter::Plain(p)) => p.renderer.render(scene),
             None => return Err("no window".into()),
         };
         write_image(&image, path, ImageFormat::Png, scene.output.srgb).map_err(|f| f.message)?;
