@@ -64,9 +64,23 @@ fn json_of(bytes: &[u8]) -> Option<&[u8]> {
     }
 }
 
-/// Checks what gltf-json 1.4.1's validation indexes without checking (a fuzzer found it
-/// panicking): every primitive's `POSITION` accessor must exist.
+/// Checks what gltf 1.4 reads without checking (the fuzzer found both panicking): a GLB's
+/// length field, and (gltf-json 1.4.1's validation) every primitive's `POSITION` accessor.
 fn precheck(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
+    // gltf 1.4's GLB reader subtracts the header's size from its length field unchecked (an
+    // overflow the fuzzer found): a length shorter than the 12-byte header is refused first.
+    if bytes.starts_with(b"glTF") {
+        if let Some(length) = bytes.get(8..12).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])) {
+            if length < 12 {
+                return Err(MeshError::file(
+                    path,
+                    format!(
+                        "not a valid GLB: its length field says {length} bytes, less than its 12-byte header"
+                    ),
+                ));
+            }
+        }
+    }
     let Some(json) = json_of(bytes) else { return Ok(()) };
     // As lenient as gltf-json, which skips what it ignores without checking its UTF-8.
     let text = String::from_utf8_lossy(json);

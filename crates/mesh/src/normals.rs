@@ -142,13 +142,23 @@ pub fn weld_positions(positions: &[Vec3], tolerance: f32) -> Vec<u32> {
         }
         return canonical;
     }
-    let cell = |p: Vec3| -> [i64; 3] {
+    // A cell index must stay well inside i64 (the neighbours' ±1 included): past it (a vertex
+    // at 1e13 with a tolerance of 1e-6, or at ±3e38) cells cannot be told apart, so such a
+    // vertex welds only with the exact same position (no search: thousands of them in one
+    // saturated cell would be compared pairwise).
+    const CELL_LIMIT: f32 = 4.0e18;
+    let cell = |p: Vec3| -> Option<[i64; 3]> {
         let q = (p / tolerance).floor();
-        [q.x as i64, q.y as i64, q.z as i64]
+        (q.abs().max_element() < CELL_LIMIT).then(|| [q.x as i64, q.y as i64, q.z as i64])
     };
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut exact: HashMap<[u32; 3], u32> = HashMap::new();
     for (i, &p) in positions.iter().enumerate() {
-        let [cx, cy, cz] = cell(p);
+        let Some([cx, cy, cz]) = cell(p) else {
+            let key = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+            canonical.push(*exact.entry(key).or_insert(i as u32));
+            continue;
+        };
         let mut found = None;
         'search: for dx in -1..=1 {
             for dy in -1..=1 {
@@ -438,6 +448,20 @@ mod tests {
         let positions = [Vec3::ZERO, Vec3::new(1e-7, 0.0, 0.0), Vec3::X, Vec3::new(1.0, 0.0, 2e-7)];
         assert_eq!(weld_positions(&positions, 1e-6), vec![0, 0, 2, 2]);
         assert_eq!(weld_positions(&positions, 0.0), vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn welding_far_from_the_origin_neither_overflows_nor_compares_pairwise() {
+        // Cells past i64 (the fuzzer found `cx + 1` overflowing): exact matches only.
+        let far = Vec3::splat(3e38);
+        let positions = [far, Vec3::new(3e38, 3e38, -3e38), far, Vec3::ZERO, Vec3::new(1e-7, 0.0, 0.0)];
+        assert_eq!(weld_positions(&positions, 1e-6), vec![0, 1, 0, 3, 3]);
+        // 20,000 distinct far vertices: one pass, no pairwise search.
+        let many: Vec<Vec3> = (0..20_000).map(|k| Vec3::new(1e30 + k as f32 * 1e24, 1e30, 0.0)).collect();
+        let start = std::time::Instant::now();
+        let welded = weld_positions(&many, 1e-6);
+        assert!(start.elapsed() < std::time::Duration::from_secs(2));
+        assert_eq!(welded.iter().enumerate().filter(|(i, &w)| *i as u32 == w).count(), 20_000);
     }
 
     #[test]
