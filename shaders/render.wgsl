@@ -10,6 +10,9 @@ override SHADING: u32 = 2u; // 0 flat, 1 Gouraud, 2 Phong, 3 adaptive (per trian
 override TEXTURED: bool = false;
 // Wireframe with culling: edges of back faces are not drawn (the triangle pipeline culls itself).
 override CULL_BACK: bool = false;
+// A batch of several materials: each triangle names its own; with one, it is read at index 0
+// (a constant the compiler folds, as before batching).
+override MANY_MATERIALS: bool = false;
 
 // A batch of an object's consecutive parts that share a pipeline and a texture, drawn at once
 // from one vertex buffer: their materials, each triangle naming its own (`triangles`).
@@ -94,19 +97,39 @@ fn vertex(v: VertexIn, material: u32) -> VertexOut {
     out.plane = vec4<f32>(0.0);
     out.per_pixel = 0u;
     if SHADING == 1u || SHADING == 3u {
-        out.lit = shade(object.materials[material], world, out.normal, v.color);
+        out.lit = shade(object.materials[material_slot(material)], world, out.normal, v.color);
     }
     if SHADING == 0u {
         // The face normal comes un-normalized (its direction is all that matters).
-        out.flat_lit = shade(object.materials[material], to_world(v.flat_position), normal_matrix() * v.flat_normal, v.flat_color);
+        out.flat_lit = shade(object.materials[material_slot(material)], to_world(v.flat_position), normal_matrix() * v.flat_normal, v.flat_color);
     }
     return out;
 }
 
+// The material and adaptive flag of a triangle (`triangles`), read only where needed.
+fn triangle_of(t: u32) -> u32 {
+    if MANY_MATERIALS || SHADING == 3u {
+        return triangles[t];
+    }
+    return 0u;
+}
+
+fn material_of(triangle: u32) -> u32 {
+    return material_slot(triangle >> 1u);
+}
+
+// A material's slot in `object.materials`: 0 where the batch has one (a constant).
+fn material_slot(material: u32) -> u32 {
+    if MANY_MATERIALS {
+        return material;
+    }
+    return 0u;
+}
+
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32, v: VertexIn) -> VertexOut {
-    let triangle = triangles[index / 3u];
-    var out = vertex(v, triangle >> 1u);
+    let triangle = triangle_of(index / 3u);
+    var out = vertex(v, material_of(triangle));
     if SHADING >= 2u && object.flags.x != 0u {
         out.plane = planes[index / 3u];
     }
@@ -133,7 +156,7 @@ fn rebuilt_position(pixel: vec2<f32>, plane: vec4<f32>, interpolated: vec3<f32>)
 fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>, per_pixel: u32, material: u32) -> vec3<f32> {
     var lit: vec3<f32>;
     if SHADING == 2u || (SHADING == 3u && per_pixel != 0u) {
-        lit = shade(object.materials[material], world, normal, color);
+        lit = shade(object.materials[material_slot(material)], world, normal, color);
     } else if SHADING == 1u || SHADING == 3u {
         lit = lit_vertex;
     } else {
@@ -186,8 +209,8 @@ struct EdgeOut {
 @vertex
 fn vs_edge(@builtin(vertex_index) index: u32, @builtin(instance_index) instance: u32, e: EdgeIn) -> EdgeOut {
     // One instance per triangle edge, three per triangle.
-    let triangle = triangles[instance / 3u];
-    let material = triangle >> 1u;
+    let triangle = triangle_of(instance / 3u);
+    let material = material_of(triangle);
     let a = vertex(VertexIn(e.position, e.normal, e.color, e.uv, e.flat_position, e.flat_normal, e.flat_color), material);
     let b = vertex(VertexIn(e.end_position, e.end_normal, e.end_color, e.end_uv, e.flat_position, e.flat_normal, e.flat_color), material);
     var corner = line_corner(a.clip, b.clip, index);

@@ -31,6 +31,9 @@ pub struct PipelineKey {
     pub generic: bool,
     /// Discard back faces.
     pub cull_back: bool,
+    /// A batch of several materials: each triangle names its own (`MANY_MATERIALS`); a
+    /// batch of one reads its only material at a constant index, as before batching.
+    pub many_materials: bool,
 }
 
 impl PipelineKey {
@@ -52,6 +55,7 @@ impl PipelineKey {
             terms: if generic { Terms::all(scene.specular) } else { Terms::of(summary, scene.specular) },
             generic,
             cull_back: scene.cull == Cull::Back,
+            many_materials: false,
         }
     }
 
@@ -68,6 +72,7 @@ impl PipelineKey {
             ("BLINN", flag(self.terms.blinn)),
             ("ATTENUATION", flag(self.terms.attenuation)),
             ("GENERIC", flag(self.generic)),
+            ("MANY_MATERIALS", flag(self.many_materials)),
         ]
     }
 }

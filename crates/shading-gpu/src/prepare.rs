@@ -287,7 +287,10 @@ impl GpuRenderer {
                 usage: wgpu::BufferUsages::VERTEX,
             })
         });
-        let key = PipelineKey::for_scene(scene, summary, (shading, first.texture.is_some()), self.generic);
+        let key = PipelineKey {
+            many_materials: materials.len() > 1,
+            ..PipelineKey::for_scene(scene, summary, (shading, first.texture.is_some()), self.generic)
+        };
         self.pipelines.build(&self.context.device, key, COLOR_FORMAT);
         Ok(Some(GpuPart {
             object: object_index,
