@@ -99,15 +99,17 @@ fn main() -> ExitCode {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
                 Err(e) => {
-                    eprintln!("error: cannot write the completions: {e}");
+                    examples::complain(&format!("error: cannot write the completions: {e}"));
                     ExitCode::from(1)
                 }
             }
         }
         Command::Man { out } => match man(out) {
             Ok(()) => ExitCode::SUCCESS,
+            // A reader that stopped early (`| head`): nothing is wrong.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
             Err(e) => {
-                eprintln!("error: cannot write the man pages: {e}");
+                examples::complain(&format!("error: cannot write the man pages: {e}"));
                 ExitCode::from(1)
             }
         },

@@ -149,7 +149,7 @@ pub fn weld_positions(positions: &[Vec3], tolerance: f32) -> Vec<u32> {
     const CELL_LIMIT: f32 = 4.0e18;
     let cell = |p: Vec3| -> Option<[i64; 3]> {
         let q = (p / tolerance).floor();
-        (q.abs().max_element() < CELL_LIMIT).then(|| [q.x as i64, q.y as i64, q.z as i64])
+        (q.abs().max_element() < CELL_LIMIT).then_some([q.x as i64, q.y as i64, q.z as i64])
     };
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     let mut exact: HashMap<[u32; 3], u32> = HashMap::new();

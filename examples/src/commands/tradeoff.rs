@@ -84,7 +84,7 @@ fn answer_budget(rows: &[Row], arguments: &Arguments, budget: f64) -> bool {
         Filter { mesh: arguments.mesh.clone(), lights: arguments.lights, backend: arguments.backend };
     match cheapest_within(rows, metric, budget, &filter) {
         Some(row) => {
-            println!(
+            let _ = crate::say(format_args!(
                 "cheapest with {:?} below {budget}: {} at {:.2} ms (rmse {:.2e}, max {:.2e}, p99 {:.2e}, visible {:.1}%)",
                 arguments.metric,
                 row.config.describe(),
@@ -93,11 +93,11 @@ fn answer_budget(rows: &[Row], arguments: &Arguments, budget: f64) -> bool {
                 row.errors.max,
                 row.errors.p99,
                 row.errors.visible * 100.0
-            );
+            ));
             true
         }
         None => {
-            println!("no configuration has {:?} below {budget}", arguments.metric);
+            let _ = crate::say(format_args!("no configuration has {:?} below {budget}", arguments.metric));
             false
         }
     }
@@ -208,7 +208,7 @@ fn run(arguments: &Arguments) -> Result<bool, Failure> {
     if !arguments.no_gpu {
         match shading_gpu::GpuRenderer::new() {
             Ok(renderer) => {
-                eprintln!("GPU rows on {}", renderer.context().describe());
+                crate::complain(&format!("GPU rows on {}", renderer.context().describe()));
                 gpu = Some(renderer);
             }
             Err(error) => {
@@ -217,7 +217,7 @@ fn run(arguments: &Arguments) -> Result<bool, Failure> {
                 {
                     return Err(Failure::other(format!("the GPU is required but unavailable: {error}")));
                 }
-                eprintln!("\n*** GPU rows skipped: no adapter ({error}) ***\n");
+                crate::complain(&format!("\n*** GPU rows skipped: no adapter ({error}) ***\n"));
             }
         }
     }
@@ -258,21 +258,21 @@ fn run(arguments: &Arguments) -> Result<bool, Failure> {
     };
     write(&arguments.out.join("tradeoff.md"), markdown(&rows, &machine, width, height).as_bytes())?;
     plot(&rows, &arguments.out.join("tradeoff.png"), 1200, 800).map_err(Failure::other)?;
-    println!(
+    crate::say(format_args!(
         "wrote tradeoff.csv, tradeoff.md and tradeoff.png to {} ({} configurations)",
-        arguments.out.display(),
+        crate::shown_path(&arguments.out),
         rows.len()
-    );
+    ))?;
     for (label, members) in crate::tradeoff::groups(&rows) {
         let group: Vec<Row> = members.iter().map(|&i| rows[i].clone()).collect();
-        println!("{label}: Pareto front (time, RMSE)");
+        crate::say(format_args!("{label}: Pareto front (time, RMSE)"))?;
         for i in pareto_front(&group) {
-            println!(
+            crate::say(format_args!(
                 "  {:>9.2} ms  {:.2e}  {}",
                 group[i].ms,
                 group[i].errors.rmse,
                 group[i].config.describe()
-            );
+            ))?;
         }
     }
     Ok(match arguments.budget {
