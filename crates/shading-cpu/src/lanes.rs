@@ -15,16 +15,8 @@ use lighting_math::SurfacePoint;
 use lighting_math::{LightSet, Material, Vector3, ATTENUATION_FLOOR};
 
 use crate::simd::{above, at_least, between, blend_f32, sign_bits};
-
-/// Pixels shaded together.
-pub const LANES: usize = 8;
-
-/// One `f32` per lane.
-pub type Lanes = [f32; LANES];
-
-/// One flag per lane: all bits set (`u32::MAX`) or none; a `u32` rather than a `bool`, so
-/// that it is a vector compare's own result and needs no packing.
-pub type Mask = [u32; LANES];
+// The lane types live with the lane helpers (a leaf module); the lighting is written on them.
+pub use crate::simd::{Lanes, Mask, LANES};
 
 /// A vector per lane, one array per component.
 #[derive(Clone, Copy, Debug, Default)]

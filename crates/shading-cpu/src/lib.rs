@@ -38,8 +38,9 @@ mod strip;
 pub(crate) mod vertex;
 
 pub use pixel::Pixel;
-pub use renderer::{render, Renderer, StageTimes, BAND_ROWS};
+pub use renderer::{render, Renderer, StageTimes};
 pub use scene::{Framebuffer, ImageFormat, Rgba8Framebuffer};
+pub use setup::BAND_ROWS;
 pub use vertex::Precision;
 
 /// The scene crate this renderer reads (ilumina-scene), re-exported so that a user needs one

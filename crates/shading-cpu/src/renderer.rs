@@ -18,7 +18,9 @@ use crate::cull::culling;
 use crate::lanes::Power;
 use crate::line::draw_lines;
 use crate::raster::{rasterize_bin, CullFace};
-use crate::setup::{setup_part, AttributeWindow, Chunk, Decisions, PartJob, PartShading, SetUp, Target};
+use crate::setup::{
+    setup_part, AttributeWindow, Chunk, Decisions, PartJob, PartShading, SetUp, Target, BAND_ROWS,
+};
 use crate::shade::{select_forward_kernel, select_kernel, ShadeInputs};
 use crate::strip::{select_strip_kernel, StripFrame, Strips, STRIP_ROWS};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
@@ -44,9 +46,6 @@ pub struct StageTimes {
     /// those its bound does not let interpolate).
     pub per_pixel: usize,
 }
-
-/// Rows per band: the unit of parallel work.
-pub const BAND_ROWS: usize = 16;
 
 /// A reusable CPU renderer: keeps its buffers between frames and, optionally, its own
 /// thread pool.

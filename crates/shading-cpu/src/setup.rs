@@ -13,10 +13,12 @@ use scene::{Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex, MAX_ATTRIBUTES};
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
-use crate::renderer::BAND_ROWS;
 use crate::vertex::{
     flat_color, gouraud_colors, layout, project, triangle_vertices, Lighting, VertexScratch,
 };
+
+/// Rows per band: the unit of parallel work (here, where triangles are binned by band).
+pub const BAND_ROWS: usize = 16;
 
 /// How many triangles ahead the setup (and binning, and an immediate frame's strips) asks
 /// for their vertices (see [`VertexScratch::prefetch`]).
@@ -139,7 +141,7 @@ pub(crate) struct CornerAttributes<'a> {
 
 impl<'a> CornerAttributes<'a> {
     /// Triangle `id`'s three corners; `window` is the frame's (a kernel passes it as a
-    /// constant, see [`crate::shade::model::window`]).
+    /// constant, see the kernels' `model::window`).
     #[inline(always)]
     pub fn of(&self, id: u32, window: AttributeWindow) -> Corners<'a> {
         debug_assert_eq!(window, self.window);

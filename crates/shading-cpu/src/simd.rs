@@ -1,9 +1,18 @@
 //! The one place the crate chooses AVX2 at run time ([`with_avx2!`](crate::with_avx2)), asks
 //! for memory ahead of use ([`prefetch_lines`]) and names x86-64 vector instructions (the
 //! lane helpers: [`sign_bits`], [`inside_edges`], [`depth_test_less`], the comparisons and
-//! the blends): its only `unsafe` calls.
+//! the blends): its only `unsafe` calls. The lane types ([`Lanes`], [`Mask`]) live here, a
+//! leaf: the lighting over lanes (`lanes.rs`) and the rasterizer use them.
 
-use crate::lanes::{Lanes, Mask, LANES};
+/// Pixels shaded together.
+pub const LANES: usize = 8;
+
+/// One `f32` per lane.
+pub type Lanes = [f32; LANES];
+
+/// One flag per lane: all bits set (`u32::MAX`) or none; a `u32` rather than a `bool`, so
+/// that it is a vector compare's own result and needs no packing.
+pub type Mask = [u32; LANES];
 
 /// Asks the CPU to start loading the cache lines of `value` (a hint: it reads nothing the
 /// program sees and cannot fault), where the order of the loads is one no hardware
