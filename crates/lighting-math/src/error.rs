@@ -6,6 +6,7 @@ use crate::Real;
 
 /// The parameters the constructors check, by the lesson's names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Parameter {
     /// `La`, a light's ambient color.
     La,

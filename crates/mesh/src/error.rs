@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 /// Where in a file (or mesh) a problem is.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Location {
     /// Nowhere more precise than the file.
     File,

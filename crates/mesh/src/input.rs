@@ -262,6 +262,7 @@ pub fn read_opened(
 
 /// Why [`ModelFolder::open`] gave no file.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum FolderError {
     /// No such file in the folder.
     NotFound,

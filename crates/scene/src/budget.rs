@@ -33,6 +33,7 @@ pub fn triangle_bytes(triangles: u64) -> u64 {
 
 /// Why a render of some size cannot be made within the memory budget.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum SizeError {
     /// A side of 0 pixels.
     NoPixels {

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 /// What kind of failure a [`SceneError`] is: bad input (exit 2) or anything else.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ErrorKind {
     /// The input is wrong: syntax, unknown key, out-of-domain value, missing or unreadable file.
     BadInput,

@@ -2,8 +2,10 @@
 
 use std::fmt;
 
-/// Why the GPU renderer cannot run.
+/// Why the GPU renderer cannot run. The messages say what failed; a program adds its own
+/// advice (the `render` command names its CPU renderer).
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum GpuError {
     /// No adapter (no GPU and no software Vulkan/GL driver) was found.
     NoAdapter(String),
@@ -28,24 +30,21 @@ pub enum GpuError {
     Readback(String),
 }
 
-/// The advice every GPU failure of the command line ends with.
-const CPU_HINT: &str = "use --backend cpu";
-
 impl fmt::Display for GpuError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             GpuError::NoAdapter(detail) => write!(
                 f,
-                "no GPU adapter found; use --backend cpu, or install a Vulkan driver (e.g. `apt-get install mesa-vulkan-drivers` for lavapipe) [{detail}]"
+                "no GPU adapter found (a Vulkan driver, such as Mesa's lavapipe, or a GL driver is needed) [{detail}]"
             ),
-            GpuError::Device(detail) => write!(f, "the GPU adapter refused a device: {detail}; {CPU_HINT}"),
+            GpuError::Device(detail) => write!(f, "the GPU adapter refused a device: {detail}"),
             GpuError::Limit { what, limit, needed, allowed } => write!(
                 f,
-                "{what} needs {needed}, over the GPU adapter's {limit} of {allowed}; {CPU_HINT}"
+                "{what} needs {needed}, over the GPU adapter's {limit} of {allowed}"
             ),
-            GpuError::Unsupported(detail) => write!(f, "the GPU adapter cannot render this: {detail}; {CPU_HINT}"),
-            GpuError::Validation(detail) => write!(f, "GPU validation error: {detail}; {CPU_HINT}"),
-            GpuError::Readback(detail) => write!(f, "cannot read the image back from the GPU: {detail}; {CPU_HINT}"),
+            GpuError::Unsupported(detail) => write!(f, "the GPU adapter cannot render this: {detail}"),
+            GpuError::Validation(detail) => write!(f, "GPU validation error: {detail}"),
+            GpuError::Readback(detail) => write!(f, "cannot read the image back from the GPU: {detail}"),
         }
     }
 }
@@ -164,12 +163,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn limits_are_reported_with_the_cpu_hint() {
+    fn limits_are_reported_by_name() {
         assert!(check_limit(|| "x".into(), "max_buffer_size", 10, 10).is_ok());
         let e = check_limit(|| "objects[0]'s vertices".into(), "max_buffer_size", 11, 10).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "objects[0]'s vertices needs 11, over the GPU adapter's max_buffer_size of 10; use --backend cpu"
+            "objects[0]'s vertices needs 11, over the GPU adapter's max_buffer_size of 10"
         );
     }
 }

@@ -195,10 +195,10 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
                 mesh::input::mebibytes(budget)
             )));
         }
-        let mut gpu = shading_gpu::GpuRenderer::new().map_err(|e| Failure::other(e.to_string()))?;
+        let mut gpu = shading_gpu::GpuRenderer::new().map_err(gpu_failure)?;
         gpu.generic = arguments.gpu_generic;
-        let prepared = gpu.prepare(&scene).map_err(|e| Failure::other(e.to_string()))?;
-        let mut image = gpu.draw(&prepared).map_err(|e| Failure::other(e.to_string()))?;
+        let prepared = gpu.prepare(&scene).map_err(gpu_failure)?;
+        let mut image = gpu.draw(&prepared).map_err(gpu_failure)?;
         if let Some(frames) = arguments.bench {
             let mut failure = None;
             let times = bench(frames, || match gpu.draw(&prepared) {
@@ -206,7 +206,7 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
                 Err(e) => failure = Some(e),
             });
             if let Some(e) = failure {
-                return Err(Failure::other(e.to_string()));
+                return Err(gpu_failure(e));
             }
             crate::say(times)?;
         }
@@ -283,6 +283,18 @@ fn write_scene(
         use std::io::Write;
         writer.write_all(text.as_bytes()).map_err(image::ImageError::IoError)
     })
+}
+
+/// A GPU failure with the command's advice: the CPU renderer needs no adapter and no GPU
+/// limit (exit 1, SPEC §4).
+fn gpu_failure(error: shading_gpu::GpuError) -> Failure {
+    let extra = match &error {
+        shading_gpu::GpuError::NoAdapter(_) => {
+            "; use --backend cpu, or install a Vulkan driver (e.g. `apt-get install mesa-vulkan-drivers` for lavapipe)"
+        }
+        _ => "; use --backend cpu",
+    };
+    Failure::other(format!("{error}{extra}"))
 }
 
 /// Renders one frame, or with `--bench N` times N after a warm-up and prints the times.
