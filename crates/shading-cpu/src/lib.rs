@@ -24,17 +24,30 @@
 //! assert_ne!(image.get(32, 32), scene.output.background); // the sphere covers the centre
 //! ```
 
+// The stages in the order data flows through them (docs/ARCHITECTURE.md); leaves last.
+/// Clip: near, far and guard band, in homogeneous coordinates.
 pub(crate) mod clip;
+/// Cull: the back faces a closed mesh hides.
 mod cull;
+/// The equation over eight pixels at once.
 pub mod lanes;
+/// Lines (axes, wireframe edges), drawn after the triangles.
 pub(crate) mod line;
+/// Store: a pixel of either target.
 mod pixel;
+/// Rasterize: fixed-point edge functions, the fill rule, depth.
 pub(crate) mod raster;
+/// The frame: bands in parallel, the two paths, the buffers kept between frames.
 pub(crate) mod renderer;
+/// Assemble and bin: triangles set up, in submission order, binned by band.
 mod setup;
+/// Shade: the kernels of the visibility-buffer path and the per-triangle forward kernels.
 pub(crate) mod shade;
+/// The leaf that names vector instructions, and the lane types.
 mod simd;
+/// The immediate path: flat and Gouraud set up and shaded strip by strip.
 mod strip;
+/// Vertex: world positions and normals, per-vertex or per-face lighting.
 pub(crate) mod vertex;
 
 pub use pixel::Pixel;
