@@ -25,25 +25,25 @@
 //! ```
 
 // The stages in the order data flows through them (docs/ARCHITECTURE.md); leaves last.
-/// Clip: near, far and guard band, in homogeneous coordinates.
+// Clip: near, far and guard band, in homogeneous coordinates.
 pub(crate) mod clip;
-/// Cull: the back faces a closed mesh hides.
+// Cull: the back faces a closed mesh hides.
 mod cull;
-/// The equation over eight pixels at once.
+// The equation over eight pixels at once.
 pub mod lanes;
-/// Lines (axes, wireframe edges), drawn after the triangles.
+// Lines (axes, wireframe edges), drawn after the triangles.
 pub(crate) mod line;
-/// Store: a pixel of either target.
+// Store: a pixel of either target.
 mod pixel;
-/// Rasterize: fixed-point edge functions, the fill rule, depth.
+// Rasterize: fixed-point edge functions, the fill rule, depth.
 pub(crate) mod raster;
-/// The frame: bands in parallel, the two paths, the buffers kept between frames.
+// The frame: bands in parallel, the two paths, the buffers kept between frames.
 pub(crate) mod renderer;
-/// Assemble and bin: triangles set up, in submission order, binned by band.
+// Assemble and bin: triangles set up, in submission order, binned by band.
 mod setup;
-/// Shade: the kernels of the visibility-buffer path and the per-triangle forward kernels.
+// Shade: the kernels of the visibility-buffer path and the per-triangle forward kernels.
 pub(crate) mod shade;
-/// The leaf that names vector instructions, and the lane types.
+// The leaf that names vector instructions, and the lane types.
 mod simd;
 /// The immediate path: flat and Gouraud set up and shaded strip by strip.
 mod strip;
