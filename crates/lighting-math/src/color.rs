@@ -4,6 +4,7 @@ use crate::{Real, Vector3};
 
 /// Clamps each channel into `[0, 1]`; NaN becomes `0`.
 #[inline]
+#[must_use]
 pub fn clamp_color<V: Vector3>(color: V) -> V {
     let [r, g, b] = color.to_array();
     let one = V::Scalar::ONE;
@@ -21,6 +22,7 @@ pub fn clamp_color<V: Vector3>(color: V) -> V {
 /// assert_eq!(quantize_8bit(f32::NAN), 0);
 /// ```
 #[inline]
+#[must_use]
 pub fn quantize_8bit<S: Real>(channel: S) -> u8 {
     let c = channel.clamp_to(S::ZERO, S::ONE);
     let scaled = (c * S::from_f64(255.0) + S::from_f64(0.5)).floor();
@@ -34,6 +36,7 @@ pub fn quantize_8bit<S: Real>(channel: S) -> u8 {
 /// assert!((ilumina_lighting_math::srgb_encode(0.5_f64) - 0.735356983).abs() < 1e-8);
 /// ```
 #[inline]
+#[must_use]
 pub fn srgb_encode<S: Real>(linear: S) -> S {
     let c = linear.clamp_to(S::ZERO, S::ONE);
     if c <= S::from_f64(0.003_130_8) {
@@ -45,6 +48,7 @@ pub fn srgb_encode<S: Real>(linear: S) -> S {
 
 /// The inverse sRGB transfer function (encoded → linear), for one channel in `[0, 1]`.
 #[inline]
+#[must_use]
 pub fn srgb_decode<S: Real>(encoded: S) -> S {
     let c = encoded.clamp_to(S::ZERO, S::ONE);
     if c <= S::from_f64(0.040_45) {

@@ -38,6 +38,7 @@ pub enum Parameter {
 
 impl Parameter {
     /// The name as the code spells it (`la`, `attenuation`, `shininess`).
+    #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             Parameter::La => "la",
@@ -75,6 +76,7 @@ pub struct ParameterError {
 
 impl ParameterError {
     /// Builds an error for `parameter`.
+    #[must_use]
     pub const fn new(parameter: Parameter, problem: &'static str) -> Self {
         Self { parameter, problem }
     }

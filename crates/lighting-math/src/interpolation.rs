@@ -82,6 +82,7 @@ pub struct ShadedTriangle {
 /// Whether Gouraud is within `budget` of Phong on a triangle whose
 /// [`gouraud_error_bound`] is `bound`: `bound ≤ (1 −` [`ROUNDING_RESERVE`]`) · budget`.
 #[inline]
+#[must_use]
 pub fn gouraud_suffices(bound: f32, budget: f32) -> bool {
     bound <= budget * (1.0 - ROUNDING_RESERVE)
 }
@@ -106,6 +107,7 @@ pub fn gouraud_suffices(bound: f32, budget: f32) -> bool {
 /// assert_eq!(bound, 0.0);
 /// # Ok::<(), ParameterError>(())
 /// ```
+#[must_use]
 pub fn gouraud_error_bound(
     triangle: &ShadedTriangle,
     material: &Material,

@@ -49,11 +49,13 @@ impl<S: Real> Attenuation<S> {
     }
 
     /// Whether `f_att = 1` at every distance (`kc = 1`, `kl = kq = 0`).
+    #[must_use]
     pub fn is_trivial(&self) -> bool {
         self.kc == S::ONE && self.kl == S::ZERO && self.kq == S::ZERO
     }
 
     /// The same coefficients in another precision.
+    #[must_use]
     pub fn convert<T: Real>(&self) -> Attenuation<T> {
         let c = |x: S| T::from_f64(x.to_f64());
         Attenuation { kc: c(self.kc), kl: c(self.kl), kq: c(self.kq) }
@@ -87,11 +89,13 @@ impl<V: Vector3> Default for LightColors<V> {
 
 impl<V: Vector3> LightColors<V> {
     /// The same color in all three.
+    #[must_use]
     pub fn all(color: V) -> Self {
         Self { ambient: color, diffuse: color, specular: color }
     }
 
     /// `color` as `Ld` and `Ls`, no ambient.
+    #[must_use]
     pub fn direct(color: V) -> Self {
         Self { ambient: V::ZERO, diffuse: color, specular: color }
     }
@@ -225,6 +229,7 @@ impl<S: Real> SpotCone<S> {
     }
 
     /// The same cone in another precision.
+    #[must_use]
     pub fn convert<T: Real>(&self) -> SpotCone<T> {
         let c = |x: S| T::from_f64(x.to_f64());
         SpotCone { cos_cutoff: c(self.cos_cutoff), cos_inner: c(self.cos_inner), exponent: c(self.exponent) }
@@ -308,6 +313,7 @@ pub enum Light<V: Vector3 = glam::Vec3> {
 
 impl<V: Vector3> Light<V> {
     /// `La` of the light (its ambient color).
+    #[must_use]
     pub fn la(&self) -> V {
         match self {
             Light::Ambient(l) => l.la,
@@ -318,6 +324,7 @@ impl<V: Vector3> Light<V> {
     }
 
     /// `Ls` of the light (zero for an ambient light).
+    #[must_use]
     pub fn ls(&self) -> V {
         match self {
             Light::Ambient(_) => V::ZERO,
@@ -342,6 +349,7 @@ impl<V: Vector3> Light<V> {
     /// let Light::Point(moved) = light.relative_to(DVec3::new(1e7, 0.0, 0.0)) else { unreachable!() };
     /// assert_eq!(moved.position, Vec3::Z);
     /// ```
+    #[must_use]
     pub fn relative_to(&self, origin: glam::DVec3) -> Light<V> {
         let shift = |p: V| -> V {
             let [x, y, z] = p.to_array().map(Real::to_f64);
@@ -354,6 +362,7 @@ impl<V: Vector3> Light<V> {
     /// The light with its position mapped by `position` and its direction by `direction`
     /// (for a model matrix, say); colors, attenuation and the cone are unchanged, and an
     /// ambient light is returned as it is.
+    #[must_use]
     pub fn map_geometry(&self, position: impl Fn(V) -> V, direction: impl Fn(V) -> V) -> Light<V> {
         match *self {
             Light::Point(mut p) => {
@@ -374,6 +383,7 @@ impl<V: Vector3> Light<V> {
     }
 
     /// The same light in another precision.
+    #[must_use]
     pub fn convert<W: Vector3>(&self) -> Light<W> {
         use crate::convert as c;
         match *self {

@@ -23,6 +23,7 @@ pub struct Terms {
 
 impl Terms {
     /// What a scene of this light summary needs, with the specular `model`.
+    #[must_use]
     pub fn of(summary: &LightSummary, model: SpecularModel) -> Self {
         Self {
             specular: summary.specular,
@@ -32,6 +33,7 @@ impl Terms {
     }
 
     /// Every term (a generic renderer's), with the specular `model`.
+    #[must_use]
     pub fn all(model: SpecularModel) -> Self {
         Self { specular: true, attenuation: true, blinn: model == SpecularModel::BlinnPhong }
     }
@@ -64,11 +66,13 @@ impl LightSummary {
     /// let summary = LightSummary::of(&lights, &[Material::default()]);
     /// assert!(!summary.specular && summary.spots == 0 && !summary.any_direct());
     /// ```
+    #[must_use]
     pub fn of<V: Vector3>(lights: &[Light<V>], materials: &[Material<V>]) -> Self {
         Self::of_materials(lights, materials.iter())
     }
 
     /// [`LightSummary::of`] over any sequence of materials (no collection needed).
+    #[must_use]
     pub fn of_materials<'a, V: Vector3>(
         lights: &[Light<V>],
         materials: impl IntoIterator<Item = &'a Material<V>>,
@@ -95,11 +99,13 @@ impl LightSummary {
     }
 
     /// Whether any light other than ambient is present.
+    #[must_use]
     pub fn any_direct(&self) -> bool {
         self.points + self.directionals + self.spots > 0
     }
 
     /// Number of non-ambient lights.
+    #[must_use]
     pub fn direct_lights(&self) -> usize {
         self.points + self.directionals + self.spots
     }
@@ -123,6 +129,7 @@ pub struct LightSet<V: Vector3 = glam::Vec3> {
 
 impl<V: Vector3> LightSet<V> {
     /// Sorts `lights` by type.
+    #[must_use]
     pub fn new(lights: &[Light<V>]) -> Self {
         let mut set = Self { la: V::ZERO, points: Vec::new(), directionals: Vec::new(), spots: Vec::new() };
         set.rebuild(lights.iter().copied());
@@ -149,6 +156,7 @@ impl<V: Vector3> LightSet<V> {
 
     /// `Ka ⊙ Σ La`.
     #[inline]
+    #[must_use]
     pub fn ambient(&self, material: &Material<V>) -> V {
         (material.ka * self.la).saturate()
     }
@@ -161,6 +169,7 @@ impl<V: Vector3> LightSet<V> {
     ///
     /// `normal` need not be unit; `eye` is the eye position.
     #[inline(always)]
+    #[must_use]
     pub fn shade_with<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
         &self,
         material: &Material<V>,
@@ -200,6 +209,7 @@ impl<V: Vector3> LightSet<V> {
     }
 
     /// [`LightSet::shade_with`] with the terms picked at run time.
+    #[must_use]
     pub fn shade(&self, terms: Terms, material: &Material<V>, surface: SurfacePoint<V>, eye: V) -> V {
         match (terms.specular, terms.attenuation, terms.blinn) {
             (false, false, _) => self.shade_with::<false, false, false>(material, surface, eye),

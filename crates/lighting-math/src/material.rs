@@ -56,11 +56,13 @@ impl<V: Vector3> Material<V> {
     }
 
     /// Whether the specular term can be non-zero (`Ks ≠ 0`).
+    #[must_use]
     pub fn has_specular(&self) -> bool {
         self.ks.max_abs_component() > V::Scalar::ZERO
     }
 
     /// The same material in another precision.
+    #[must_use]
     pub fn convert<W: Vector3>(&self) -> Material<W> {
         Material {
             ka: crate::convert(self.ka),

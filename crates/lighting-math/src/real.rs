@@ -255,6 +255,7 @@ impl_vector3!(glam::DVec3, f64);
 
 /// Converts a vector between precisions (e.g. `Vec3` to `DVec3`).
 #[inline]
+#[must_use]
 pub fn convert<A: Vector3, B: Vector3>(v: A) -> B {
     let [x, y, z] = v.to_array();
     B::new(B::Scalar::from_f64(x.to_f64()), B::Scalar::from_f64(y.to_f64()), B::Scalar::from_f64(z.to_f64()))

@@ -7,6 +7,7 @@ use crate::{
 
 /// `Σ Ka ⊙ La` over all lights: the ambient part, never attenuated.
 #[inline]
+#[must_use]
 pub fn ambient_term<V: Vector3>(material: &Material<V>, lights: &[Light<V>]) -> V {
     let mut la = V::ZERO;
     for light in lights {
@@ -18,6 +19,7 @@ pub fn ambient_term<V: Vector3>(material: &Material<V>, lights: &[Light<V>]) -> 
 /// `f_att · f_spot · (Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S)` for one light, at `point`
 /// with unit `normal` and unit `to_eye` (`v`). Ambient lights give zero here.
 #[inline]
+#[must_use]
 pub fn light_contribution<V: Vector3>(
     light: &Light<V>,
     material: &Material<V>,
@@ -64,6 +66,7 @@ pub struct SurfacePoint<V: Vector3 = glam::Vec3> {
 
 impl<V: Vector3> SurfacePoint<V> {
     /// The point at `position` facing `normal`, of color `color`.
+    #[must_use]
     pub fn new(position: V, normal: V, color: V) -> Self {
         Self { position, normal, color }
     }
@@ -81,6 +84,7 @@ impl<V: Vector3> SurfacePoint<V> {
 /// let i = shade(&material, &lights, SpecularModel::Phong, surface, Vec3::Z * 5.0);
 /// assert_eq!(i, Vec3::splat(0.1));
 /// ```
+#[must_use]
 pub fn shade<V: Vector3>(
     material: &Material<V>,
     lights: &[Light<V>],
@@ -105,6 +109,7 @@ pub fn shade<V: Vector3>(
 /// Where `shade` treats a point as unlit apart from ambient: helper for renderers
 /// that must agree with [`shade`] on degenerate normals.
 #[inline]
+#[must_use]
 pub fn is_degenerate_normal<V: Vector3>(normal: V) -> bool {
     normalize(normal).is_none()
 }

@@ -19,6 +19,7 @@ pub const ATTENUATION_FLOOR: f64 = 1.0e-6;
 /// assert_eq!(attenuation(1e30_f32, &Attenuation::new(0.0, 0.0, 1.0).unwrap()), 0.0);
 /// ```
 #[inline]
+#[must_use]
 pub fn attenuation<S: Real>(distance: S, k: &Attenuation<S>) -> S {
     let mut denominator = k.kc;
     if k.kl > S::ZERO {
@@ -41,6 +42,7 @@ pub fn attenuation<S: Real>(distance: S, k: &Attenuation<S>) -> S {
 /// assert_eq!(ilumina_lighting_math::power(0.5_f64, 2.0), 0.25);
 /// ```
 #[inline]
+#[must_use]
 pub fn power<S: Real>(x: S, exponent: S) -> S {
     if exponent == S::ZERO {
         S::ONE
@@ -64,6 +66,7 @@ pub fn power<S: Real>(x: S, exponent: S) -> S {
 /// assert_eq!(spot_factor((31.0_f64).to_radians().cos(), &hard), 0.0);
 /// ```
 #[inline]
+#[must_use]
 pub fn spot_factor<S: Real>(cos_theta: S, cone: &SpotCone<S>) -> S {
     if !(cos_theta >= cone.cos_cutoff) {
         return S::ZERO;
@@ -84,12 +87,14 @@ pub fn spot_factor<S: Real>(cos_theta: S, cone: &SpotCone<S>) -> S {
 /// assert_eq!(d, Vec3::new(0.9, 0.5, 0.5));
 /// ```
 #[inline]
+#[must_use]
 pub fn diffuse<V: Vector3>(normal: V, to_light: V, kd: V, ld: V) -> V {
     (kd * ld).saturate() * normal.dot(to_light).max(V::Scalar::ZERO)
 }
 
 /// `r = 2(n·l)n − l`: the mirror reflection of `l` about `n`.
 #[inline]
+#[must_use]
 pub fn reflect<V: Vector3>(to_light: V, normal: V) -> V {
     normal * (V::Scalar::TWO * normal.dot(to_light)) - to_light
 }
@@ -109,6 +114,7 @@ impl SpecularModel {
     pub const ALL: [SpecularModel; 2] = [SpecularModel::Phong, SpecularModel::BlinnPhong];
 
     /// The name a scene file and a command line use: `phong`, `blinn-phong`.
+    #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             SpecularModel::Phong => "phong",
@@ -127,6 +133,7 @@ impl core::fmt::Display for SpecularModel {
 ///
 /// With Blinn-Phong and `l = −v` the half vector is undefined and `n·h` is taken as `0`.
 #[inline]
+#[must_use]
 pub fn specular_factor<V: Vector3>(
     model: SpecularModel,
     normal: V,
@@ -158,6 +165,7 @@ pub fn specular_factor<V: Vector3>(
 /// assert_eq!(s, Vec3::ONE);
 /// ```
 #[inline]
+#[must_use]
 pub fn specular<V: Vector3>(
     model: SpecularModel,
     normal: V,
@@ -173,12 +181,14 @@ pub fn specular<V: Vector3>(
 /// `(l, d)` for a light at `light_position` seen from `point`: `l = normalize(P − p)`,
 /// `d = ‖P − p‖`; where `d = 0`, `l = n` (the contract's choice).
 #[inline]
+#[must_use]
 pub fn direction_to_light<V: Vector3>(light_position: V, point: V, normal: V) -> (V, V::Scalar) {
     normalize_and_length(light_position - point).unwrap_or((normal, V::Scalar::ZERO))
 }
 
 /// `v = normalize(e − p)`; where the eye is at the point, `v = n`.
 #[inline]
+#[must_use]
 pub fn direction_to_eye<V: Vector3>(eye: V, point: V, normal: V) -> V {
     normalize(eye - point).unwrap_or(normal)
 }

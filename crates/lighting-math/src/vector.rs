@@ -14,6 +14,7 @@ use crate::{Real, Vector3};
 /// assert_eq!(ilumina_lighting_math::length(Vec3::new(3e-30, 4e-30, 0.0)), 5e-30);
 /// ```
 #[inline]
+#[must_use]
 pub fn length<V: Vector3>(v: V) -> V::Scalar {
     let squared = v.dot(v);
     if squared > V::Scalar::SAFE_MIN_SQUARED && squared < V::Scalar::SAFE_MAX_SQUARED {
@@ -38,6 +39,7 @@ pub fn length<V: Vector3>(v: V) -> V::Scalar {
 /// assert!(ilumina_lighting_math::normalize(Vec3::ZERO).is_none());
 /// ```
 #[inline]
+#[must_use]
 pub fn normalize<V: Vector3>(v: V) -> Option<V> {
     let squared = v.dot(v);
     if squared > V::Scalar::SAFE_MIN_SQUARED && squared < V::Scalar::SAFE_MAX_SQUARED {
@@ -53,6 +55,7 @@ pub fn normalize<V: Vector3>(v: V) -> Option<V> {
 
 /// [`normalize`] and [`length`] at once: `(v/‖v‖, ‖v‖)`, or `None` for zero or non-finite `v`.
 #[inline]
+#[must_use]
 pub fn normalize_and_length<V: Vector3>(v: V) -> Option<(V, V::Scalar)> {
     let squared = v.dot(v);
     if squared > V::Scalar::SAFE_MIN_SQUARED && squared < V::Scalar::SAFE_MAX_SQUARED {
