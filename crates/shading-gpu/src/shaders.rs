@@ -24,25 +24,35 @@ pub const FILES: [(&str, &str); 6] = [
     ("shaders/line_quad.wgsl", LINE_QUAD),
 ];
 
-/// The modules wgpu compiles: each a list of files, concatenated in order.
+/// The lighting module: the terms alone.
+pub const LIGHTING_MODULE: &[&str] = &[LIGHTING];
+/// The render module's files, in the order each needs the ones before it.
+pub const RENDER_MODULE: &[&str] = &[LIGHTING, SHADE, LINE_QUAD, RENDER];
+/// The compare module's files, in order.
+pub const COMPARE_MODULE: &[&str] = &[LIGHTING, SHADE, COMPARE];
+/// The lines module's files, in order.
+pub const LINES_MODULE: &[&str] = &[LIGHTING, SHADE, LINE_QUAD, LINES];
+
+/// The modules wgpu compiles, each declared once above: a list of files, concatenated in
+/// order (the tests parse each module, so an order that leaves a name undeclared fails).
 pub const MODULES: [(&str, &[&str]); 4] = [
-    ("lighting", &[LIGHTING]),
-    ("render", &[LIGHTING, SHADE, LINE_QUAD, RENDER]),
-    ("compare", &[LIGHTING, SHADE, COMPARE]),
-    ("lines", &[LIGHTING, SHADE, LINE_QUAD, LINES]),
+    ("lighting", LIGHTING_MODULE),
+    ("render", RENDER_MODULE),
+    ("compare", COMPARE_MODULE),
+    ("lines", LINES_MODULE),
 ];
 
 /// The lines module's source.
 pub fn lines_source() -> String {
-    [LIGHTING, SHADE, LINE_QUAD, LINES].concat()
+    LINES_MODULE.concat()
 }
 
 /// The render module's source.
 pub fn render_source() -> String {
-    [LIGHTING, SHADE, LINE_QUAD, RENDER].concat()
+    RENDER_MODULE.concat()
 }
 
 /// The compare module's source.
 pub fn compare_source() -> String {
-    [LIGHTING, SHADE, COMPARE].concat()
+    COMPARE_MODULE.concat()
 }
