@@ -687,39 +687,29 @@ fn huge_colours_give_finite_pixels_in_every_model_precision_and_sample_count() {
     for shading in ["flat", "gouraud", "phong", "adaptive"] {
         for precision in ["f32", "f64"] {
             for samples in ["1", "4"] {
-                let out = format!("{shading}-{precision}-{samples}.exr");
-                let arguments = [
-                    "scene.toml",
-                    "-o",
-                    &out,
-                    "--shading",
-                    shading,
-                    "--precision",
-                    precision,
-                    "--samples",
-                    samples,
-                ];
-                expect(&render(&dir, &arguments), 0, "", 2048);
-                let image = image::open(dir.join(&out)).unwrap().to_rgb32f();
+                let rendered = |extension: &str| {
+                    let out = format!("{shading}-{precision}-{samples}.{extension}");
+                    let arguments = [
+                        "scene.toml",
+                        "-o",
+                        &out,
+                        "--shading",
+                        shading,
+                        "--precision",
+                        precision,
+                        "--samples",
+                        samples,
+                    ];
+                    expect(&render(&dir, &arguments), 0, "", 2048);
+                    image::open(dir.join(&out)).unwrap()
+                };
+                let image = rendered("exr").to_rgb32f();
                 assert!(
                     image.pixels().all(|p| p.0.iter().all(|c| c.is_finite())),
                     "{shading} {precision} {samples}: non-finite pixels"
                 );
                 // 8-bit: the sphere saturates white everywhere (a NaN would be black).
-                let png = format!("{shading}-{precision}-{samples}.png");
-                let arguments = [
-                    "scene.toml",
-                    "-o",
-                    &png,
-                    "--shading",
-                    shading,
-                    "--precision",
-                    precision,
-                    "--samples",
-                    samples,
-                ];
-                expect(&render(&dir, &arguments), 0, "", 2048);
-                let image = image::open(dir.join(&png)).unwrap().to_rgb8();
+                let image = rendered("png").to_rgb8();
                 let background = *image.get_pixel(0, 0);
                 let wrong = image.pixels().filter(|&&p| p != background && p.0 != [255, 255, 255]).count();
                 // Edge pixels of 4 samples blend white with the background.

@@ -546,6 +546,14 @@ pub fn shown(value: &str) -> String {
 mod tests {
     use super::*;
 
+    /// A fresh folder for one test, in the system's temporary folder.
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("ilumina-{name}-{}", std::process::id()));
+        std::fs::remove_dir_all(&dir).ok();
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     #[test]
     fn the_budget_is_a_running_total() {
         let budget = Budget::new(100);
@@ -567,8 +575,7 @@ mod tests {
         assert!(e.message.contains("a character device"), "{e}");
         let e = read_input(Path::new("/"), &Budget::new(1 << 20), "mesh file").unwrap_err();
         assert!(e.message.contains("a directory"), "{e}");
-        let dir = std::env::temp_dir().join(format!("ilumina-fifo-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("fifo");
         let fifo = dir.join("pipe.obj");
         std::fs::remove_file(&fifo).ok();
         let made = std::process::Command::new("mkfifo").arg(&fifo).status().unwrap();
@@ -580,8 +587,7 @@ mod tests {
 
     #[test]
     fn reads_stop_at_the_budget() {
-        let dir = std::env::temp_dir().join(format!("ilumina-read-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("read");
         let file = dir.join("big.obj");
         std::fs::write(&file, vec![b'#'; 4096]).unwrap();
         let budget = Budget::new(1000);
@@ -610,8 +616,7 @@ mod tests {
 
     #[test]
     fn symbolic_links_out_of_the_folder_are_refused() {
-        let dir = std::env::temp_dir().join(format!("ilumina-link-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("link");
         let link = dir.join("passwd.bin");
         std::fs::remove_file(&link).ok();
         std::os::unix::fs::symlink("/etc/passwd", &link).unwrap();
@@ -622,7 +627,7 @@ mod tests {
 
     #[test]
     fn files_open_beneath_the_folder_only() {
-        let dir = std::env::temp_dir().join(format!("ilumina-beneath-{}", std::process::id()));
+        let dir = scratch("beneath");
         let model = dir.join("model");
         std::fs::create_dir_all(model.join("textures")).unwrap();
         std::fs::write(dir.join("secret.bin"), b"SECRET").unwrap();
@@ -652,7 +657,7 @@ mod tests {
         // the folder and one to a file outside, as fast as it can, while the model's buffer
         // is read 600 times. Opened beneath the folder's descriptor, the outside file is never
         // read (each read gives the inside bytes or an error).
-        let dir = std::env::temp_dir().join(format!("ilumina-race-{}", std::process::id()));
+        let dir = scratch("race");
         let model = dir.join("model");
         std::fs::create_dir_all(&model).unwrap();
         std::fs::write(dir.join("secret.bin"), b"SECRET").unwrap();
@@ -694,8 +699,7 @@ mod tests {
 
     #[test]
     fn a_size_from_stat_is_checked_before_reading() {
-        let dir = std::env::temp_dir().join(format!("ilumina-sparse-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("sparse");
         // 100 GB, sparse: refused at once, nothing read.
         let sparse = dir.join("sparse.obj");
         std::fs::File::create(&sparse).unwrap().set_len(100 << 30).unwrap();

@@ -373,13 +373,14 @@ impl Library {
 fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, MeshError> {
     let folder = ModelFolder::of(path);
     let mut files = vec![path.to_path_buf()];
-    // Every library must lie inside the OBJ's folder: refused before anything is read.
+    // Every library must lie inside the OBJ's folder: refused with its line before anything is
+    // read (the callback below opens it beneath the folder).
     let mut libraries = Vec::new();
     for (line, name) in &summary.libraries {
-        let resolved = folder.resolve(name).map_err(|reason| {
+        folder.resolve(name).map_err(|reason| {
             MeshError::line(path, *line, format!("mtllib `{}` {reason}", escape_control(name)))
         })?;
-        libraries.push((name.clone(), resolved));
+        libraries.push(name.clone());
     }
     // tobj's material callback is a `Fn`: what it finds goes through cells.
     let library_files = std::cell::RefCell::new(Vec::<Library>::new());
@@ -391,7 +392,7 @@ fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, M
     let parsed = tobj::load_obj_buf(&mut reader, &TOBJ_OPTIONS, |mtl| {
         let name = mtl.to_string_lossy();
         let empty = || Ok((Vec::new(), Default::default()));
-        if !libraries.iter().any(|(n, _)| *n == name) {
+        if !libraries.iter().any(|n| *n == name) {
             return empty();
         }
         let (file, resolved) = match folder.open(&name) {
@@ -521,7 +522,7 @@ type Parsed = (Vec<tobj::Model>, Result<Vec<tobj::Material>, tobj::LoadError>, V
 fn build(
     path: &Path,
     folder: &ModelFolder,
-    libraries: &[(String, PathBuf)],
+    libraries: &[String],
     parsed: Result<Parsed, MeshError>,
     budget: &Budget,
     files: &mut Vec<PathBuf>,
@@ -600,7 +601,7 @@ fn build(
 /// the OBJ's folder. The error says why none was used.
 fn find_texture(
     folder: &ModelFolder,
-    libraries: &[(String, PathBuf)],
+    libraries: &[String],
     name: &str,
     budget: &Budget,
 ) -> Result<(Texture, PathBuf), String> {
@@ -608,7 +609,7 @@ fn find_texture(
     let shown = escape_control(&name).into_owned();
     let candidates: Vec<String> = libraries
         .iter()
-        .filter_map(|(library, _)| {
+        .filter_map(|library| {
             let dir = Path::new(library).parent()?.to_str()?;
             (!dir.is_empty()).then(|| format!("{dir}/{name}"))
         })

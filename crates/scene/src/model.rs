@@ -127,20 +127,15 @@ fn model_error(mut error: SceneError, given: &Path, model: &Path, anchor: &Path)
             let rest = rest.strip_prefix(':').unwrap_or(rest);
             match rest.split_once(':') {
                 Some((line, after)) if line.parse::<usize>().is_ok() => {
-                    (Some((line.parse().unwrap_or(0), 1)), after.trim_start().to_string())
+                    // Column 0: the line only.
+                    (Some((line.parse().unwrap_or(0), 0)), after.trim_start().to_string())
                 }
                 _ => (None, rest.trim_start().to_string()),
             }
         }
         None => (None, message),
     };
-    SceneError {
-        file: given.to_path_buf(),
-        key: None,
-        position: position.map(|(line, _)| (line, 0)),
-        message,
-        kind: error.kind,
-    }
+    SceneError { file: given.to_path_buf(), key: None, position, message, kind: error.kind }
 }
 
 /// [`load_model_with`] with the default budget and settings.

@@ -374,23 +374,26 @@ pub(crate) fn batch_materials(parts: &[scene::Part]) -> (Vec<lighting_math::Mate
 }
 
 /// Per triangle of a batch: its material's slot in the batch (shifted left by one) and, for
-/// adaptive shading, bit 0 set where it is shaded per pixel.
+/// adaptive shading, bit 0 set where it is shaded per pixel ([`per_pixel`]); one entry for a
+/// batch without triangles.
 pub(crate) fn batch_triangles(
     scene: &Scene,
     object: &scene::Object,
     batch: std::ops::Range<usize>,
     origin: DVec3,
 ) -> Vec<u32> {
-    let mut out = Vec::new();
     let (_, slots) = batch_materials(&object.parts[batch.clone()]);
+    // The lights relative to the origin, once for the batch (not once a part).
+    let adaptive = (scene.shading_of(object) == Shading::Adaptive).then(|| {
+        lighting_math::LightSet::new(&scene.lights.iter().map(|l| l.relative_to(origin)).collect::<Vec<_>>())
+    });
+    let mut out = Vec::new();
     for (&slot, part) in slots.iter().zip(&object.parts[batch]) {
-        let count = part.indices.len() / 3;
-        if scene.shading_of(object) == Shading::Adaptive {
-            out.extend(
-                per_pixel_triangles(scene, object, part, origin).into_iter().map(|flag| slot << 1 | flag),
-            );
-        } else {
-            out.extend(std::iter::repeat_n(slot << 1, count));
+        match &adaptive {
+            Some(lights) => {
+                out.extend(per_pixel(scene, object, part, lights, origin).map(|flag| slot << 1 | flag as u32))
+            }
+            None => out.extend(std::iter::repeat_n(slot << 1, part.indices.len() / 3)),
         }
     }
     if out.is_empty() {
@@ -399,7 +402,9 @@ pub(crate) fn batch_triangles(
     out
 }
 
-/// The planes of a batch's triangles ([`triangle_planes`] of each part, in order).
+/// The planes `n · p = d` of a batch's triangles relative to `origin`, formed in f64, as
+/// `[n, d]` (the CPU renderer's), where Phong rebuilds positions from them; one unused entry
+/// elsewhere.
 pub(crate) fn batch_planes(
     object: &scene::Object,
     batch: std::ops::Range<usize>,
@@ -409,9 +414,16 @@ pub(crate) fn batch_planes(
     if !rebuilds {
         return vec![[0.0; 4]];
     }
+    let model = object.model.as_dmat4();
+    let mesh = &object.mesh;
     object.parts[batch]
         .iter()
-        .flat_map(|part| triangle_planes(object, part.indices.clone(), origin, true))
+        .flat_map(|part| part.indices.start / 3..part.indices.end / 3)
+        .map(|t| {
+            let corners =
+                mesh.triangle(t).map(|v| model.transform_point3(mesh.positions[v].as_dvec3()) - origin);
+            mesh::triangle_plane(corners)
+        })
         .collect()
 }
 
@@ -520,64 +532,36 @@ pub(crate) fn rebuilds_positions(scene: &Scene, shading: Shading, origin: Shadin
     origin.at_eye && shading.is_per_pixel() && !scene.wireframe
 }
 
-/// For an adaptive object: per triangle of `part`, 1 where it is shaded per pixel, 0 where
-/// [`lighting_math::gouraud_error_bound`] keeps Gouraud within the scene's budget (the CPU
-/// renderer's decision, from the same inputs: positions and lights relative to `origin`, unit
-/// world normals). One unused entry for the other models.
-pub(crate) fn per_pixel_triangles(
-    scene: &Scene,
-    object: &scene::Object,
-    part: &scene::Part,
+/// For an adaptive object: per triangle of `part`, whether it is shaded per pixel, where
+/// [`lighting_math::gouraud_error_bound`] does not keep Gouraud within the scene's budget (the
+/// CPU renderer's decision, from the same inputs: positions and `lights` relative to `origin`,
+/// unit world normals).
+fn per_pixel<'a>(
+    scene: &'a Scene,
+    object: &'a scene::Object,
+    part: &'a scene::Part,
+    lights: &'a lighting_math::LightSet,
     origin: DVec3,
-) -> Vec<u32> {
-    if scene.shading_of(object) != Shading::Adaptive {
-        return vec![0];
-    }
+) -> impl Iterator<Item = bool> + 'a {
     let mesh = &object.mesh;
     let model = object.model.as_dmat4();
     let normal_matrix = mesh::normal_matrix(object.model);
-    let lights =
-        lighting_math::LightSet::new(&scene.lights.iter().map(|l| l.relative_to(origin)).collect::<Vec<_>>());
     let eye = (scene.camera.eye.as_dvec3() - origin).as_vec3();
-    let color = |v: usize| mesh.colors.as_ref().map_or(object.color, |c| c[v]);
-    let normal = |v: usize| {
+    let color = move |v: usize| mesh.colors.as_ref().map_or(object.color, |c| c[v]);
+    let normal = move |v: usize| {
         let n = mesh.normals.as_ref().map_or(Vec3::ZERO, |n| n[v]);
         lighting_math::normalize(normal_matrix * n).unwrap_or(Vec3::ZERO)
     };
-    (part.indices.start / 3..part.indices.end / 3)
-        .map(|t| {
-            let corners = mesh.triangle(t);
-            let triangle = lighting_math::ShadedTriangle {
-                positions: corners
-                    .map(|v| (model.transform_point3(mesh.positions[v].as_dvec3()) - origin).as_vec3()),
-                normals: corners.map(normal),
-                colors: corners.map(color),
-            };
-            let bound =
-                lighting_math::gouraud_error_bound(&triangle, &part.material, &lights, scene.specular, eye);
-            !lighting_math::gouraud_suffices(bound, scene.error_budget) as u32
-        })
-        .collect()
-}
-
-/// Each triangle's plane `n · p = d` relative to `origin`, formed in f64, as `[n, d]` (the
-/// same as the CPU renderer's); one zero entry where positions are not rebuilt.
-pub(crate) fn triangle_planes(
-    object: &scene::Object,
-    indices: std::ops::Range<usize>,
-    origin: DVec3,
-    rebuilds: bool,
-) -> Vec<[f32; 4]> {
-    if !rebuilds {
-        return vec![[0.0; 4]];
-    }
-    let model = object.model.as_dmat4();
-    let mesh = &object.mesh;
-    (indices.start / 3..indices.end / 3)
-        .map(|t| {
-            let corners =
-                mesh.triangle(t).map(|v| model.transform_point3(mesh.positions[v].as_dvec3()) - origin);
-            mesh::triangle_plane(corners)
-        })
-        .collect()
+    (part.indices.start / 3..part.indices.end / 3).map(move |t| {
+        let corners = mesh.triangle(t);
+        let triangle = lighting_math::ShadedTriangle {
+            positions: corners
+                .map(|v| (model.transform_point3(mesh.positions[v].as_dvec3()) - origin).as_vec3()),
+            normals: corners.map(normal),
+            colors: corners.map(color),
+        };
+        let bound =
+            lighting_math::gouraud_error_bound(&triangle, &part.material, lights, scene.specular, eye);
+        !lighting_math::gouraud_suffices(bound, scene.error_budget)
+    })
 }

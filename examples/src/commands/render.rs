@@ -145,9 +145,8 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     if arguments.write_scene.is_some() && !model_file {
         return Err(Failure::bad_input("--write-scene needs a model file (.obj, .gltf, .glb) as input"));
     }
-    if arguments.write_scene.is_some()
-        && std::path::absolute(&arguments.scene).ok().and_then(|p| p.to_str().map(str::len)).is_none()
-    {
+    let utf8 = std::path::absolute(&arguments.scene).is_ok_and(|p| p.to_str().is_some());
+    if arguments.write_scene.is_some() && !utf8 {
         return Err(Failure::bad_input(format!(
             "{}: --write-scene cannot name this model: its path is not UTF-8, and a scene file (TOML) holds UTF-8 text only",
             shown_path(&arguments.scene)
