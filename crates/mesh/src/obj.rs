@@ -99,12 +99,18 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
     let mut blank: Vec<std::ops::Range<usize>> = Vec::new();
     let mut seen_libraries = std::collections::HashSet::new();
     let available = budget.remaining();
-    let cost = |summary: &ObjSummary| {
-        summary.bytes().saturating_add(summary.triangles.saturating_mul(budget.triangle_cost()))
-    };
-    let over = |summary: &ObjSummary, line_no: usize| {
-        let needed = cost(summary);
-        MeshError::line(
+    // What the faces and parts so far need, with `extra` corners of a face still being read
+    // (a one-line fan of millions of corners is refused while it is read).
+    let fits = |summary: &ObjSummary, extra: u64, line_no: usize| -> Result<(), MeshError> {
+        let triangles = summary.triangles + extra.saturating_sub(2);
+        let needed = summary
+            .bytes()
+            .saturating_add(extra.saturating_mul(OBJ_BYTES_PER_CORNER))
+            .saturating_add(triangles.saturating_mul(budget.triangle_cost()));
+        if needed <= available {
+            return Ok(());
+        }
+        Err(MeshError::line(
             path,
             line_no,
             format!(
@@ -113,7 +119,7 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
                 crate::input::mebibytes(budget.limit()),
                 crate::input::mebibytes(available)
             ),
-        )
+        ))
     };
     let mut offset = 0usize;
     for (number, raw_with_end) in text.split_inclusive('\n').enumerate() {
@@ -205,14 +211,8 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
                             escape_control(corner)
                         )));
                     }
-                    // A face of millions of corners on one line: refused while it is read.
                     if keyword == "f" && count % 65_536 == 0 {
-                        let mut so_far = summary.clone_counts();
-                        so_far.corners += count;
-                        so_far.triangles += count - 2;
-                        if cost(&so_far) > available {
-                            return Err(over(&so_far, line_no));
-                        }
+                        fits(&summary, count, line_no)?;
                     }
                 }
                 if count < least {
@@ -224,9 +224,7 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
                 if keyword == "f" {
                     summary.corners += count;
                     summary.triangles += count - 2;
-                    if cost(&summary) > available {
-                        return Err(over(&summary, line_no));
-                    }
+                    fits(&summary, 0, line_no)?;
                 }
             }
             "o" | "g" | "usemtl" => {
@@ -234,9 +232,7 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
                     return Err(error("`usemtl` needs a material name".into()));
                 }
                 summary.parts += 1;
-                if cost(&summary) > available {
-                    return Err(over(&summary, line_no));
-                }
+                fits(&summary, 0, line_no)?;
             }
             "mtllib" => {
                 let name = line.trim_start()[keyword.len()..].trim();
@@ -263,18 +259,6 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
     summary.text = String::from_utf8(bytes)
         .map_err(|_| MeshError::file(path, "is not UTF-8 once its comments are removed"))?;
     Ok(summary)
-}
-
-impl ObjSummary {
-    /// The counts alone (no text, no libraries).
-    fn clone_counts(&self) -> ObjSummary {
-        ObjSummary {
-            corners: self.corners,
-            triangles: self.triangles,
-            parts: self.parts,
-            ..ObjSummary::default()
-        }
-    }
 }
 
 /// The 1-based line at which `parse` first fails on the prefixes of `text` (tobj stops at its
