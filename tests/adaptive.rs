@@ -7,7 +7,7 @@
 use glam::Vec3;
 use ilumina_tests::load;
 use scene::{Scene, Shading};
-use shading_cpu::{Precision, Renderer};
+use shading_cpu::{Precision, RenderOptions, Renderer};
 
 /// Lit colours are never negative: a pixel with a negative channel is uncovered.
 const UNCOVERED: f32 = -1000.0;
@@ -24,8 +24,7 @@ fn adaptive_error(scene: &Scene) -> (f32, f64) {
     let times = renderer.stage_times();
     let share = times.per_pixel as f64 / times.triangles.max(1) as f64;
     scene.shading = Shading::Phong;
-    let mut exact = Renderer::new();
-    exact.precision = Precision::F64;
+    let mut exact = Renderer::with_options(RenderOptions::default().with_precision(Precision::F64)).unwrap();
     let reference = exact.render(&scene);
     let mut largest: f32 = 0.0;
     for (a, r) in adaptive.pixels().iter().zip(reference.pixels()) {

@@ -83,8 +83,9 @@ fn check_at(
     margin: f64,
     tolerance: f64,
 ) -> (usize, f64) {
-    let mut renderer = shading_cpu::Renderer::new();
-    renderer.precision = precision;
+    let mut renderer =
+        shading_cpu::Renderer::with_options(shading_cpu::RenderOptions::default().with_precision(precision))
+            .unwrap();
     let image = renderer.render(scene);
     let (mut compared, mut worst) = (0, 0.0f64);
     for y in (step / 2..scene.output.height).step_by(step as usize) {

@@ -2,7 +2,7 @@
 //! lighting equation, defined in f64; the expected value is lighting-math's f64 `shade`, and
 //! three f32 implementations are measured against it:
 //! - lighting-math's f32 `shade` on the inputs rounded to f32 as given (world coordinates);
-//! - shading-cpu's per-pixel kernel (`lanes::shade_lanes`, what its Phong pass runs) on the
+//! - shading-cpu's per-pixel kernel (`light_lanes::shade_lanes`, what its Phong pass runs) on the
 //!   inputs as the renderer prepares them: shifted in f64 to the centre of the object being
 //!   shaded, then rounded ([`scene::Object::shading_origin`]; here the object is taken as
 //!   one of unit size around the point, centred on the point's nearest integer coordinates);
@@ -19,7 +19,7 @@ use lighting_math::{
     AmbientLight, Attenuation, DirectionalLight, Light, Material, PointLight, SpecularModel, SpotCone,
     SpotLight,
 };
-use shading_cpu::lanes::{shade_lanes, Power, Vec3Lanes, LANES};
+use shading_cpu::light_lanes::{shade_lanes, Power, Vec3Lanes, LANES};
 
 /// One evaluation, in f64.
 #[derive(Clone, Debug)]

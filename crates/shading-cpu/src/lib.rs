@@ -4,14 +4,15 @@
 //! [documented there](lighting_math#the-lighting-equation)), with the three shading models of
 //! SPEC §2: flat (centroid or provoking vertex), Gouraud and Phong.
 //!
-//! The pipeline, one private module per stage (the sources under `src/` are the reference): `vertex` (world transform with the normal matrix,
-//! per-vertex or per-face lighting), `clip` (near, far and guard-band clipping in
-//! homogeneous coordinates), `raster` (24.8 fixed-point edge functions, pixel centres at
-//! +0.5, top-left fill rule, depth "less"), `shade` (one kernel per combination of model,
-//! texture, specular, attenuation and Blinn-Phong, chosen from what the scene needs: Phong
-//! and textures through a visibility buffer, flat and Gouraud as they rasterize), [`lanes`]
-//! (the equation over 8 pixels at once, SSE2 or AVX2), `strip` (flat and Gouraud set up
-//! and shaded strip by strip, no triangle list kept), and `renderer` (bands of rows in
+//! The pipeline, one private module per stage (the sources under `src/` are the reference):
+//! `vertex` (world transform with the normal matrix, per-vertex or per-face lighting), `clip`
+//! (near, far and guard-band clipping in homogeneous coordinates), `cull`, `assemble`
+//! (triangles set up and binned by band), `raster` (24.8 fixed-point edge functions, pixel
+//! centres at +0.5, top-left fill rule, depth "less"), `shade` (one kernel per combination of
+//! model, texture, specular, attenuation and Blinn-Phong, compiled for SSE2 and AVX2, with
+//! `light_lanes`, the equation over 8 pixels at once), `strip` (flat and Gouraud set up and
+//! shaded strip by strip, no triangle list kept), `kernels` (the one table that picks a
+//! frame's path and kernels from what the scene needs) and `renderer` (bands of rows in
 //! parallel with rayon, bit-identical for any thread count; the hidden back faces of closed
 //! meshes skipped). The target is linear f32 ([`Framebuffer`]) or 8-bit
 //! ([`Rgba8Framebuffer`]). All interpolation is perspective-correct.
@@ -24,43 +25,49 @@
 //! assert_ne!(image.get(32, 32), scene.output.background); // the sphere covers the centre
 //! ```
 
-// The stages in the order data flows through them (docs/ARCHITECTURE.md); leaves last.
+// The stages in the order data flows through them (docs/ARCHITECTURE.md), one line each;
+// the leaves they share last.
+// Vertex: world positions and normals, per-vertex or per-face lighting.
+pub(crate) mod vertex;
 // Clip: near, far and guard band, in homogeneous coordinates.
 pub(crate) mod clip;
 // Cull: the back faces a closed mesh hides.
 mod cull;
-// The equation over eight pixels at once.
-pub mod lanes;
+// Assemble and bin: triangles set up, in submission order, binned by band.
+mod assemble;
+// Rasterize: fixed-point edge functions, the fill rule, depth.
+pub(crate) mod raster;
+// Shade: the visibility buffer's deferred kernels and the per-triangle forward kernels.
+pub(crate) mod shade;
+// The equation over eight pixels at once (public for the workspace's stability tests only).
+#[doc(hidden)]
+pub mod light_lanes;
+// The strip path: flat and Gouraud set up and shaded strip by strip.
+mod strip;
 // Lines (axes, wireframe edges), drawn after the triangles.
 pub(crate) mod line;
 // Store: a pixel of either target.
 mod pixel;
-// Rasterize: fixed-point edge functions, the fill rule, depth.
-pub(crate) mod raster;
-// The frame: bands in parallel, the two paths, the buffers kept between frames.
+// The kernel table: which path and kernels run a frame.
+mod kernels;
+// The frame: the stages in order, bands or strips in parallel, buffers kept between frames.
 pub(crate) mod renderer;
-// Assemble and bin: triangles set up, in submission order, binned by band.
-mod setup;
-// Shade: the kernels of the visibility-buffer path and the per-triangle forward kernels.
-pub(crate) mod shade;
-// The leaf that names vector instructions, and the lane types.
+// Leaf: what each shading model needs of the stages.
+mod model;
+// Leaf: the vector instructions, and the lane types.
 mod simd;
-/// The immediate path: flat and Gouraud set up and shaded strip by strip.
-mod strip;
-/// Vertex: world positions and normals, per-vertex or per-face lighting.
-pub(crate) mod vertex;
 
+pub use assemble::BAND_ROWS;
 pub use pixel::Pixel;
-pub use renderer::{render, Renderer, StageTimes};
+pub use renderer::{render, RenderError, RenderOptions, Renderer, StageTimes};
 pub use scene::{Framebuffer, ImageFormat, Rgba8Framebuffer};
-pub use setup::BAND_ROWS;
 pub use vertex::Precision;
 
 /// The scene crate this renderer reads (ilumina-scene), re-exported so that a user needs one
 /// dependency and both agree on its version.
 pub use scene;
 
-/// The most render threads a [`Renderer`] starts ([`Renderer::with_threads`] clamps to it).
+/// The most render threads a [`Renderer`] starts ([`RenderOptions::threads`] is clamped to it).
 pub const MAX_THREADS: usize = 256;
 
 /// Numbers in `[0, 1)` from `seed` (xorshift64), the same on every run: the unit tests'

@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use crate::lanes::{Mask, Vec3Lanes, LANES};
+use crate::light_lanes::{Mask, Vec3Lanes, LANES};
 
 /// A pixel type the renderer writes: linear float ([`Vec3`]) or 8-bit RGBA (`[u8; 4]`).
 pub trait Pixel: Copy + Send + Sync + 'static {

@@ -8,7 +8,7 @@
 use glam::Vec3;
 
 use crate::clip::MAX_ATTRIBUTES;
-use crate::lanes::{Lanes, Mask, LANES};
+use crate::light_lanes::{Lanes, Mask, LANES};
 use crate::line::line_pixels;
 use crate::simd::{blend, depth_test_less, inside_edges, sign_bits};
 
@@ -33,7 +33,7 @@ pub struct ScreenVertex {
 }
 
 /// A set-up triangle: edge functions, bounding box, and what shading needs (its corners'
-/// attributes are kept beside it, in [`crate::setup::SetUp::attributes`]).
+/// attributes are kept beside it, in [`crate::assemble::SetUp::attributes`]).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Triangle {
     /// `E_k(X, Y) = a_k·X + b_k·Y + c_k` in fixed point; `E_k` is the edge opposite vertex `k`,

@@ -1,8 +1,10 @@
-//! The frame, stage by stage: lights and parts gathered, vertex stage, clipping, setup and
-//! binning into bands of rows (`setup.rs`), then per band (in parallel) rasterization into
-//! the visibility buffer and shading (`shade.rs`), and the scene's lines (`line.rs`). Flat
-//! and Gouraud frames are immediate (`strip.rs`): the setup stage only bins the mesh
-//! triangles by strip, and each strip sets its triangles up as it shades them.
+//! The frame, stage by stage: lights and parts gathered, vertex stage, then one of the two
+//! paths of [`FramePath`] (chosen in `kernels.rs`), and the scene's lines (`line.rs`).
+//!
+//! - **Visibility buffer**: clipping, setup and binning into bands of rows (`assemble.rs`),
+//!   then per band (in parallel) rasterization into triangle ids and shading (`shade.rs`).
+//! - **Strips** (flat and Gouraud, untextured, filled; `strip.rs`): the setup stage only bins
+//!   the mesh triangles by strip, and each strip sets its triangles up as it shades them.
 //!
 //! Each band (or strip) processes its triangles in submission order and none reads another's
 //! pixels, so the image is bit-identical for any number of threads.
@@ -14,15 +16,15 @@ use lighting_math::Terms;
 use rayon::prelude::*;
 use scene::{Cull, Scene, SceneNeeds, Shading};
 
+use crate::assemble::{assemble_part, Chunk, Decisions, PartJob, PartShading, SetUp, Target, BAND_ROWS};
 use crate::cull::culling;
-use crate::lanes::Power;
+use crate::kernels::{frame_path, FrameKey, FramePath};
+use crate::light_lanes::Power;
 use crate::line::draw_lines;
+use crate::model::{lights_vertices, AttributeWindow};
 use crate::raster::{rasterize_bin, CullFace};
-use crate::setup::{
-    setup_part, AttributeWindow, Chunk, Decisions, PartJob, PartShading, SetUp, Target, BAND_ROWS,
-};
-use crate::shade::{select_forward_kernel, select_kernel, ShadeInputs};
-use crate::strip::{select_strip_kernel, StripFrame, Strips, STRIP_ROWS};
+use crate::shade::ShadeInputs;
+use crate::strip::{StripFrame, Strips, STRIP_ROWS};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 
@@ -30,13 +32,13 @@ use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StageTimes {
     /// Lights and parts gathered, vertex stage, clipping, triangle setup and binning into
-    /// bands (done in the setup's parallel chunks); in an immediate frame (flat, Gouraud),
+    /// bands (done in the setup's parallel chunks); in a strip-path frame (flat, Gouraud),
     /// the vertex stage and the binning into strips only.
     pub setup: std::time::Duration,
     /// Sizing the buffers.
     pub bin: std::time::Duration,
     /// Per band: clearing, rasterization, depth test and shading (and the 8-bit store); in
-    /// an immediate frame, per strip, the triangles' setup and clipping too.
+    /// a strip-path frame, per strip, the triangles' setup and clipping too.
     pub shade: std::time::Duration,
     /// The scene's lines.
     pub lines: std::time::Duration,
@@ -47,16 +49,79 @@ pub struct StageTimes {
     pub per_pixel: usize,
 }
 
-/// A reusable CPU renderer: keeps its buffers between frames and, optionally, its own
-/// thread pool.
+/// How a [`Renderer`] renders; each field's default is [`RenderOptions::default`]'s.
+///
+/// ```
+/// use ilumina_shading_cpu::{Precision, RenderOptions, Renderer};
+/// let options = RenderOptions::default().with_threads(2).with_precision(Precision::F64);
+/// let renderer = Renderer::with_options(options)?;
+/// assert_eq!(renderer.options().threads, Some(2));
+/// # Ok::<(), ilumina_shading_cpu::RenderError>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct RenderOptions {
+    /// Render threads: `None` (the default) renders on rayon's global pool, one thread per
+    /// core; `Some(n)` on the renderer's own pool of `n` threads, `n` clamped to
+    /// `1..=`[`MAX_THREADS`](crate::MAX_THREADS) (an OS asked for 100,000 threads takes
+    /// minutes to refuse).
+    pub threads: Option<usize>,
+    /// The arithmetic of the lighting equation: [`Precision::F32`] by default.
+    pub precision: Precision,
+    /// Rasterize the hidden back faces of closed meshes too (culled where that changes no
+    /// pixel: closed meshes seen from outside, never in wireframe): `false` by default; on,
+    /// for comparison and tests. The image is the same either way.
+    pub draw_hidden_faces: bool,
+}
+
+impl RenderOptions {
+    /// These options on a pool of their own of `threads` threads (see [`RenderOptions::threads`]).
+    #[must_use]
+    pub fn with_threads(self, threads: usize) -> Self {
+        Self { threads: Some(threads.clamp(1, crate::MAX_THREADS)), ..self }
+    }
+
+    /// These options with the equation in `precision`.
+    #[must_use]
+    pub fn with_precision(self, precision: Precision) -> Self {
+        Self { precision, ..self }
+    }
+
+    /// These options drawing (or not) the hidden back faces of closed meshes.
+    #[must_use]
+    pub fn with_hidden_faces(self, draw_hidden_faces: bool) -> Self {
+        Self { draw_hidden_faces, ..self }
+    }
+}
+
+/// Why a [`Renderer`] could not be made.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// The operating system refused the threads of [`RenderOptions::threads`].
+    Threads {
+        /// How many were asked for (after clamping).
+        threads: usize,
+        /// The system's reason.
+        reason: String,
+    },
+}
+
+impl std::fmt::Display for RenderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RenderError::Threads { threads, reason } => write!(f, "could not start {threads} render threads: {reason}"),
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+/// A reusable CPU renderer: keeps its buffers between frames and, where its
+/// [`RenderOptions`] ask, its own thread pool.
 #[derive(Default)]
 pub struct Renderer {
-    /// Rasterize the hidden back faces of closed meshes too (culled where that changes no
-    /// pixel: closed meshes seen from outside, never in wireframe): off by default; on, for
-    /// comparison and tests.
-    pub draw_hidden_faces: bool,
-    /// f32 (default) or f64 lighting.
-    pub precision: Precision,
+    options: RenderOptions,
     pool: Option<rayon::ThreadPool>,
     /// The frame's set-up triangles (and planes), reused between frames.
     set_up: SetUp,
@@ -73,11 +138,12 @@ pub struct Renderer {
     resolved: Framebuffer,
     /// Each object's transformed (and lit) vertices, reused between frames.
     scratches: Vec<VertexScratch>,
-    /// An immediate frame's parts ([`immediate`]), reused between frames.
+    /// A frame's parts where it is drawn strip by strip ([`FramePath::Strips`]), reused
+    /// between frames.
     strips: Strips,
-    /// Whether this frame is immediate ([`immediate`]).
-    immediate: bool,
-    /// How many triangles an immediate frame's strips set up.
+    /// Whether this frame is drawn strip by strip.
+    on_strips: bool,
+    /// How many triangles the strips of a frame drawn strip by strip set up.
     strip_triangles: usize,
     /// Per-chunk triangle lists, reused between frames.
     chunks: Vec<Chunk>,
@@ -94,18 +160,49 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// A renderer on rayon's global thread pool (one thread per core).
+    /// A renderer with the default [`RenderOptions`]: f32, on rayon's global thread pool (one
+    /// thread per core).
+    #[must_use]
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// A renderer with its own pool of `threads` threads (1 renders on a single thread),
-    /// at most [`MAX_THREADS`](crate::MAX_THREADS): a larger count is clamped to it (an OS
-    /// asked for 100,000 threads takes minutes to refuse).
-    pub fn with_threads(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
-        let threads = threads.clamp(1, crate::MAX_THREADS);
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-        Ok(Self { pool: Some(pool), ..Self::default() })
+    /// A renderer with `options` (and its own thread pool where they name a thread count).
+    pub fn with_options(options: RenderOptions) -> Result<Self, RenderError> {
+        let mut renderer = Self::default();
+        renderer.set_options(options)?;
+        Ok(renderer)
+    }
+
+    /// A renderer with its own pool of `threads` threads (1 renders on a single thread):
+    /// [`Renderer::with_options`] with [`RenderOptions::with_threads`].
+    pub fn with_threads(threads: usize) -> Result<Self, RenderError> {
+        Self::with_options(RenderOptions::default().with_threads(threads))
+    }
+
+    /// The options this renderer renders with.
+    #[must_use]
+    pub fn options(&self) -> &RenderOptions {
+        &self.options
+    }
+
+    /// Renders the next frames with `options`, keeping the buffers (and the thread pool,
+    /// unless the thread count changes). On an error the renderer keeps its old options.
+    pub fn set_options(&mut self, options: RenderOptions) -> Result<(), RenderError> {
+        let threads = options.threads.map(|n| n.clamp(1, crate::MAX_THREADS));
+        if threads != self.options.threads || (threads.is_some() && self.pool.is_none()) {
+            self.pool = match threads {
+                Some(threads) => Some(
+                    rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()
+                        .map_err(|e| RenderError::Threads { threads, reason: e.to_string() })?,
+                ),
+                None => None,
+            };
+        }
+        self.options = RenderOptions { threads, ..options };
+        Ok(())
     }
 
     /// Renders `scene` into a new framebuffer of `scene.output`'s size.
@@ -185,17 +282,26 @@ impl Renderer {
         self.gather_lights_and_parts(scene);
         // Adaptive, or objects of several models: each triangle says how it is shaded.
         let model = if scene.one_model() { scene.shading } else { Shading::Adaptive };
+        let key = FrameKey {
+            model,
+            precision: self.options.precision,
+            textured: needs.textures,
+            wireframe: scene.wireframe,
+            terms,
+        };
+        let path = frame_path::<P>(&key);
+        self.on_strips = path.is_strips();
         let frame = Frame { view, view_projection, terms, textured: needs.textures, width, height, model };
         self.setup_triangles(scene, &frame);
         self.stage_times.setup = lap();
         self.stage_times.per_pixel = self.set_up.per_pixel();
         self.size_buffers(width, height, !scene.lines.is_empty(), scene.wireframe);
         self.stage_times.bin = lap();
-        self.shade_bands(scene, &needs, (terms, model), width, target);
+        self.shade_bands(scene, &needs, (&key, path), width, target);
         self.stage_times.shade = lap();
         draw_lines(&scene.lines, view_projection, width, height, scene.output.srgb, &mut self.depth, target);
         self.stage_times.lines = lap();
-        self.stage_times.triangles = if self.immediate { self.strip_triangles } else { self.set_up.count() };
+        self.stage_times.triangles = if self.on_strips { self.strip_triangles } else { self.set_up.count() };
     }
 
     /// How long each stage of the last frame took (for profiling; a few clock reads a frame).
@@ -211,7 +317,7 @@ impl Renderer {
             self.frames.resize_with(scene.objects.len(), ShadingFrame::default);
         }
         for (frame, object) in self.frames.iter_mut().zip(&scene.objects) {
-            frame.center_on(scene, object, self.precision);
+            frame.center_on(scene, object, self.options.precision);
         }
         self.parts.clear();
         self.powers.clear();
@@ -229,8 +335,6 @@ impl Renderer {
             && !scene.wireframe
             && self.frames[..scene.objects.len()].iter().any(|f| f.at_eye);
         let kept = if mixed { Shading::Phong } else { frame.model };
-        // Flat and Gouraud set their triangles up as they shade them, strip by strip.
-        self.immediate = immediate(scene.wireframe, frame.model, frame.textured);
         let window = AttributeWindow::of(kept, frame.textured);
         self.set_up.start(window, keeps_planes, frame.height);
         self.strips.start(frame.height);
@@ -254,15 +358,12 @@ impl Renderer {
                 decisions.refresh(scene, object, shading_frame);
             }
             let decisions = if shading == Shading::Adaptive { &decisions.per_triangle[..] } else { &[] };
-            let per_vertex = matches!(
-                (shading, scene.flat_source),
-                (Shading::Gouraud | Shading::Adaptive, _) | (Shading::Flat, scene::FlatSource::Provoking)
-            );
+            let per_vertex = lights_vertices(shading, scene.flat_source);
             // Shading is relative to the object's centre (see `ShadingFrame`).
-            let lighting = Lighting { frame: shading_frame, precision: self.precision, terms: frame.terms };
+            let lighting = Lighting { frame: shading_frame, precision: self.options.precision, terms: frame.terms };
             let cull = match culling(scene, object, frame.view) {
-                CullFace::Back if self.draw_hidden_faces && scene.cull != Cull::Back => CullFace::None,
-                CullFace::Front if self.draw_hidden_faces => CullFace::None,
+                CullFace::Back if self.options.draw_hidden_faces && scene.cull != Cull::Back => CullFace::None,
+                CullFace::Front if self.options.draw_hidden_faces => CullFace::None,
                 cull => cull,
             };
             scratch.transform(
@@ -278,7 +379,7 @@ impl Renderer {
                     scratch.light_part(object, indices, &part.material, &lighting);
                 }
                 let size = (frame.width, frame.height);
-                if self.immediate {
+                if self.on_strips {
                     self.strips.add_part((o, object, scratch), (p, part_id), (shading, cull), size);
                 } else {
                     let target = Target { width: frame.width, height: frame.height, cull, part: part_id };
@@ -292,7 +393,7 @@ impl Renderer {
                         how: model,
                         window,
                     };
-                    setup_part(&job, &mut self.chunks, &mut self.set_up);
+                    assemble_part(&job, &mut self.chunks, &mut self.set_up);
                 }
                 part_id += 1;
             }
@@ -301,7 +402,7 @@ impl Renderer {
 
     /// Sizes the frame's depth (where the lines or the wireframe read it after the bands),
     /// the edge buffer and each thread's band of depth and ids; they are cleared band by band
-    /// while shading (in parallel, while the band is in cache). An immediate frame keeps no
+    /// while shading (in parallel, while the band is in cache). A strip-path frame keeps no
     /// ids (its kernels shade as they rasterize).
     fn size_buffers(&mut self, width: u32, height: u32, lines: bool, wireframe: bool) {
         let pixels = width as usize * height as usize;
@@ -314,14 +415,14 @@ impl Renderer {
         if self.scratch.len() < threads {
             self.scratch.resize_with(threads, Mutex::default);
         }
-        let rows = if self.immediate { STRIP_ROWS } else { BAND_ROWS };
+        let rows = if self.on_strips { STRIP_ROWS } else { BAND_ROWS };
         let band = width as usize * rows.min(height as usize);
         for scratch in &mut self.scratch {
             let scratch = scratch.get_mut().unwrap_or_else(PoisonError::into_inner);
             if self.depth.is_empty() && scratch.depth.len() < band {
                 scratch.depth.resize(band, 1.0);
             }
-            if !self.immediate && scratch.ids.len() < band {
+            if !self.on_strips && scratch.ids.len() < band {
                 scratch.ids.resize(band, u32::MAX);
             }
         }
@@ -332,25 +433,21 @@ impl Renderer {
         }
     }
 
-    /// Per band, in parallel: rasterization (into the visibility buffer, or shading as it
-    /// rasterizes for the forward kernels) and shading with the kernel the scene needs.
+    /// The frame's pixels along its [`FramePath`], in parallel: strip by strip (set up,
+    /// rasterized and shaded at once), or band by band (rasterized into the visibility buffer,
+    /// then shaded by the deferred kernel).
     fn shade_bands<P: Pixel>(
         &mut self,
         scene: &Scene,
         needs: &SceneNeeds,
-        (terms, model): (Terms, Shading),
+        (key, path): (&FrameKey, FramePath<P>),
         width: u32,
         target: &mut [P],
     ) {
-        let kernel = select_kernel::<P>(self.precision, model, needs.textures, terms);
-        let forward = match (scene.wireframe, model, self.precision) {
-            // The f64 kernel shades every pixel itself.
-            (true, _, _) | (false, Shading::Adaptive, Precision::F64) => None,
-            _ => select_forward_kernel::<P>(model, needs.textures),
-        };
-        // Adaptive: the forward pass shades the interpolated triangles and leaves the others'
-        // ids for the kernel, which then shades only those.
-        let forward_shaded = forward.is_some() && model == Shading::Adaptive;
+        let model = key.model;
+        // Adaptive: the first pass shades the interpolated triangles and leaves the others'
+        // ids for the deferred kernel, which then shades only those.
+        let forward_shaded = matches!(path, FramePath::VisibilityBuffer { interpolated: Some(_), .. });
         let inputs = ShadeInputs {
             triangles: self.set_up.triangles(),
             attributes: self.set_up.attributes(),
@@ -371,48 +468,49 @@ impl Renderer {
         let (triangles, bins, wireframe) = (self.set_up.triangles(), self.set_up.bins(), scene.wireframe);
         let band_rows = row * BAND_ROWS;
         let (set_up, partial_clear) = (&self.set_up, !wireframe && scene.lines.is_empty());
-        if self.immediate {
-            let height = (target.len() / row.max(1)) as u32;
-            let strip_frame = StripFrame {
-                scene,
-                strips: &self.strips,
-                scratches: &self.scratches,
-                frames: &self.frames,
-                precision: self.precision,
-                terms,
-                width,
-                height,
-            };
-            let kernel =
-                select_strip_kernel::<P>(model, needs.textures).expect("an immediate frame has a kernel");
-            let strip_rows = row * STRIP_ROWS;
-            let shade = |strip: usize, colors: &mut [P], depth: &mut [f32]| {
-                let start = (strip * STRIP_ROWS) as i32;
-                let end = start + (colors.len() / row) as i32;
-                // Rasterization reads depth only across the columns the strip's triangles
-                // may reach; the lines read all of it.
-                let (low, high) = if partial_clear { self.strips.columns(strip) } else { (0, row) };
-                let clear = low.min(high)..high.min(row);
-                for depth in depth.chunks_exact_mut(row) {
-                    depth[clear.clone()].fill(1.0);
-                }
-                kernel(&inputs, &strip_frame, (start, end), row, depth, colors)
-            };
-            let (strips, scratch) = (target.par_chunks_mut(strip_rows).enumerate(), &self.scratch);
-            self.strip_triangles = if self.depth.is_empty() {
-                strips
-                    .map(|(strip, colors)| {
-                        with_band_scratch(scratch, colors.len(), |depth, _| shade(strip, colors, depth))
-                    })
-                    .sum()
-            } else {
-                strips
-                    .zip(self.depth.par_chunks_mut(strip_rows))
-                    .map(|((strip, colors), depth)| shade(strip, colors, depth))
-                    .sum()
-            };
-            return;
-        }
+        let (interpolated, kernel) = match path {
+            FramePath::VisibilityBuffer { interpolated, deferred } => (interpolated, deferred),
+            FramePath::Strips(kernel) => {
+                let height = (target.len() / row.max(1)) as u32;
+                let strip_frame = StripFrame {
+                    scene,
+                    strips: &self.strips,
+                    scratches: &self.scratches,
+                    frames: &self.frames,
+                    precision: self.options.precision,
+                    terms: key.terms,
+                    width,
+                    height,
+                };
+                let strip_rows = row * STRIP_ROWS;
+                let shade = |strip: usize, colors: &mut [P], depth: &mut [f32]| {
+                    let start = (strip * STRIP_ROWS) as i32;
+                    let end = start + (colors.len() / row) as i32;
+                    // Rasterization reads depth only across the columns the strip's triangles
+                    // may reach; the lines read all of it.
+                    let (low, high) = if partial_clear { self.strips.columns(strip) } else { (0, row) };
+                    let clear = low.min(high)..high.min(row);
+                    for depth in depth.chunks_exact_mut(row) {
+                        depth[clear.clone()].fill(1.0);
+                    }
+                    kernel(&inputs, &strip_frame, (start, end), row, depth, colors)
+                };
+                let (strips, scratch) = (target.par_chunks_mut(strip_rows).enumerate(), &self.scratch);
+                self.strip_triangles = if self.depth.is_empty() {
+                    strips
+                        .map(|(strip, colors)| {
+                            with_band_scratch(scratch, colors.len(), |depth, _| shade(strip, colors, depth))
+                        })
+                        .sum()
+                } else {
+                    strips
+                        .zip(self.depth.par_chunks_mut(strip_rows))
+                        .map(|((strip, colors), depth)| shade(strip, colors, depth))
+                        .sum()
+                };
+                return;
+            }
+        };
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], ids: &mut [u32], edges: &mut [u8]| {
             let start = (band * BAND_ROWS) as i32;
             let end = start + (colors.len() / row) as i32;
@@ -423,11 +521,7 @@ impl Renderer {
             for depth in depth.chunks_exact_mut(row) {
                 depth[clear.clone()].fill(1.0);
             }
-            if let Some(forward) = forward {
-                if !forward_shaded {
-                    forward(&inputs, &bins[band], (start, end), row, depth, &mut [], colors);
-                    return;
-                }
+            if let Some(forward) = interpolated {
                 // Adaptive: ids are kept, and the kernel run, only across the columns of the
                 // band's per-pixel triangles (none: the forward pass does everything).
                 let (mut low, mut high) = (row, 0);
@@ -492,7 +586,7 @@ struct BandScratch {
 }
 
 /// Runs `f` with the calling thread's band of depth and ids, `pixels` long each (empty where
-/// the frame keeps none there: its depth is the frame's, or an immediate frame's ids).
+/// the frame keeps none there: its depth is the frame's, or a strip-path frame's ids).
 fn with_band_scratch<R>(
     scratch: &[Mutex<BandScratch>],
     pixels: usize,
@@ -520,12 +614,6 @@ fn thread_band_scratch<T>(scratch: &[Mutex<T>]) -> Option<MutexGuard<'_, T>> {
         Err(TryLockError::WouldBlock) => None,
     };
     free(own).or_else(|| (0..scratch.len()).find_map(free))
-}
-
-/// Whether a frame is immediate (see `strip.rs`): where the forward kernels of flat and
-/// Gouraud shade it (no wireframe, no texture), which look no triangle up by id.
-fn immediate(wireframe: bool, model: Shading, textured: bool) -> bool {
-    !wireframe && !textured && matches!(model, Shading::Flat | Shading::Gouraud)
 }
 
 /// What the stages of one frame share.
@@ -581,7 +669,7 @@ mod tests {
     #[test]
     fn a_reused_renderer_keeps_each_frames_strips_and_nothing_of_the_last_frame() {
         // Frames of changing models and sizes, with and without lines, through one renderer:
-        // each immediate frame's strips hold exactly what a fresh renderer's hold, and the
+        // each strip-path frame's strips hold exactly what a fresh renderer's hold, and the
         // image is the fresh one's.
         let mut reused = Renderer::with_threads(2).unwrap();
         for (shading, height, offscreen) in [
@@ -604,7 +692,7 @@ mod tests {
             let expected = fresh.render(&scene);
             let image = reused.render(&scene);
             assert!(image.pixels() == expected.pixels(), "{shading} {height}: the image differs");
-            assert_eq!(reused.immediate, shading != "phong", "{shading}");
+            assert_eq!(reused.on_strips, shading != "phong", "{shading}");
             assert_eq!(reused.stage_times().triangles, fresh.stage_times().triangles);
             if shading != "phong" {
                 let bins = reused.strips.bin_sizes();
@@ -620,7 +708,7 @@ mod tests {
     fn tall_triangles_kept_once_are_still_drawn_in_submission_order() {
         // Small triangles and slivers tens of strips tall (kept once, in the wide lists) in
         // one plane facing the eye, each of its own color: every covered pixel has the same
-        // depth, so the first triangle submitted wins it ("less"), and the immediate frame
+        // depth, so the first triangle submitted wins it ("less"), and the strip-path frame
         // must set them up in submission order. The reference is the same frame shaded
         // through the frame's list of triangles (adaptive with an unlimited budget: every
         // triangle interpolated, as Gouraud).
@@ -651,7 +739,7 @@ mod tests {
         object.parts[0].material.ka = glam::Vec3::ONE;
         let mut immediate = Renderer::with_threads(2).unwrap();
         let image = immediate.render(&scene);
-        assert!(immediate.immediate);
+        assert!(immediate.on_strips);
         let (wide, bins) = immediate.strips.entries();
         assert!(wide > 100, "{wide} wide triangles");
         assert!(bins + wide <= 2 * 600, "{bins} bin entries and {wide} wide for 600 triangles");
@@ -659,10 +747,10 @@ mod tests {
         scene.error_budget = f32::INFINITY;
         let mut listed = Renderer::with_threads(2).unwrap();
         let expected = listed.render(&scene);
-        assert!(!listed.immediate && listed.stage_times().per_pixel == 0);
+        assert!(!listed.on_strips && listed.stage_times().per_pixel == 0);
         let covered = expected.pixels().iter().filter(|&&p| p != scene.output.background).count();
         assert!(covered > 20_000, "{covered} pixels covered");
-        assert!(image.pixels() == expected.pixels(), "the immediate frame differs from the listed one");
+        assert!(image.pixels() == expected.pixels(), "the strip-path frame differs from the listed one");
         assert_eq!(immediate.stage_times().triangles, listed.stage_times().triangles);
     }
 
@@ -687,7 +775,7 @@ mod tests {
         // several pieces, the extras appended after the part's slots) and the far plane
         // through its back, its back faces culled (holes in the slots). The frame
         // list's frame (adaptive, unlimited budget: every triangle interpolated) must draw the
-        // immediate Gouraud frame's image (the strips set up on their own), its bins naming
+        // strip-path Gouraud frame's image (the strips set up on their own), its bins naming
         // every set-up triangle and no hole.
         let text = "shading = \"gouraud\"\ncull = \"back\"\n[output]\nwidth = 160\nheight = 120\n\
                     [camera]\neye = [0.5, 0.3, 2.9]\ntarget = [0.0, 0.0, 0.0]\nnear = 2.2\nfar = 3.5\n\
@@ -697,12 +785,12 @@ mod tests {
         let mut scene = scene::parse_scene(text, &base).unwrap();
         let mut immediate = Renderer::with_threads(2).unwrap();
         let image = immediate.render(&scene);
-        assert!(immediate.immediate);
+        assert!(immediate.on_strips);
         scene.shading = Shading::Adaptive;
         scene.error_budget = f32::INFINITY;
         let mut listed = Renderer::with_threads(2).unwrap();
         let expected = listed.render(&scene);
-        assert!(!listed.immediate);
+        assert!(!listed.on_strips);
         let (set_up, slots) = (listed.stage_times().triangles, scene.objects[0].mesh.indices.len() / 3);
         let len = listed.set_up.triangles().len();
         assert!(len > slots, "no extra pieces: {len} slots used for {slots} triangles");
@@ -717,7 +805,7 @@ mod tests {
             "the bins name other than the set-up triangles"
         );
         assert!(named[slots..].iter().all(|&n| n), "an extra piece is named by no bin");
-        assert!(image.pixels() == expected.pixels(), "the listed frame differs from the immediate one");
+        assert!(image.pixels() == expected.pixels(), "the listed frame differs from the strip-path one");
         assert_eq!(immediate.stage_times().triangles, set_up);
     }
 }

@@ -9,12 +9,13 @@
 use glam::{Vec2, Vec3};
 use mesh::Texture;
 
-use scene::{Shading, TextureFilter};
+use scene::TextureFilter;
 
-use crate::lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
+use crate::assemble::{CornerAttributes, Corners};
+use crate::light_lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
+use crate::model::{self, AttributeWindow};
 use crate::raster::{prefetch, LaneRow, Triangle, PREFETCH_AHEAD};
-use crate::setup::{AttributeWindow, CornerAttributes, Corners};
-use crate::vertex::{layout, Precision, ShadingFrame};
+use crate::vertex::{layout, ShadingFrame};
 use crate::Pixel;
 use lighting_math::{SurfacePoint, Terms};
 
@@ -93,33 +94,6 @@ fn rebuild_positions(
         if along.abs() > 1e-6 * ray.length() {
             position.set(i, ray * (plane[3] / along));
         }
-    }
-}
-
-/// The kernels' `MODEL` parameter: a [`Shading`] as the `u8` const generics take (stable Rust
-/// has no enum const parameters).
-pub mod model {
-    use scene::Shading;
-    /// [`Shading::Flat`]: the triangle's color.
-    pub const FLAT: u8 = Shading::Flat as u8;
-    /// [`Shading::Gouraud`]: the interpolated vertex color.
-    pub const GOURAUD: u8 = Shading::Gouraud as u8;
-    /// [`Shading::Phong`]: the equation per pixel.
-    pub const PHONG: u8 = Shading::Phong as u8;
-    /// [`Shading::Adaptive`] (and frames of several models): per triangle, Phong or the
-    /// interpolated corner colors.
-    pub const ADAPTIVE: u8 = Shading::Adaptive as u8;
-
-    /// The corner attributes a kernel of `model` reads: a constant once the kernel is
-    /// instantiated, so that its attribute reads compile to fixed offsets.
-    #[inline(always)]
-    pub(crate) fn window(model: u8, textured: bool) -> crate::setup::AttributeWindow {
-        let shading = match model {
-            FLAT => Shading::Flat,
-            GOURAUD => Shading::Gouraud,
-            _ => Shading::Phong,
-        };
-        crate::setup::AttributeWindow::of(shading, textured)
     }
 }
 
@@ -585,18 +559,6 @@ crate::with_avx2! {
 /// per-pixel triangles; else empty) and pixels.
 pub type ForwardKernel<P> = fn(&ShadeInputs, &[u32], (i32, i32), usize, &mut [f32], &mut [u32], &mut [P]);
 
-/// The forward kernel for `model`, where the model has one: flat and Gouraud without a
-/// texture (a per-pixel model, or a texture fetch, is cheaper shaded once per pixel after
-/// visibility is known).
-pub fn select_forward_kernel<P: Pixel>(shading: Shading, texture: bool) -> Option<ForwardKernel<P>> {
-    match (shading, texture) {
-        (Shading::Flat, false) => Some(forward_band::<P, { model::FLAT }>),
-        (Shading::Gouraud, false) => Some(forward_band::<P, { model::GOURAUD }>),
-        (Shading::Adaptive, false) => Some(forward_band::<P, { model::ADAPTIVE }>),
-        _ => None,
-    }
-}
-
 /// A shading kernel: one instantiation of the band shader.
 /// The arguments: inputs, the band's first row, the width, the columns any triangle reaches,
 /// the band's visibility buffer, its wireframe edges (empty unless wireframe: which edge of
@@ -692,40 +654,5 @@ pub fn shade_band_f64<P: Pixel>(
             }
             *pixel = P::from_linear(lit, inputs.srgb);
         }
-    }
-}
-
-/// Picks the kernel for a precision, a shading model, texturing and the terms the scene
-/// needs: only those are compiled into it.
-pub fn select_kernel<P: Pixel>(
-    precision: Precision,
-    shading: Shading,
-    texture: bool,
-    terms: Terms,
-) -> Kernel<P> {
-    macro_rules! pick {
-        ($m:expr, $t:expr) => {
-            match (terms.specular, terms.attenuation, terms.blinn) {
-                (false, false, _) => shade_band::<P, $m, $t, false, false, false>,
-                (false, true, _) => shade_band::<P, $m, $t, false, true, false>,
-                (true, false, false) => shade_band::<P, $m, $t, true, false, false>,
-                (true, true, false) => shade_band::<P, $m, $t, true, true, false>,
-                (true, false, true) => shade_band::<P, $m, $t, true, false, true>,
-                (true, true, true) => shade_band::<P, $m, $t, true, true, true>,
-            }
-        };
-    }
-    if precision == Precision::F64 && shading.is_per_pixel() {
-        return shade_band_f64::<P>;
-    }
-    match (shading, texture) {
-        (Shading::Flat, false) => shade_band::<P, { model::FLAT }, false, false, false, false>,
-        (Shading::Flat, true) => shade_band::<P, { model::FLAT }, true, false, false, false>,
-        (Shading::Gouraud, false) => shade_band::<P, { model::GOURAUD }, false, false, false, false>,
-        (Shading::Gouraud, true) => shade_band::<P, { model::GOURAUD }, true, false, false, false>,
-        (Shading::Phong, false) => pick!({ model::PHONG }, false),
-        (Shading::Phong, true) => pick!({ model::PHONG }, true),
-        (Shading::Adaptive, false) => pick!({ model::ADAPTIVE }, false),
-        (Shading::Adaptive, true) => pick!({ model::ADAPTIVE }, true),
     }
 }

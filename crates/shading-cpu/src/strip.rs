@@ -14,17 +14,17 @@
 use rayon::prelude::*;
 use scene::{Scene, Shading};
 
+use crate::assemble::{
+    prefetch_corners, set_up_triangle, Corners, PartJob, PartShading, Sink, Target, PREFETCH_AHEAD,
+};
 use crate::clip::classify;
+use crate::model::{self, AttributeWindow};
 use crate::pixel::Pixel;
 use crate::raster::{pixels_between, CullFace, Triangle};
-use crate::setup::{
-    prefetch_corners, set_up_triangle, AttributeWindow, Corners, PartJob, PartShading, Sink, Target,
-    PREFETCH_AHEAD,
-};
-use crate::shade::{forward_triangle, model, ShadeInputs};
+use crate::shade::{forward_triangle, ShadeInputs};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 
-/// Rows per strip: the unit of parallel work of an immediate frame.
+/// Rows per strip: the unit of parallel work of a strip-path frame.
 pub(crate) const STRIP_ROWS: usize = 32;
 
 /// Mesh triangles per chunk of the parallel binning.
@@ -42,7 +42,7 @@ fn union(a: Reach, b: Reach) -> Reach {
     (a.0.min(b.0), a.1.max(b.1))
 }
 
-/// One part of an immediate frame, as its strips set it up.
+/// One part of a strip-path frame, as its strips set it up.
 #[derive(Clone, Copy)]
 struct StripPart {
     /// The object and the part within it.
@@ -97,7 +97,7 @@ impl StripChunk {
     }
 }
 
-/// An immediate frame's parts and their triangles binned by strip, reused between frames
+/// A strip-path frame's parts and their triangles binned by strip, reused between frames
 /// (the lists keep their capacity).
 #[derive(Default)]
 pub(crate) struct Strips {
@@ -371,7 +371,7 @@ fn walk_strip<S: Sink>(frame: &StripFrame, strip: usize, window: AttributeWindow
     }
 }
 
-/// Sets up and shades rows `rows` (first, end) of an immediate frame into the strip's `depth`
+/// Sets up and shades rows `rows` (first, end) of a strip-path frame into the strip's `depth`
 /// (cleared where read) and `pixels` (filled with the background first); returns how many
 /// triangles it set up whose first row is in the strip.
 #[inline(always)]
@@ -391,7 +391,7 @@ fn forward_strip_body<P: Pixel, const MODEL: u8>(
 }
 
 crate::with_avx2! {
-    /// Sets up and shades one strip of an immediate frame ([`forward_strip_body`]), with AVX2
+    /// Sets up and shades one strip of a strip-path frame ([`forward_strip_body`]), with AVX2
     /// where the CPU has it.
     #[inline(never)]
     pub fn forward_strip[P: Pixel, const MODEL: u8][P, MODEL](
@@ -407,12 +407,3 @@ crate::with_avx2! {
 /// A strip kernel: one instantiation of [`forward_strip`].
 pub(crate) type StripKernel<P> =
     fn(&ShadeInputs, &StripFrame, (i32, i32), usize, &mut [f32], &mut [P]) -> usize;
-
-/// The strip kernel of an immediate frame of `shading`: flat and Gouraud, without a texture.
-pub(crate) fn select_strip_kernel<P: Pixel>(shading: Shading, texture: bool) -> Option<StripKernel<P>> {
-    match (shading, texture) {
-        (Shading::Flat, false) => Some(forward_strip::<P, { model::FLAT }>),
-        (Shading::Gouraud, false) => Some(forward_strip::<P, { model::GOURAUD }>),
-        _ => None,
-    }
-}

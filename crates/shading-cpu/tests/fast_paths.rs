@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use ilumina_shading_cpu::{Framebuffer, Renderer, Rgba8Framebuffer};
+use ilumina_shading_cpu::{Framebuffer, RenderOptions, Renderer, Rgba8Framebuffer};
 
 fn scene(body: &str) -> scene::Scene {
     let text = format!(
@@ -77,8 +77,7 @@ fn the_8_bit_target_matches_with_a_texture() {
 /// Renders with and without the hidden back faces and counts the pixels that differ.
 fn hidden_face_difference(s: &scene::Scene) -> usize {
     let culled = Renderer::new().render(s);
-    let mut all = Renderer::new();
-    all.draw_hidden_faces = true;
+    let mut all = Renderer::with_options(RenderOptions::default().with_hidden_faces(true)).unwrap();
     let drawn = all.render(s);
     culled.pixels().iter().zip(drawn.pixels()).filter(|(a, b)| a != b).count()
 }

@@ -214,15 +214,17 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         }
         return Ok(());
     }
-    let mut renderer = match arguments.threads {
-        Some(n) => {
-            shading_cpu::Renderer::with_threads(n).map_err(|e| Failure::other(format!("threads: {e}")))?
-        }
-        None => shading_cpu::Renderer::new(),
+    let precision = match arguments.precision {
+        PrecisionFlag::F32 => shading_cpu::Precision::F32,
+        PrecisionFlag::F64 => shading_cpu::Precision::F64,
     };
-    if arguments.precision == PrecisionFlag::F64 {
-        renderer.precision = shading_cpu::Precision::F64;
-    }
+    let options = shading_cpu::RenderOptions::default().with_precision(precision);
+    let options = match arguments.threads {
+        Some(threads) => options.with_threads(threads),
+        None => options,
+    };
+    let mut renderer = shading_cpu::Renderer::with_options(options)
+        .map_err(|e| Failure::other(e.to_string()))?;
     // An 8-bit output (PNG, or none with --bench) is quantized in the shading pass; EXR keeps
     // the linear floats.
     if format == Some(shading_cpu::ImageFormat::Exr) {

@@ -139,8 +139,9 @@ fn measure(
     };
     let (ms, image, share) = match config.backend {
         Backend::Cpu => {
-            let mut renderer = shading_cpu::Renderer::new();
-            renderer.precision = config.precision;
+            let options = shading_cpu::RenderOptions::default().with_precision(config.precision);
+            let mut renderer =
+                shading_cpu::Renderer::with_options(options).map_err(|e| Failure::other(e.to_string()))?;
             let mut target = shading_cpu::Rgba8Framebuffer::default();
             let ms = time(frames, || renderer.render_rgba8_into(&scene, &mut target));
             let image = renderer.render(&uncovered);

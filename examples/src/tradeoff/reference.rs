@@ -107,8 +107,10 @@ pub fn mesh_reference(scene: &Scene) -> Reference {
         mesh.normals = Some(mesh::vertex_normals(&mesh, Weighting::Angle));
         object.mesh = Arc::new(mesh);
     }
-    let mut renderer = shading_cpu::Renderer::new();
-    renderer.precision = Precision::F64;
+    let mut renderer = shading_cpu::Renderer::with_options(
+        shading_cpu::RenderOptions::default().with_precision(Precision::F64),
+    )
+    .expect("the global pool needs no threads");
     let image = renderer.render(&big);
     let mut reference = Reference { width, height, ..Reference::default() };
     let grid = REFERENCE_GRID as usize;

@@ -12,6 +12,7 @@ use rayon::prelude::*;
 use scene::{Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex, MAX_ATTRIBUTES};
+use crate::model::AttributeWindow;
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
 use crate::vertex::{
     flat_color, gouraud_colors, layout, project, triangle_vertices, Lighting, VertexScratch,
@@ -20,7 +21,7 @@ use crate::vertex::{
 /// Rows per band: the unit of parallel work (here, where triangles are binned by band).
 pub const BAND_ROWS: usize = 16;
 
-/// How many triangles ahead the setup (and binning, and an immediate frame's strips) asks
+/// How many triangles ahead the setup (and binning, and a strip-path frame's strips) asks
 /// for their vertices (see [`VertexScratch::prefetch`]).
 pub(crate) const PREFETCH_AHEAD: usize = 8;
 
@@ -94,38 +95,6 @@ impl Decisions {
         (self.budget, self.specular) = (scene.error_budget, scene.specular);
         self.per_triangle.clear();
         self.per_triangle.resize_with(object.mesh.triangle_count(), || AtomicU8::new(UNDECIDED));
-    }
-}
-
-/// The attributes a frame keeps of each corner: `first..first + len` of the
-/// [`layout`](crate::vertex::layout) (Phong: position, normal, color; Gouraud: the lit color;
-/// flat: none; each with the texture coordinates where the scene has a texture).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub(crate) struct AttributeWindow {
-    /// The first attribute kept.
-    pub first: usize,
-    /// How many are kept.
-    pub len: usize,
-}
-
-impl AttributeWindow {
-    /// The window `shading` reads, with the texture coordinates where `textured`.
-    #[inline(always)]
-    pub fn of(shading: Shading, textured: bool) -> Self {
-        use crate::vertex::layout::{COLOR, POSITION, UV};
-        let first = match shading {
-            Shading::Phong | Shading::Adaptive => POSITION,
-            Shading::Gouraud => COLOR,
-            Shading::Flat => UV,
-        };
-        let end = if textured { UV + 2 } else { UV };
-        Self { first, len: end - first }
-    }
-
-    /// Floats per triangle (three corners).
-    #[inline(always)]
-    pub fn stride(self) -> usize {
-        3 * self.len
     }
 }
 
@@ -493,7 +462,7 @@ impl SetUp {
 
 /// Sets up one part's triangles (their vertices transformed, and lit where per-vertex, in
 /// the job's scratch) into `set_up`; `chunks` are the per-chunk bins and extra lists, reused.
-pub(crate) fn setup_part(job: &PartJob, chunks: &mut Vec<Chunk>, set_up: &mut SetUp) {
+pub(crate) fn assemble_part(job: &PartJob, chunks: &mut Vec<Chunk>, set_up: &mut SetUp) {
     let part = job.part;
     let first = part.indices.start / 3;
     let count = part.indices.end / 3 - first;

@@ -1,0 +1,99 @@
+//! The one table of what runs a frame: its path (strip by strip, or through a visibility
+//! buffer) and its kernels, picked from the frame's shading model, precision, attributes
+//! (texture or not), wireframe and the lighting terms the scene needs. Only those terms are
+//! compiled into a kernel (const generics), so a scene without spots or specular runs code
+//! without them.
+
+use lighting_math::Terms;
+use scene::Shading;
+
+use crate::model::{ADAPTIVE, FLAT, GOURAUD, PHONG};
+use crate::shade::{forward_band, shade_band, shade_band_f64, ForwardKernel, Kernel};
+use crate::strip::{forward_strip, StripKernel};
+use crate::vertex::Precision;
+use crate::Pixel;
+
+/// What picks a frame's path and kernels.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FrameKey {
+    /// The scene's model, or [`Shading::Adaptive`] where objects differ (each triangle then
+    /// says how it is shaded).
+    pub model: Shading,
+    /// The arithmetic of the equation.
+    pub precision: Precision,
+    /// Whether any part has a texture.
+    pub textured: bool,
+    /// Whether triangles are drawn as their edges.
+    pub wireframe: bool,
+    /// The terms of the equation the kernels compile in.
+    pub terms: Terms,
+}
+
+/// The two ways a frame reaches its pixels.
+pub(crate) enum FramePath<P> {
+    /// Strip by strip (`strip.rs`): flat and Gouraud without a texture or wireframe. The
+    /// setup stage only bins the mesh triangles by strip; each strip sets its triangles up
+    /// and shades them as it rasterizes, keeping no triangle list and no ids.
+    Strips(StripKernel<P>),
+    /// Through a visibility buffer: triangles set up and binned by band (`assemble.rs`), each
+    /// band rasterized into triangle ids and `deferred` shading each covered pixel once.
+    /// Adaptive frames (f32, untextured, filled) shade their interpolated triangles as they
+    /// rasterize (`interpolated`) and leave only the per-pixel ones' ids to `deferred`.
+    VisibilityBuffer {
+        /// The pass that shades interpolated triangles while rasterizing, where there is one.
+        interpolated: Option<ForwardKernel<P>>,
+        /// The per-pixel pass over the ids.
+        deferred: Kernel<P>,
+    },
+}
+
+impl<P> FramePath<P> {
+    /// Whether the frame is drawn strip by strip.
+    pub fn is_strips(&self) -> bool {
+        matches!(self, FramePath::Strips(_))
+    }
+}
+
+/// The path and kernels of a frame of `key`.
+pub(crate) fn frame_path<P: Pixel>(key: &FrameKey) -> FramePath<P> {
+    let FrameKey { model, precision, textured, wireframe, terms } = *key;
+    match (model, textured, wireframe) {
+        (Shading::Flat, false, false) => return FramePath::Strips(forward_strip::<P, FLAT>),
+        (Shading::Gouraud, false, false) => return FramePath::Strips(forward_strip::<P, GOURAUD>),
+        _ => {}
+    }
+    // The f64 kernel shades every pixel itself.
+    let interpolated = (model == Shading::Adaptive && !textured && !wireframe && precision == Precision::F32)
+        .then_some(forward_band::<P, ADAPTIVE> as ForwardKernel<P>);
+    FramePath::VisibilityBuffer { interpolated, deferred: deferred_kernel(precision, model, textured, terms) }
+}
+
+/// The per-pixel pass for a precision, a model, texturing and the terms the scene needs.
+fn deferred_kernel<P: Pixel>(precision: Precision, model: Shading, texture: bool, terms: Terms) -> Kernel<P> {
+    macro_rules! pick {
+        ($m:expr, $t:expr) => {
+            match (terms.specular, terms.attenuation, terms.blinn) {
+                (false, false, _) => shade_band::<P, $m, $t, false, false, false>,
+                (false, true, _) => shade_band::<P, $m, $t, false, true, false>,
+                (true, false, false) => shade_band::<P, $m, $t, true, false, false>,
+                (true, true, false) => shade_band::<P, $m, $t, true, true, false>,
+                (true, false, true) => shade_band::<P, $m, $t, true, false, true>,
+                (true, true, true) => shade_band::<P, $m, $t, true, true, true>,
+            }
+        };
+    }
+    if precision == Precision::F64 && model.is_per_pixel() {
+        return shade_band_f64::<P>;
+    }
+    match (model, texture) {
+        // Flat and Gouraud evaluate no equation per pixel: no terms to specialise.
+        (Shading::Flat, false) => shade_band::<P, FLAT, false, false, false, false>,
+        (Shading::Flat, true) => shade_band::<P, FLAT, true, false, false, false>,
+        (Shading::Gouraud, false) => shade_band::<P, GOURAUD, false, false, false, false>,
+        (Shading::Gouraud, true) => shade_band::<P, GOURAUD, true, false, false, false>,
+        (Shading::Phong, false) => pick!(PHONG, false),
+        (Shading::Phong, true) => pick!(PHONG, true),
+        (Shading::Adaptive, false) => pick!(ADAPTIVE, false),
+        (Shading::Adaptive, true) => pick!(ADAPTIVE, true),
+    }
+}
