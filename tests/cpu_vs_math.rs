@@ -56,6 +56,7 @@ fn reference(scene: &Scene, hit: &Hit) -> DVec3 {
                 let mean = (color(corners[0]) + color(corners[1]) + color(corners[2])) / 3.0;
                 shade((a + b + c) / 3.0, n, mean)
             }
+            (other, _) => panic!("no reference for {other:?}"),
         }
 }
 

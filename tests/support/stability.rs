@@ -279,6 +279,7 @@ pub fn cpu(case: &Case) -> Vec3 {
         SpecularModel::BlinnPhong => {
             shade_lanes::<true, true, true>(&lights, &material, power, eye, &p, &n, &c, LANES, &mut out)
         }
+        other => panic!("the stability cases name no {other:?} kernel"),
     }
     out.get(0)
 }

@@ -101,6 +101,7 @@ pub fn reflect<V: Vector3>(to_light: V, normal: V) -> V {
 
 /// Which specular term `S` to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum SpecularModel {
     /// `S = max(v·r, 0)^α` with `r = 2(n·l)n − l` (the lesson's).
     #[default]

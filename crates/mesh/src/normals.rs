@@ -55,6 +55,7 @@ pub fn face_normals(mesh: &Mesh) -> Vec<Vec3> {
 
 /// How the faces around a vertex are weighted when their normals are averaged.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Weighting {
     /// Every face counts the same.
     Uniform,

@@ -10,6 +10,7 @@ use glam::Vec3;
 
 /// Which file format [`Framebuffer::save`] writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ImageFormat {
     /// 8-bit RGB PNG: clamped and quantised as [`lighting_math::quantize_8bit`].
     Png,

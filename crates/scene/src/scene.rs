@@ -10,6 +10,7 @@ use mesh::{Mesh, Texture};
 /// The shading model (SPEC §2).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[repr(u8)]
+#[non_exhaustive]
 pub enum Shading {
     /// One lit color per triangle.
     Flat = 0,
@@ -47,6 +48,7 @@ pub enum FlatSource {
 
 /// How textures are filtered (the lesson's `GL_LINEAR`, or with mipmaps).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum TextureFilter {
     /// Bilinear in the full-size image, repeat (`GL_LINEAR`, no mipmaps), as the lesson.
     #[default]
@@ -58,6 +60,7 @@ pub enum TextureFilter {
 
 /// Where an object's normals come from (the `normals` key).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Normals {
     /// The file's own, or angle-weighted vertex normals where it has none.
     #[default]

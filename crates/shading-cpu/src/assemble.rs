@@ -12,11 +12,9 @@ use rayon::prelude::*;
 use scene::{Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex, MAX_ATTRIBUTES};
-use crate::model::AttributeWindow;
+use crate::model::{flat_color, gouraud_colors, prefetch_vertex, triangle_vertices, AttributeWindow};
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
-use crate::vertex::{
-    flat_color, gouraud_colors, layout, project, triangle_vertices, Lighting, VertexScratch,
-};
+use crate::vertex::{layout, project, Lighting, VertexScratch};
 
 /// Rows per band: the unit of parallel work (here, where triangles are binned by band).
 pub const BAND_ROWS: usize = 16;
@@ -592,7 +590,7 @@ fn prefetch_triangle(job: &PartJob, t: usize) {
 pub(crate) fn prefetch_corners(job: &PartJob, corners: [usize; 3]) {
     let shading = if job.how.mixed { Shading::Adaptive } else { job.how.shading };
     for v in corners {
-        job.scratch.prefetch(v, shading);
+        prefetch_vertex(job.scratch, v, shading);
     }
 }
 

@@ -91,9 +91,10 @@ fn deferred_kernel<P: Pixel>(precision: Precision, model: Shading, texture: bool
         (Shading::Flat, true) => shade_band::<P, FLAT, true, false, false, false>,
         (Shading::Gouraud, false) => shade_band::<P, GOURAUD, false, false, false, false>,
         (Shading::Gouraud, true) => shade_band::<P, GOURAUD, true, false, false, false>,
-        (Shading::Phong, false) => pick!(PHONG, false),
-        (Shading::Phong, true) => pick!(PHONG, true),
         (Shading::Adaptive, false) => pick!(ADAPTIVE, false),
         (Shading::Adaptive, true) => pick!(ADAPTIVE, true),
+        // Phong (and a model this crate does not know yet).
+        (_, false) => pick!(PHONG, false),
+        (_, true) => pick!(PHONG, true),
     }
 }

@@ -1,11 +1,16 @@
-//! What each shading model needs of the stages: the corner attributes its triangles keep,
-//! whether its vertices are lit, and the `MODEL` constant its kernels are compiled for. The
-//! stages ask here rather than match on [`Shading`] themselves; which kernels run a model is
-//! the table in `kernels.rs`.
+//! What each shading model needs of the stages: the `MODEL` constant its kernels are compiled
+//! for, the corner attributes its triangles keep, whether its vertices are lit, and the corner
+//! colors it interpolates. The stages ask here rather than match on [`Shading`] themselves;
+//! which path and kernels run a model is the table in `kernels.rs`. A model this crate does
+//! not know yet ([`Shading`] is `#[non_exhaustive]`) is drawn as Phong.
 
-use scene::{FlatSource, Shading};
+use glam::{Vec2, Vec3};
+use lighting_math::{Material, SurfacePoint};
+use scene::{FlatSource, Object, Shading};
 
-use crate::vertex::layout::{COLOR, POSITION, UV};
+use crate::clip::{ClipVertex, MAX_ATTRIBUTES};
+use crate::vertex::layout::{self, COLOR, POSITION, UV};
+use crate::vertex::{surface_color, Lighting, VertexScratch};
 
 /// [`Shading::Flat`] as the kernels' `MODEL` parameter (stable Rust has no enum const
 /// parameters): the triangle's color.
@@ -55,9 +60,10 @@ impl AttributeWindow {
     #[inline(always)]
     pub fn of(shading: Shading, textured: bool) -> Self {
         let first = match shading {
-            Shading::Phong | Shading::Adaptive => POSITION,
             Shading::Gouraud => COLOR,
             Shading::Flat => UV,
+            // Phong, adaptive.
+            _ => POSITION,
         };
         let end = if textured { UV + 2 } else { UV };
         Self { first, len: end - first }
@@ -67,5 +73,135 @@ impl AttributeWindow {
     #[inline(always)]
     pub fn stride(self) -> usize {
         3 * self.len
+    }
+}
+
+/// Asks the CPU to bring in what [`triangle_vertices`] reads of vertex `v` for `shading`
+/// (a hint, no effect on results).
+#[inline(always)]
+pub(crate) fn prefetch_vertex(scratch: &VertexScratch, v: usize, shading: Shading) {
+    if let (Some(clip), Some(screen), Some(outcode)) =
+        (scratch.clip.get(v), scratch.screen.get(v), scratch.outcodes.get(v))
+    {
+        crate::simd::prefetch_lines(clip);
+        crate::simd::prefetch_lines(screen);
+        crate::simd::prefetch_lines(outcode);
+    }
+    match shading {
+        Shading::Gouraud => {
+            if let Some(lit) = scratch.lit.get(v) {
+                crate::simd::prefetch_lines(lit);
+            }
+        }
+        Shading::Flat => {}
+        // Phong, adaptive.
+        _ => {
+            if let (Some(world), Some(normal)) = (scratch.world.get(v), scratch.normals.get(v)) {
+                crate::simd::prefetch_lines(world);
+                crate::simd::prefetch_lines(normal);
+            }
+            if shading == Shading::Adaptive {
+                if let Some(lit) = scratch.lit.get(v) {
+                    crate::simd::prefetch_lines(lit);
+                }
+            }
+        }
+    }
+}
+
+/// The three clip vertices of a triangle, with the attributes `shading` needs (adaptive: as
+/// Phong; [`gouraud_colors`] says whether its lit colors replace the surface colors).
+#[inline(always)]
+pub(crate) fn triangle_vertices(
+    object: &Object,
+    scratch: &VertexScratch,
+    corners: [usize; 3],
+    shading: Shading,
+) -> [ClipVertex; 3] {
+    let uvs = object.mesh.uvs.as_deref();
+    let mut out = [ClipVertex::default(); 3];
+    for (k, &v) in corners.iter().enumerate() {
+        let mut a = [0.0f32; MAX_ATTRIBUTES];
+        match shading {
+            Shading::Gouraud => {
+                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&scratch.lit[v].to_array());
+            }
+            Shading::Flat => {}
+            // Phong, adaptive.
+            _ => {
+                a[layout::POSITION..layout::POSITION + 3].copy_from_slice(&scratch.world[v].to_array());
+                a[layout::NORMAL..layout::NORMAL + 3].copy_from_slice(&scratch.normals[v].to_array());
+                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&surface_color(object, v).to_array());
+            }
+        }
+        if let Some(uvs) = uvs {
+            let uv: Vec2 = uvs[v];
+            a[layout::UV] = uv.x;
+            a[layout::UV + 1] = uv.y;
+        }
+        out[k] = ClipVertex { clip: scratch.clip[v], attributes: a };
+    }
+    out
+}
+
+/// A flat-shaded triangle's color (zero for the other models): its provoking vertex's lit
+/// color, or the equation at its centroid.
+pub(crate) fn flat_color(
+    object: &Object,
+    scratch: &VertexScratch,
+    corners: [usize; 3],
+    material: &Material,
+    (shading, flat_source): (Shading, FlatSource),
+    lighting: &Lighting,
+) -> Vec3 {
+    match (shading, flat_source) {
+        (Shading::Flat, FlatSource::Provoking) => {
+            // OpenGL's provoking vertex is the last one.
+            scratch.lit[corners[2]]
+        }
+        (Shading::Flat, FlatSource::Centroid) => {
+            let normals = object.mesh.normals.is_some().then(|| corners.map(|v| scratch.normals[v]));
+            let (centroid, normal) = mesh::centroid_face(corners.map(|v| scratch.world[v]), normals);
+            let color = corners.iter().map(|&v| surface_color(object, v)).sum::<Vec3>() / 3.0;
+            lighting.shade(material, SurfacePoint::new(centroid, normal, color))
+        }
+        _ => Vec3::ZERO,
+    }
+}
+
+/// The corner colors a triangle of an object drawn with `shading` in a frame of several models
+/// (or an adaptive one) interpolates, or `None` where it is shaded per pixel: Gouraud's lit
+/// corners, a flat triangle's one color three times, and for [`Shading::Adaptive`] the lit
+/// corners where [`lighting_math::gouraud_error_bound`] keeps Gouraud within `budget`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gouraud_colors(
+    object: &Object,
+    scratch: &VertexScratch,
+    corners: [usize; 3],
+    material: &Material,
+    (shading, flat_source): (Shading, FlatSource),
+    specular: lighting_math::SpecularModel,
+    budget: f32,
+    lighting: &Lighting,
+) -> Option<[Vec3; 3]> {
+    match shading {
+        Shading::Gouraud => Some(corners.map(|v| scratch.lit[v])),
+        Shading::Flat => {
+            let color = flat_color(object, scratch, corners, material, (shading, flat_source), lighting);
+            Some([color; 3])
+        }
+        Shading::Adaptive => {
+            let triangle = lighting_math::ShadedTriangle {
+                positions: corners.map(|v| scratch.world[v]),
+                normals: corners.map(|v| scratch.normals[v]),
+                colors: corners.map(|v| surface_color(object, v)),
+            };
+            let frame = lighting.frame;
+            let bound =
+                lighting_math::gouraud_error_bound(&triangle, material, &frame.lights, specular, frame.eye);
+            lighting_math::gouraud_suffices(bound, budget).then(|| corners.map(|v| scratch.lit[v]))
+        }
+        // Phong.
+        _ => None,
     }
 }

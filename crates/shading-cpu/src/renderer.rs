@@ -110,7 +110,9 @@ pub enum RenderError {
 impl std::fmt::Display for RenderError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RenderError::Threads { threads, reason } => write!(f, "could not start {threads} render threads: {reason}"),
+            RenderError::Threads { threads, reason } => {
+                write!(f, "could not start {threads} render threads: {reason}")
+            }
         }
     }
 }
@@ -360,9 +362,12 @@ impl Renderer {
             let decisions = if shading == Shading::Adaptive { &decisions.per_triangle[..] } else { &[] };
             let per_vertex = lights_vertices(shading, scene.flat_source);
             // Shading is relative to the object's centre (see `ShadingFrame`).
-            let lighting = Lighting { frame: shading_frame, precision: self.options.precision, terms: frame.terms };
+            let lighting =
+                Lighting { frame: shading_frame, precision: self.options.precision, terms: frame.terms };
             let cull = match culling(scene, object, frame.view) {
-                CullFace::Back if self.options.draw_hidden_faces && scene.cull != Cull::Back => CullFace::None,
+                CullFace::Back if self.options.draw_hidden_faces && scene.cull != Cull::Back => {
+                    CullFace::None
+                }
                 CullFace::Front if self.options.draw_hidden_faces => CullFace::None,
                 cull => cull,
             };

@@ -1,12 +1,11 @@
 //! The vertex stage: world transforms with the normal matrix, per-vertex (Gouraud, provoking
 //! flat) or per-face (centroid flat) lighting, and the attribute layout of each model.
 
-use glam::{DMat4, DVec3, DVec4, Vec2, Vec3};
+use glam::{DMat4, DVec3, DVec4, Vec3};
 use lighting_math::{LightSet, Material};
 use rayon::prelude::*;
-use scene::{FlatSource, Object, Shading};
+use scene::Object;
 
-use crate::clip::{ClipVertex, MAX_ATTRIBUTES};
 use lighting_math::{SurfacePoint, Terms};
 
 /// Where each model keeps its attributes (indices into [`ClipVertex::attributes`]).
@@ -23,6 +22,7 @@ pub mod layout {
 
 /// The arithmetic the lighting equation runs in.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Precision {
     /// f32 throughout (the fast path).
     #[default]
@@ -207,38 +207,6 @@ impl VertexScratch {
         }
     }
 
-    /// Asks the CPU to bring in what [`triangle_vertices`] reads of vertex `v` for `shading`
-    /// (a hint, no effect on results).
-    #[inline(always)]
-    pub fn prefetch(&self, v: usize, shading: Shading) {
-        if let (Some(clip), Some(screen), Some(outcode)) =
-            (self.clip.get(v), self.screen.get(v), self.outcodes.get(v))
-        {
-            crate::simd::prefetch_lines(clip);
-            crate::simd::prefetch_lines(screen);
-            crate::simd::prefetch_lines(outcode);
-        }
-        match shading {
-            Shading::Gouraud => {
-                if let Some(lit) = self.lit.get(v) {
-                    crate::simd::prefetch_lines(lit);
-                }
-            }
-            Shading::Phong | Shading::Adaptive => {
-                if let (Some(world), Some(normal)) = (self.world.get(v), self.normals.get(v)) {
-                    crate::simd::prefetch_lines(world);
-                    crate::simd::prefetch_lines(normal);
-                }
-                if shading == Shading::Adaptive {
-                    if let Some(lit) = self.lit.get(v) {
-                        crate::simd::prefetch_lines(lit);
-                    }
-                }
-            }
-            Shading::Flat => {}
-        }
-    }
-
     /// Lights every vertex that `indices` (one part's triangles) refer to, in parallel, for
     /// the per-vertex models (Gouraud, provoking flat).
     pub fn light_part(&mut self, object: &Object, indices: &[u32], material: &Material, lighting: &Lighting) {
@@ -349,99 +317,4 @@ pub fn project(clip: DVec4, width: u32, height: u32) -> [f32; 4] {
 #[inline]
 pub fn surface_color(object: &Object, v: usize) -> Vec3 {
     object.mesh.colors.as_ref().map_or(object.color, |c| c[v])
-}
-
-/// The three clip vertices of a triangle, with the attributes `shading` needs (adaptive: as
-/// Phong; [`gouraud_colors`] says whether its lit colors replace the surface colors).
-#[inline(always)]
-pub fn triangle_vertices(
-    object: &Object,
-    scratch: &VertexScratch,
-    corners: [usize; 3],
-    shading: Shading,
-) -> [ClipVertex; 3] {
-    let uvs = object.mesh.uvs.as_deref();
-    let mut out = [ClipVertex::default(); 3];
-    for (k, &v) in corners.iter().enumerate() {
-        let mut a = [0.0f32; MAX_ATTRIBUTES];
-        match shading {
-            Shading::Phong | Shading::Adaptive => {
-                a[layout::POSITION..layout::POSITION + 3].copy_from_slice(&scratch.world[v].to_array());
-                a[layout::NORMAL..layout::NORMAL + 3].copy_from_slice(&scratch.normals[v].to_array());
-                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&surface_color(object, v).to_array());
-            }
-            Shading::Gouraud => {
-                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&scratch.lit[v].to_array());
-            }
-            Shading::Flat => {}
-        }
-        if let Some(uvs) = uvs {
-            let uv: Vec2 = uvs[v];
-            a[layout::UV] = uv.x;
-            a[layout::UV + 1] = uv.y;
-        }
-        out[k] = ClipVertex { clip: scratch.clip[v], attributes: a };
-    }
-    out
-}
-
-/// A flat-shaded triangle's color (zero for the other models): its provoking vertex's lit
-/// color, or the equation at its centroid.
-pub fn flat_color(
-    object: &Object,
-    scratch: &VertexScratch,
-    corners: [usize; 3],
-    material: &Material,
-    (shading, flat_source): (Shading, FlatSource),
-    lighting: &Lighting,
-) -> Vec3 {
-    match (shading, flat_source) {
-        (Shading::Flat, FlatSource::Provoking) => {
-            // OpenGL's provoking vertex is the last one.
-            scratch.lit[corners[2]]
-        }
-        (Shading::Flat, FlatSource::Centroid) => {
-            let normals = object.mesh.normals.is_some().then(|| corners.map(|v| scratch.normals[v]));
-            let (centroid, normal) = mesh::centroid_face(corners.map(|v| scratch.world[v]), normals);
-            let color = corners.iter().map(|&v| surface_color(object, v)).sum::<Vec3>() / 3.0;
-            lighting.shade(material, SurfacePoint::new(centroid, normal, color))
-        }
-        _ => Vec3::ZERO,
-    }
-}
-
-/// The corner colors a triangle of an object drawn with `shading` in a frame of several models
-/// (or an adaptive one) interpolates, or `None` where it is shaded per pixel: Gouraud's lit
-/// corners, a flat triangle's one color three times, and for [`Shading::Adaptive`] the lit
-/// corners where [`lighting_math::gouraud_error_bound`] keeps Gouraud within `budget`.
-#[allow(clippy::too_many_arguments)]
-pub fn gouraud_colors(
-    object: &Object,
-    scratch: &VertexScratch,
-    corners: [usize; 3],
-    material: &Material,
-    (shading, flat_source): (Shading, FlatSource),
-    specular: lighting_math::SpecularModel,
-    budget: f32,
-    lighting: &Lighting,
-) -> Option<[Vec3; 3]> {
-    match shading {
-        Shading::Phong => None,
-        Shading::Gouraud => Some(corners.map(|v| scratch.lit[v])),
-        Shading::Flat => {
-            let color = flat_color(object, scratch, corners, material, (shading, flat_source), lighting);
-            Some([color; 3])
-        }
-        Shading::Adaptive => {
-            let triangle = lighting_math::ShadedTriangle {
-                positions: corners.map(|v| scratch.world[v]),
-                normals: corners.map(|v| scratch.normals[v]),
-                colors: corners.map(|v| surface_color(object, v)),
-            };
-            let frame = lighting.frame;
-            let bound =
-                lighting_math::gouraud_error_bound(&triangle, material, &frame.lights, specular, frame.eye);
-            lighting_math::gouraud_suffices(bound, budget).then(|| corners.map(|v| scratch.lit[v]))
-        }
-    }
 }

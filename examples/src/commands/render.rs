@@ -223,8 +223,8 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         Some(threads) => options.with_threads(threads),
         None => options,
     };
-    let mut renderer = shading_cpu::Renderer::with_options(options)
-        .map_err(|e| Failure::other(e.to_string()))?;
+    let mut renderer =
+        shading_cpu::Renderer::with_options(options).map_err(|e| Failure::other(e.to_string()))?;
     // An 8-bit output (PNG, or none with --bench) is quantized in the shading pass; EXR keeps
     // the linear floats.
     if format == Some(shading_cpu::ImageFormat::Exr) {
