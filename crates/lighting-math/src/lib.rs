@@ -88,6 +88,8 @@
 //! `std` (default) uses the standard library's float functions; without it the crate is
 //! `no_std` (it needs `alloc` for [`LightSet`]) and uses `libm`.
 #![cfg_attr(not(feature = "std"), no_std)]
+// A pure function or a constructor whose result is dropped is a bug: the lints keep them marked.
+#![warn(clippy::must_use_candidate, clippy::return_self_not_must_use)]
 
 extern crate alloc;
 

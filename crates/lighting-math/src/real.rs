@@ -38,24 +38,32 @@ pub trait Real:
     /// Converts to `f64` (exact).
     fn to_f64(self) -> f64;
     /// Square root.
+    #[must_use]
     fn sqrt(self) -> Self;
     /// `self` raised to `exponent`.
+    #[must_use]
     fn powf(self, exponent: Self) -> Self;
     /// Cosine of an angle in radians.
+    #[must_use]
     fn cos(self) -> Self;
     /// Absolute value.
+    #[must_use]
     fn abs(self) -> Self;
     /// Whether the value is neither NaN nor infinite.
     fn is_finite(self) -> bool;
     /// Whether the value is NaN.
     fn is_nan(self) -> bool;
     /// Floor.
+    #[must_use]
     fn floor(self) -> Self;
     /// The larger of two values (the non-NaN one if one is NaN).
+    #[must_use]
     fn max(self, other: Self) -> Self;
     /// The smaller of two values (the non-NaN one if one is NaN).
+    #[must_use]
     fn min(self, other: Self) -> Self;
     /// Clamps into `[low, high]`; NaN becomes `low`.
+    #[must_use]
     fn clamp_to(self, low: Self, high: Self) -> Self {
         if self.is_nan() {
             low
@@ -185,6 +193,7 @@ pub trait Vector3:
     /// Dot product.
     fn dot(self, other: Self) -> Self::Scalar;
     /// Cross product.
+    #[must_use]
     fn cross(self, other: Self) -> Self;
     /// Whether every component is finite.
     fn is_finite(self) -> bool;
@@ -203,12 +212,14 @@ pub trait Vector3:
         x.min(y).min(z)
     }
     /// Component-wise maximum with a scalar.
+    #[must_use]
     fn max_scalar(self, low: Self::Scalar) -> Self {
         let [x, y, z] = self.to_array();
         Self::new(x.max(low), y.max(low), z.max(low))
     }
     /// Each component at most the largest finite value: a sum or product of finite
     /// non-negative terms that overflowed comes back finite, so `0 · it` stays `0`.
+    #[must_use]
     fn saturate(self) -> Self {
         let [x, y, z] = self.to_array();
         let m = Self::Scalar::MAX;

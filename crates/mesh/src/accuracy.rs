@@ -47,6 +47,7 @@ impl Random {
 /// polyhedron, but vertices see faces of very different sizes and angles: the case where
 /// the weighting scheme matters (angle weighting is invariant under such splits, uniform
 /// weighting is not). Vertex normals are left out.
+#[must_use]
 pub fn irregular_sphere(seed: u64, rounds: u32) -> Mesh {
     let mut mesh = crate::primitives::icosphere(3);
     mesh.normals = None;

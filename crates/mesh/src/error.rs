@@ -43,6 +43,7 @@ impl MeshError {
     }
 
     /// The same error, attributed to `file` if it names none yet.
+    #[must_use]
     pub fn in_file(mut self, file: &Path) -> Self {
         if self.file.is_none() {
             self.file = Some(file.to_path_buf());

@@ -69,6 +69,7 @@ impl fmt::Display for OverBudget {
 impl std::error::Error for OverBudget {}
 
 /// `n` bytes for messages: in MiB, KiB below one MiB, bytes below one KiB.
+#[must_use]
 pub fn mebibytes(bytes: u64) -> String {
     if bytes >= 1 << 20 {
         format!("{} MiB", bytes >> 20)
@@ -81,6 +82,7 @@ pub fn mebibytes(bytes: u64) -> String {
 
 impl Budget {
     /// A budget of `limit` bytes.
+    #[must_use]
     pub fn new(limit: u64) -> Self {
         Self { limit, used: AtomicU64::new(0), triangle_cost: 0 }
     }
@@ -88,6 +90,7 @@ impl Budget {
     /// The same budget, with `bytes` more counted for every triangle a loader reads (what a
     /// renderer will need for it), so that a file with too many triangles is refused before
     /// it is parsed.
+    #[must_use]
     pub fn with_triangle_cost(mut self, bytes: u64) -> Self {
         self.triangle_cost = bytes;
         self
@@ -189,6 +192,7 @@ fn file_kind(metadata: &std::fs::Metadata) -> &'static str {
 }
 
 /// An I/O error's reason without the `(os error N)` suffix.
+#[must_use]
 pub fn io_reason(error: &std::io::Error) -> String {
     let text = error.to_string();
     match text.find(" (os error") {
@@ -478,6 +482,7 @@ fn has_scheme(name: &str) -> bool {
 /// NUL, newlines), a bidirectional override or isolate (U+202A–U+202E, U+2066–U+2069, the
 /// marks U+200E, U+200F, U+061C: they reorder what follows) or a zero-width character
 /// (U+200B–U+200D, U+2060, U+FEFF: they hide).
+#[must_use]
 pub fn is_hidden_or_reordering(c: char) -> bool {
     c.is_control()
         || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' | '\u{200e}' | '\u{200f}' | '\u{061c}')
@@ -502,6 +507,7 @@ pub fn escape_control(text: &str) -> std::borrow::Cow<'_, str> {
 pub const SHOWN_CHARACTERS: usize = 80;
 
 /// `text` cut after `most` characters, with an ellipsis and the count of the rest.
+#[must_use]
 pub fn shorten(text: &str, most: usize) -> std::borrow::Cow<'_, str> {
     match text.char_indices().nth(most) {
         None => std::borrow::Cow::Borrowed(text),
@@ -514,6 +520,7 @@ pub fn shorten(text: &str, most: usize) -> std::borrow::Cow<'_, str> {
 
 /// `message` with each value it quotes between backticks cut at [`SHOWN_CHARACTERS`] (a
 /// serde message that echoes a 10 MB key).
+#[must_use]
 pub fn shorten_quoted(message: &str) -> std::borrow::Cow<'_, str> {
     let long =
         message.split('`').skip(1).step_by(2).any(|quoted| quoted.chars().nth(SHOWN_CHARACTERS).is_some());
@@ -537,6 +544,7 @@ pub fn shorten_quoted(message: &str) -> std::borrow::Cow<'_, str> {
 
 /// A value from a file for a message: escaped ([`escape_control`]) and cut at
 /// [`SHOWN_CHARACTERS`].
+#[must_use]
 pub fn shown(value: &str) -> String {
     let cut = shorten(value, SHOWN_CHARACTERS);
     escape_control(&cut).into_owned()

@@ -50,6 +50,7 @@ fn face_vertices() -> (Vec<Vec3>, Vec<Vec3>) {
 
 /// `createColorNormalsCube(r, g, b)`: the unit cube centred at the origin, 24 vertices with
 /// per-face normals, every vertex of color `color`.
+#[must_use]
 pub fn color_normals_cube(color: Vec3) -> Mesh {
     let (positions, normals) = face_vertices();
     Mesh {
@@ -63,6 +64,7 @@ pub fn color_normals_cube(color: Vec3) -> Mesh {
 
 /// `createRainbowNormalsCube()`: 8 shared corners, each with the normal along its diagonal
 /// (`±0.57735027` per axis, the lesson's rounding of 1/√3) and the lesson's color.
+#[must_use]
 pub fn rainbow_normals_cube() -> Mesh {
     let sq3 = 0.577_350_27;
     let corners: [([f32; 3], [f32; 3]); 8] = [
@@ -94,6 +96,7 @@ pub fn rainbow_normals_cube() -> Mesh {
 /// `createDice()` of `ex_lighting_texture2.py`: the 24-vertex cube with the texture
 /// coordinates of the dice atlas (2 columns × 3 rows): Z+ shows 1, Z− 6, X+ 5, X− 2, Y+ 4,
 /// Y− 3, each cell oriented as the lesson maps it.
+#[must_use]
 pub fn dice() -> Mesh {
     let (positions, normals) = face_vertices();
     let (third, two_thirds) = (1.0 / 3.0, 2.0 / 3.0);

@@ -22,6 +22,8 @@
 //! let error = ilumina_mesh::normal_error(&smooth.positions, smooth.normals.as_ref().unwrap(), |p| p);
 //! assert!(error.max_degrees < 1.0);
 //! ```
+// A pure function or a constructor whose result is dropped is a bug: the lints keep them marked.
+#![warn(clippy::must_use_candidate, clippy::return_self_not_must_use)]
 
 mod accuracy;
 mod error;

@@ -53,22 +53,26 @@ pub struct Mesh {
 
 impl Mesh {
     /// A mesh of positions and triangles only.
+    #[must_use]
     pub fn new(positions: Vec<Vec3>, indices: Vec<u32>) -> Self {
         Self { positions, indices, ..Self::default() }
     }
 
     /// Number of triangles.
+    #[must_use]
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
 
     /// The axis-aligned box `(min, max)` around the positions (`None` without any).
+    #[must_use]
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
         let first = *self.positions.first()?;
         Some(self.positions.iter().fold((first, first), |(low, high), &p| (low.min(p), high.max(p))))
     }
 
     /// The memory its arrays take, in bytes (for the [memory budget](crate::Budget)).
+    #[must_use]
     pub fn bytes(&self) -> u64 {
         let n = self.positions.len() as u64;
         let per_vertex = 12
@@ -79,17 +83,20 @@ impl Mesh {
     }
 
     /// Number of vertices.
+    #[must_use]
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
     }
 
     /// The three vertex indices of triangle `t`.
     #[inline]
+    #[must_use]
     pub fn triangle(&self, t: usize) -> [usize; 3] {
         [self.indices[3 * t] as usize, self.indices[3 * t + 1] as usize, self.indices[3 * t + 2] as usize]
     }
 
     /// The sub-meshes, or one covering everything if there are none.
+    #[must_use]
     pub fn submeshes_or_whole(&self) -> Vec<SubMesh> {
         if self.submeshes.is_empty() {
             vec![SubMesh { name: String::new(), indices: 0..self.indices.len(), material: None }]

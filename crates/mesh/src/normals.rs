@@ -16,6 +16,7 @@ use crate::Mesh;
 /// assert_eq!(ilumina_mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 2.0), Vec3::ZERO);
 /// ```
 #[inline]
+#[must_use]
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     lighting_math::normalize((b - a).cross(c - a)).unwrap_or(Vec3::ZERO)
 }
@@ -32,6 +33,7 @@ pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
 /// assert_eq!((centroid, normal), (Vec3::new(1.0 / 3.0, 1.0 / 3.0, 0.0), Vec3::Z));
 /// ```
 #[inline]
+#[must_use]
 pub fn centroid_face(corners: [Vec3; 3], normals: Option<[Vec3; 3]>) -> (Vec3, Vec3) {
     let [a, b, c] = corners;
     let mut normal = (b - a).cross(c - a);
@@ -44,6 +46,7 @@ pub fn centroid_face(corners: [Vec3; 3], normals: Option<[Vec3; 3]>) -> (Vec3, V
 }
 
 /// The unit normal of every triangle (zero for degenerate ones, never NaN).
+#[must_use]
 pub fn face_normals(mesh: &Mesh) -> Vec<Vec3> {
     (0..mesh.triangle_count())
         .map(|t| {
@@ -71,6 +74,7 @@ impl Weighting {
     pub const ALL: [Weighting; 3] = [Weighting::Uniform, Weighting::Area, Weighting::Angle];
 
     /// The name used in scene files (`"uniform"`, `"area"`, `"angle"`).
+    #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Weighting::Uniform => "uniform",
@@ -133,6 +137,7 @@ fn corner_contributions(mesh: &Mesh, weighting: Weighting, unit: &[Vec3]) -> Vec
 
 /// Maps each vertex to a representative of the vertices within `tolerance` of it
 /// (a grid of cells of the tolerance's size; exact matches for `tolerance = 0`).
+#[must_use]
 pub fn weld_positions(positions: &[Vec3], tolerance: f32) -> Vec<u32> {
     let mut canonical = Vec::with_capacity(positions.len());
     if tolerance <= 0.0 || !tolerance.is_finite() {
@@ -186,6 +191,7 @@ pub fn weld_positions(positions: &[Vec3], tolerance: f32) -> Vec<u32> {
 
 /// Vertex normals by averaging face normals with `weighting` (unit; zero where every
 /// adjacent face is degenerate). Shares normals only between identical vertex indices.
+#[must_use]
 pub fn vertex_normals(mesh: &Mesh, weighting: Weighting) -> Vec<Vec3> {
     let unit = face_normals(mesh);
     let contributions = corner_contributions(mesh, weighting, &unit);
@@ -268,6 +274,7 @@ pub fn smooth_normals(mesh: &Mesh, options: &NormalOptions) -> Mesh {
 }
 
 /// The flat conversion: every triangle gets its own three vertices carrying its face normal.
+#[must_use]
 pub fn flatten(mesh: &Mesh) -> Mesh {
     let unit = face_normals(mesh);
     let count = mesh.indices.len();
@@ -316,6 +323,7 @@ pub fn flatten(mesh: &Mesh) -> Mesh {
 /// let n = (m * Vec3::new(1.0, -1.0, 0.0)).normalize();
 /// assert!((n - Vec3::new(1.0, -2.0, 0.0).normalize()).length() < 1e-6);
 /// ```
+#[must_use]
 pub fn normal_matrix(model: Mat4) -> Mat3 {
     let m = Mat3::from_mat4(model);
     let (c0, c1, c2) = (m.x_axis, m.y_axis, m.z_axis);
@@ -339,6 +347,7 @@ pub fn normal_matrix(model: Mat4) -> Mat3 {
 /// let plane = ilumina_mesh::triangle_plane([DVec3::new(0.0, 0.0, 2.0), DVec3::new(1.0, 0.0, 2.0), DVec3::new(0.0, 1.0, 2.0)]);
 /// assert_eq!(plane, [0.0, 0.0, 1.0, 2.0]);
 /// ```
+#[must_use]
 pub fn triangle_plane([a, b, c]: [glam::DVec3; 3]) -> [f32; 4] {
     let n = (b - a).cross(c - a);
     let length = n.length();

@@ -77,6 +77,7 @@ pub const OBJ_BYTES_PER_PART: u64 = 1024;
 
 impl ObjSummary {
     /// The most memory loading the file can take besides its text, in bytes.
+    #[must_use]
     pub fn bytes(&self) -> u64 {
         self.corners
             .saturating_mul(OBJ_BYTES_PER_CORNER)

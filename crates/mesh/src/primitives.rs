@@ -40,6 +40,7 @@ fn cube_with(uv_of: impl Fn(usize, usize) -> Vec2) -> Mesh {
 
 /// The lesson's color-normals cube: unit cube centred at the origin, 24 vertices,
 /// per-face normals, one vertex color.
+#[must_use]
 pub fn cube(color: Vec3) -> Mesh {
     let mut mesh =
         cube_with(|_, k| [Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::ZERO][k]);
@@ -50,6 +51,7 @@ pub fn cube(color: Vec3) -> Mesh {
 /// The lesson's rainbow cube: 8 shared corners whose normals point along the corner
 /// diagonals (±1/√3 each), colored (−,−,+) red, (+,−,+) green, (+,+,+) blue, (−,+,+) white,
 /// (−,−,−) yellow, (+,−,−) cyan, (+,+,−) magenta, (−,+,−) white.
+#[must_use]
 pub fn rainbow_cube() -> Mesh {
     let corners = [
         (Vec3::new(-1.0, -1.0, 1.0), Vec3::new(1.0, 0.0, 0.0)),
@@ -87,6 +89,7 @@ pub const DICE_CELLS: [(f32, f32); 6] =
 
 /// The unit cube with the lesson's dice texture coordinates (see [`DICE_CELLS`]); each face
 /// shows its cell upright when seen from outside with its `up` axis pointing up.
+#[must_use]
 pub fn dice() -> Mesh {
     cube_with(|face, corner| {
         let (u0, v0) = DICE_CELLS[face];
@@ -104,6 +107,7 @@ pub fn dice() -> Mesh {
 /// A UV sphere of radius 1: `segments` around z (≥ 3), `rings` from pole to pole (≥ 2).
 /// The seam column is duplicated (u = 0 and u = 1) and each pole has one vertex per segment
 /// (so each polar triangle has its own uv).
+#[must_use]
 pub fn sphere(segments: u32, rings: u32) -> Mesh {
     let (segments, rings) = (segments.max(3), rings.max(2));
     let mut mesh = Mesh::default();
@@ -150,6 +154,7 @@ pub fn sphere(segments: u32, rings: u32) -> Mesh {
 
 /// An icosphere of radius 1: an icosahedron subdivided `subdivisions` times (≤ 8).
 /// Uvs are spherical (`u` from the longitude, `v` from the latitude); the seam is not split.
+#[must_use]
 pub fn icosphere(subdivisions: u32) -> Mesh {
     let t = (1.0 + 5f32.sqrt()) / 2.0;
     let mut positions: Vec<Vec3> = [
@@ -199,6 +204,7 @@ pub fn icosphere(subdivisions: u32) -> Mesh {
 }
 
 /// The square `[−1, 1]²` at `z = 0`, normal `+z`, split into `segments × segments` quads.
+#[must_use]
 pub fn plane(segments: u32) -> Mesh {
     let n = segments.max(1);
     let mut mesh = Mesh::default();
@@ -226,6 +232,7 @@ pub fn plane(segments: u32) -> Mesh {
 
 /// A torus around z: tube centre at distance `major` from the axis, tube radius `minor`,
 /// `segments` around the axis and `sides` around the tube (each ≥ 3), seams duplicated.
+#[must_use]
 pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
     let (segments, sides) = (segments.max(3), sides.max(3));
     let mut mesh = Mesh::default();
@@ -259,6 +266,7 @@ pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
 }
 
 /// The analytic outward normal of [`torus`] at a point on it.
+#[must_use]
 pub fn torus_normal(major: f32, point: Vec3) -> Vec3 {
     let radial = Vec3::new(point.x, point.y, 0.0).normalize_or_zero();
     (point - radial * major).normalize_or_zero()

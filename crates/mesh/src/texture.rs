@@ -120,22 +120,26 @@ impl Texture {
     }
 
     /// Width in texels.
+    #[must_use]
     pub fn width(&self) -> u32 {
         self.base.width
     }
 
     /// Height in texels.
+    #[must_use]
     pub fn height(&self) -> u32 {
         self.base.height
     }
 
     /// The texels of level 0.
+    #[must_use]
     pub fn texels(&self) -> &[[u8; 3]] {
         &self.base.texels
     }
 
     /// The memory a texture of this size takes, in bytes, with its mip chain (4/3 of the
     /// texels) if `mipmapped`.
+    #[must_use]
     pub fn bytes_for(width: u32, height: u32, mipmapped: bool) -> u64 {
         let texels = width as u64 * height as u64 * 3;
         if mipmapped {
@@ -207,6 +211,7 @@ impl Texture {
 
     /// The texel at integer coordinates of level 0, wrapping (repeat).
     #[inline]
+    #[must_use]
     pub fn texel(&self, x: i64, y: i64) -> Vec3 {
         self.base.texel(x, y)
     }
@@ -215,6 +220,7 @@ impl Texture {
     ///
     /// A non-finite `uv` samples texel (0, 0).
     #[inline]
+    #[must_use]
     pub fn sample_bilinear(&self, uv: Vec2) -> Vec3 {
         if !uv.is_finite() {
             return self.texel(0, 0);
@@ -247,6 +253,7 @@ impl Texture {
     /// The level of detail for a pixel whose texture coordinates change by `du_dx` along a
     /// row and `du_dy` down a column: `log2` of the larger footprint in texels.
     #[inline]
+    #[must_use]
     pub fn level_of_detail(&self, du_dx: Vec2, du_dy: Vec2) -> f32 {
         let size = Vec2::new(self.width() as f32, self.height() as f32);
         let footprint = (du_dx * size).length().max((du_dy * size).length());
@@ -260,6 +267,7 @@ impl Texture {
     /// Trilinear sample (`GL_LINEAR_MIPMAP_LINEAR`): bilinear in the two levels around
     /// `level_of_detail`, blended; at or below 0 (magnification), bilinear in level 0.
     #[inline]
+    #[must_use]
     pub fn sample_trilinear(&self, uv: Vec2, level_of_detail: f32) -> Vec3 {
         if !uv.is_finite() {
             return self.texel(0, 0);

@@ -46,6 +46,7 @@ fn adjacency(mesh: &Mesh) -> Vec<Vec<(usize, bool)>> {
 /// let cube = ilumina_mesh::primitives::cube(glam::Vec3::ONE);
 /// assert!(ilumina_mesh::inconsistent_faces(&cube).is_empty());
 /// ```
+#[must_use]
 pub fn inconsistent_faces(mesh: &Mesh) -> Vec<usize> {
     let flips = orientation_flips(mesh);
     flips.iter().enumerate().filter(|(_, &f)| f).map(|(t, _)| t).collect()
@@ -103,6 +104,7 @@ pub const CLOSED_TOLERANCE: f32 = 1.0e-6;
 /// assert!(ilumina_mesh::is_closed(&ilumina_mesh::primitives::cube(Vec3::ONE)));
 /// assert!(!ilumina_mesh::is_closed(&ilumina_mesh::primitives::plane(1)));
 /// ```
+#[must_use]
 pub fn is_closed(mesh: &Mesh) -> bool {
     if !mesh.positions.iter().all(|p| p.is_finite()) {
         return false;
@@ -132,6 +134,7 @@ pub fn is_closed(mesh: &Mesh) -> bool {
 }
 
 /// The signed volume enclosed by a closed mesh (positive when wound outward).
+#[must_use]
 pub fn signed_volume(mesh: &Mesh) -> f64 {
     (0..mesh.triangle_count())
         .map(|t| {
@@ -144,6 +147,7 @@ pub fn signed_volume(mesh: &Mesh) -> f64 {
 /// Orients every triangle consistently with its neighbours and, where the result encloses
 /// negative volume, turns the whole mesh outward. Returns the mesh and how many triangles
 /// were flipped.
+#[must_use]
 pub fn orient_consistently(mesh: &Mesh) -> (Mesh, usize) {
     let flips = orientation_flips(mesh);
     let mut out = mesh.clone();

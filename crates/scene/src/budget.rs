@@ -15,6 +15,7 @@ pub const TOML_BYTES_PER_BYTE: u64 = 40;
 
 /// The memory a render of `width × height` at `samples` per pixel needs, in bytes: the
 /// float color buffer, depth and triangle ids at the sample resolution, and the output.
+#[must_use]
 pub fn framebuffer_bytes(width: u32, height: u32, samples: u32) -> u64 {
     let pixels = width as u64 * height as u64;
     pixels * samples as u64 * (12 + 4 + 4) + pixels * 12
@@ -27,6 +28,7 @@ pub fn framebuffer_bytes(width: u32, height: u32, samples: u32) -> u64 {
 pub const TRIANGLE_BYTES: u64 = 790;
 
 /// The memory triangles need while rendering, in bytes ([`TRIANGLE_BYTES`] each).
+#[must_use]
 pub fn triangle_bytes(triangles: u64) -> u64 {
     triangles.saturating_mul(TRIANGLE_BYTES)
 }

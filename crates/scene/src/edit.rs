@@ -56,6 +56,7 @@ impl SceneFile {
 
     /// The file as TOML text: keys in the schema's order, absent keys left out, numbers as
     /// the shortest decimal that reads back to the same value.
+    #[must_use]
     pub fn to_toml(&self) -> String {
         // Every field is a string, number, boolean, array or table: serialization cannot fail.
         toml::to_string(self).unwrap_or_default()
@@ -63,6 +64,7 @@ impl SceneFile {
 
     /// The same file with every relative path (meshes that are not [`PRIMITIVES`], textures)
     /// made absolute against `folder`, so that it can be saved anywhere.
+    #[must_use]
     pub fn anchored(&self, folder: &Path) -> SceneFile {
         let mut file = self.clone();
         let absolute = |name: &str| -> String {

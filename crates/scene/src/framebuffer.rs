@@ -20,6 +20,7 @@ pub enum ImageFormat {
 
 impl ImageFormat {
     /// The format a path's extension names (`.png`, `.exr`), if any.
+    #[must_use]
     pub fn from_path(path: &Path) -> Option<Self> {
         match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
             "png" => Some(Self::Png),
@@ -39,26 +40,31 @@ pub struct Framebuffer {
 
 impl Framebuffer {
     /// A framebuffer filled with `color`.
+    #[must_use]
     pub fn new(width: u32, height: u32, color: Vec3) -> Self {
         Self { width, height, pixels: vec![color; width as usize * height as usize] }
     }
 
     /// A framebuffer of `pixels` (row-major, top row first), if there are `width × height`.
+    #[must_use]
     pub fn from_pixels(width: u32, height: u32, pixels: Vec<Vec3>) -> Option<Self> {
         (pixels.len() as u64 == width as u64 * height as u64).then_some(Self { width, height, pixels })
     }
 
     /// Width in pixels.
+    #[must_use]
     pub fn width(&self) -> u32 {
         self.width
     }
 
     /// Height in pixels.
+    #[must_use]
     pub fn height(&self) -> u32 {
         self.height
     }
 
     /// The pixels, row-major, top row first.
+    #[must_use]
     pub fn pixels(&self) -> &[Vec3] {
         &self.pixels
     }
@@ -79,12 +85,14 @@ impl Framebuffer {
 
     /// The pixel at column `x`, row `y`.
     #[inline]
+    #[must_use]
     pub fn get(&self, x: u32, y: u32) -> Vec3 {
         self.pixels[y as usize * self.width as usize + x as usize]
     }
 
     /// 8-bit RGB: each channel clamped and quantised ([`lighting_math::quantize_8bit`]),
     /// after the sRGB transfer function if `srgb`.
+    #[must_use]
     pub fn to_rgb8(&self, srgb: bool) -> image::RgbImage {
         let mut bytes = Vec::with_capacity(self.pixels.len() * 3);
         for p in &self.pixels {
@@ -97,6 +105,7 @@ impl Framebuffer {
     }
 
     /// The 2×2 box average (for 4 samples per pixel rendered at twice the size).
+    #[must_use]
     pub fn downsample_2x2(&self) -> Framebuffer {
         let mut out = Framebuffer::default();
         self.downsample_2x2_into(&mut out);
@@ -174,16 +183,19 @@ pub struct Rgba8Framebuffer {
 
 impl Rgba8Framebuffer {
     /// Width in pixels.
+    #[must_use]
     pub fn width(&self) -> u32 {
         self.width
     }
 
     /// Height in pixels.
+    #[must_use]
     pub fn height(&self) -> u32 {
         self.height
     }
 
     /// The pixels, row-major, top row first.
+    #[must_use]
     pub fn pixels(&self) -> &[[u8; 4]] {
         &self.pixels
     }
@@ -198,6 +210,7 @@ impl Rgba8Framebuffer {
     }
 
     /// The image without alpha, for saving as PNG.
+    #[must_use]
     pub fn to_rgb8(&self) -> image::RgbImage {
         let bytes = self.pixels.iter().flat_map(|p| [p[0], p[1], p[2]]).collect();
         image::RgbImage::from_raw(self.width, self.height, bytes).unwrap_or_default()

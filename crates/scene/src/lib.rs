@@ -27,6 +27,8 @@
 //!     std::path::Path::new("bad.toml")).unwrap_err();
 //! assert_eq!(error.to_string(), "bad.toml: lights[0].attenuation: coefficients must not all be zero");
 //! ```
+// A pure function or a constructor whose result is dropped is a bug: the lints keep them marked.
+#![warn(clippy::must_use_candidate, clippy::return_self_not_must_use)]
 
 mod budget;
 mod choices;

@@ -31,6 +31,7 @@ impl Shading {
     pub const EVERY: [Shading; 4] = [Shading::Flat, Shading::Gouraud, Shading::Phong, Shading::Adaptive];
 
     /// Whether some pixels evaluate the equation (Phong, adaptive).
+    #[must_use]
     pub fn is_per_pixel(self) -> bool {
         matches!(self, Shading::Phong | Shading::Adaptive)
     }
@@ -121,11 +122,13 @@ pub struct Camera {
 
 impl Camera {
     /// The view matrix (`gluLookAt`), in f64.
+    #[must_use]
     pub fn view_f64(&self) -> glam::DMat4 {
         glam::DMat4::look_at_rh(self.eye.as_dvec3(), self.target.as_dvec3(), self.up.as_dvec3())
     }
 
     /// The projection matrix (`gluPerspective`) for a `width × height` image, in f64.
+    #[must_use]
     pub fn projection_f64(&self, width: u32, height: u32) -> glam::DMat4 {
         glam::DMat4::perspective_rh_gl(
             (self.fov_y_degrees as f64).to_radians(),
@@ -138,6 +141,7 @@ impl Camera {
     /// The view rays of a `width × height` image as a linear function of the pixel position:
     /// the (unnormalized) direction through the point `(x, y)`, in pixels (pixel centres at
     /// `+0.5`, row 0 at the top), is `start + x · across + y · down`, in f64.
+    #[must_use]
     pub fn pixel_rays(&self, width: u32, height: u32) -> PixelRays {
         let forward = (self.target.as_dvec3() - self.eye.as_dvec3()).normalize();
         let right = forward.cross(self.up.as_dvec3()).normalize();
@@ -160,6 +164,7 @@ impl Camera {
     /// let (_, direction) = camera.ray(64, 64, 32.0, 32.0);
     /// assert!((direction - glam::DVec3::NEG_Z).length() < 1e-12);
     /// ```
+    #[must_use]
     pub fn ray(&self, width: u32, height: u32, x: f64, y: f64) -> (glam::DVec3, glam::DVec3) {
         let inverse = (self.projection_f64(width, height) * self.view_f64()).inverse();
         let ndc_x = x / width as f64 * 2.0 - 1.0;
@@ -199,11 +204,13 @@ impl Default for Camera {
 
 impl Camera {
     /// The view matrix (`gluLookAt`).
+    #[must_use]
     pub fn view(&self) -> Mat4 {
         Mat4::look_at_rh(self.eye, self.target, self.up)
     }
 
     /// The projection matrix (`gluPerspective`, OpenGL's `[-1, 1]` depth).
+    #[must_use]
     pub fn projection(&self, aspect: f32) -> Mat4 {
         Mat4::perspective_rh_gl(self.fov_y_degrees.to_radians(), aspect, self.near, self.far)
     }
@@ -246,6 +253,7 @@ pub struct Object {
 impl Object {
     /// The centre of the bounding box in world coordinates, in f64 (`None` for an empty or
     /// non-finite box).
+    #[must_use]
     pub fn center(&self) -> Option<glam::DVec3> {
         let (low, high) = self.bounds;
         let center = self.model.as_dmat4().transform_point3((low.as_dvec3() + high.as_dvec3()) * 0.5);
@@ -258,6 +266,7 @@ impl Object {
     /// the box's half-diagonal (then positions are also rebuilt from each pixel's view ray,
     /// since interpolating across triangles much larger than the distance to the eye would
     /// cancel).
+    #[must_use]
     pub fn shading_origin(&self, eye: glam::DVec3) -> ShadingOrigin {
         let Some(center) = self.center() else { return ShadingOrigin { point: eye, at_eye: true } };
         let model = self.model.as_dmat4();
@@ -308,6 +317,7 @@ pub struct Line {
 
 /// The lesson's axes (`createAxis(length)`): x, y and z from `−length` to `length`, black at
 /// the negative end and red, green, blue at the positive end.
+#[must_use]
 pub fn axes(length: f32) -> Vec<Line> {
     [Vec3::X, Vec3::Y, Vec3::Z]
         .into_iter()
@@ -392,17 +402,20 @@ impl Default for Scene {
 
 impl Scene {
     /// The shading model `object` is drawn with: its own, else the scene's.
+    #[must_use]
     pub fn shading_of(&self, object: &Object) -> Shading {
         object.shading.unwrap_or(self.shading)
     }
 
     /// Whether every object is drawn with the scene's model (else a renderer draws the
     /// objects' models side by side).
+    #[must_use]
     pub fn one_model(&self) -> bool {
         self.objects.iter().all(|o| self.shading_of(o) == self.shading)
     }
 
     /// What the scene needs (see [`lighting_math::LightSummary`]).
+    #[must_use]
     pub fn needs(&self) -> SceneNeeds {
         let materials = self.objects.iter().flat_map(|o| o.parts.iter().map(|p| &p.material));
         SceneNeeds {
@@ -413,6 +426,7 @@ impl Scene {
     }
 
     /// Number of triangles over all objects.
+    #[must_use]
     pub fn triangle_count(&self) -> usize {
         self.objects.iter().map(|o| o.mesh.triangle_count()).sum()
     }

@@ -24,6 +24,8 @@
 //! assert_eq!((image.width(), image.height()), (64, 64));
 //! assert_ne!(image.get(32, 32), scene.output.background); // the sphere covers the centre
 //! ```
+// A pure function or a constructor whose result is dropped is a bug: the lints keep them marked.
+#![warn(clippy::must_use_candidate, clippy::return_self_not_must_use)]
 
 // The stages in the order data flows through them (docs/ARCHITECTURE.md), one line each;
 // the leaves they share last.

@@ -32,6 +32,7 @@ pub struct Vec3Lanes {
 impl Vec3Lanes {
     /// Lane `i` as a [`Vec3`].
     #[inline(always)]
+    #[must_use]
     pub fn get(&self, i: usize) -> Vec3 {
         Vec3::new(self.x[i], self.y[i], self.z[i])
     }
@@ -62,6 +63,7 @@ pub enum Power {
 
 impl Power {
     /// The power for exponent `α`.
+    #[must_use]
     pub fn new(exponent: f32) -> Self {
         if exponent == 0.0 {
             Self::One
@@ -74,6 +76,7 @@ impl Power {
 
     /// `x^α` in every lane (`x ≥ 0`; `0^α = 0` for `α > 0`).
     #[inline(always)]
+    #[must_use]
     pub fn apply(self, x: &Lanes) -> Lanes {
         match self {
             Self::One => [1.0; LANES],

@@ -307,6 +307,7 @@ impl Renderer {
     }
 
     /// How long each stage of the last frame took (for profiling; a few clock reads a frame).
+    #[must_use]
     pub fn stage_times(&self) -> StageTimes {
         self.stage_times
     }
@@ -636,6 +637,7 @@ struct Frame {
 }
 
 /// Renders `scene` once on rayon's global pool.
+#[must_use]
 pub fn render(scene: &Scene) -> Framebuffer {
     Renderer::new().render(scene)
 }

@@ -37,6 +37,7 @@ impl Precision {
     pub const ALL: [Precision; 2] = [Precision::F32, Precision::F64];
 
     /// `f32` or `f64`.
+    #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
             Precision::F32 => "f32",

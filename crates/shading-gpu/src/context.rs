@@ -144,6 +144,7 @@ impl GpuContext {
 
     /// Whether the adapter can render to `format` (GL adapters cannot render to
     /// `Rgba32Float`, for one).
+    #[must_use]
     pub fn can_render_to(&self, format: wgpu::TextureFormat) -> bool {
         self.adapter
             .get_texture_format_features(format)
@@ -152,6 +153,7 @@ impl GpuContext {
     }
 
     /// The adapter's name and backend, for messages.
+    #[must_use]
     pub fn describe(&self) -> String {
         let info = self.adapter.get_info();
         format!("{} ({:?})", info.name, info.backend)

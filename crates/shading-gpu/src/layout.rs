@@ -177,6 +177,7 @@ pub const BATCH_MATERIALS: usize = 256;
 impl GpuObject {
     /// The uniform for a batch of an object's parts (shaded from its centre; see
     /// [`GpuObject::flags`]), with at most [`BATCH_MATERIALS`] `materials`.
+    #[must_use]
     pub fn new(model: Mat4, materials: &[Material]) -> Self {
         let n: Mat3 = mesh::normal_matrix(model);
         let column = |c: Vec3| [c.x, c.y, c.z, 0.0];

@@ -23,6 +23,8 @@
 //! Headless by default (render to a texture, read back with 256-byte row alignment); a
 //! windowed program uses [`GpuRenderer::with_context`], [`GpuRenderer::prepare`] and
 //! [`GpuRenderer::encode`] into its surface's texture.
+// A pure function or a constructor whose result is dropped is a bug: the lints keep them marked.
+#![warn(clippy::must_use_candidate, clippy::return_self_not_must_use)]
 
 mod compare;
 mod context;
@@ -50,6 +52,7 @@ pub const REQUIRE_ADAPTER_VARIABLE: &str = "ILUMINA_REQUIRE_GPU";
 
 /// For tests: a renderer, or `None` after printing "skipped: no adapter" loudly, or a panic
 /// when [`REQUIRE_ADAPTER_VARIABLE`] is set (so CI cannot skip the GPU tests).
+#[must_use]
 pub fn renderer_for_tests() -> Option<GpuRenderer> {
     match GpuRenderer::new() {
         Ok(renderer) => {

@@ -39,6 +39,7 @@ pub struct PipelineKey {
 impl PipelineKey {
     /// The key for a scene's lights and switches, for a part drawn with `shading` (its
     /// object's, [`Scene::shading_of`]), `textured` or not.
+    #[must_use]
     pub fn for_scene(
         scene: &Scene,
         summary: &LightSummary,

@@ -35,6 +35,7 @@ impl GpuRenderer {
     }
 
     /// Builds the renderer on an existing context (a windowed program's).
+    #[must_use]
     pub fn with_context(context: GpuContext) -> Self {
         let device = &context.device;
         let sampler = |label, mipmap_filter| {
@@ -58,6 +59,7 @@ impl GpuRenderer {
     }
 
     /// The GPU in use.
+    #[must_use]
     pub fn context(&self) -> &GpuContext {
         &self.context
     }
@@ -67,6 +69,7 @@ impl GpuRenderer {
     }
 
     /// Number of pipelines built so far (one per distinct [`PipelineKey`](crate::PipelineKey)).
+    #[must_use]
     pub fn pipeline_count(&self) -> usize {
         self.pipelines.count()
     }

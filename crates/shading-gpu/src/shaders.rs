@@ -43,16 +43,19 @@ pub const MODULES: [(&str, &[&str]); 4] = [
 ];
 
 /// The lines module's source.
+#[must_use]
 pub fn lines_source() -> String {
     LINES_MODULE.concat()
 }
 
 /// The render module's source.
+#[must_use]
 pub fn render_source() -> String {
     RENDER_MODULE.concat()
 }
 
 /// The compare module's source.
+#[must_use]
 pub fn compare_source() -> String {
     COMPARE_MODULE.concat()
 }
