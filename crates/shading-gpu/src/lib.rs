@@ -29,7 +29,7 @@
 mod compare;
 mod context;
 mod frame;
-pub mod layout;
+mod layout;
 mod pipelines;
 mod prepare;
 mod renderer;
@@ -51,7 +51,9 @@ pub use scene;
 pub const REQUIRE_ADAPTER_VARIABLE: &str = "ILUMINA_REQUIRE_GPU";
 
 /// For tests: a renderer, or `None` after printing "skipped: no adapter" loudly, or a panic
-/// when [`REQUIRE_ADAPTER_VARIABLE`] is set (so CI cannot skip the GPU tests).
+/// when [`REQUIRE_ADAPTER_VARIABLE`] is set (so CI cannot skip the GPU tests). Public for the
+/// workspace's cross-crate tests only, so hidden from the documented API.
+#[doc(hidden)]
 #[must_use]
 pub fn renderer_for_tests() -> Option<GpuRenderer> {
     match GpuRenderer::new() {
