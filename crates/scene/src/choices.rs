@@ -39,12 +39,7 @@ macro_rules! choice {
     };
 }
 
-choice!(Shading {
-    Shading::Flat => "flat",
-    Shading::Gouraud => "gouraud",
-    Shading::Phong => "phong",
-    Shading::Adaptive => "adaptive",
-});
+// Shading spells itself beside its definition (scene.rs), with the rest of what a model is.
 choice!(FlatSource { FlatSource::Centroid => "centroid", FlatSource::Provoking => "provoking" });
 choice!(Cull { Cull::None => "none", Cull::Back => "back" });
 choice!(TextureFilter { TextureFilter::Bilinear => "bilinear", TextureFilter::Trilinear => "trilinear" });

@@ -37,6 +37,19 @@ impl Shading {
     }
 }
 
+/// The scene file's spelling of each model (the `shading` key, `--shading`).
+impl crate::Choice for Shading {
+    const ALL: &'static [Self] = &Shading::EVERY;
+    fn name(self) -> &'static str {
+        match self {
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+            Shading::Adaptive => "adaptive",
+        }
+    }
+}
+
 /// Where flat shading evaluates the equation (SPEC §2).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum FlatSource {

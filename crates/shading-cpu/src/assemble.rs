@@ -628,7 +628,7 @@ pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize;
         }
         colors
     };
-    let decide = Decide { mixed: how.mixed, phong: shading == Shading::Phong, gouraud };
+    let decide = Decide { mixed: how.mixed, per_pixel: shading.is_per_pixel(), gouraud };
     let projected = corners.map(|v| scratch.screen[v]);
     let outcodes = corners.map(|v| scratch.outcodes[v]);
     let class = classify(outcodes[0], outcodes[1], outcodes[2]);
@@ -639,8 +639,8 @@ pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize;
 struct Decide<G: Fn() -> Option<[Vec3; 3]>> {
     /// A mixed frame: `gouraud` decides (its colors replace the surface colors).
     mixed: bool,
-    /// Otherwise: whether the frame is Phong's.
-    phong: bool,
+    /// Otherwise: whether the frame's model is shaded per pixel.
+    per_pixel: bool,
     /// The corner colors of a triangle not shaded per pixel ([`gouraud_colors`]).
     gouraud: G,
 }
@@ -732,7 +732,7 @@ impl<S: Sink, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> Pieces<'_, S, F, G>
             t.part = part;
             t.flat_color = *self.flat_color.get_or_insert_with(&self.flat);
             t.edges = edges;
-            t.per_pixel = self.decide.phong;
+            t.per_pixel = self.decide.per_pixel;
             if self.decide.mixed {
                 let colors = *self.decided.get_or_insert_with(&self.decide.gouraud);
                 t.per_pixel = colors.is_none();

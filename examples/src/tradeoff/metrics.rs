@@ -156,7 +156,7 @@ pub(crate) mod tests {
         Row {
             config: Config {
                 surface: Surface::Sphere { segments: 8 },
-                model: Model::Phong,
+                model: Model::PHONG,
                 backend: Backend::Cpu,
                 precision: Precision::F32,
                 specular: SpecularModel::Phong,

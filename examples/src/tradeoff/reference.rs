@@ -97,7 +97,7 @@ pub fn sphere_reference(scene: &Scene) -> Reference {
 pub fn mesh_reference(scene: &Scene) -> Reference {
     let (width, height) = (scene.output.width, scene.output.height);
     let mut big = scene.clone();
-    Model::Phong.apply(&mut big);
+    Model::PHONG.apply(&mut big);
     big.output.width = width * REFERENCE_GRID;
     big.output.height = height * REFERENCE_GRID;
     big.output.samples = 1;

@@ -102,7 +102,7 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
             "bunny-angle" => Surface::Bunny { weighting: Weighting::Angle },
             other => return Err(at(format!("unknown mesh `{other}`"))),
         };
-        let model = Model::ALL
+        let model = Model::all()
             .into_iter()
             .find(|m| m.name() == f[1])
             .ok_or_else(|| at(format!("unknown shading `{}`", f[1])))?;
@@ -257,7 +257,7 @@ fn draw_panel<DB: plotters::prelude::DrawingBackend>(
         RGBColor(204, 61, 116),
         RGBColor(0, 0, 0),
     ];
-    for (model, color) in Model::ALL.into_iter().zip(colors) {
+    for (model, color) in Model::all().into_iter().zip(colors.into_iter().cycle()) {
         let mine: Vec<Row> = rows.iter().filter(|r| r.config.model == model).cloned().collect();
         chart.draw_series(mine.iter().map(|r| Circle::new(point(r), 2, color.filled()))).map_err(e)?;
         let front: Vec<(f64, f64)> = pareto_front(&mine).iter().map(|&i| point(&mine[i])).collect();

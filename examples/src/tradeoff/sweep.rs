@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use lighting_math::{Light, SpecularModel};
 use mesh::Weighting;
-use scene::{FlatSource, Scene, Shading};
+use scene::{Choice, FlatSource, Scene, Shading};
 use shading_cpu::Precision;
 
 pub use crate::Backend;
@@ -15,46 +15,47 @@ pub use crate::Backend;
 /// pixel with a negative channel was at least partly uncovered.
 pub const UNCOVERED: f32 = -1000.0;
 
-/// A shading model as the study names it.
+/// A shading model as the study names it: a [`Shading`] and, for flat, where it is lit.
+/// The study covers every model of [`Shading::EVERY`], so a new one joins it unasked.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Model {
-    /// Flat, lit once at the triangle's centroid with the face normal.
-    FlatCentroid,
-    /// Flat, the color of the provoking (last) vertex, as OpenGL.
-    FlatProvoking,
-    /// Gouraud: lit per vertex, colors interpolated.
-    Gouraud,
-    /// Phong: normals interpolated, lit per pixel.
-    Phong,
-    /// Adaptive: per triangle Gouraud where its bound allows (the scene's budget), else Phong.
-    Adaptive,
+pub struct Model {
+    /// The scene's model.
+    pub shading: Shading,
+    /// Where flat shading is lit ([`FlatSource::Centroid`] for the other models).
+    pub flat_source: FlatSource,
 }
 
 impl Model {
-    /// Every model, cheapest first.
-    pub const ALL: [Model; 5] =
-        [Model::FlatCentroid, Model::FlatProvoking, Model::Gouraud, Model::Phong, Model::Adaptive];
+    /// Phong: normals interpolated, lit per pixel.
+    pub const PHONG: Model = Model { shading: Shading::Phong, flat_source: FlatSource::Centroid };
+
+    /// Every model, cheapest first ([`Shading::EVERY`]'s order; flat at the centroid, then at
+    /// the provoking vertex, as OpenGL).
+    pub fn all() -> Vec<Model> {
+        let mut all = Vec::new();
+        for shading in Shading::EVERY {
+            if shading == Shading::Flat {
+                all.push(Model { shading, flat_source: FlatSource::Centroid });
+                all.push(Model { shading, flat_source: FlatSource::Provoking });
+            } else {
+                all.push(Model { shading, flat_source: FlatSource::Centroid });
+            }
+        }
+        all
+    }
 
     /// The name used in the outputs.
     pub fn name(self) -> &'static str {
-        match self {
-            Model::FlatCentroid => "flat-centroid",
-            Model::FlatProvoking => "flat-provoking",
-            Model::Gouraud => "gouraud",
-            Model::Phong => "phong",
-            Model::Adaptive => "adaptive",
+        match (self.shading, self.flat_source) {
+            (Shading::Flat, FlatSource::Centroid) => "flat-centroid",
+            (Shading::Flat, FlatSource::Provoking) => "flat-provoking",
+            (shading, _) => shading.name(),
         }
     }
 
     /// Sets the scene's shading switches to this model.
     pub fn apply(self, scene: &mut Scene) {
-        (scene.shading, scene.flat_source) = match self {
-            Model::FlatCentroid => (Shading::Flat, FlatSource::Centroid),
-            Model::FlatProvoking => (Shading::Flat, FlatSource::Provoking),
-            Model::Gouraud => (Shading::Gouraud, FlatSource::Centroid),
-            Model::Phong => (Shading::Phong, FlatSource::Centroid),
-            Model::Adaptive => (Shading::Adaptive, FlatSource::Centroid),
-        };
+        (scene.shading, scene.flat_source) = (self.shading, self.flat_source);
     }
 }
 
@@ -193,7 +194,7 @@ impl Sweep {
                                 Backend::Gpu => &[Precision::F32],
                             };
                             for &precision in precisions {
-                                for model in Model::ALL {
+                                for model in Model::all() {
                                     out.push(Config {
                                         surface,
                                         model,

@@ -76,7 +76,7 @@ pub fn show(
             choice(ui, "shading", &mut view.shading, Shading::EVERY.iter().map(|&s| (s, s.name())));
             ui.end_row();
             ui.label("specular");
-            let models = [SpecularModel::Phong, SpecularModel::BlinnPhong];
+            let models = SpecularModel::ALL;
             choice(ui, "specular", &mut view.specular, models.iter().map(|&s| (s, s.name())));
             ui.end_row();
             ui.label("terms");
