@@ -99,6 +99,7 @@ pub mod interpolation;
 mod light;
 mod light_set;
 mod material;
+mod one_light;
 mod real;
 mod shade;
 mod terms;

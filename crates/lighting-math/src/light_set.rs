@@ -3,9 +3,10 @@
 
 use alloc::vec::Vec;
 
+use crate::one_light;
 use crate::{
-    attenuation, direction_to_light, normalize, power, spot_factor, DirectionalLight, Light, Material,
-    PointLight, Real, SpecularModel, SpotLight, SurfacePoint, Vector3,
+    normalize, DirectionalLight, Light, Material, PointLight, Real, SpecularModel, SpotLight, SurfacePoint,
+    Vector3,
 };
 
 /// The terms of the equation a renderer compiles in (its specialisation): the specular
@@ -183,26 +184,20 @@ impl<V: Vector3> LightSet<V> {
         };
         let v = if SPECULAR { crate::direction_to_eye(eye, point, n) } else { n };
         let mut sum = ambient;
-        let one = V::Scalar::ONE;
         for light in &self.points {
-            let (l, d) = direction_to_light(light.position, point, n);
-            let f = if ATTENUATION { attenuation(d, &light.attenuation) } else { one };
             sum = (sum
-                + (direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls) * f).saturate())
+                + one_light::point_light::<V, SPECULAR, ATTENUATION, BLINN>(light, material, point, n, v))
             .saturate();
         }
         for light in &self.directionals {
-            let l = -light.direction;
-            sum = (sum + direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls)).saturate();
+            sum =
+                (sum + one_light::directional_light::<V, SPECULAR, BLINN>(light, material, n, v)).saturate();
         }
         for light in &self.spots {
-            let (l, d) = direction_to_light(light.position, point, n);
-            let spot = spot_factor(-l.dot(light.direction), &light.cone);
-            if spot > V::Scalar::ZERO {
-                let f = if ATTENUATION { attenuation(d, &light.attenuation) } else { one };
-                let contribution =
-                    direct::<V, SPECULAR, BLINN>(material, n, l, v, light.ld, light.ls) * (f * spot);
-                sum = (sum + contribution.saturate()).saturate();
+            if let Some(lit) =
+                one_light::spot_light::<V, SPECULAR, ATTENUATION, BLINN>(light, material, point, n, v)
+            {
+                sum = (sum + lit).saturate();
             }
         }
         (color * sum).saturate()
@@ -220,34 +215,4 @@ impl<V: Vector3> LightSet<V> {
             (true, true, true) => self.shade_with::<true, true, true>(material, surface, eye),
         }
     }
-}
-
-/// `Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S` with the specular model fixed at compile time.
-#[inline(always)]
-fn direct<V: Vector3, const SPECULAR: bool, const BLINN: bool>(
-    material: &Material<V>,
-    n: V,
-    l: V,
-    v: V,
-    ld: V,
-    ls: V,
-) -> V {
-    let zero = V::Scalar::ZERO;
-    let n_dot_l = n.dot(l);
-    if !(n_dot_l > zero) {
-        return V::ZERO;
-    }
-    let diffuse = (material.kd * ld).saturate() * n_dot_l;
-    if !SPECULAR {
-        return diffuse;
-    }
-    let cosine = if BLINN {
-        match normalize(l + v) {
-            Some(h) => n.dot(h),
-            None => zero,
-        }
-    } else {
-        v.dot(n * (V::Scalar::TWO * n_dot_l) - l)
-    };
-    (diffuse + (material.ks * ls).saturate() * power(cosine.max(zero), material.shininess)).saturate()
 }

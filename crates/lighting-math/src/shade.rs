@@ -1,9 +1,7 @@
 //! The whole equation: [`shade`] over a slice of lights.
 
-use crate::{
-    attenuation, diffuse, direction_to_eye, direction_to_light, normalize, specular, spot_factor, Light,
-    Material, Real, SpecularModel, Vector3,
-};
+use crate::one_light;
+use crate::{direction_to_eye, normalize, Light, Material, SpecularModel, Vector3};
 
 /// `Σ Ka ⊙ La` over all lights: the ambient part, never attenuated.
 #[inline]
@@ -28,28 +26,14 @@ pub fn light_contribution<V: Vector3>(
     normal: V,
     to_eye: V,
 ) -> V {
-    let (to_light, factor, ld, ls) = match light {
-        Light::Ambient(_) => return V::ZERO,
-        Light::Point(p) => {
-            let (l, d) = direction_to_light(p.position, point, normal);
-            (l, attenuation(d, &p.attenuation), p.ld, p.ls)
+    match model {
+        SpecularModel::Phong => {
+            one_light::any_light::<V, true, true, false>(light, material, point, normal, to_eye)
         }
-        Light::Directional(dl) => (-dl.direction, V::Scalar::ONE, dl.ld, dl.ls),
-        Light::Spot(s) => {
-            let (l, d) = direction_to_light(s.position, point, normal);
-            let cos_theta = -l.dot(s.direction);
-            let spot = spot_factor(cos_theta, &s.cone);
-            if spot == V::Scalar::ZERO {
-                return V::ZERO;
-            }
-            (l, attenuation(d, &s.attenuation) * spot, s.ld, s.ls)
+        SpecularModel::BlinnPhong => {
+            one_light::any_light::<V, true, true, true>(light, material, point, normal, to_eye)
         }
-    };
-    ((diffuse(normal, to_light, material.kd, ld)
-        + specular(model, normal, to_light, to_eye, material.ks, ls, material.shininess))
-    .saturate()
-        * factor)
-        .saturate()
+    }
 }
 
 /// A point of a surface being lit: where it is, which way it faces (any length: it is
