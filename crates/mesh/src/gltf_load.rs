@@ -457,7 +457,7 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
                 // Each instance of a primitive is a part the renderers keep.
                 budget.reserve_for(
                     path,
-                    crate::obj::OBJ_BYTES_PER_PART,
+                    crate::input::OBJ_BYTES_PER_PART,
                     format!("{element} in {}", node_element()),
                 )?;
                 if world.determinant() < 0.0 {

@@ -206,6 +206,11 @@ pub fn io_reason(error: &std::io::Error) -> String {
 /// appended to, and is never read to the budget.
 pub const UNREPORTED_BYTES: u64 = 1 << 20;
 
+/// The memory counted for each part an OBJ may start (`o`, `g`, `usemtl`), each material
+/// its libraries define and each glTF mesh instance: tobj's model or material with its name and vectors, our sub-mesh or
+/// material, and what a renderer keeps per part.
+pub const OBJ_BYTES_PER_PART: u64 = 1024;
+
 /// Reads a whole regular file through a limit: at most what the budget has left, counted in
 /// it (give it back with [`Budget::release`] once the bytes are parsed and dropped).
 pub fn read_input(path: &Path, budget: &Budget, what: &str) -> Result<Vec<u8>, MeshError> {

@@ -27,11 +27,13 @@
 
 mod accuracy;
 mod error;
+#[cfg(feature = "gltf")]
 mod gltf_load;
 pub mod input;
 pub mod lesson;
 mod mesh;
 mod normals;
+#[cfg(feature = "obj")]
 mod obj;
 pub mod primitives;
 mod texture;
@@ -41,16 +43,27 @@ use std::path::Path;
 
 pub use accuracy::{irregular_sphere, normal_error, NormalError, Random};
 pub use error::{Location, MeshError};
+#[cfg(feature = "gltf")]
 pub use gltf_load::{caught_panics, load_gltf, load_gltf_with};
-pub use input::{Budget, ModelFolder, OverBudget, DEFAULT_MEMORY_BUDGET};
+pub use input::{Budget, ModelFolder, OverBudget, DEFAULT_MEMORY_BUDGET, OBJ_BYTES_PER_PART};
 pub use mesh::{FileMaterial, Mesh, SubMesh};
 pub use normals::{
     centroid_face, face_normal, face_normals, flatten, normal_matrix, smooth_normals, triangle_plane,
     vertex_normals, weld_positions, NormalOptions, Weighting,
 };
-pub use obj::{check_obj, load_obj, load_obj_with, ObjSummary, OBJ_BYTES_PER_CORNER, OBJ_BYTES_PER_PART};
+#[cfg(feature = "obj")]
+pub use obj::{check_obj, load_obj, load_obj_with, ObjSummary, OBJ_BYTES_PER_CORNER};
 pub use texture::{MipLevel, Texture, MAX_TEXTURE_SIDE};
 pub use winding::{inconsistent_faces, is_closed, orient_consistently, signed_volume, CLOSED_TOLERANCE};
+
+/// glam, whose vectors and matrices the whole API takes: depend on this crate alone and use
+/// `glam` from it.
+pub use glam;
+/// image, whose `RgbImage` [`Texture::from_rgb8`] takes (the `textures` feature).
+#[cfg(feature = "textures")]
+pub use image;
+/// lighting-math, whose lights and materials a loaded model carries.
+pub use lighting_math;
 
 /// What a mesh file gives: the mesh (with sub-meshes and materials), its lights, and
 /// warnings (a missing texture or material library: the load goes on without it).
@@ -73,11 +86,24 @@ pub fn load(path: &Path) -> Result<Loaded, MeshError> {
 }
 
 /// [`load`] within `budget`, which counts everything the load allocates (see [`input`]).
+#[cfg_attr(not(any(feature = "obj", feature = "gltf")), allow(unused_variables))]
 pub fn load_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> {
     let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match extension.as_deref() {
+        #[cfg(feature = "obj")]
         Some("obj") => load_obj_with(path, budget),
+        #[cfg(feature = "gltf")]
         Some("gltf") | Some("glb") => load_gltf_with(path, budget),
+        #[cfg(not(feature = "obj"))]
+        Some("obj") => Err(MeshError::file(
+            path,
+            "OBJ files are not read by this build (ilumina-mesh's `obj` feature is off)",
+        )),
+        #[cfg(not(feature = "gltf"))]
+        Some("gltf") | Some("glb") => Err(MeshError::file(
+            path,
+            "glTF files are not read by this build (ilumina-mesh's `gltf` feature is off)",
+        )),
         _ => Err(MeshError::file(path, "unknown mesh format (expected .obj, .gltf or .glb)")),
     }
 }

@@ -70,10 +70,7 @@ pub struct ObjSummary {
 /// file has none (measured: a 6-million-corner fan peaks below 270).
 pub const OBJ_BYTES_PER_CORNER: u64 = 300;
 
-/// The memory counted for each part an OBJ may start (`o`, `g`, `usemtl`) and each material
-/// its libraries define: tobj's model or material with its name and vectors, our sub-mesh or
-/// material, and what a renderer keeps per part.
-pub const OBJ_BYTES_PER_PART: u64 = 1024;
+pub use crate::input::OBJ_BYTES_PER_PART;
 
 impl ObjSummary {
     /// The most memory loading the file can take besides its text, in bytes.

@@ -164,7 +164,20 @@ impl Texture {
 
     /// Decodes an image held in memory within `budget`: its header is read first, and an
     /// image whose texels (with their mip chain) do not fit is refused before decoding; the
+    /// decoder's own allocations are capped too. Without the crate's `textures` feature, every
+    /// image is refused with an error that says so (loaders then go on untextured).
+    #[cfg(not(feature = "textures"))]
+    pub fn decode(_bytes: &[u8], _budget: &Budget) -> Result<Self, MeshError> {
+        Err(MeshError::element(
+            "texture",
+            "images are not decoded by this build (ilumina-mesh's `textures` feature is off)",
+        ))
+    }
+
+    /// Decodes an image held in memory within `budget`: its header is read first, and an
+    /// image whose texels (with their mip chain) do not fit is refused before decoding; the
     /// decoder's own allocations are capped too.
+    #[cfg(feature = "textures")]
     pub fn decode(bytes: &[u8], budget: &Budget) -> Result<Self, MeshError> {
         let not_readable =
             |e: image::ImageError| MeshError::element("texture", format!("not a readable image: {e}"));
@@ -202,7 +215,8 @@ impl Texture {
         Self::from_rgb8(image.to_rgb8())
     }
 
-    /// Converts an 8-bit RGB image.
+    /// Converts an 8-bit RGB image (the `textures` feature).
+    #[cfg(feature = "textures")]
     pub fn from_rgb8(image: image::RgbImage) -> Result<Self, MeshError> {
         let (width, height) = image.dimensions();
         let texels = image.pixels().map(|p| p.0).collect();
@@ -346,12 +360,21 @@ mod tests {
     }
 
     #[test]
+    #[cfg(feature = "textures")]
     fn not_an_image_is_an_error() {
         let e = Texture::decode(b"definitely not a png", &Budget::default()).unwrap_err();
         assert!(e.message.contains("not a readable image"), "{e}");
     }
 
     #[test]
+    #[cfg(not(feature = "textures"))]
+    fn without_the_textures_feature_an_image_is_refused_by_name() {
+        let e = Texture::decode(b"\x89PNG", &Budget::default()).unwrap_err();
+        assert!(e.message.contains("`textures` feature"), "{e}");
+    }
+
+    #[test]
+    #[cfg(feature = "textures")]
     fn an_image_too_large_for_the_budget_is_refused_before_decoding() {
         // A valid PNG header declaring 20000×20000, with no pixel data at all.
         let mut png = Vec::new();

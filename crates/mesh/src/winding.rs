@@ -210,6 +210,11 @@ mod closed_tests {
         assert!(is_closed(&primitives::icosphere(2)));
         assert!(is_closed(&primitives::torus(1.0, 0.3, 24, 12)));
         assert!(!is_closed(&primitives::plane(4)));
+    }
+
+    #[test]
+    #[cfg(feature = "obj")]
+    fn closedness_of_files() {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/assets/oracle/sphere.obj");
         let sphere = crate::load_obj(std::path::Path::new(path)).unwrap().mesh;
         assert!(is_closed(&sphere), "the oracle's sphere");

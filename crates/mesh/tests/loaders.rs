@@ -1,5 +1,6 @@
 //! Every asset under `tests/assets` loads; every hand-made broken file gives an error that
 //! names the file and the line or element, never a panic.
+#![cfg(all(feature = "obj", feature = "gltf", feature = "textures"))]
 
 use std::path::{Path, PathBuf};
 
