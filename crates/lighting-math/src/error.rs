@@ -64,7 +64,7 @@ impl fmt::Display for Parameter {
     }
 }
 
-/// A parameter outside the domain of [SPEC §1](crate#defined-at-the-extremes): which one,
+/// A parameter outside the domain of [the documented domain](crate#defined-at-the-extremes): which one,
 /// so that a scene loader can name its own key for it, and what is wrong.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ParameterError {

@@ -1,4 +1,4 @@
-//! # lighting-math
+//! # ilumina-lighting-math
 //!
 //! The Phong lighting model of classic local illumination, as pure functions and types:
 //! the four light types (ambient, point, directional, spot), materials, the Phong and

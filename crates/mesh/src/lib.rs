@@ -1,4 +1,4 @@
-//! # mesh
+//! # ilumina-mesh
 //!
 //! Triangle meshes for lighting: the [`Mesh`] type with validation, normals
 //! ([`face_normals`], [`flatten`], [`vertex_normals`] with [`Weighting`] uniform, area or

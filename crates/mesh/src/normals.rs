@@ -21,7 +21,7 @@ pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     lighting_math::normalize((b - a).cross(c - a)).unwrap_or(Vec3::ZERO)
 }
 
-/// Where flat shading at the centroid lights triangle `corners` (SPEC §2): its centroid and
+/// Where flat shading at the centroid lights triangle `corners` (the flat model's centroid rule): its centroid and
 /// its face normal `(b − a) × (c − a)` (not normalized), turned to agree with the sum of
 /// the vertex normals where the mesh has them (a triangle wound against its normals still
 /// faces the way they do).

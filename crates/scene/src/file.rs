@@ -1,4 +1,4 @@
-//! The scene file as written (SPEC §3): every key optional unless marked, unknown keys rejected.
+//! The scene file as written ([schema](crate::schema)): every key optional unless marked, unknown keys rejected.
 //!
 //! Numbers are read as f64 and narrowed to f32 by the loader, so that a value beyond f32's
 //! range (`1e308`) is reported as such rather than as an infinity.

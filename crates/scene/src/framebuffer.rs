@@ -131,7 +131,7 @@ impl Framebuffer {
         }
     }
 
-    /// Makes every channel finite, as the lighting saturates ([SPEC §1](lighting_math#defined-at-the-extremes)):
+    /// Makes every channel finite, as the lighting saturates ([defined at the extremes](lighting_math#defined-at-the-extremes)):
     /// `+∞` and NaN (which only sums and differences of values near `f32::MAX` produce) become
     /// `f32::MAX`, and `−∞` or a negative value 0. A frame with nothing to change is only read.
     pub fn saturate(&mut self) {

@@ -1,6 +1,6 @@
-//! # scene
+//! # ilumina-scene
 //!
-//! ilumina's scene file (TOML, SPEC §3) and the loaded [`Scene`] that both renderers share:
+//! ilumina's scene file (TOML, [`schema`]) and the loaded [`Scene`] that both renderers share:
 //! camera, output, lights (as [`lighting_math`] lights), objects (a primitive or an
 //! OBJ/glTF file, with transform, color, texture, normals mode and material overrides),
 //! and the shading, specular, flat-source and culling switches.
@@ -40,6 +40,11 @@ mod framebuffer;
 mod load;
 pub mod model;
 mod resolve;
+#[doc = include_str!("../schema.md")]
+pub mod schema {
+    #[cfg(test)]
+    mod tests;
+}
 mod scene;
 mod syntax;
 

@@ -1,5 +1,5 @@
 //! Loading: a scene file read within the budget, TOML → [`SceneFile`](crate::file::SceneFile)
-//! → validated [`Scene`], every SPEC §3 rule checked with an error naming the file and key
+//! → validated [`Scene`], every rule of the [schema](crate::schema) checked with an error naming the file and key
 //! path. The parts live beside it: `budget.rs`, `syntax.rs`, `context.rs`, `resolve.rs`.
 
 use std::path::{Path, PathBuf};

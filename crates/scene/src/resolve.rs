@@ -1,5 +1,5 @@
 //! Resolution: the parsed [`SceneFile`] turned into a [`Scene`], table by table (output,
-//! camera, lights, objects with their meshes, textures and materials), every SPEC §3 rule
+//! camera, lights, objects with their meshes, textures and materials), every rule of the [schema](crate::schema)
 //! checked through the [`Context`].
 
 use std::sync::Arc;

@@ -7,7 +7,7 @@ use glam::{Mat4, Vec3};
 use lighting_math::{Light, LightSummary, Material, SpecularModel};
 use mesh::{Mesh, Texture};
 
-/// The shading model (SPEC §2).
+/// The shading model ([the shading models](crate::schema#the-shading-models)).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[repr(u8)]
 #[non_exhaustive]
@@ -50,7 +50,7 @@ impl crate::Choice for Shading {
     }
 }
 
-/// Where flat shading evaluates the equation (SPEC §2).
+/// Where flat shading evaluates the equation ([the shading models](crate::schema#the-shading-models)).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum FlatSource {
     /// At the centroid with the geometric face normal.

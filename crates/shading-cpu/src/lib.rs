@@ -1,8 +1,9 @@
-//! # shading-cpu
+//! # ilumina-shading-cpu
 //!
 //! A software rasterizer for ilumina scenes, shading with [`lighting_math`] (the equation is
-//! [documented there](lighting_math#the-lighting-equation)), with the three shading models of
-//! SPEC §2: flat (centroid or provoking vertex), Gouraud and Phong.
+//! [documented there](lighting_math#the-lighting-equation)), in each of
+//! [the shading models](scene::schema#the-shading-models): flat (centroid or provoking vertex),
+//! Gouraud, Phong and adaptive.
 //!
 //! The pipeline, one private module per stage (the sources under `src/` are the reference):
 //! `vertex` (world transform with the normal matrix, per-vertex or per-face lighting), `clip`

@@ -7,7 +7,7 @@
 //! [lighting-math's](lighting_math#the-lighting-equation); a lane whose vectors leave the
 //! range where the plain normalization is exact (a normal or light vector of squared length
 //! outside `(1e-30, 1e30)`, a NaN, the light or the eye at the point, a half vector of zero
-//! length) is shaded again by [`LightSet::shade_with`] itself, so the extremes of SPEC §1
+//! length) is shaded again by [`LightSet::shade_with`] itself, so the [extremes](lighting_math#defined-at-the-extremes)
 //! give exactly lighting-math's answer.
 
 use glam::Vec3;

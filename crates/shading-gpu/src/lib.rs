@@ -1,4 +1,4 @@
-//! # shading-gpu
+//! # ilumina-shading-gpu
 //!
 //! A wgpu renderer for ilumina scenes: the same scenes, shading models and lighting as
 //! `shading-cpu` (which it does not depend on), and the same [`scene::Framebuffer`] out. The WGSL lives in the

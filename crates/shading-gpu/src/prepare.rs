@@ -477,7 +477,7 @@ fn wireframe_edges(vertices: &[GpuVertex]) -> Vec<GpuEdge> {
 }
 
 /// One part's triangles as de-indexed vertices, each carrying its triangle's flat source
-/// (SPEC §2): the centroid with the face normal (oriented by the vertex normals) and the mean
+/// ([the flat model](scene::schema#the-shading-models)): the centroid with the face normal (oriented by the vertex normals) and the mean
 /// color, or the last vertex (OpenGL's provoking vertex) with its normal and color.
 fn deindex(object: &scene::Object, part: &scene::Part, flat_source: FlatSource) -> Vec<GpuVertex> {
     let mesh = &object.mesh;
