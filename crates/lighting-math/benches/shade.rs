@@ -15,7 +15,7 @@ fn lights<V: Vector3>(count: usize) -> Vec<Light<V>> {
             let angle = i as f64 * 0.7;
             PointLight::new(
                 V::new(s(5.0 * angle.cos()), s(5.0 * angle.sin()), s(4.0)),
-                LightColors { ambient: V::ZERO, diffuse: V::splat(s(0.3)), specular: V::ZERO },
+                LightColors { la: V::ZERO, ld: V::splat(s(0.3)), ls: V::ZERO },
                 Attenuation::NONE,
             )
             .unwrap()

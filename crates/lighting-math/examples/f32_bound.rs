@@ -55,11 +55,7 @@ fn main() {
         let light: Light<Vec3> = Light::from(
             PointLight::new(
                 random.vector(-100.0, 100.0),
-                LightColors {
-                    ambient: DVec3::ZERO,
-                    diffuse: random.vector(0.0, 10.0),
-                    specular: random.vector(0.0, 10.0),
-                },
+                LightColors { la: DVec3::ZERO, ld: random.vector(0.0, 10.0), ls: random.vector(0.0, 10.0) },
                 k,
             )
             .unwrap(),
@@ -68,11 +64,7 @@ fn main() {
         let sun: Light<Vec3> = Light::from(
             DirectionalLight::new(
                 random.vector(-1.0, 1.0),
-                LightColors {
-                    ambient: DVec3::ZERO,
-                    diffuse: random.vector(0.0, 10.0),
-                    specular: random.vector(0.0, 10.0),
-                },
+                LightColors { la: DVec3::ZERO, ld: random.vector(0.0, 10.0), ls: random.vector(0.0, 10.0) },
             )
             .unwrap(),
         )

@@ -93,7 +93,7 @@ pub fn gouraud_suffices(bound: f32, budget: f32) -> bool {
 /// (a degenerate triangle, a non-finite input).
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_lighting_math::glam::Vec3;
 /// use ilumina_lighting_math::*;
 /// let lights = LightSet::new(&[DirectionalLight::new(Vec3::NEG_Z, LightColors::direct(Vec3::ONE))?.into()]);
 /// let material = Material::new(Vec3::ZERO, Vec3::ONE, Vec3::ZERO, 1.0)?;

@@ -67,7 +67,7 @@
 //! ## Example: the lesson's light on the lesson's cube
 //!
 //! ```
-//! use glam::Vec3;
+//! use ilumina_lighting_math::glam::Vec3;
 //! use ilumina_lighting_math::*;
 //! let light = PointLight::new(
 //!     Vec3::new(-5.0, -5.0, 5.0),

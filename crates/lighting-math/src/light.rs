@@ -74,16 +74,16 @@ impl<S: Real> Default for Attenuation<S> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightColors<V: Vector3 = glam::Vec3> {
     /// `La`: the light's own ambient color (never attenuated).
-    pub ambient: V,
-    /// `Ld`.
-    pub diffuse: V,
-    /// `Ls`.
-    pub specular: V,
+    pub la: V,
+    /// `Ld`: its diffuse color.
+    pub ld: V,
+    /// `Ls`: its specular color.
+    pub ls: V,
 }
 
 impl<V: Vector3> Default for LightColors<V> {
     fn default() -> Self {
-        Self { ambient: V::ZERO, diffuse: V::ONE, specular: V::ONE }
+        Self { la: V::ZERO, ld: V::ONE, ls: V::ONE }
     }
 }
 
@@ -91,21 +91,21 @@ impl<V: Vector3> LightColors<V> {
     /// The same color in all three.
     #[must_use]
     pub fn all(color: V) -> Self {
-        Self { ambient: color, diffuse: color, specular: color }
+        Self { la: color, ld: color, ls: color }
     }
 
     /// `color` as `Ld` and `Ls`, no ambient.
     #[must_use]
     pub fn direct(color: V) -> Self {
-        Self { ambient: V::ZERO, diffuse: color, specular: color }
+        Self { la: V::ZERO, ld: color, ls: color }
     }
 
     /// Checks the three: finite and never negative.
     fn checked(self) -> Result<Self, ParameterError> {
         Ok(Self {
-            ambient: check_color(self.ambient, Parameter::La)?,
-            diffuse: check_color(self.diffuse, Parameter::Ld)?,
-            specular: check_color(self.specular, Parameter::Ls)?,
+            la: check_color(self.la, Parameter::La)?,
+            ld: check_color(self.ld, Parameter::Ld)?,
+            ls: check_color(self.ls, Parameter::Ls)?,
         })
     }
 }
@@ -143,7 +143,7 @@ impl<V: Vector3> PointLight<V> {
     /// Builds a point light, validating every parameter.
     ///
     /// ```
-    /// use glam::Vec3;
+    /// use ilumina_lighting_math::glam::Vec3;
     /// use ilumina_lighting_math::{Attenuation, LightColors, PointLight};
     /// let lesson = PointLight::new(
     ///     Vec3::new(-5.0, -5.0, 5.0),
@@ -162,9 +162,9 @@ impl<V: Vector3> PointLight<V> {
         let colors = colors.checked()?;
         Ok(Self {
             position: check_finite(position, Parameter::Position)?,
-            la: colors.ambient,
-            ld: colors.diffuse,
-            ls: colors.specular,
+            la: colors.la,
+            ld: colors.ld,
+            ls: colors.ls,
             attenuation,
         })
     }
@@ -187,12 +187,7 @@ impl<V: Vector3> DirectionalLight<V> {
     /// Builds a directional light; `direction` is normalized and must not be zero.
     pub fn new(direction: V, colors: LightColors<V>) -> Result<Self, ParameterError> {
         let colors = colors.checked()?;
-        Ok(Self {
-            direction: unit_direction(direction)?,
-            la: colors.ambient,
-            ld: colors.diffuse,
-            ls: colors.specular,
-        })
+        Ok(Self { direction: unit_direction(direction)?, la: colors.la, ld: colors.ld, ls: colors.ls })
     }
 }
 
@@ -260,7 +255,7 @@ impl<V: Vector3> SpotLight<V> {
     /// ([`SpotCone::from_degrees`]).
     ///
     /// ```
-    /// use glam::Vec3;
+    /// use ilumina_lighting_math::glam::Vec3;
     /// use ilumina_lighting_math::{Attenuation, LightColors, SpotCone, SpotLight};
     /// let torch = SpotLight::new(
     ///     Vec3::new(0.0, 0.0, 3.0),
@@ -284,9 +279,9 @@ impl<V: Vector3> SpotLight<V> {
         Ok(Self {
             position: check_finite(position, Parameter::Position)?,
             direction: unit_direction(direction)?,
-            la: colors.ambient,
-            ld: colors.diffuse,
-            ls: colors.specular,
+            la: colors.la,
+            ld: colors.ld,
+            ls: colors.ls,
             attenuation,
             cone,
         })
@@ -340,7 +335,7 @@ impl<V: Vector3> Light<V> {
     /// colors are unchanged.
     ///
     /// ```
-    /// use glam::{DVec3, Vec3};
+    /// use ilumina_lighting_math::glam::{DVec3, Vec3};
     /// use ilumina_lighting_math::{Attenuation, Light, LightColors, PointLight};
     /// let light: Light =
     ///     PointLight::new(Vec3::new(1e7, 0.0, 1.0), LightColors::default(), Attenuation::default())

@@ -61,7 +61,7 @@ impl LightSummary {
     /// Summarises `lights` lit onto `materials`.
     ///
     /// ```
-    /// use glam::Vec3;
+    /// use ilumina_lighting_math::glam::Vec3;
     /// use ilumina_lighting_math::{AmbientLight, Light, LightSummary, Material};
     /// let lights = [Light::Ambient(AmbientLight::new(Vec3::ONE).unwrap())];
     /// let summary = LightSummary::of(&lights, &[Material::default()]);

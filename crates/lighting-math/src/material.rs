@@ -26,7 +26,7 @@ impl<V: Vector3> Material<V> {
     /// a shininess outside `[0, 1e6]`.
     ///
     /// ```
-    /// use glam::Vec3;
+    /// use ilumina_lighting_math::glam::Vec3;
     /// use ilumina_lighting_math::Material;
     /// let m = Material::new(Vec3::splat(0.2), Vec3::new(0.9, 0.5, 0.5), Vec3::ONE, 100.0).unwrap();
     /// assert_eq!(m.shininess, 100.0);

@@ -60,7 +60,7 @@ impl<V: Vector3> SurfacePoint<V> {
 /// from the eye position `eye`.
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_lighting_math::glam::Vec3;
 /// use ilumina_lighting_math::{shade, AmbientLight, Light, Material, SpecularModel, SurfacePoint};
 /// let material = Material::new(Vec3::splat(0.5), Vec3::ONE, Vec3::ZERO, 1.0).unwrap();
 /// let lights = [Light::Ambient(AmbientLight::new(Vec3::splat(0.2)).unwrap())];

@@ -82,7 +82,7 @@ pub fn spot_factor<S: Real>(cos_theta: S, cone: &SpotCone<S>) -> S {
 /// `Kd ⊙ Ld · max(n·l, 0)`: the diffuse (Lambert) term, for unit `n` and `l`.
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_lighting_math::glam::Vec3;
 /// let d = ilumina_lighting_math::diffuse(Vec3::Z, Vec3::Z, Vec3::new(0.9, 0.5, 0.5), Vec3::ONE);
 /// assert_eq!(d, Vec3::new(0.9, 0.5, 0.5));
 /// ```
@@ -159,7 +159,7 @@ pub fn specular_factor<V: Vector3>(
 /// `Ks ⊙ Ls · S`: the specular term, for unit `n`, `l`, `v`.
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_lighting_math::glam::Vec3;
 /// use ilumina_lighting_math::{specular, SpecularModel};
 /// // Light and eye both along the normal: r = n, v·r = 1, S = 1.
 /// let s = specular(SpecularModel::Phong, Vec3::Z, Vec3::Z, Vec3::Z, Vec3::ONE, Vec3::ONE, 100.0);

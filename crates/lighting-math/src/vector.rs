@@ -8,7 +8,7 @@ use crate::{Real, Vector3};
 /// Returns `0` for the zero vector and is exact to a few ulps for any finite `v`.
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_lighting_math::glam::Vec3;
 /// // 1e30² overflows f32, the length does not:
 /// assert_eq!(ilumina_lighting_math::length(Vec3::new(1e30, 0.0, 0.0)), 1e30);
 /// assert_eq!(ilumina_lighting_math::length(Vec3::new(3e-30, 4e-30, 0.0)), 5e-30);
@@ -33,7 +33,7 @@ pub fn length<V: Vector3>(v: V) -> V::Scalar {
 /// Works for every finite non-zero `v`, however short or long.
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_lighting_math::glam::Vec3;
 /// let n = ilumina_lighting_math::normalize(Vec3::new(0.0, 0.0, 1e-30)).unwrap();
 /// assert_eq!(n, Vec3::Z);
 /// assert!(ilumina_lighting_math::normalize(Vec3::ZERO).is_none());

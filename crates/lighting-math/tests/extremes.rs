@@ -177,7 +177,7 @@ fn distance_up_to_1e30() {
     // f64 at 1e30 with kq: d² = 1e60 fine, f_att = 1e-60.
     let far = PointLight::new(
         DVec3::new(0.0, 0.0, 1e30),
-        LightColors { ambient: DVec3::ZERO, diffuse: DVec3::ONE, specular: DVec3::ZERO },
+        LightColors { la: DVec3::ZERO, ld: DVec3::ONE, ls: DVec3::ZERO },
         Attenuation::new(0.0, 0.0, 1.0).unwrap(),
     )
     .unwrap();
@@ -248,25 +248,17 @@ fn out_of_domain_parameters_are_rejected_by_name() {
         "position"
     );
     assert_eq!(
-        PointLight::new(
-            Vec3::ZERO,
-            LightColors { ambient: Vec3::ZERO, diffuse: -Vec3::ONE, specular: Vec3::ONE },
-            k
-        )
-        .unwrap_err()
-        .parameter
-        .name(),
+        PointLight::new(Vec3::ZERO, LightColors { la: Vec3::ZERO, ld: -Vec3::ONE, ls: Vec3::ONE }, k)
+            .unwrap_err()
+            .parameter
+            .name(),
         "ld"
     );
     assert_eq!(
-        PointLight::new(
-            Vec3::ZERO,
-            LightColors { ambient: Vec3::ZERO, diffuse: Vec3::ONE, specular: -Vec3::ONE },
-            k
-        )
-        .unwrap_err()
-        .parameter
-        .name(),
+        PointLight::new(Vec3::ZERO, LightColors { la: Vec3::ZERO, ld: Vec3::ONE, ls: -Vec3::ONE }, k)
+            .unwrap_err()
+            .parameter
+            .name(),
         "ls"
     );
     assert_eq!(
@@ -318,7 +310,7 @@ fn spot_edges_hard_and_soft() {
         SpotLight::new(
             Vec3::new(0.0, 0.0, 1.0),
             -Vec3::Z,
-            LightColors { ambient: Vec3::ZERO, diffuse: Vec3::ONE, specular: Vec3::ZERO },
+            LightColors { la: Vec3::ZERO, ld: Vec3::ONE, ls: Vec3::ZERO },
             Attenuation::NONE,
             SpotCone::from_degrees(45.0, inner, 0.0).unwrap(),
         )
@@ -349,7 +341,7 @@ fn huge_finite_input_saturates_instead_of_overflowing() {
     let light = |x: f32| -> Light {
         PointLight::new(
             Vec3::new(x, 0.0, 5.0),
-            LightColors { ambient: big, diffuse: big, specular: big },
+            LightColors { la: big, ld: big, ls: big },
             Attenuation::new(1.0, 0.0, 0.0).unwrap(),
         )
         .unwrap()

@@ -53,7 +53,7 @@ fn place(center: Vec3, size: f32) -> impl Strategy<Value = Vec3> {
     )
 }
 fn colors() -> impl Strategy<Value = LightColors> {
-    (color(), color()).prop_map(|(ld, ls)| LightColors { ambient: Vec3::ZERO, diffuse: ld, specular: ls })
+    (color(), color()).prop_map(|(ld, ls)| LightColors { la: Vec3::ZERO, ld: ld, ls: ls })
 }
 fn light(center: Vec3, size: f32) -> impl Strategy<Value = Light> {
     prop_oneof![
@@ -215,7 +215,7 @@ fn on_a_64_segment_sphere_most_triangles_need_no_per_pixel_shading() {
     let shiny = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.2, 0.2), Vec3::splat(0.9), 60.0).unwrap();
     let point = PointLight::new(
         Vec3::new(3.0, 3.0, 4.0),
-        LightColors { ambient: Vec3::ZERO, diffuse: Vec3::new(0.6, 0.3, 0.3), specular: Vec3::splat(0.5) },
+        LightColors { la: Vec3::ZERO, ld: Vec3::new(0.6, 0.3, 0.3), ls: Vec3::splat(0.5) },
         Attenuation::new(1.0, 0.0, 0.01).unwrap(),
     )
     .unwrap();

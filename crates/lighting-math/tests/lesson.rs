@@ -10,7 +10,7 @@ fn lesson() -> (Material<DVec3>, Light<DVec3>, DVec3) {
     let material = Material::new(DVec3::splat(0.2), DVec3::new(0.9, 0.5, 0.5), DVec3::ONE, 100.0).unwrap();
     let light = PointLight::new(
         DVec3::new(-5.0, -5.0, 5.0),
-        LightColors { ambient: DVec3::ONE, diffuse: DVec3::ONE, specular: DVec3::ONE },
+        LightColors { la: DVec3::ONE, ld: DVec3::ONE, ls: DVec3::ONE },
         Attenuation::new(0.0001, 0.03, 0.01).unwrap(),
     )
     .unwrap();

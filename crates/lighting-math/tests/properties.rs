@@ -33,11 +33,11 @@ fn light() -> impl Strategy<Value = Light<DVec3>> {
     prop_oneof![
         color().prop_map(|la| AmbientLight::new(la).unwrap().into()),
         (position(), color(), color(), color(), attenuation_coefficients()).prop_map(|(p, la, ld, ls, k)| {
-            PointLight::new(p, LightColors { ambient: la, diffuse: ld, specular: ls }, k).unwrap().into()
+            PointLight::new(p, LightColors { la: la, ld: ld, ls: ls }, k).unwrap().into()
         }),
         (direction(), color(), color(), color()).prop_map(|(d, la, ld, ls)| DirectionalLight::new(
             d,
-            LightColors { ambient: la, diffuse: ld, specular: ls }
+            LightColors { la: la, ld: ld, ls: ls }
         )
         .unwrap()
         .into()),
@@ -57,7 +57,7 @@ fn light() -> impl Strategy<Value = Light<DVec3>> {
                 SpotLight::new(
                     p,
                     d,
-                    LightColors { ambient: la, diffuse: ld, specular: ls },
+                    LightColors { la: la, ld: ld, ls: ls },
                     k,
                     SpotCone::from_degrees(cutoff, inner, e).unwrap(),
                 )

@@ -643,17 +643,13 @@ fn convert_light(
     let direction = world.transform_vector3(Vec3::NEG_Z);
     let inverse_square = Attenuation::new(1.0, 0.0, 1.0)?;
     Ok(match light.kind() {
-        Kind::Point => PointLight::new(
-            position,
-            LightColors { ambient: Vec3::ZERO, diffuse: color, specular: color },
-            inverse_square,
-        )?
-        .into(),
-        Kind::Directional => DirectionalLight::new(
-            direction,
-            LightColors { ambient: Vec3::ZERO, diffuse: color, specular: color },
-        )?
-        .into(),
+        Kind::Point => {
+            PointLight::new(position, LightColors { la: Vec3::ZERO, ld: color, ls: color }, inverse_square)?
+                .into()
+        }
+        Kind::Directional => {
+            DirectionalLight::new(direction, LightColors { la: Vec3::ZERO, ld: color, ls: color })?.into()
+        }
         Kind::Spot { inner_cone_angle, outer_cone_angle } => {
             // glTF's domain (0 ≤ inner < outer ≤ π/2), as the scene file's `cutoff` and
             // `inner`: a cone outside it is refused, not bent into it.
@@ -675,7 +671,7 @@ fn convert_light(
             SpotLight::new(
                 position,
                 direction,
-                LightColors { ambient: Vec3::ZERO, diffuse: color, specular: color },
+                LightColors { la: Vec3::ZERO, ld: color, ls: color },
                 inverse_square,
                 SpotCone::from_degrees(cutoff, inner, 0.0)?,
             )?

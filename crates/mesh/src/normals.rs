@@ -11,7 +11,7 @@ use crate::Mesh;
 /// The unit normal of triangle `(a, b, c)` (counter-clockwise), or zero if it is degenerate.
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_mesh::glam::Vec3;
 /// assert_eq!(ilumina_mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::Y), Vec3::Z);
 /// assert_eq!(ilumina_mesh::face_normal(Vec3::ZERO, Vec3::X, Vec3::X * 2.0), Vec3::ZERO);
 /// ```
@@ -27,7 +27,7 @@ pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
 /// faces the way they do).
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_mesh::glam::Vec3;
 /// // Wound clockwise seen from +z, but its vertex normals say +z.
 /// let (centroid, normal) = ilumina_mesh::centroid_face([Vec3::ZERO, Vec3::Y, Vec3::X], Some([Vec3::Z; 3]));
 /// assert_eq!((centroid, normal), (Vec3::new(1.0 / 3.0, 1.0 / 3.0, 0.0), Vec3::Z));
@@ -317,7 +317,7 @@ pub fn flatten(mesh: &Mesh) -> Mesh {
 /// sign of the determinant. Normals need renormalizing after it.
 ///
 /// ```
-/// use glam::{Mat4, Vec3};
+/// use ilumina_mesh::glam::{Mat4, Vec3};
 /// // A plane y = x stretched ×2 along x: its normal (1, −1, 0)/√2 becomes ∝ (1, −2, 0).
 /// let m = ilumina_mesh::normal_matrix(Mat4::from_scale(Vec3::new(2.0, 1.0, 1.0)));
 /// let n = (m * Vec3::new(1.0, -1.0, 0.0)).normalize();
@@ -343,7 +343,7 @@ pub fn normal_matrix(model: Mat4) -> Mat3 {
 /// or non-finite triangle.
 ///
 /// ```
-/// use glam::DVec3;
+/// use ilumina_mesh::glam::DVec3;
 /// let plane = ilumina_mesh::triangle_plane([DVec3::new(0.0, 0.0, 2.0), DVec3::new(1.0, 0.0, 2.0), DVec3::new(0.0, 1.0, 2.0)]);
 /// assert_eq!(plane, [0.0, 0.0, 1.0, 2.0]);
 /// ```

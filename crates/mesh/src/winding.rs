@@ -43,7 +43,7 @@ fn adjacency(mesh: &Mesh) -> Vec<Vec<(usize, bool)>> {
 /// (empty for a consistently wound mesh).
 ///
 /// ```
-/// let cube = ilumina_mesh::primitives::cube(glam::Vec3::ONE);
+/// let cube = ilumina_mesh::primitives::cube(ilumina_mesh::glam::Vec3::ONE);
 /// assert!(ilumina_mesh::inconsistent_faces(&cube).is_empty());
 /// ```
 #[must_use]
@@ -100,7 +100,7 @@ pub const CLOSED_TOLERANCE: f32 = 1.0e-6;
 /// to skip them.
 ///
 /// ```
-/// use glam::Vec3;
+/// use ilumina_mesh::glam::Vec3;
 /// assert!(ilumina_mesh::is_closed(&ilumina_mesh::primitives::cube(Vec3::ONE)));
 /// assert!(!ilumina_mesh::is_closed(&ilumina_mesh::primitives::plane(1)));
 /// ```

@@ -56,6 +56,9 @@ pub use choices::Choice;
 pub use edit::PRIMITIVES;
 pub use error::{ErrorKind, SceneError};
 pub use framebuffer::{Framebuffer, ImageFormat, Rgba8Framebuffer};
+/// glam, whose vectors and matrices the whole API takes: depend on this crate alone and use
+/// `glam` from it.
+pub use lighting_math::glam;
 pub use load::{load_scene, load_scene_with, parse_scene, parse_scene_with, LoadOptions};
 pub use model::{is_model_file, load_model, load_model_with, ModelScene, ModelSettings, DEFAULT_RIG};
 pub use scene::{

@@ -175,16 +175,12 @@ pub(crate) fn resolve_light(context: &Context, key: &str, raw: &LightFile) -> Re
         "point" => {
             let position =
                 Vec3::from_array(context.finite(&k("position"), require("position", raw.position)?)?);
-            PointLight::new(position, LightColors { ambient: la, diffuse: ld, specular: ls }, attenuation()?)
-                .map_err(fail)?
-                .into()
+            PointLight::new(position, LightColors { la, ld, ls }, attenuation()?).map_err(fail)?.into()
         }
         "directional" => {
             let direction =
                 Vec3::from_array(context.finite(&k("direction"), require("direction", raw.direction)?)?);
-            DirectionalLight::new(direction, LightColors { ambient: la, diffuse: ld, specular: ls })
-                .map_err(fail)?
-                .into()
+            DirectionalLight::new(direction, LightColors { la, ld, ls }).map_err(fail)?.into()
         }
         _ => {
             let position =
@@ -199,7 +195,7 @@ pub(crate) fn resolve_light(context: &Context, key: &str, raw: &LightFile) -> Re
             SpotLight::new(
                 position,
                 direction,
-                LightColors { ambient: la, diffuse: ld, specular: ls },
+                LightColors { la, ld, ls },
                 attenuation()?,
                 SpotCone::from_degrees(cutoff, inner, exponent).map_err(fail)?,
             )

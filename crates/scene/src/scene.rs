@@ -175,7 +175,7 @@ impl Camera {
     /// ```
     /// let camera = ilumina_scene::Camera::default(); // at (0, 0, 5), looking at the origin
     /// let (_, direction) = camera.ray(64, 64, 32.0, 32.0);
-    /// assert!((direction - glam::DVec3::NEG_Z).length() < 1e-12);
+    /// assert!((direction - ilumina_scene::glam::DVec3::NEG_Z).length() < 1e-12);
     /// ```
     #[must_use]
     pub fn ray(&self, width: u32, height: u32, x: f64, y: f64) -> (glam::DVec3, glam::DVec3) {

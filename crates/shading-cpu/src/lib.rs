@@ -70,6 +70,9 @@ pub use vertex::Precision;
 /// dependency and both agree on its version.
 pub use scene;
 
+/// glam, whose vectors and matrices the whole API takes (the scene crate's), one path deep.
+pub use scene::glam;
+
 /// The most render threads a [`Renderer`] starts ([`RenderOptions::threads`] is clamped to it).
 pub const MAX_THREADS: usize = 256;
 

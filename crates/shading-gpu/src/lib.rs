@@ -47,6 +47,9 @@ pub use targets::{COLOR_FORMAT, DEPTH_FORMAT};
 /// dependency and both agree on its version.
 pub use scene;
 
+/// glam, whose vectors and matrices the whole API takes (the scene crate's), one path deep.
+pub use scene::glam;
+
 /// The environment variable that turns "skipped: no adapter" into a test failure (CI sets it).
 pub const REQUIRE_ADAPTER_VARIABLE: &str = "ILUMINA_REQUIRE_GPU";
 

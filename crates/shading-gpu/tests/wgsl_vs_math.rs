@@ -27,11 +27,7 @@ fn lights(random: &mut Random) -> Vec<Light> {
         out.push(
             PointLight::new(
                 vector(random, -5.0, 5.0),
-                LightColors {
-                    ambient: Vec3::ZERO,
-                    diffuse: vector(random, 0.0, 1.0),
-                    specular: vector(random, 0.0, 1.0),
-                },
+                LightColors { la: Vec3::ZERO, ld: vector(random, 0.0, 1.0), ls: vector(random, 0.0, 1.0) },
                 k(random),
             )
             .unwrap()
@@ -40,11 +36,7 @@ fn lights(random: &mut Random) -> Vec<Light> {
         out.push(
             DirectionalLight::new(
                 vector(random, -1.0, 1.0),
-                LightColors {
-                    ambient: Vec3::ZERO,
-                    diffuse: vector(random, 0.0, 1.0),
-                    specular: vector(random, 0.0, 1.0),
-                },
+                LightColors { la: Vec3::ZERO, ld: vector(random, 0.0, 1.0), ls: vector(random, 0.0, 1.0) },
             )
             .unwrap()
             .into(),
@@ -54,11 +46,7 @@ fn lights(random: &mut Random) -> Vec<Light> {
             SpotLight::new(
                 vector(random, -5.0, 5.0),
                 vector(random, -1.0, 1.0),
-                LightColors {
-                    ambient: Vec3::ZERO,
-                    diffuse: vector(random, 0.0, 1.0),
-                    specular: vector(random, 0.0, 1.0),
-                },
+                LightColors { la: Vec3::ZERO, ld: vector(random, 0.0, 1.0), ls: vector(random, 0.0, 1.0) },
                 k(random),
                 SpotCone::from_degrees(cutoff, cutoff * random.next_f32().max(0.01), 4.0 * random.next_f32())
                     .unwrap(),

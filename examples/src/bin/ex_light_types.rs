@@ -26,7 +26,7 @@ fn panels() -> Vec<(&'static str, Option<Light>)> {
         SpotLight::new(
             Vec3::new(0.0, -0.5, 3.0),
             Vec3::new(0.0, 0.15, -1.0),
-            LightColors { ambient: Vec3::ZERO, diffuse: white, specular: white },
+            LightColors { la: Vec3::ZERO, ld: white, ls: white },
             Attenuation::NONE,
             SpotCone::from_degrees(25.0, inner, 0.0).unwrap(),
         )
@@ -41,7 +41,7 @@ fn panels() -> Vec<(&'static str, Option<Light>)> {
                 .and_then(|k| {
                     PointLight::new(
                         Vec3::new(1.2, -1.2, 1.2),
-                        LightColors { ambient: Vec3::ZERO, diffuse: white * 1.5, specular: white },
+                        LightColors { la: Vec3::ZERO, ld: white * 1.5, ls: white },
                         k,
                     )
                 })
@@ -52,7 +52,7 @@ fn panels() -> Vec<(&'static str, Option<Light>)> {
             "directional",
             DirectionalLight::new(
                 Vec3::new(-1.0, 1.0, -1.0),
-                LightColors { ambient: Vec3::ZERO, diffuse: white * 0.8, specular: white },
+                LightColors { la: Vec3::ZERO, ld: white * 0.8, ls: white },
             )
             .ok()
             .map(Light::from),
