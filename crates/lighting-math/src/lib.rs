@@ -124,6 +124,16 @@ pub use terms::{
 };
 pub use vector::{length, normalize, normalize_and_length};
 
+/// What a program that lights points needs, in one `use ilumina_lighting_math::prelude::*;`:
+/// the light and material types, [`shade`], and glam's `Vec3` and `DVec3`.
+pub mod prelude {
+    pub use crate::glam::{DVec3, Vec3};
+    pub use crate::{
+        shade, AmbientLight, Attenuation, DirectionalLight, Light, LightColors, Material, ParameterError,
+        PointLight, SpecularModel, SpotCone, SpotLight, SurfacePoint,
+    };
+}
+
 /// The README's examples, compiled and run as doctests (the README is the package's front page).
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]

@@ -122,6 +122,11 @@ impl<V: Vector3> AmbientLight<V> {
     pub fn new(la: V) -> Result<Self, ParameterError> {
         Ok(Self { la: check_color(la, Parameter::La)? })
     }
+
+    /// Checks `la` (finite, never negative), as [`AmbientLight::new`] does.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        check_color(self.la, Parameter::La).map(|_| ())
+    }
 }
 
 /// A point light: emits in all directions from `position`, attenuated with distance.
@@ -168,6 +173,51 @@ impl<V: Vector3> PointLight<V> {
             attenuation,
         })
     }
+
+    /// A white point light at `position`: `La = 0`, `Ld = Ls = 1`, not attenuated
+    /// ([`Attenuation::NONE`]). Checked by [`validated`](Self::validated), not here.
+    ///
+    /// ```
+    /// use ilumina_lighting_math::glam::Vec3;
+    /// use ilumina_lighting_math::{LightColors, PointLight};
+    /// // The lesson's light, as the equation reads: P, La = Ld = Ls = 1, kc kl kq.
+    /// let lesson = PointLight::at(Vec3::new(-5.0, -5.0, 5.0))
+    ///     .with_colors(LightColors::all(Vec3::ONE))
+    ///     .attenuated(0.0001, 0.03, 0.01)
+    ///     .validated()?;
+    /// assert_eq!(lesson.attenuation.kl, 0.03);
+    /// assert!(PointLight::at(Vec3::ZERO).attenuated(0.0, 0.0, 0.0).validated().is_err());
+    /// # Ok::<(), ilumina_lighting_math::ParameterError>(())
+    /// ```
+    #[must_use]
+    pub fn at(position: V) -> Self {
+        let LightColors { la, ld, ls } = LightColors::default();
+        Self { position, la, ld, ls, attenuation: Attenuation::NONE }
+    }
+
+    /// The same light with `La`, `Ld` and `Ls` from `colors`.
+    #[must_use]
+    pub fn with_colors(self, colors: LightColors<V>) -> Self {
+        Self { la: colors.la, ld: colors.ld, ls: colors.ls, ..self }
+    }
+
+    /// The same light attenuated by `1 / (kc + kl·d + kq·d²)`.
+    #[must_use]
+    pub fn attenuated(self, kc: V::Scalar, kl: V::Scalar, kq: V::Scalar) -> Self {
+        Self { attenuation: Attenuation { kc, kl, kq }, ..self }
+    }
+
+    /// Checks every field, as [`PointLight::new`] does.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        check_finite(self.position, Parameter::Position)?;
+        self.attenuation.validate()?;
+        LightColors { la: self.la, ld: self.ld, ls: self.ls }.checked().map(|_| ())
+    }
+
+    /// The light itself once [`validate`](Self::validate) accepts it.
+    pub fn validated(self) -> Result<Self, ParameterError> {
+        self.validate().map(|()| self)
+    }
 }
 
 /// A directional light: parallel rays travelling along `direction` (like the sun).
@@ -188,6 +238,40 @@ impl<V: Vector3> DirectionalLight<V> {
     pub fn new(direction: V, colors: LightColors<V>) -> Result<Self, ParameterError> {
         let colors = colors.checked()?;
         Ok(Self { direction: unit_direction(direction)?, la: colors.la, ld: colors.ld, ls: colors.ls })
+    }
+
+    /// A white light travelling along `direction` (any length: [`validated`](Self::validated)
+    /// normalizes it): `La = 0`, `Ld = Ls = 1`.
+    ///
+    /// ```
+    /// use ilumina_lighting_math::glam::Vec3;
+    /// use ilumina_lighting_math::DirectionalLight;
+    /// let sun = DirectionalLight::along(Vec3::new(0.0, 0.0, -2.0)).validated()?;
+    /// assert_eq!(sun.direction, Vec3::NEG_Z);
+    /// # Ok::<(), ilumina_lighting_math::ParameterError>(())
+    /// ```
+    #[must_use]
+    pub fn along(direction: V) -> Self {
+        let LightColors { la, ld, ls } = LightColors::default();
+        Self { direction, la, ld, ls }
+    }
+
+    /// The same light with `La`, `Ld` and `Ls` from `colors`.
+    #[must_use]
+    pub fn with_colors(self, colors: LightColors<V>) -> Self {
+        Self { la: colors.la, ld: colors.ld, ls: colors.ls, ..self }
+    }
+
+    /// Checks every field: finite colours never negative, a unit `direction`.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        check_unit(self.direction)?;
+        LightColors { la: self.la, ld: self.ld, ls: self.ls }.checked().map(|_| ())
+    }
+
+    /// The light with its direction normalized, once its fields are valid.
+    pub fn validated(self) -> Result<Self, ParameterError> {
+        let light = Self { direction: unit_direction(self.direction)?, ..self };
+        light.validate().map(|()| light)
     }
 }
 
@@ -221,6 +305,25 @@ impl<S: Real> SpotCone<S> {
         }
         let radians = |degrees: S| degrees * S::from_f64(core::f64::consts::PI / 180.0);
         Ok(Self { cos_cutoff: radians(cutoff).cos(), cos_inner: radians(inner).cos(), exponent })
+    }
+
+    /// Checks the cosines: `0 ≤ cos_cutoff ≤ cos_inner ≤ 1` (so `0 < inner ≤ cutoff ≤ 90°`)
+    /// and a finite `exponent ≥ 0`.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        let in_unit = |c: S| c.is_finite() && c >= S::ZERO && c <= S::ONE;
+        if !in_unit(self.cos_cutoff) {
+            return Err(ParameterError::new(Parameter::Cutoff, "must be in (0°, 90°]"));
+        }
+        if !in_unit(self.cos_inner) {
+            return Err(ParameterError::new(Parameter::Inner, "must be in (0°, cutoff]"));
+        }
+        if self.cos_inner < self.cos_cutoff {
+            return Err(ParameterError::new(Parameter::Inner, "must not be larger than cutoff"));
+        }
+        if !self.exponent.is_finite() || self.exponent < S::ZERO {
+            return Err(ParameterError::new(Parameter::Exponent, "must be finite and not negative"));
+        }
+        Ok(())
     }
 
     /// The same cone in another precision.
@@ -286,6 +389,97 @@ impl<V: Vector3> SpotLight<V> {
             cone,
         })
     }
+
+    /// A white spot light at `position` pointing along `direction` (any length:
+    /// [`validated`](Self::validated) normalizes it), not attenuated, with a hard-edged 45°
+    /// cone. Checked by [`validated`](Self::validated), not here.
+    ///
+    /// ```
+    /// use ilumina_lighting_math::glam::Vec3;
+    /// use ilumina_lighting_math::SpotLight;
+    /// let torch = SpotLight::at(Vec3::new(0.0, 0.0, 3.0), Vec3::NEG_Z)
+    ///     .with_cone_degrees(30.0, 20.0, 2.0)
+    ///     .attenuated(1.0, 0.1, 0.0)
+    ///     .validated()?;
+    /// assert!((torch.cone.cos_cutoff - 30f32.to_radians().cos()).abs() < 1e-6);
+    /// // A cone past 90° is refused, naming the cutoff.
+    /// let wide = SpotLight::at(Vec3::ZERO, Vec3::NEG_Z).with_cone_degrees(120.0, 120.0, 0.0);
+    /// assert_eq!(wide.validated().unwrap_err().parameter, ilumina_lighting_math::Parameter::Cutoff);
+    /// # Ok::<(), ilumina_lighting_math::ParameterError>(())
+    /// ```
+    #[must_use]
+    pub fn at(position: V, direction: V) -> Self {
+        let LightColors { la, ld, ls } = LightColors::default();
+        let s = |x: f64| V::Scalar::from_f64(x);
+        let cos_45 = s(core::f64::consts::FRAC_1_SQRT_2);
+        let cone = SpotCone { cos_cutoff: cos_45, cos_inner: cos_45, exponent: s(0.0) };
+        Self { position, direction, la, ld, ls, attenuation: Attenuation::NONE, cone }
+    }
+
+    /// The same light with `La`, `Ld` and `Ls` from `colors`.
+    #[must_use]
+    pub fn with_colors(self, colors: LightColors<V>) -> Self {
+        Self { la: colors.la, ld: colors.ld, ls: colors.ls, ..self }
+    }
+
+    /// The same light attenuated by `1 / (kc + kl·d + kq·d²)`.
+    #[must_use]
+    pub fn attenuated(self, kc: V::Scalar, kl: V::Scalar, kq: V::Scalar) -> Self {
+        Self { attenuation: Attenuation { kc, kl, kq }, ..self }
+    }
+
+    /// The same light with `cone`.
+    #[must_use]
+    pub fn with_cone(self, cone: SpotCone<V::Scalar>) -> Self {
+        Self { cone, ..self }
+    }
+
+    /// The same light with the cone of half-angles `cutoff` and `inner` (degrees) and falloff
+    /// `exponent`, as [`SpotCone::from_degrees`]; an angle outside `(0°, 90°]` is kept as a
+    /// NaN cosine, so that [`validated`](Self::validated) names it.
+    #[must_use]
+    pub fn with_cone_degrees(self, cutoff: V::Scalar, inner: V::Scalar, exponent: V::Scalar) -> Self {
+        let cosine = |degrees: V::Scalar| {
+            let in_range = degrees > V::Scalar::ZERO && degrees <= V::Scalar::from_f64(90.0);
+            let radians = degrees * V::Scalar::from_f64(core::f64::consts::PI / 180.0);
+            if in_range {
+                radians.cos()
+            } else {
+                V::Scalar::from_f64(f64::NAN)
+            }
+        };
+        self.with_cone(SpotCone { cos_cutoff: cosine(cutoff), cos_inner: cosine(inner), exponent })
+    }
+
+    /// Checks every field: as [`SpotLight::new`] does, with a unit `direction` and a valid
+    /// cone ([`SpotCone::validate`]).
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        check_finite(self.position, Parameter::Position)?;
+        check_unit(self.direction)?;
+        self.attenuation.validate()?;
+        self.cone.validate()?;
+        LightColors { la: self.la, ld: self.ld, ls: self.ls }.checked().map(|_| ())
+    }
+
+    /// The light with its direction normalized, once its fields are valid.
+    pub fn validated(self) -> Result<Self, ParameterError> {
+        let light = Self { direction: unit_direction(self.direction)?, ..self };
+        light.validate().map(|()| light)
+    }
+}
+
+/// A direction kept in a public field must be of unit length: the terms take `l = −direction`
+/// without normalizing it again. Rounding of a normalized f32 vector is far inside the slack.
+fn check_unit<V: Vector3>(direction: V) -> Result<(), ParameterError> {
+    check_finite(direction, Parameter::Direction)?;
+    let length = crate::length(direction);
+    if (length - V::Scalar::ONE).abs() > V::Scalar::from_f64(1e-3) {
+        return Err(ParameterError::new(
+            Parameter::Direction,
+            "must be a unit vector (normalize it, or use validated)",
+        ));
+    }
+    Ok(())
 }
 
 fn unit_direction<V: Vector3>(direction: V) -> Result<V, ParameterError> {
@@ -307,6 +501,16 @@ pub enum Light<V: Vector3 = glam::Vec3> {
 }
 
 impl<V: Vector3> Light<V> {
+    /// Checks the light's fields (see each type's `validate`).
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        match self {
+            Light::Ambient(l) => l.validate(),
+            Light::Point(l) => l.validate(),
+            Light::Directional(l) => l.validate(),
+            Light::Spot(l) => l.validate(),
+        }
+    }
+
     /// `La` of the light (its ambient color).
     #[must_use]
     pub fn la(&self) -> V {

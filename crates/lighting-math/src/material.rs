@@ -38,6 +38,22 @@ impl<V: Vector3> Material<V> {
         Ok(material)
     }
 
+    /// The material itself once [`validate`](Self::validate) accepts it: build it with named
+    /// fields, so that `ka`, `kd` and `ks` cannot be swapped.
+    ///
+    /// ```
+    /// use ilumina_lighting_math::glam::Vec3;
+    /// use ilumina_lighting_math::Material;
+    /// let red = Material { ka: Vec3::splat(0.2), kd: Vec3::new(0.9, 0.5, 0.5), ks: Vec3::ONE, shininess: 100.0 }
+    ///     .validated()?;
+    /// let matte = Material { ks: Vec3::ZERO, ..Material::default() }.validated()?;
+    /// assert!(red.has_specular() && !matte.has_specular());
+    /// # Ok::<(), ilumina_lighting_math::ParameterError>(())
+    /// ```
+    pub fn validated(self) -> Result<Self, ParameterError> {
+        self.validate().map(|()| self)
+    }
+
     /// Checks every field against the domain; [`Material::new`] calls it.
     pub fn validate(&self) -> Result<(), ParameterError> {
         check_color(self.ka, Parameter::Ka)?;

@@ -54,6 +54,19 @@ impl<V: Vector3> SurfacePoint<V> {
     pub fn new(position: V, normal: V, color: V) -> Self {
         Self { position, normal, color }
     }
+
+    /// A white point (`C = (1, 1, 1)`: no vertex colour or texture) at `position` facing
+    /// `normal`.
+    #[must_use]
+    pub fn at(position: V, normal: V) -> Self {
+        Self { position, normal, color: V::ONE }
+    }
+
+    /// The same point of colour `color`.
+    #[must_use]
+    pub fn with_color(self, color: V) -> Self {
+        Self { color, ..self }
+    }
 }
 
 /// The lit color `I` of [the equation](crate#the-lighting-equation) at `surface`, seen
@@ -64,7 +77,7 @@ impl<V: Vector3> SurfacePoint<V> {
 /// use ilumina_lighting_math::{shade, AmbientLight, Light, Material, SpecularModel, SurfacePoint};
 /// let material = Material::new(Vec3::splat(0.5), Vec3::ONE, Vec3::ZERO, 1.0).unwrap();
 /// let lights = [Light::Ambient(AmbientLight::new(Vec3::splat(0.2)).unwrap())];
-/// let surface = SurfacePoint::new(Vec3::ZERO, Vec3::Z, Vec3::ONE);
+/// let surface = SurfacePoint::at(Vec3::ZERO, Vec3::Z);
 /// let i = shade(&material, &lights, SpecularModel::Phong, surface, Vec3::Z * 5.0);
 /// assert_eq!(i, Vec3::splat(0.1));
 /// ```

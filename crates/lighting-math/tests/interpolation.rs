@@ -53,7 +53,7 @@ fn place(center: Vec3, size: f32) -> impl Strategy<Value = Vec3> {
     )
 }
 fn colors() -> impl Strategy<Value = LightColors> {
-    (color(), color()).prop_map(|(ld, ls)| LightColors { la: Vec3::ZERO, ld: ld, ls: ls })
+    (color(), color()).prop_map(|(ld, ls)| LightColors { la: Vec3::ZERO, ld, ls })
 }
 fn light(center: Vec3, size: f32) -> impl Strategy<Value = Light> {
     prop_oneof![

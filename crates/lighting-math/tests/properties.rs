@@ -33,11 +33,11 @@ fn light() -> impl Strategy<Value = Light<DVec3>> {
     prop_oneof![
         color().prop_map(|la| AmbientLight::new(la).unwrap().into()),
         (position(), color(), color(), color(), attenuation_coefficients()).prop_map(|(p, la, ld, ls, k)| {
-            PointLight::new(p, LightColors { la: la, ld: ld, ls: ls }, k).unwrap().into()
+            PointLight::new(p, LightColors { la, ld, ls }, k).unwrap().into()
         }),
         (direction(), color(), color(), color()).prop_map(|(d, la, ld, ls)| DirectionalLight::new(
             d,
-            LightColors { la: la, ld: ld, ls: ls }
+            LightColors { la, ld, ls }
         )
         .unwrap()
         .into()),
@@ -57,7 +57,7 @@ fn light() -> impl Strategy<Value = Light<DVec3>> {
                 SpotLight::new(
                     p,
                     d,
-                    LightColors { la: la, ld: ld, ls: ls },
+                    LightColors { la, ld, ls },
                     k,
                     SpotCone::from_degrees(cutoff, inner, e).unwrap(),
                 )
@@ -160,5 +160,49 @@ proptest! {
         let d = 10f32.powf(exponent);
         let f = attenuation(d, &k.convert::<f32>());
         prop_assert!(f.is_finite() && f >= 0.0 && f <= 1.0 / ATTENUATION_FLOOR as f32 * 1.0001);
+    }
+}
+
+fn degrees() -> impl Strategy<Value = f64> {
+    prop_oneof![Just(0.0), Just(90.0), Just(-30.0), Just(f64::NAN), -10.0..100.0_f64, 0.0..90.0_f64]
+}
+
+proptest! {
+    /// The named-parts builders build what the positional constructors build, and accept and
+    /// refuse the same values (the cone's degrees included).
+    #[test]
+    fn builders_agree_with_constructors(
+        p in position(), d in direction(), la in color(), ld in color(), ls in color(),
+        kc in -1.0..10.0_f64, kl in 0.0..10.0_f64, kq in 0.0..10.0_f64,
+        cutoff in degrees(), inner in degrees(), exponent in -1.0..50.0_f64,
+    ) {
+        let colors = LightColors { la, ld, ls };
+        let point = PointLight::new(p, colors, Attenuation { kc, kl, kq }).and_then(|l| Attenuation::new(kc, kl, kq).map(|_| l));
+        let built = PointLight::at(p).with_colors(colors).attenuated(kc, kl, kq).validated();
+        prop_assert_eq!(point, built);
+        let cone = SpotCone::from_degrees(cutoff, inner, exponent);
+        let spot = cone.and_then(|cone| SpotLight::new(p, d, colors, Attenuation::NONE, cone));
+        let built = SpotLight::at(p, d).with_colors(colors).with_cone_degrees(cutoff, inner, exponent).validated();
+        prop_assert_eq!(spot.is_ok(), built.is_ok(), "{:?} vs {:?}", spot, built);
+        if let (Ok(spot), Ok(built)) = (spot, built) {
+            prop_assert!((spot.cone.cos_cutoff - built.cone.cos_cutoff).abs() < 1e-12);
+            prop_assert!((spot.direction - built.direction).length() < 1e-12);
+            prop_assert!(Light::from(spot).validate().is_ok());
+        }
+        let sun = DirectionalLight::new(d, colors);
+        prop_assert_eq!(sun, DirectionalLight::along(d).with_colors(colors).validated());
+    }
+
+    /// A light's `validate` refuses a non-unit direction in its public field, and a colour
+    /// pushed out of the domain.
+    #[test]
+    fn validate_checks_public_fields(d in direction(), scale in 1.01..100.0_f64, la in color()) {
+        let mut sun = DirectionalLight::along(d).validated().unwrap();
+        prop_assert!(sun.validate().is_ok());
+        sun.direction *= scale;
+        prop_assert_eq!(sun.validate().unwrap_err().parameter, Parameter::Direction);
+        let mut lamp = PointLight::at(DVec3::ZERO).with_colors(LightColors::all(la)).validated().unwrap();
+        lamp.ld = -lamp.ld - DVec3::ONE;
+        prop_assert_eq!(Light::from(lamp).validate().unwrap_err().parameter, Parameter::Ld);
     }
 }
