@@ -20,12 +20,12 @@ fn adaptive_error(scene: &Scene) -> (f32, f64) {
     scene.output.samples = 1;
     scene.shading = Shading::Adaptive;
     let mut renderer = Renderer::new();
-    let adaptive = renderer.render(&scene);
+    let adaptive = renderer.render(&scene).unwrap();
     let times = renderer.stage_times();
     let share = times.per_pixel as f64 / times.triangles.max(1) as f64;
     scene.shading = Shading::Phong;
     let mut exact = Renderer::with_options(RenderOptions::default().with_precision(Precision::F64)).unwrap();
-    let reference = exact.render(&scene);
+    let reference = exact.render(&scene).unwrap();
     let mut largest: f32 = 0.0;
     for (a, r) in adaptive.pixels().iter().zip(reference.pixels()) {
         if a.min_element() < 0.0 || r.min_element() < 0.0 {
@@ -127,14 +127,14 @@ fn objects_of_different_models_look_as_each_model_alone() {
     "#;
     let mixed = scene::parse_scene(text, std::path::Path::new("mixed.toml")).unwrap();
     assert!(!mixed.one_model());
-    let image = shading_cpu::render(&mixed).to_rgb8(false);
+    let image = shading_cpu::render(&mixed).unwrap().to_rgb8(false);
     for (model, half) in [(Shading::Flat, 0..80u32), (Shading::Gouraud, 80..160)] {
         let mut alone = mixed.clone();
         for object in &mut alone.objects {
             object.shading = Some(model);
         }
         alone.shading = model;
-        let expected = shading_cpu::render(&alone).to_rgb8(false);
+        let expected = shading_cpu::render(&alone).unwrap().to_rgb8(false);
         for y in 0..80 {
             for x in half.clone() {
                 let (a, b) = (image.get_pixel(x, y).0, expected.get_pixel(x, y).0);

@@ -71,7 +71,7 @@ fn a_mesh_with_nan_positions_is_refused_by_element() {
 fn identical_input_gives_identical_png_bytes() {
     let scene = ilumina_tests::load("tests/scenes/files_all_lights.toml");
     let png = |threads: usize| {
-        let image = shading_cpu::Renderer::with_threads(threads).unwrap().render(&scene);
+        let image = shading_cpu::Renderer::with_threads(threads).unwrap().render(&scene).unwrap();
         let mut bytes = Vec::new();
         image
             .to_rgb8(false)

@@ -87,7 +87,7 @@ fn check_at(
     let mut renderer =
         shading_cpu::Renderer::with_options(shading_cpu::RenderOptions::default().with_precision(precision))
             .unwrap();
-    let image = renderer.render(scene);
+    let image = renderer.render(scene).unwrap();
     let (mut compared, mut worst) = (0, 0.0f64);
     for y in (step / 2..scene.output.height).step_by(step as usize) {
         for x in (step / 2..scene.output.width).step_by(step as usize) {

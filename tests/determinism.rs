@@ -22,15 +22,15 @@ fn one_and_two_threads_give_identical_bits() {
         scene.output.height = size.1;
         for shading in Shading::ALL {
             scene.shading = shading;
-            let one = Renderer::with_threads(1).unwrap().render(&scene);
-            let two = Renderer::with_threads(2).unwrap().render(&scene);
-            let three = Renderer::with_threads(3).unwrap().render(&scene);
+            let one = Renderer::with_threads(1).unwrap().render(&scene).unwrap();
+            let two = Renderer::with_threads(2).unwrap().render(&scene).unwrap();
+            let three = Renderer::with_threads(3).unwrap().render(&scene).unwrap();
             assert!(bits(&one) == bits(&two), "{path} {shading:?}: 1 vs 2 threads differ");
             assert!(bits(&one) == bits(&three), "{path} {shading:?}: 1 vs 3 threads differ");
             // A reused renderer gives the same frame again.
             let mut renderer = Renderer::with_threads(2).unwrap();
-            let first = renderer.render(&scene);
-            let second = renderer.render(&scene);
+            let first = renderer.render(&scene).unwrap();
+            let second = renderer.render(&scene).unwrap();
             assert!(bits(&first) == bits(&second), "{path} {shading:?}: second frame differs");
             assert!(bits(&first) == bits(&one));
         }

@@ -25,7 +25,7 @@ fn cpu_matches_llvmpipe_goldens() {
         if specular == "blinn-phong" {
             scene.specular = lighting_math::SpecularModel::BlinnPhong;
         }
-        let image = shading_cpu::render(&scene).to_rgb8(false);
+        let image = shading_cpu::render(&scene).unwrap().to_rgb8(false);
         let golden = image::open(root().join(format!("tests/golden/{name}.png"))).unwrap().to_rgb8();
         match compare(name, &image, &golden, 2, 0.995) {
             Ok(c) => println!("{name}: {:.3}% within 2/255, max {}", 100.0 * c.share(), c.max),

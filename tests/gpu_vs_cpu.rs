@@ -8,7 +8,7 @@ use scene::Choice;
 use scene::{FlatSource, Scene, Shading};
 
 fn check(gpu: &mut shading_gpu::GpuRenderer, name: &str, scene: &Scene, failures: &mut Vec<String>) {
-    let cpu = shading_cpu::render(scene).to_rgb8(scene.output.srgb);
+    let cpu = shading_cpu::render(scene).unwrap().to_rgb8(scene.output.srgb);
     let gpu_image = match gpu.render(scene) {
         Ok(image) => image.to_rgb8(scene.output.srgb),
         Err(e) => return failures.push(format!("{name}: {e}")),
@@ -96,7 +96,7 @@ fn gpu_draws_the_unlit_axes() {
         assert!(count >= 10, "axis {axis}: {count} pixels");
     }
     // And where the CPU draws them.
-    let cpu = shading_cpu::render(&scene);
+    let cpu = shading_cpu::render(&scene).unwrap();
     let comparison = ilumina_tests::compare("gpu_axes", &image.to_rgb8(false), &cpu.to_rgb8(false), 2, 0.995);
     assert!(comparison.is_ok(), "{comparison:?}");
 }

@@ -29,8 +29,8 @@ fn check(offset: f32) {
         let (mut near, mut far) = (scene_at(0.0), scene_at(offset));
         near.shading = shading;
         far.shading = shading;
-        let reference = shading_cpu::render(&near).to_rgb8(false);
-        let cpu = shading_cpu::render(&far).to_rgb8(false);
+        let reference = shading_cpu::render(&near).unwrap().to_rgb8(false);
+        let cpu = shading_cpu::render(&far).unwrap().to_rgb8(false);
         let c = compare(&format!("far_cpu_{offset}_{}", shading.name()), &cpu, &reference, 2, 0.995)
             .unwrap_or_else(|e| panic!("{e}"));
         println!(

@@ -126,7 +126,7 @@ fn compare_cells(frames: &Path, ours: &[(&str, Scene)]) {
                 let mut scene = base.clone();
                 scene.shading = shading;
                 apply_view(&mut scene, suffix);
-                let image = shading_cpu::render(&scene).to_rgb8(scene.output.srgb);
+                let image = shading_cpu::render(&scene).unwrap().to_rgb8(scene.output.srgb);
                 let lesson = image::open(frames.join(format!("{name}.png"))).unwrap().to_rgb8();
                 match compare(&format!("lesson_{name}"), &image, &lesson, 2, 0.995) {
                     Ok(c) => println!("{name}: {:.3}% within 2/255, max {}", 100.0 * c.share(), c.max),

@@ -14,7 +14,7 @@ fn f32_renders_match_the_f64_equation_wherever_it_is_well_conditioned() {
     for member in &members {
         let scene = member.scene();
         let reference = reference(&scene);
-        let cpu = compare(&renderer.render(&scene), &reference);
+        let cpu = compare(&renderer.render(&scene).unwrap(), &reference);
         let gpu = gpu.as_mut().map(|g| compare(&g.render(&scene).expect("a GPU render"), &reference));
         checked += cpu.checked;
         if cpu.max > worst_cpu.max {

@@ -96,7 +96,7 @@ fn families(mut renderer: Option<shading_gpu::GpuRenderer>) {
         .map(|m| {
             let scene = m.scene();
             let reference = reference(&scene);
-            let c = compare(&cpu.render(&scene), &reference);
+            let c = compare(&cpu.render(&scene).unwrap(), &reference);
             let g = renderer.as_mut().map(|r| compare(&r.render(&scene).expect("a GPU render"), &reference));
             (c, g)
         })

@@ -92,7 +92,7 @@ impl LessonOptions {
 /// Renders `scene` with `backend`.
 pub fn render(scene: &Scene, backend: Backend) -> Result<Framebuffer, Failure> {
     match backend {
-        Backend::Cpu => Ok(shading_cpu::render(scene)),
+        Backend::Cpu => shading_cpu::render(scene).map_err(|e| Failure::other(e.to_string())),
         Backend::Gpu => {
             let mut gpu = shading_gpu::GpuRenderer::new().map_err(|e| Failure::other(e.to_string()))?;
             gpu.render(scene).map_err(|e| Failure::other(e.to_string()))

@@ -56,6 +56,13 @@ pub use obj::{check_obj, load_obj, load_obj_with, ObjSummary, OBJ_BYTES_PER_CORN
 pub use texture::{MipLevel, Texture, MAX_TEXTURE_SIDE};
 pub use winding::{inconsistent_faces, is_closed, orient_consistently, signed_volume, CLOSED_TOLERANCE};
 
+/// What a program that builds or loads meshes needs, in one `use ilumina_mesh::prelude::*;`:
+/// [`Mesh`], the [`primitives`], [`load`], [`Texture`], the errors, and glam's vectors.
+pub mod prelude {
+    pub use crate::glam::{Mat4, Vec2, Vec3};
+    pub use crate::{load, primitives, Mesh, MeshError, SubMesh, Texture};
+}
+
 /// glam, whose vectors and matrices the whole API takes: depend on this crate alone and use
 /// `glam` from it.
 pub use glam;

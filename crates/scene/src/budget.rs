@@ -17,8 +17,9 @@ pub const TOML_BYTES_PER_BYTE: u64 = 40;
 /// float color buffer, depth and triangle ids at the sample resolution, and the output.
 #[must_use]
 pub fn framebuffer_bytes(width: u32, height: u32, samples: u32) -> u64 {
+    // Saturating: a caller's u32::MAX × u32::MAX at 4 samples is past u64, and past any budget.
     let pixels = width as u64 * height as u64;
-    pixels * samples as u64 * (12 + 4 + 4) + pixels * 12
+    pixels.saturating_mul(samples as u64).saturating_mul(12 + 4 + 4).saturating_add(pixels.saturating_mul(12))
 }
 
 /// The most memory one triangle takes to render, in bytes: the CPU renderer's set-up

@@ -31,6 +31,7 @@
 #![warn(clippy::must_use_candidate, clippy::return_self_not_must_use)]
 
 mod budget;
+mod build;
 mod choices;
 mod context;
 mod edit;
@@ -47,11 +48,13 @@ pub mod schema {
 }
 mod scene;
 mod syntax;
+mod validate;
 
 pub use budget::{
     check_budget, framebuffer_bytes, triangle_bytes, SizeError, DEFAULT_MEMORY_BUDGET, MAX_DIMENSION,
     TOML_BYTES_PER_BYTE, TRIANGLE_BYTES,
 };
+pub use build::SceneBuilder;
 pub use choices::Choice;
 pub use edit::PRIMITIVES;
 pub use error::{ErrorKind, SceneError};
@@ -65,6 +68,20 @@ pub use scene::{
     axes, Camera, Cull, FlatSource, Line, Normals, Object, Output, Part, PixelRays, Scene, SceneNeeds,
     Shading, ShadingOrigin, TextureFilter,
 };
+pub use validate::InvalidScene;
+/// What a program that builds or loads scenes needs, in one `use ilumina_scene::prelude::*;`:
+/// the scene's types and its builder, the loaders, the [`mesh`] crate, lighting-math's
+/// [prelude](lighting_math::prelude) (lights, materials) and glam's `Mat4`, `Quat`, `Vec3`.
+pub mod prelude {
+    pub use crate::glam::{Mat4, Quat, Vec3};
+    pub use crate::lighting_math::prelude::*;
+    pub use crate::mesh::Mesh;
+    pub use crate::{
+        load_scene, mesh, parse_scene, Camera, Framebuffer, InvalidScene, Object, Output, Part, Scene,
+        SceneBuilder, SceneError, Shading,
+    };
+}
+
 /// The crates whose types a scene holds (lights and materials; meshes and textures),
 /// re-exported so that their versions always match.
 pub use {lighting_math, mesh};

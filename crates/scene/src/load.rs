@@ -67,11 +67,19 @@ fn parse_within(
     let directory = file.parent().map(Path::to_path_buf).unwrap_or_default();
     let context = Context { file, directory, budget, inputs: Default::default(), model };
     let mut scene = resolve_scene(&context, raw)?;
+    // The renderers' own check, on what was resolved: a loaded scene always passes it.
+    scene.validate_within(context.budget.limit()).map_err(|e| invalid(file, e))?;
     scene.inputs.extend(context.inputs.into_inner());
     Ok(scene)
 }
 
+/// A failed [`Scene::validate`] as a load error at the field's key.
+pub(crate) fn invalid(file: &Path, error: crate::InvalidScene) -> SceneError {
+    SceneError::at(file, error.field(), error.problem())
+}
+
 /// Loads a scene file (and the meshes and textures it names, relative to it).
+
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     load_scene_with(path, &LoadOptions::default())
 }

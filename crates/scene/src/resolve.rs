@@ -2,8 +2,6 @@
 //! camera, lights, objects with their meshes, textures and materials), every rule of the [schema](crate::schema)
 //! checked through the [`Context`].
 
-use std::sync::Arc;
-
 use glam::{Mat4, Quat, Vec3};
 use lighting_math::{
     AmbientLight, Attenuation, DirectionalLight, Light, LightColors, Material, PointLight, SpotCone,
@@ -52,7 +50,10 @@ pub(crate) fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, 
     for (i, object) in raw.objects.iter().enumerate() {
         let key = format!("objects[{i}]");
         let (object, lights, warnings) = resolve_object(context, &key, object)?;
-        scene.objects.push(object);
+        // A file of lights only (a glTF scene without meshes) brings its lights, no object.
+        if object.mesh.triangle_count() > 0 {
+            scene.objects.push(object);
+        }
         scene.lights.extend(lights);
         scene.warnings.extend(warnings);
     }
@@ -69,17 +70,15 @@ fn resolve_output(context: &Context, raw: OutputFile) -> Result<Output, SceneErr
     if height == 0 {
         return Err(context.error("output.height", "must be at least 1"));
     }
-    let samples = raw.samples.unwrap_or(1);
-    if samples != 1 && samples != 4 {
-        return Err(context.error("output.samples", format!("must be 1 or 4, got {samples}")));
-    }
-    Ok(Output {
+    let output = Output {
         width,
         height,
         background: context.color("output.background", raw.background, defaults.background)?,
         srgb: raw.srgb.unwrap_or(false),
-        samples,
-    })
+        samples: raw.samples.unwrap_or(1),
+    };
+    output.validate().map_err(|e| context.error(e.field(), e.problem()))?;
+    Ok(output)
 }
 
 fn resolve_camera(context: &Context, raw: CameraFile) -> Result<Camera, SceneError> {
@@ -92,22 +91,7 @@ fn resolve_camera(context: &Context, raw: CameraFile) -> Result<Camera, SceneErr
         near: context.scalar("camera.near", raw.near, d.near)?,
         far: context.scalar("camera.far", raw.far, d.far)?,
     };
-    if !(camera.fov_y_degrees > 0.0 && camera.fov_y_degrees < 180.0) {
-        return Err(context.error("camera.fov_y", "must be in (0°, 180°)"));
-    }
-    if !(camera.near > 0.0) {
-        return Err(context.error("camera.near", "must be greater than 0"));
-    }
-    if !(camera.far > camera.near) {
-        return Err(context.error("camera.far", "must be greater than near"));
-    }
-    let forward = camera.target - camera.eye;
-    if lighting_math::normalize(forward).is_none() {
-        return Err(context.error("camera.target", "must differ from the eye"));
-    }
-    if lighting_math::normalize(forward.cross(camera.up)).is_none() {
-        return Err(context.error("camera.up", "must not be zero or parallel to the view direction"));
-    }
+    camera.validate().map_err(|e| context.error(e.field(), e.problem()))?;
     Ok(camera)
 }
 
@@ -363,21 +347,14 @@ fn resolve_object(
     // A mesh file's lights move with its object.
     let direction = |d: Vec3| lighting_math::normalize(model.transform_vector3(d)).unwrap_or(d);
     let lights = lights.iter().map(|l| l.map_geometry(|p| model.transform_point3(p), direction)).collect();
-    let closed = mesh::is_closed(&mesh) && mesh::signed_volume(&mesh) > 0.0;
-    let bounds = mesh.bounds().unwrap_or_default();
     let shading = match &raw.shading {
         Some(name) => Some(context.choice(&k("shading"), Some(name), crate::Shading::default())?),
         None => None,
     };
     let object = Object {
-        name: format!("{key} ({})", raw.mesh),
-        mesh: Arc::new(mesh),
-        model,
         color,
-        parts,
-        closed,
-        bounds,
         shading,
+        ..Object::with_parts(mesh, model, parts).with_name(format!("{key} ({})", raw.mesh))
     };
     Ok((object, lights, warnings))
 }

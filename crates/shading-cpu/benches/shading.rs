@@ -26,7 +26,7 @@ fn benches(c: &mut Criterion) {
             let mut scene = sphere(segments);
             scene.shading = shading;
             group.bench_with_input(BenchmarkId::new("sphere_segments", segments), &segments, |b, _| {
-                b.iter(|| renderer.render_into(&scene, &mut image))
+                b.iter(|| renderer.render_into(&scene, &mut image).unwrap())
             });
         }
         group.finish();

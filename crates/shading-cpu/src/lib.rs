@@ -18,12 +18,33 @@
 //! meshes skipped). The target is linear f32 ([`Framebuffer`]) or 8-bit
 //! ([`Rgba8Framebuffer`]). All interpolation is perspective-correct.
 //!
+//! The lesson's cube, built in code and rendered (the scene is validated: a width of 0 or a
+//! size past the memory budget is an error, not a panic):
+//!
 //! ```
-//! let scene = scene::parse_scene("[output]\nwidth = 64\nheight = 64\n[[lights]]\ntype = \"point\"\nposition = [0.0, 0.0, 5.0]\n[[objects]]\nmesh = \"sphere\"\n",
-//!     std::path::Path::new("inline.toml")).unwrap();
-//! let image = ilumina_shading_cpu::render(&scene);
-//! assert_eq!((image.width(), image.height()), (64, 64));
-//! assert_ne!(image.get(32, 32), scene.output.background); // the sphere covers the centre
+//! use ilumina_shading_cpu::prelude::*;
+//!
+//! let light = PointLight::at(Vec3::new(-5.0, -5.0, 5.0))
+//!     .with_colors(LightColors::all(Vec3::ONE))
+//!     .attenuated(0.0001, 0.03, 0.01)
+//!     .validated()?;
+//! let material = Material { ka: Vec3::splat(0.2), kd: Vec3::new(0.9, 0.5, 0.5), ks: Vec3::ONE, shininess: 100.0 };
+//! let builder = Scene::builder()
+//!     .camera(Camera::looking_at(Vec3::new(2.1, 2.1, 2.0), Vec3::ZERO).with_up(Vec3::Z))
+//!     .light(light)
+//!     .object(Object::new(mesh::primitives::cube(Vec3::X), material, Mat4::IDENTITY)) // C = (1, 0, 0)
+//!     .shading(Shading::Phong);
+//! let scene = builder.clone().size(64, 64).build()?;
+//! let image = render(&scene)?;
+//! let centre = image.get(32, 32);
+//! assert!(centre.x > centre.y && centre != scene.output.background); // red, and drawn
+//!
+//! assert!(builder.clone().size(0, 64).build().is_err());
+//! let mut huge = scene.clone();
+//! huge.output.width = 30_000;
+//! huge.output.height = 30_000;
+//! assert!(matches!(render(&huge), Err(RenderError::Scene(InvalidScene::Size(_)))));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 // A pure function or a constructor whose result is dropped is a bug: the lints keep them marked.
 #![warn(clippy::must_use_candidate, clippy::return_self_not_must_use)]
@@ -72,6 +93,13 @@ pub use scene;
 
 /// glam, whose vectors and matrices the whole API takes (the scene crate's), one path deep.
 pub use scene::glam;
+
+/// What a program that renders on the CPU needs, in one `use ilumina_shading_cpu::prelude::*;`:
+/// the scene crate's [prelude](scene::prelude) and the renderer's types.
+pub mod prelude {
+    pub use crate::scene::prelude::*;
+    pub use crate::{render, Precision, RenderError, RenderOptions, Renderer, Rgba8Framebuffer};
+}
 
 /// The most render threads a [`Renderer`] starts ([`RenderOptions::threads`] is clamped to it).
 pub const MAX_THREADS: usize = 256;

@@ -58,7 +58,7 @@ pub struct StageTimes {
 /// assert_eq!(renderer.options().threads, Some(2));
 /// # Ok::<(), ilumina_shading_cpu::RenderError>(())
 /// ```
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct RenderOptions {
     /// Render threads: `None` (the default) renders on rayon's global pool, one thread per
@@ -72,9 +72,30 @@ pub struct RenderOptions {
     /// pixel: closed meshes seen from outside, never in wireframe): `false` by default; on,
     /// for comparison and tests. The image is the same either way.
     pub draw_hidden_faces: bool,
+    /// The memory a frame may take, in bytes: each render checks the scene's size and
+    /// triangles against it ([`Scene::validate_within`]): [`scene::DEFAULT_MEMORY_BUDGET`]
+    /// (2 GiB) by default.
+    pub memory_budget: u64,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            threads: None,
+            precision: Precision::default(),
+            draw_hidden_faces: false,
+            memory_budget: scene::DEFAULT_MEMORY_BUDGET,
+        }
+    }
 }
 
 impl RenderOptions {
+    /// These options with a memory budget of `bytes` (see [`RenderOptions::memory_budget`]).
+    #[must_use]
+    pub fn with_memory_budget(self, bytes: u64) -> Self {
+        Self { memory_budget: bytes, ..self }
+    }
+
     /// These options on a pool of their own of `threads` threads (see [`RenderOptions::threads`]).
     #[must_use]
     pub fn with_threads(self, threads: usize) -> Self {
@@ -94,10 +115,13 @@ impl RenderOptions {
     }
 }
 
-/// Why a [`Renderer`] could not be made.
+/// Why a [`Renderer`] could not be made, or a scene not rendered.
 #[derive(Debug)]
 #[non_exhaustive]
 pub enum RenderError {
+    /// The scene has a field out of its domain, or does not fit the memory budget
+    /// ([`Scene::validate_within`]): nothing was drawn.
+    Scene(scene::InvalidScene),
     /// The operating system refused the threads of [`RenderOptions::threads`].
     Threads {
         /// How many were asked for (after clamping).
@@ -110,6 +134,7 @@ pub enum RenderError {
 impl std::fmt::Display for RenderError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
+            RenderError::Scene(invalid) => write!(f, "the scene cannot be rendered: {invalid}"),
             RenderError::Threads { threads, reason } => {
                 write!(f, "could not start {threads} render threads: {reason}")
             }
@@ -207,16 +232,28 @@ impl Renderer {
         Ok(())
     }
 
-    /// Renders `scene` into a new framebuffer of `scene.output`'s size.
-    pub fn render(&mut self, scene: &Scene) -> Framebuffer {
+    /// Renders `scene` into a new framebuffer of `scene.output`'s size, once
+    /// [`Scene::validate_within`] the options' memory budget accepts it.
+    pub fn render(&mut self, scene: &Scene) -> Result<Framebuffer, RenderError> {
         let mut out = Framebuffer::default();
-        self.render_into(scene, &mut out);
-        out
+        self.render_into(scene, &mut out)?;
+        Ok(out)
     }
 
     /// Renders `scene` into `out` (resized to `scene.output`'s size; no allocation when it
-    /// already has that size and the scene is unchanged).
-    pub fn render_into(&mut self, scene: &Scene, out: &mut Framebuffer) {
+    /// already has that size and the scene is unchanged), once [`Scene::validate_within`]
+    /// the options' memory budget accepts it; else `out` is left as it was.
+    pub fn render_into(&mut self, scene: &Scene, out: &mut Framebuffer) -> Result<(), RenderError> {
+        self.check(scene)?;
+        self.render_valid_into(scene, out);
+        Ok(())
+    }
+
+    fn check(&self, scene: &Scene) -> Result<(), RenderError> {
+        scene.validate_within(self.options.memory_budget).map_err(RenderError::Scene)
+    }
+
+    fn render_valid_into(&mut self, scene: &Scene, out: &mut Framebuffer) {
         let factor = if scene.output.samples >= 4 { 2 } else { 1 };
         let (width, height) = (scene.output.width * factor, scene.output.height * factor);
         let pool = self.pool.take();
@@ -244,18 +281,24 @@ impl Renderer {
     /// sRGB-encoding where the scene asks) in the shading pass: the same bytes as
     /// [`Renderer::render_into`] followed by [`Framebuffer::to_rgb8`], with a quarter of
     /// the memory traffic. With 4 samples per pixel the average is taken in float first.
-    pub fn render_rgba8_into(&mut self, scene: &Scene, out: &mut Rgba8Framebuffer) {
+    /// The scene is validated as [`Renderer::render_into`] does.
+    pub fn render_rgba8_into(
+        &mut self,
+        scene: &Scene,
+        out: &mut Rgba8Framebuffer,
+    ) -> Result<(), RenderError> {
+        self.check(scene)?;
         let (width, height) = (scene.output.width, scene.output.height);
         let srgb = scene.output.srgb;
         if scene.output.samples >= 4 {
             let mut resolved = std::mem::take(&mut self.resolved);
-            self.render_into(scene, &mut resolved);
+            self.render_valid_into(scene, &mut resolved);
             let pixels = out.resize(width, height, [0, 0, 0, 255]);
             for (pixel, &c) in pixels.iter_mut().zip(resolved.pixels()) {
                 *pixel = <[u8; 4]>::from_linear(c, srgb);
             }
             self.resolved = resolved;
-            return;
+            return Ok(());
         }
         let pool = self.pool.take();
         let target = out.resize(width, height, <[u8; 4]>::from_linear(scene.output.background, srgb));
@@ -264,6 +307,7 @@ impl Renderer {
             None => self.frame(scene, width, height, target),
         }
         self.pool = pool;
+        Ok(())
     }
 
     /// Renders one frame into `target` (`width × height` pixels): the stages below, in order.
@@ -636,9 +680,9 @@ struct Frame {
     model: Shading,
 }
 
-/// Renders `scene` once on rayon's global pool.
-#[must_use]
-pub fn render(scene: &Scene) -> Framebuffer {
+/// Renders `scene` once on rayon's global pool, within the default memory budget
+/// ([`Renderer::render`]).
+pub fn render(scene: &Scene) -> Result<Framebuffer, RenderError> {
     Renderer::new().render(scene)
 }
 
@@ -696,8 +740,8 @@ mod tests {
                 scene.lines = scene::axes(1.5);
             }
             let mut fresh = Renderer::with_threads(2).unwrap();
-            let expected = fresh.render(&scene);
-            let image = reused.render(&scene);
+            let expected = fresh.render(&scene).unwrap();
+            let image = reused.render(&scene).unwrap();
             assert!(image.pixels() == expected.pixels(), "{shading} {height}: the image differs");
             assert_eq!(reused.on_strips, shading != "phong", "{shading}");
             assert_eq!(reused.stage_times().triangles, fresh.stage_times().triangles);
@@ -745,7 +789,7 @@ mod tests {
         object.mesh = std::sync::Arc::new(mesh);
         object.parts[0].material.ka = glam::Vec3::ONE;
         let mut immediate = Renderer::with_threads(2).unwrap();
-        let image = immediate.render(&scene);
+        let image = immediate.render(&scene).unwrap();
         assert!(immediate.on_strips);
         let (wide, bins) = immediate.strips.entries();
         assert!(wide > 100, "{wide} wide triangles");
@@ -753,7 +797,7 @@ mod tests {
         scene.shading = Shading::Adaptive;
         scene.error_budget = f32::INFINITY;
         let mut listed = Renderer::with_threads(2).unwrap();
-        let expected = listed.render(&scene);
+        let expected = listed.render(&scene).unwrap();
         assert!(!listed.on_strips && listed.stage_times().per_pixel == 0);
         let covered = expected.pixels().iter().filter(|&&p| p != scene.output.background).count();
         assert!(covered > 20_000, "{covered} pixels covered");
@@ -768,9 +812,9 @@ mod tests {
         for shading in ["phong", "gouraud", "adaptive", "flat"] {
             let mut scene = scene(shading, 60, 100.0);
             scene.objects[1].parts[0].indices = 0..0;
-            let image = Renderer::with_threads(2).unwrap().render(&scene);
+            let image = Renderer::with_threads(2).unwrap().render(&scene).unwrap();
             scene.objects.remove(1);
-            let expected = Renderer::with_threads(2).unwrap().render(&scene);
+            let expected = Renderer::with_threads(2).unwrap().render(&scene).unwrap();
             assert!(image.pixels() == expected.pixels(), "{shading}");
             assert!(image.pixels().iter().any(|&p| p != scene.output.background), "{shading}: nothing drawn");
         }
@@ -791,12 +835,12 @@ mod tests {
         let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
         let mut scene = scene::parse_scene(text, &base).unwrap();
         let mut immediate = Renderer::with_threads(2).unwrap();
-        let image = immediate.render(&scene);
+        let image = immediate.render(&scene).unwrap();
         assert!(immediate.on_strips);
         scene.shading = Shading::Adaptive;
         scene.error_budget = f32::INFINITY;
         let mut listed = Renderer::with_threads(2).unwrap();
-        let expected = listed.render(&scene);
+        let expected = listed.render(&scene).unwrap();
         assert!(!listed.on_strips);
         let (set_up, slots) = (listed.stage_times().triangles, scene.objects[0].mesh.indices.len() / 3);
         let len = listed.set_up.triangles().len();

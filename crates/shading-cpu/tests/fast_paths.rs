@@ -25,13 +25,13 @@ const OBJECTS: &str = "[[objects]]\nmesh = \"sphere\"\nsegments = 24\nrings = 12
      [[objects]]\nmesh = \"plane\"\ntranslate = [0.0, -1.0, 0.0]\nrotate = [1.0, 0.0, 0.0, -90.0]\nscale = 3.0\n";
 
 fn float_then_quantized(scene: &scene::Scene) -> Vec<u8> {
-    let image: Framebuffer = Renderer::new().render(scene);
+    let image: Framebuffer = Renderer::new().render(scene).unwrap();
     image.to_rgb8(scene.output.srgb).into_raw()
 }
 
 fn eight_bit(scene: &scene::Scene) -> Vec<u8> {
     let mut image = Rgba8Framebuffer::default();
-    Renderer::new().render_rgba8_into(scene, &mut image);
+    Renderer::new().render_rgba8_into(scene, &mut image).unwrap();
     assert_eq!((image.width(), image.height()), (scene.output.width, scene.output.height));
     image.to_rgb8().into_raw()
 }
@@ -76,9 +76,9 @@ fn the_8_bit_target_matches_with_a_texture() {
 
 /// Renders with and without the hidden back faces and counts the pixels that differ.
 fn hidden_face_difference(s: &scene::Scene) -> usize {
-    let culled = Renderer::new().render(s);
+    let culled = Renderer::new().render(s).unwrap();
     let mut all = Renderer::with_options(RenderOptions::default().with_hidden_faces(true)).unwrap();
-    let drawn = all.render(s);
+    let drawn = all.render(s).unwrap();
     culled.pixels().iter().zip(drawn.pixels()).filter(|(a, b)| a != b).count()
 }
 

@@ -40,8 +40,8 @@ fn far_noise(image: &ilumina_shading_cpu::Framebuffer) -> f32 {
 
 #[test]
 fn trilinear_filtering_removes_the_aliasing_bilinear_shows() {
-    let bilinear = ilumina_shading_cpu::render(&grazing_plane("bilinear"));
-    let trilinear = ilumina_shading_cpu::render(&grazing_plane("trilinear"));
+    let bilinear = ilumina_shading_cpu::render(&grazing_plane("bilinear")).unwrap();
+    let trilinear = ilumina_shading_cpu::render(&grazing_plane("trilinear")).unwrap();
     let (b, t) = (far_noise(&bilinear), far_noise(&trilinear));
     println!("far-plane neighbour difference: bilinear {b:.3}, trilinear {t:.3}");
     // Minified 2-texel checks alias to near-random black and white with bilinear; with

@@ -10,9 +10,9 @@ fn wireframe_draws_edges_only() {
                 [[lights]]\ntype = \"ambient\"\ncolor = [1.0, 1.0, 1.0]\n[[objects]]\nmesh = \"plane\"\nsegments = 2\n\
                 [objects.material]\nambient = [1.0, 1.0, 1.0]\n";
     let mut scene = scene::parse_scene(text, Path::new("wire.toml")).unwrap();
-    let solid = ilumina_shading_cpu::render(&scene);
+    let solid = ilumina_shading_cpu::render(&scene).unwrap();
     scene.wireframe = true;
-    let wire = ilumina_shading_cpu::render(&scene);
+    let wire = ilumina_shading_cpu::render(&scene).unwrap();
     let covered =
         |image: &ilumina_shading_cpu::Framebuffer| image.pixels().iter().filter(|p| p.x > 0.5).count();
     let (solid_count, wire_count) = (covered(&solid), covered(&wire));
@@ -51,7 +51,7 @@ fn axes_are_drawn_unlit_and_hidden_behind_surfaces() {
                 [[objects]]\nmesh = \"cube\"\nscale = 0.5\n[objects.material]\nambient = [0.0, 0.0, 0.0]\n";
     let mut scene = scene::parse_scene(text, Path::new("axes.toml")).unwrap();
     scene.lines = scene::axes(1.5);
-    let image = ilumina_shading_cpu::render(&scene);
+    let image = ilumina_shading_cpu::render(&scene).unwrap();
     // Each axis leaves the (black, unlit) cube and shows in its own hue, from black at its
     // negative end to full color at its positive end.
     for axis in 0..3 {

@@ -7,6 +7,8 @@ use std::fmt;
 #[derive(Debug)]
 #[non_exhaustive]
 pub enum GpuError {
+    /// The scene has a field out of its domain, or does not fit the memory budget.
+    Scene(scene::InvalidScene),
     /// No adapter (no GPU and no software Vulkan/GL driver) was found.
     NoAdapter(String),
     /// The adapter refused a device.
@@ -33,6 +35,7 @@ pub enum GpuError {
 impl fmt::Display for GpuError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            GpuError::Scene(invalid) => write!(f, "the scene cannot be rendered: {invalid}"),
             GpuError::NoAdapter(detail) => write!(
                 f,
                 "no GPU adapter found (a Vulkan driver, such as Mesa's lavapipe, or a GL driver is needed) [{detail}]"

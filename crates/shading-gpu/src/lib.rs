@@ -14,10 +14,17 @@
 //! the counts at run time and evaluates every term, for comparison.
 //!
 //! ```no_run
-//! let scene = scene::load_scene("examples/scenes/ex_lighting.toml".as_ref()).unwrap();
-//! let mut gpu = ilumina_shading_gpu::GpuRenderer::new().expect("a GPU adapter");
-//! let image = gpu.render(&scene).unwrap();
+//! use ilumina_shading_gpu::prelude::*;
+//!
+//! let scene = Scene::builder()
+//!     .size(320, 240)
+//!     .light(PointLight::at(Vec3::new(-5.0, -5.0, 5.0)))
+//!     .object(Object::new(mesh::primitives::cube(Vec3::ONE), Material::default(), Mat4::IDENTITY))
+//!     .build()?;
+//! let mut gpu = GpuRenderer::new()?; // GpuError::NoAdapter without a GPU or lavapipe
+//! let image = gpu.render(&scene)?;
 //! # let _ = image;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
 //! Headless by default (render to a texture, read back with 256-byte row alignment); a
@@ -35,6 +42,13 @@ mod prepare;
 mod renderer;
 pub mod shaders;
 mod targets;
+
+/// What a program that renders on the GPU needs, in one `use ilumina_shading_gpu::prelude::*;`:
+/// the scene crate's [prelude](scene::prelude) and the renderer's types.
+pub mod prelude {
+    pub use crate::scene::prelude::*;
+    pub use crate::{GpuError, GpuRenderer, GpuScene};
+}
 
 pub use compare::ShadeCase;
 pub use context::{check_limit, GpuContext, GpuError};

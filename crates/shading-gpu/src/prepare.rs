@@ -99,8 +99,11 @@ pub fn memory_estimate(scene: &Scene) -> u64 {
 
 impl GpuRenderer {
     /// Uploads `scene`: geometry (de-indexed, with each triangle's flat source), materials,
-    /// textures, lights, and the render targets at the output size (twice it for 4 samples).
+    /// textures, lights, and the render targets at the output size (twice it for 4 samples),
+    /// once [`Scene::validate_within`] the renderer's memory budget accepts it
+    /// ([`GpuError::Scene`] where not: nothing is uploaded).
     pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene, GpuError> {
+        scene.validate_within(self.memory_budget).map_err(GpuError::Scene)?;
         let supersample = scene.output.samples >= 4;
         let factor = if supersample { 2 } else { 1 };
         let (width, height) = (scene.output.width * factor, scene.output.height * factor);

@@ -19,6 +19,9 @@ pub struct GpuRenderer {
     pub(crate) white: wgpu::TextureView,
     /// Use one generic pipeline (run-time light counts, every term) instead of specialised ones.
     pub generic: bool,
+    /// The memory budget [`GpuRenderer::prepare`] checks a scene against
+    /// ([`Scene::validate_within`]).
+    pub(crate) memory_budget: u64,
 }
 
 impl GpuRenderer {
@@ -55,7 +58,26 @@ impl GpuRenderer {
         ];
         let white = upload_texture(&context, [(1, 1, vec![255, 255, 255, 255])]);
         let pipelines = Pipelines::new(device);
-        Self { context, pipelines, samplers, white, generic: false }
+        Self {
+            context,
+            pipelines,
+            samplers,
+            white,
+            generic: false,
+            memory_budget: scene::DEFAULT_MEMORY_BUDGET,
+        }
+    }
+
+    /// The memory budget scenes are checked against, in bytes ([`scene::DEFAULT_MEMORY_BUDGET`],
+    /// 2 GiB, unless set).
+    #[must_use]
+    pub fn memory_budget(&self) -> u64 {
+        self.memory_budget
+    }
+
+    /// Checks the scenes [`GpuRenderer::prepare`] takes against `bytes` of memory.
+    pub fn set_memory_budget(&mut self, bytes: u64) {
+        self.memory_budget = bytes;
     }
 
     /// The GPU in use.

@@ -93,12 +93,12 @@ fn main() -> std::process::ExitCode {
     }
     let mut renderer = shading_cpu::Renderer::new();
     let mut image = shading_cpu::Rgba8Framebuffer::default();
-    renderer.render_rgba8_into(&scene, &mut image);
+    renderer.render_rgba8_into(&scene, &mut image).unwrap();
     let frames = arguments.frames.max(2) - 1;
     let mut counts = Vec::with_capacity(frames);
     for _ in 0..frames {
         let before = ALLOCATIONS.load(Ordering::Relaxed);
-        renderer.render_rgba8_into(&scene, &mut image);
+        renderer.render_rgba8_into(&scene, &mut image).unwrap();
         counts.push(ALLOCATIONS.load(Ordering::Relaxed) - before);
     }
     counts.sort_unstable();

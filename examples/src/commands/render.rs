@@ -196,6 +196,7 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         }
         let mut gpu = shading_gpu::GpuRenderer::new().map_err(gpu_failure)?;
         gpu.generic = arguments.gpu_generic;
+        gpu.set_memory_budget(arguments.memory_budget.saturating_mul(1 << 20));
         let prepared = gpu.prepare(&scene).map_err(gpu_failure)?;
         let mut image = gpu.draw(&prepared).map_err(gpu_failure)?;
         if let Some(frames) = arguments.bench {
@@ -218,7 +219,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         PrecisionFlag::F32 => shading_cpu::Precision::F32,
         PrecisionFlag::F64 => shading_cpu::Precision::F64,
     };
-    let options = shading_cpu::RenderOptions::default().with_precision(precision);
+    let options = shading_cpu::RenderOptions::default()
+        .with_precision(precision)
+        .with_memory_budget(arguments.memory_budget.saturating_mul(1 << 20));
     let options = match arguments.threads {
         Some(threads) => options.with_threads(threads),
         None => options,
@@ -229,7 +232,8 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     // the linear floats.
     if format == Some(shading_cpu::ImageFormat::Exr) {
         let mut image = shading_cpu::Framebuffer::default();
-        render_or_bench(arguments.bench, || renderer.render_into(&scene, &mut image))?;
+        renderer.render_into(&scene, &mut image).map_err(cpu_failure)?;
+        bench_again(arguments.bench, || _ = renderer.render_into(&scene, &mut image))?;
         if let Some(output) = &arguments.output {
             write_image(&image, output, shading_cpu::ImageFormat::Exr, scene.output.srgb)?;
         }
@@ -238,17 +242,18 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     let mut image = shading_cpu::Rgba8Framebuffer::default();
     if let (Some(frames), true) = (arguments.bench, arguments.stages) {
         // The median of each stage over the frames (after a warm-up).
-        renderer.render_rgba8_into(&scene, &mut image);
+        renderer.render_rgba8_into(&scene, &mut image).map_err(cpu_failure)?;
         let mut stages = Vec::new();
         let times = crate::time_frames(frames, || {
-            renderer.render_rgba8_into(&scene, &mut image);
+            _ = renderer.render_rgba8_into(&scene, &mut image);
             stages.push(renderer.stage_times());
         });
         crate::say(times)?;
         crate::say(crate::stage_report(&stages, scene.output.width as u64 * scene.output.height as u64))?;
         return Ok(());
     }
-    render_or_bench(arguments.bench, || renderer.render_rgba8_into(&scene, &mut image))?;
+    renderer.render_rgba8_into(&scene, &mut image).map_err(cpu_failure)?;
+    bench_again(arguments.bench, || _ = renderer.render_rgba8_into(&scene, &mut image))?;
     if let Some(output) = &arguments.output {
         write_png8(&image, output)?;
     }
@@ -289,6 +294,9 @@ fn write_scene(
 /// A GPU failure with the command's advice: the CPU renderer needs no adapter and no GPU
 /// limit (exit 1, SPEC §4).
 fn gpu_failure(error: shading_gpu::GpuError) -> Failure {
+    if let shading_gpu::GpuError::Scene(_) = error {
+        return Failure::bad_input(error.to_string());
+    }
     let extra = match &error {
         shading_gpu::GpuError::NoAdapter(_) => {
             "; use --backend cpu, or install a Vulkan driver (e.g. `apt-get install mesa-vulkan-drivers` for lavapipe)"
@@ -298,14 +306,20 @@ fn gpu_failure(error: shading_gpu::GpuError) -> Failure {
     Failure::other(format!("{error}{extra}"))
 }
 
-/// Renders one frame, or with `--bench N` times N after a warm-up and prints the times.
-fn render_or_bench(frames: Option<usize>, mut frame: impl FnMut()) -> Result<(), Failure> {
+/// With `--bench`, times `frames` more frames of a scene the first frame has validated (the
+/// same scene cannot fail again).
+fn bench_again(frames: Option<usize>, frame: impl FnMut()) -> Result<(), Failure> {
     match frames {
         Some(frames) => crate::say(bench(frames, frame)),
-        None => {
-            frame();
-            Ok(())
-        }
+        None => Ok(()),
+    }
+}
+
+/// The CPU renderer's refusal: a scene it cannot render is bad input.
+fn cpu_failure(error: shading_cpu::RenderError) -> Failure {
+    match error {
+        shading_cpu::RenderError::Scene(_) => Failure::bad_input(error.to_string()),
+        _ => Failure::other(error.to_string()),
     }
 }
 

@@ -143,8 +143,10 @@ fn measure(
             let mut renderer =
                 shading_cpu::Renderer::with_options(options).map_err(|e| Failure::other(e.to_string()))?;
             let mut target = shading_cpu::Rgba8Framebuffer::default();
-            let ms = time(frames, || renderer.render_rgba8_into(&scene, &mut target));
-            let image = renderer.render(&uncovered);
+            let failure = |e: shading_cpu::RenderError| Failure::other(format!("{}: {e}", config.describe()));
+            renderer.render_rgba8_into(&scene, &mut target).map_err(failure)?;
+            let ms = time(frames, || _ = renderer.render_rgba8_into(&scene, &mut target));
+            let image = renderer.render(&uncovered).map_err(failure)?;
             (ms, image, per_pixel(&renderer))
         }
         Backend::Gpu => {
@@ -157,7 +159,7 @@ fn measure(
                 last = gpu.draw(&prepared).map_err(Some);
             });
             let mut counter = shading_cpu::Renderer::new();
-            counter.render(&uncovered);
+            counter.render(&uncovered).map_err(|e| Failure::other(format!("{}: {e}", config.describe())))?;
             match last {
                 Ok(image) => (ms, image, per_pixel(&counter)),
                 Err(e) => return Err(gpu_error(e.expect("a frame was drawn"))),
@@ -240,14 +242,17 @@ fn run(arguments: &Arguments) -> Result<bool, Failure> {
         bar.set_message(config.describe());
         let is_sphere = matches!(config.surface, Surface::Sphere { .. });
         let key = (is_sphere, config.specular == lighting_math::SpecularModel::BlinnPhong, config.lights);
-        let reference = references.entry(key).or_insert_with(|| {
-            let scene = scenes.scene_for(config);
-            if is_sphere {
-                sphere_reference(&scene)
-            } else {
-                mesh_reference(&scene)
+        let reference = match references.entry(key) {
+            std::collections::hash_map::Entry::Occupied(entry) => entry.into_mut(),
+            std::collections::hash_map::Entry::Vacant(entry) => {
+                let scene = scenes.scene_for(config);
+                entry.insert(if is_sphere {
+                    sphere_reference(&scene)
+                } else {
+                    mesh_reference(&scene).map_err(|e| Failure::other(format!("the reference: {e}")))?
+                })
             }
-        });
+        };
         rows.push(measure(config, &scenes, reference, gpu.as_mut(), frames)?);
         bar.inc(1);
     }

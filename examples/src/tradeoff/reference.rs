@@ -94,7 +94,8 @@ pub fn sphere_reference(scene: &Scene) -> Reference {
 
 /// The reference of a mesh scene: the CPU renderer's Phong in f64 on angle-weighted normals,
 /// at `REFERENCE_GRID` times the size, averaged over each pixel's 4×4 block.
-pub fn mesh_reference(scene: &Scene) -> Reference {
+/// The size times the grid must fit the renderer's memory budget.
+pub fn mesh_reference(scene: &Scene) -> Result<Reference, shading_cpu::RenderError> {
     let (width, height) = (scene.output.width, scene.output.height);
     let mut big = scene.clone();
     Model::PHONG.apply(&mut big);
@@ -111,7 +112,7 @@ pub fn mesh_reference(scene: &Scene) -> Reference {
         shading_cpu::RenderOptions::default().with_precision(Precision::F64),
     )
     .expect("the global pool needs no threads");
-    let image = renderer.render(&big);
+    let image = renderer.render(&big)?;
     let mut reference = Reference { width, height, ..Reference::default() };
     let grid = REFERENCE_GRID as usize;
     for y in 0..height as usize {
@@ -128,7 +129,7 @@ pub fn mesh_reference(scene: &Scene) -> Reference {
             reference.full.push(all);
         }
     }
-    reference
+    Ok(reference)
 }
 
 #[cfg(test)]
@@ -148,7 +149,7 @@ mod tests {
         let reference = sphere_reference(&scene);
         scene.output.background = Vec3::splat(UNCOVERED);
         scene.output.samples = 4;
-        let image = shading_cpu::render(&scene);
+        let image = shading_cpu::render(&scene).unwrap();
         let e = errors(&image, &reference);
         assert!(e.pixels > 100, "{e:?}");
         // A 256-segment sphere with 4 samples is within a fraction of 1/255 of the exact one.

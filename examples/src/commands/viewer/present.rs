@@ -223,7 +223,7 @@ impl PanelWindow {
         let device = self.gpu.context().device.clone();
         let (width, height) = (display.output.width, display.output.height);
         if self.use_cpu {
-            self.cpu.render_into(display, &mut self.cpu_image);
+            self.cpu.render_into(display, &mut self.cpu_image).map_err(|e| e.to_string())?;
             let pixels = self
                 .cpu_image
                 .pixels()
@@ -442,7 +442,7 @@ impl PlainWindow {
 
     /// Renders `scene` and copies it, quantized, into the window's buffer.
     pub(super) fn present(&mut self, scene: &Scene) -> Result<(), String> {
-        self.renderer.render_into(scene, &mut self.image);
+        self.renderer.render_into(scene, &mut self.image).map_err(|e| e.to_string())?;
         let (w, h) = (self.image.width(), self.image.height());
         if let (Some(nw), Some(nh)) = (NonZeroU32::new(w), NonZeroU32::new(h)) {
             self.surface.resize(nw, nh).map_err(|e| e.to_string())?;
@@ -477,8 +477,8 @@ impl Presenter {
             }
             // The window's own renderer: its buffers are reused, not doubled (a scene of
             // 100,000 objects would otherwise hold two renderers' worth at once).
-            Presenter::Panel(p) => p.cpu.render(scene),
-            Presenter::Plain(p) => p.renderer.render(scene),
+            Presenter::Panel(p) => p.cpu.render(scene).map_err(|e| e.to_string())?,
+            Presenter::Plain(p) => p.renderer.render(scene).map_err(|e| e.to_string())?,
         })
     }
 }

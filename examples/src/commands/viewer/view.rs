@@ -493,7 +493,7 @@ mod tests {
         v.key(KeyCode::KeyE);
         // The unlit axes are in every picture: hidden here.
         v.key(KeyCode::ControlLeft);
-        let render = |v: &View| shading_cpu::render(&v.scene(48, 48));
+        let render = |v: &View| shading_cpu::render(&v.scene(48, 48)).unwrap();
         let whole = render(&v);
         let mut sum = vec![Vec3::ZERO; 48 * 48];
         for term in ["ambient", "diffuse", "specular"] {
@@ -594,7 +594,10 @@ mod tests {
         let mut expected = shown.clone();
         (loaded.inputs, expected.inputs, loaded.source, expected.source) = (vec![], vec![], None, None);
         assert_eq!(loaded, expected, "{text}");
-        assert_eq!(shading_cpu::render(&loaded).pixels(), shading_cpu::render(&shown).pixels());
+        assert_eq!(
+            shading_cpu::render(&loaded).unwrap().pixels(),
+            shading_cpu::render(&shown).unwrap().pixels()
+        );
         std::fs::remove_dir_all(dir).ok();
     }
 
