@@ -68,7 +68,7 @@ fn adaptive_stays_within_its_budget_of_the_exact_per_pixel_image() {
         ("textured dice".into(), small(load("examples/scenes/ex_lighting_texture2.toml"))),
         ("bunny".into(), small(load("examples/scenes/bench/bunny.toml"))),
     ];
-    for (shape, scene) in examples::ex_lighting::scenes(examples::lesson::Style::Ilumina).unwrap() {
+    for (shape, scene) in ilumina::lesson_cubes::scenes(ilumina::lesson::Style::Ilumina).unwrap() {
         cases.push((format!("lesson {shape}"), small(scene)));
     }
     let mut blinn = sphere(64, true);

@@ -25,16 +25,14 @@ fn gpu_matches_cpu() {
     let mut failures = Vec::new();
     let mut count = 0;
     let mut cases: Vec<(String, Scene)> = Vec::new();
-    for (shape, scene) in examples::ex_lighting::scenes(examples::lesson::Style::Lesson).unwrap() {
+    for (shape, scene) in ilumina::lesson_cubes::scenes(ilumina::lesson::Style::Lesson).unwrap() {
         cases.push((format!("ex_lighting_{shape}"), scene));
     }
     cases.push(("dice".into(), load("examples/scenes/ex_lighting_texture2.toml")));
     // ilumina's style: centroid flat, consistent winding, mipmapped (trilinear) textures, sRGB.
-    cases.push((
-        "dice_ilumina".into(),
-        examples::ex_lighting_texture2::scene(examples::lesson::Style::Ilumina).unwrap(),
-    ));
-    let (_, rainbow) = examples::ex_lighting::scenes(examples::lesson::Style::Ilumina).unwrap().remove(4);
+    cases
+        .push(("dice_ilumina".into(), ilumina::lesson_dice::scene(ilumina::lesson::Style::Ilumina).unwrap()));
+    let (_, rainbow) = ilumina::lesson_cubes::scenes(ilumina::lesson::Style::Ilumina).unwrap().remove(4);
     cases.push(("rainbow_ilumina".into(), rainbow));
     cases.push(("files_all_lights".into(), load("tests/scenes/files_all_lights.toml")));
     cases.push(("sphere".into(), load("tests/scenes/sphere_point.toml")));

@@ -63,13 +63,13 @@ fn flat_faceted_gouraud_smeared_phong_round() {
     // shading at the centroid; the lesson's own program colors each triangle by its last
     // vertex, so its two triangles of a face differ (docs/lesson.md shows both).
     for (name, mut scene) in
-        examples::ex_lighting::scenes(examples::lesson::Style::Ilumina).unwrap().into_iter().take(4)
+        ilumina::lesson_cubes::scenes(ilumina::lesson::Style::Ilumina).unwrap().into_iter().take(4)
     {
         // The claims are about the shading: without the lesson's axes crossing the faces.
         scene.lines.clear();
         scene.output.width = SIZE;
         scene.output.height = SIZE;
-        let images: Vec<_> = examples::lesson::in_each_model(&scene, examples::lesson::Backend::Cpu).unwrap();
+        let images: Vec<_> = ilumina::lesson::in_each_model(&scene, ilumina::lesson::Backend::Cpu).unwrap();
         let faces: Vec<_> = images.iter().map(|(_, image)| top_face(&scene, image)).collect();
         let corners = corners(&scene);
         let (flat, gouraud, phong) = (&faces[0], &faces[1], &faces[2]);

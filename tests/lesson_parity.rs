@@ -13,7 +13,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use examples::lesson::Style;
+use ilumina::lesson::Style;
 use ilumina_tests::{compare, root};
 use scene::Choice;
 use scene::{Scene, Shading};
@@ -147,7 +147,7 @@ fn compare_cells(frames: &Path, ours: &[(&str, Scene)]) {
 #[test]
 fn ex_lighting_draws_what_the_lessons_program_draws() {
     let keys = ["1", "2", "3", "4", "5"];
-    let ours = examples::ex_lighting::scenes(Style::Lesson).unwrap();
+    let ours = ilumina::lesson_cubes::scenes(Style::Lesson).unwrap();
     let cells: Vec<(&str, Option<&str>)> =
         ours.iter().zip(keys).map(|((name, _), key)| (*name, Some(key))).collect();
     let Some(frames) = capture("ex_lighting.py", &plan(&cells)) else { return };
@@ -156,7 +156,7 @@ fn ex_lighting_draws_what_the_lessons_program_draws() {
 
 #[test]
 fn ex_lighting_texture2_draws_what_the_lessons_program_draws() {
-    let ours = vec![("dice", examples::ex_lighting_texture2::scene(Style::Lesson).unwrap())];
+    let ours = vec![("dice", ilumina::lesson_dice::scene(Style::Lesson).unwrap())];
     let Some(frames) = capture("ex_lighting_texture2.py", &plan(&[("dice", None)])) else { return };
     compare_cells(&frames, &ours);
 }

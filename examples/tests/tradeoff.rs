@@ -24,11 +24,11 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
     eprintln!("tradeoff --quick took {:.1} s", start.elapsed().as_secs_f64());
     let text = std::fs::read_to_string(out.join("tradeoff.csv")).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some(examples::tradeoff::CSV_HEADER));
-    let rows = examples::tradeoff::parse_csv(&text).unwrap();
+    assert_eq!(lines.next(), Some(ilumina::tradeoff::CSV_HEADER));
+    let rows = ilumina::tradeoff::parse_csv(&text).unwrap();
     // 3 surfaces × 5 models × (f32, f64) × 2 sample counts × 2 light counts on the CPU, and the
     // f32 half again on the GPU where an adapter exists.
-    let cpu = rows.iter().filter(|r| r.config.backend == examples::tradeoff::Backend::Cpu).count();
+    let cpu = rows.iter().filter(|r| r.config.backend == ilumina::tradeoff::Backend::Cpu).count();
     let gpu = rows.len() - cpu;
     assert_eq!(cpu, 120);
     assert!(gpu == 0 || gpu == 60, "{gpu} GPU rows");
@@ -48,11 +48,11 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
     let find = |shading: &str| {
         rows.iter()
             .find(|r| {
-                r.config.surface == examples::tradeoff::Surface::Sphere { segments: 32 }
+                r.config.surface == ilumina::tradeoff::Surface::Sphere { segments: 32 }
                     && r.config.model.name() == shading
                     && r.config.samples == 1
                     && r.config.lights == 1
-                    && r.config.backend == examples::tradeoff::Backend::Cpu
+                    && r.config.backend == ilumina::tradeoff::Backend::Cpu
                     && r.config.precision == shading_cpu::Precision::F32
             })
             .unwrap()
@@ -86,7 +86,7 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
     let broken = out.join("broken.csv");
     std::fs::write(
         &broken,
-        format!("{}\nsphere,phong,8,cpu,f32,phong,1,1,fast,0,0,0,0,1\n", examples::tradeoff::CSV_HEADER),
+        format!("{}\nsphere,phong,8,cpu,f32,phong,1,1,fast,0,0,0,0,1\n", ilumina::tradeoff::CSV_HEADER),
     )
     .unwrap();
     let bad = tradeoff(&["--from", broken.to_str().unwrap(), "--budget", "0.1"]);

@@ -1,14 +1,14 @@
 //! `ilumina`: the workspace's programs as one command, `ilumina render`, `ilumina view`,
 //! `ilumina tradeoff` and `ilumina lesson cubes|dice`, with `ilumina completions SHELL` and
 //! `ilumina man` written on request. Each subcommand takes exactly the flags of the program of
-//! the same name (`examples::commands`).
+//! the same name (`ilumina::commands`).
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{CommandFactory, Parser, Subcommand};
-use examples::commands::{ex_lighting, ex_lighting_texture2, render, tradeoff, viewer};
+use ilumina::commands::{cubes, dice, render, tradeoff, viewer};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -58,9 +58,9 @@ enum Command {
 #[derive(Subcommand, Debug)]
 enum Lesson {
     /// ex_lighting.py: the five cubes in flat, Gouraud and Phong shading.
-    Cubes(ex_lighting::Arguments),
+    Cubes(cubes::Arguments),
     /// ex_lighting_texture2.py: the two textured dice.
-    Dice(ex_lighting_texture2::Arguments),
+    Dice(dice::Arguments),
 }
 
 fn man(out: Option<PathBuf>) -> std::io::Result<()> {
@@ -73,7 +73,7 @@ fn man(out: Option<PathBuf>) -> std::io::Result<()> {
 }
 
 fn main() -> ExitCode {
-    examples::quiet_gpu_probe();
+    ilumina::quiet_gpu_probe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -86,8 +86,8 @@ fn main() -> ExitCode {
         Command::Render(arguments) => render::execute(arguments),
         Command::View(arguments) => viewer::execute(arguments),
         Command::Tradeoff(arguments) => tradeoff::execute(arguments),
-        Command::Lesson(Lesson::Cubes(arguments)) => ex_lighting::execute(arguments),
-        Command::Lesson(Lesson::Dice(arguments)) => ex_lighting_texture2::execute(arguments),
+        Command::Lesson(Lesson::Cubes(arguments)) => cubes::execute(arguments),
+        Command::Lesson(Lesson::Dice(arguments)) => dice::execute(arguments),
         Command::Completions { shell } => {
             let mut command = Cli::command();
             // Into memory first: clap_complete panics on a write error, and a reader that
@@ -99,7 +99,7 @@ fn main() -> ExitCode {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
                 Err(e) => {
-                    examples::complain(&format!("error: cannot write the completions: {e}"));
+                    ilumina::complain(&format!("error: cannot write the completions: {e}"));
                     ExitCode::from(1)
                 }
             }
@@ -109,7 +109,7 @@ fn main() -> ExitCode {
             // A reader that stopped early (`| head`): nothing is wrong.
             Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
             Err(e) => {
-                examples::complain(&format!("error: cannot write the man pages: {e}"));
+                ilumina::complain(&format!("error: cannot write the man pages: {e}"));
                 ExitCode::from(1)
             }
         },

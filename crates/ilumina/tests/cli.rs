@@ -4,9 +4,12 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// Runs the command from a folder of its own, as an installed copy runs: what it reads must
+/// come with the package.
 fn ilumina(args: &[&str]) -> (i32, String, String) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let output = Command::new(env!("CARGO_BIN_EXE_ilumina")).args(args).current_dir(root).output().unwrap();
+    let elsewhere = std::env::temp_dir();
+    let output =
+        Command::new(env!("CARGO_BIN_EXE_ilumina")).args(args).current_dir(elsewhere).output().unwrap();
     (
         output.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&output.stdout).into_owned(),
@@ -38,15 +41,10 @@ fn help_lists_the_subcommands_with_examples() {
 #[test]
 fn render_and_lesson_write_their_images() {
     let dir = temp_dir("render");
-    let png = dir.join("sphere.png");
-    let (code, _, err) = ilumina(&[
-        "render",
-        "tests/assets/oracle/sphere.obj",
-        "-o",
-        png.to_str().unwrap(),
-        "--size",
-        "48x36",
-    ]);
+    let png = dir.join("cube.png");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/ex_lighting.toml");
+    let (code, _, err) =
+        ilumina(&["render", scene.to_str().unwrap(), "-o", png.to_str().unwrap(), "--size", "48x36"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(image::image_dimensions(&png).unwrap(), (48, 36));
     let (code, out, err) = ilumina(&["lesson", "dice", "--out", dir.to_str().unwrap()]);

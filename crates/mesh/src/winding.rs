@@ -215,14 +215,13 @@ mod closed_tests {
     #[test]
     #[cfg(feature = "obj")]
     fn closedness_of_files() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/assets/oracle/sphere.obj");
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/assets/oracle/sphere.obj");
         let sphere = crate::load_obj(std::path::Path::new(path)).unwrap().mesh;
         assert!(is_closed(&sphere), "the oracle's sphere");
-        let path =
-            concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/assets/obj/stanford-bunny/stanford-bunny.obj");
-        // The scanned bunny has holes in its base.
-        let bunny = crate::load_obj(std::path::Path::new(path)).unwrap().mesh;
-        assert!(!is_closed(&bunny));
+        // Suzanne's eyes are separate open pieces (the scanned bunny's holes: tests/large_assets.rs).
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/assets/obj/suzanne/suzanne.obj");
+        let suzanne = crate::load_obj(std::path::Path::new(path)).unwrap().mesh;
+        assert!(!is_closed(&suzanne));
     }
 
     #[test]

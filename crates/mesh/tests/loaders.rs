@@ -1,5 +1,6 @@
-//! Every asset under `tests/assets` loads; every hand-made broken file gives an error that
-//! names the file and the line or element, never a panic.
+//! Every asset under this package's `tests/assets` loads; every hand-made broken file gives an
+//! error that names the file and the line or element, never a panic. (The large scanned meshes
+//! are the workspace's, checked by its `tests/large_assets.rs`.)
 #![cfg(all(feature = "obj", feature = "gltf", feature = "textures"))]
 
 use std::path::{Path, PathBuf};
@@ -7,15 +8,12 @@ use std::path::{Path, PathBuf};
 use ilumina_mesh::{load, Location};
 
 fn asset(relative: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets").join(relative)
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets").join(relative)
 }
 
 /// (path, triangles the shared assets' README lists)
-const ASSETS: [(&str, usize); 11] = [
-    ("obj/stanford-bunny/stanford-bunny.obj", 69_451),
-    ("obj/teapot/teapot.obj", 6_320),
+const ASSETS: [(&str, usize); 8] = [
     ("obj/suzanne/suzanne.obj", 968),
-    ("obj/spot/spot_triangulated.obj", 5_856),
     ("obj/cornell_box/cornell_box.obj", 36),
     ("obj/textured_cube/cube.obj", 12),
     ("gltf/Box/Box.gltf", 12),

@@ -79,7 +79,6 @@ pub(crate) fn invalid(file: &Path, error: crate::InvalidScene) -> SceneError {
 }
 
 /// Loads a scene file (and the meshes and textures it names, relative to it).
-
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     load_scene_with(path, &LoadOptions::default())
 }

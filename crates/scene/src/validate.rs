@@ -79,13 +79,15 @@ fn check_finite(field: &str, vector: Vec3) -> Result<(), InvalidScene> {
 }
 
 impl Output {
-    /// Checks what does not depend on the budget: 1 or 4 samples, a finite background never
-    /// negative (the size is checked against the budget by [`Scene::validate_within`]).
+    /// Checks what does not depend on the budget: 1 or 4 samples, a finite background (the
+    /// size is checked against the budget by [`Scene::validate_within`]). A program may clear
+    /// to a negative colour, a sentinel no lit pixel takes (the scene file's `background` must
+    /// not be negative: the loader checks that).
     pub fn validate(&self) -> Result<(), InvalidScene> {
         if self.samples != 1 && self.samples != 4 {
             return Err(InvalidScene::at("output.samples", format!("must be 1 or 4, got {}", self.samples)));
         }
-        check_color("output.background", self.background)
+        check_finite("output.background", self.background)
     }
 }
 
@@ -119,18 +121,18 @@ impl Camera {
 impl Object {
     /// Checks the object: its mesh ([`mesh::Mesh::validate`]) with at least one triangle, an
     /// invertible finite model matrix, a finite colour never negative, and each part's
-    /// triangles and material. `key` names it in the error (`objects[2]`).
-    pub fn validate(&self, key: &str) -> Result<(), InvalidScene> {
-        let k = |name: &str| format!("{key}.{name}");
-        self.mesh.validate().map_err(|e| InvalidScene::at(k("mesh"), e.to_string()))?;
+    /// triangles and material. The error's field is the object's own (`mesh`,
+    /// `parts[1].material.diffuse`); [`Scene::validate`] puts `objects[i].` before it.
+    pub fn validate(&self) -> Result<(), InvalidScene> {
+        self.mesh.validate().map_err(|e| InvalidScene::at("mesh", e.to_string()))?;
         if self.mesh.triangle_count() == 0 {
-            return Err(InvalidScene::at(k("mesh"), "has no triangles"));
+            return Err(InvalidScene::at("mesh", "has no triangles"));
         }
         let determinant = self.model.determinant();
         if !self.model.is_finite() || !determinant.is_finite() || determinant == 0.0 {
-            return Err(InvalidScene::at(k("model"), "must be finite and invertible (no zero scale)"));
+            return Err(InvalidScene::at("model", "must be finite and invertible (no zero scale)"));
         }
-        check_color(&k("color"), self.color)?;
+        check_color("color", self.color)?;
         for (p, part) in self.parts.iter().enumerate() {
             let range = &part.indices;
             if range.start % 3 != 0
@@ -139,7 +141,7 @@ impl Object {
                 || range.end > self.mesh.indices.len()
             {
                 return Err(InvalidScene::at(
-                    format!("{key}.parts[{p}].indices"),
+                    format!("parts[{p}].indices"),
                     format!(
                         "{range:?} is not whole triangles of the mesh's {} indices",
                         self.mesh.indices.len()
@@ -147,10 +149,7 @@ impl Object {
                 ));
             }
             part.material.validate().map_err(|e| {
-                InvalidScene::at(
-                    format!("{key}.parts[{p}].material.{}", scene_key(e.parameter, false)),
-                    e.problem,
-                )
+                InvalidScene::at(format!("parts[{p}].material.{}", scene_key(e.parameter, false)), e.problem)
             })?;
         }
         Ok(())
@@ -173,8 +172,9 @@ impl Scene {
         check_budget(output.width, output.height, output.samples, self.triangle_count() as u64, budget)
             .map_err(InvalidScene::Size)?;
         self.camera.validate()?;
-        if !(self.error_budget > 0.0 && self.error_budget.is_finite()) {
-            return Err(InvalidScene::at("error_budget", "must be finite and greater than 0"));
+        // 0 shades every adaptive triangle per pixel, +∞ none (the file asks for a finite one).
+        if !(self.error_budget >= 0.0) {
+            return Err(InvalidScene::at("error_budget", "must not be negative or NaN"));
         }
         for (i, light) in self.lights.iter().enumerate() {
             light.validate().map_err(|e| {
@@ -182,15 +182,24 @@ impl Scene {
                 InvalidScene::at(format!("lights[{i}].{}", scene_key(e.parameter, ambient)), e.problem)
             })?;
         }
+        // No allocation unless there is an error: the renderers validate every frame.
         for (i, object) in self.objects.iter().enumerate() {
-            object.validate(&format!("objects[{i}]"))?;
+            object.validate().map_err(|e| match e {
+                InvalidScene::Field { field, problem } => {
+                    InvalidScene::Field { field: format!("objects[{i}].{field}"), problem }
+                }
+                other => other,
+            })?;
         }
         for (i, line) in self.lines.iter().enumerate() {
-            let key = format!("lines[{i}]");
-            check_finite(&key, line.start)?;
-            check_finite(&key, line.end)?;
-            check_color(&key, line.start_color)?;
-            check_color(&key, line.end_color)?;
+            let finite = line.start.is_finite() && line.end.is_finite();
+            let colors = [line.start_color, line.end_color];
+            if !finite || colors.iter().any(|c| !c.is_finite() || c.min_element() < 0.0) {
+                return Err(InvalidScene::at(
+                    format!("lines[{i}]"),
+                    "ends must be finite, colours finite and not negative",
+                ));
+            }
         }
         Ok(())
     }
@@ -221,7 +230,8 @@ mod tests {
     fn every_public_field_out_of_its_domain_is_named() {
         let good = cube_scene();
         assert_eq!(good.validate(), Ok(()));
-        let cases: Vec<(&str, Box<dyn Fn(&mut Scene)>)> = vec![
+        type BreakIt = Box<dyn Fn(&mut Scene)>;
+        let cases: Vec<(&str, BreakIt)> = vec![
             ("output", Box::new(|s| s.output.width = 0)),
             ("output", Box::new(|s| s.output.height = 200_000)),
             ("output.samples", Box::new(|s| s.output.samples = 2)),
@@ -233,6 +243,7 @@ mod tests {
             ("camera.far", Box::new(|s| s.camera.far = f32::NAN)),
             ("camera.up", Box::new(|s| s.camera.up = Vec3::ZERO)),
             ("error_budget", Box::new(|s| s.error_budget = f32::NAN)),
+            ("error_budget", Box::new(|s| s.error_budget = -1.0)),
             ("lights[0].position", Box::new(|s| s.lights[0] = PointLight::at(Vec3::NAN).into())),
             (
                 "lights[0].attenuation",

@@ -105,7 +105,7 @@ fn missing_files_are_bad_input() {
 
 #[test]
 fn paths_resolve_relative_to_the_scene_file() {
-    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets");
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets");
     let file = assets.join("scene.toml");
     let s = parse_scene(
         "[[objects]]\nmesh = \"obj/textured_cube/cube.obj\"\n[[objects]]\nmesh = \"dice\"\ntexture = \"textures/grafica/dice.jpg\"\n",
@@ -116,14 +116,14 @@ fn paths_resolve_relative_to_the_scene_file() {
     assert_eq!(s.objects[1].parts[0].texture.as_ref().unwrap().width(), 300);
     assert!(s.needs().textures);
     // The scene's own texture must be an image.
-    let e = parse_scene("[[objects]]\nmesh = \"cube\"\ntexture = \"obj/teapot/teapot.obj\"\n", &file)
+    let e = parse_scene("[[objects]]\nmesh = \"cube\"\ntexture = \"obj/textured_cube/cube.obj\"\n", &file)
         .unwrap_err();
     assert!(e.to_string().contains("not a readable image"), "{e}");
 }
 
 #[test]
 fn gltf_lights_join_the_scene_moved_by_the_object() {
-    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets");
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets");
     let s = parse_scene(
         "[[objects]]\nmesh = \"gltf/lights/bevy_Cubes.glb\"\ntranslate = [10.0, 0.0, 0.0]\n",
         &assets.join("scene.toml"),
@@ -141,7 +141,7 @@ fn gltf_lights_join_the_scene_moved_by_the_object() {
 
 #[test]
 fn material_overrides_apply_field_by_field() {
-    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/assets");
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets");
     let s = parse_scene(
         "[[objects]]\nmesh = \"obj/cornell_box/cornell_box.obj\"\n[objects.material]\nshininess = 7.0\n",
         &assets.join("scene.toml"),

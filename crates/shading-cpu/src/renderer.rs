@@ -700,7 +700,7 @@ mod tests {
              [[objects]]\nmesh = \"torus\"\ntranslate = [0.7, 0.2, -0.4]\nscale = 0.6\n\
              [[objects]]\nmesh = \"cube\"\ntranslate = [{offscreen}, 0.0, 0.0]\n"
         );
-        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets/inline.toml");
         scene::parse_scene(&text, &base).unwrap()
     }
 
@@ -781,7 +781,7 @@ mod tests {
                     [camera]\neye = [0.0, 0.0, 5.0]\n\
                     [[lights]]\ntype = \"ambient\"\ncolor = [1.0, 1.0, 1.0]\n\
                     [[objects]]\nmesh = \"cube\"\n";
-        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets/inline.toml");
         let mut scene = scene::parse_scene(text, &base).unwrap();
         let object = &mut scene.objects[0];
         object.parts[0].indices = 0..mesh.indices.len();
@@ -832,7 +832,7 @@ mod tests {
                     [camera]\neye = [0.5, 0.3, 2.9]\ntarget = [0.0, 0.0, 0.0]\nnear = 2.2\nfar = 3.5\n\
                     [[lights]]\ntype = \"point\"\nposition = [2.0, 3.0, 4.0]\n\
                     [[objects]]\nmesh = \"sphere\"\nsegments = 96\nrings = 48\n";
-        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets/inline.toml");
         let mut scene = scene::parse_scene(text, &base).unwrap();
         let mut immediate = Renderer::with_threads(2).unwrap();
         let image = immediate.render(&scene).unwrap();

@@ -14,7 +14,7 @@ fn scene(body: &str) -> scene::Scene {
          [[lights]]\ntype = \"spot\"\nposition = [0.0, 0.0, 4.0]\ndirection = [0.0, 0.0, -1.0]\ncutoff = 30.0\n\
          [[lights]]\ntype = \"directional\"\ndirection = [-1.0, -1.0, -1.0]\ndiffuse = [0.3, 0.3, 0.3]\n{body}"
     );
-    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/inline.toml");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets/inline.toml");
     scene::parse_scene(&text, &base).unwrap()
 }
 

@@ -13,7 +13,8 @@ fn a_broken_field_is_an_error_naming_it() {
         .build()
         .unwrap();
     assert!(gpu.render(&good).is_ok());
-    let cases: [(&str, &dyn Fn(&mut Scene)); 5] = [
+    type BreakIt<'a> = &'a dyn Fn(&mut Scene);
+    let cases: [(&str, BreakIt); 5] = [
         ("output", &|s| s.output.width = 0),
         ("output", &|s| (s.output.width, s.output.height) = (30_000, 30_000)),
         ("camera.up", &|s| s.camera.up = Vec3::ZERO),

@@ -29,7 +29,7 @@ fn every_module_validates() {
 
 #[test]
 fn every_file_is_part_of_a_module() {
-    let on_disk: Vec<String> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shaders"))
+    let on_disk: Vec<String> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders"))
         .unwrap()
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter(|n| n.ends_with(".wgsl"))
@@ -79,26 +79,4 @@ fn a_broken_shader_is_reported_with_file_and_line() {
     let invalid = "fn f() -> f32 {\n    return vec3<f32>(1.0);\n}\n";
     let message = validate("shaders/invalid.wgsl", invalid).unwrap_err();
     assert!(message.contains("shaders/invalid.wgsl"), "{message}");
-}
-
-#[test]
-fn the_package_carries_the_workspace_shaders_themselves() {
-    let crate_dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let workspace = crate_dir.join("../../shaders");
-    if !workspace.join("render.wgsl").is_file() {
-        // Built from the published package: its shaders/ is the copy `cargo package` made.
-        eprintln!("outside the workspace: the packaged shaders/ is the only copy");
-        return;
-    }
-    // In the workspace the package's shaders/ is a link to the top-level folder, so there is
-    // one source: the copy `cargo package` puts in the tarball cannot differ from it.
-    let link = std::fs::read_link(crate_dir.join("shaders"))
-        .expect("crates/shading-gpu/shaders must be a symbolic link to ../../shaders");
-    assert_eq!(link, std::path::Path::new("../../shaders"));
-    for entry in std::fs::read_dir(&workspace).unwrap().flatten() {
-        let name = entry.file_name();
-        let top = std::fs::read(entry.path()).unwrap();
-        let packaged = std::fs::read(crate_dir.join("shaders").join(&name)).unwrap();
-        assert_eq!(top, packaged, "{name:?}");
-    }
 }

@@ -5,9 +5,9 @@
 use std::process::ExitCode;
 
 use clap::Parser;
-use examples::lesson::{load_example_scene, render, save, save_rgb, ExampleOptions};
-use examples::{sheet, Failure};
 use glam::Vec3;
+use ilumina::lesson::{load_example_scene, render, save, save_rgb, ExampleOptions};
+use ilumina::{sheet, Failure};
 use lighting_math::{Attenuation, DirectionalLight, Light, PointLight, SpotLight};
 use lighting_math::{LightColors, SpotCone};
 
@@ -93,5 +93,5 @@ fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
 
 fn main() -> ExitCode {
     let arguments = Arguments::parse();
-    examples::run_example(|| run(&arguments))
+    ilumina::run_example(|| run(&arguments))
 }

@@ -1,5 +1,5 @@
-//! The lesson's `ex_lighting.py`; see [`examples::commands::ex_lighting`].
+//! The lesson's `ex_lighting.py`; see [`ilumina::commands::cubes`].
 
 fn main() -> std::process::ExitCode {
-    examples::commands::ex_lighting::main()
+    ilumina::commands::cubes::main()
 }

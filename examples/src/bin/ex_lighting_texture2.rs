@@ -1,5 +1,5 @@
-//! The lesson's `ex_lighting_texture2.py`; see [`examples::commands::ex_lighting_texture2`].
+//! The lesson's `ex_lighting_texture2.py`; see [`ilumina::commands::dice`].
 
 fn main() -> std::process::ExitCode {
-    examples::commands::ex_lighting_texture2::main()
+    ilumina::commands::dice::main()
 }

@@ -6,8 +6,8 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use clap::Parser;
-use examples::lesson::{load_example_scene, render, save, save_rgb, ExampleOptions};
-use examples::{sheet, Failure};
+use ilumina::lesson::{load_example_scene, render, save, save_rgb, ExampleOptions};
+use ilumina::{sheet, Failure};
 use mesh::{Mesh, NormalOptions, Weighting};
 use scene::Choice;
 use scene::Shading;
@@ -81,5 +81,5 @@ fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
 
 fn main() -> ExitCode {
     let arguments = Arguments::parse();
-    examples::run_example(|| run(&arguments))
+    ilumina::run_example(|| run(&arguments))
 }

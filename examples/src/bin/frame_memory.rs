@@ -64,7 +64,7 @@ fn peak_rss_mib() -> Option<u64> {
 fn main() -> std::process::ExitCode {
     let arguments = Arguments::parse();
     let fail = |message: String| {
-        examples::complain(&format!("error: {}", examples::bounded(&message)));
+        ilumina::complain(&format!("error: {}", ilumina::bounded(&message)));
         std::process::ExitCode::from(2)
     };
     let mut scene = match scene::load_scene(&arguments.scene) {
@@ -106,7 +106,7 @@ fn main() -> std::process::ExitCode {
     let o = &scene.output;
     let estimate = scene::framebuffer_bytes(o.width, o.height, o.samples)
         + scene::triangle_bytes(scene.triangle_count() as u64);
-    let said = examples::say(format_args!(
+    let said = ilumina::say(format_args!(
         "allocations_per_frame={median} max={most} peak_rss_mib={} estimate_mib={} size={}x{} triangles={}",
         peak_rss_mib().map_or("unknown".into(), |m| m.to_string()),
         estimate >> 20,

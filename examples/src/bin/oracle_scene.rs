@@ -170,11 +170,11 @@ fn run(arguments: &Arguments) -> Result<(), String> {
     if let Some(input) = inputs.iter().find(|input| same(input)) {
         return Err(format!(
             "{}: the output would overwrite {}, an input",
-            examples::shown_path(&arguments.output),
-            examples::shown_path(input)
+            ilumina::shown_path(&arguments.output),
+            ilumina::shown_path(input)
         ));
     }
-    examples::write_atomically(&arguments.output, |writer| {
+    ilumina::write_atomically(&arguments.output, |writer| {
         use std::io::Write;
         writer.write_all(json.as_bytes()).map_err(image::ImageError::IoError)
     })
@@ -186,7 +186,7 @@ fn main() -> ExitCode {
     match run(&arguments) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            examples::complain(&format!("error: {}", examples::bounded(&e)));
+            ilumina::complain(&format!("error: {}", ilumina::bounded(&e)));
             ExitCode::from(2)
         }
     }

@@ -1,5 +1,5 @@
-//! `render SCENE.toml -o OUT.png`: see [`examples::commands::render`].
+//! `render SCENE.toml -o OUT.png`: see [`ilumina::commands::render`].
 
 fn main() -> std::process::ExitCode {
-    examples::commands::render::main()
+    ilumina::commands::render::main()
 }

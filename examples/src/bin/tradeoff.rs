@@ -1,5 +1,5 @@
-//! `tradeoff`: the speed/accuracy study; see [`examples::commands::tradeoff`].
+//! `tradeoff`: the speed/accuracy study; see [`ilumina::commands::tradeoff`].
 
 fn main() -> std::process::ExitCode {
-    examples::commands::tradeoff::main()
+    ilumina::commands::tradeoff::main()
 }

@@ -1,5 +1,5 @@
-//! `viewer`: the interactive viewer; see [`examples::commands::viewer`].
+//! `viewer`: the interactive viewer; see [`ilumina::commands::viewer`].
 
 fn main() -> std::process::ExitCode {
-    examples::commands::viewer::main()
+    ilumina::commands::viewer::main()
 }

@@ -141,7 +141,7 @@ pub fn markdown(rows: &[Row], machine: &str, width: u32, height: u32) -> String 
     let _ = writeln!(
         out,
         "{width}×{height}, {machine}. Time: median ms per frame (as `render --bench`). Error: against the \
-         exact reference (16 samples a pixel; see `examples/src/tradeoff/reference.rs`), over the pixels both cover \
+         exact reference (16 samples a pixel; see `crates/ilumina/src/tradeoff/reference.rs`), over the pixels both cover \
          fully, colors clamped to [0, 1]. `visible`: share of pixels off by more than 1/255. `per pixel`: share \
          of the triangles shaded per pixel (adaptive: as its error bound decides, budget 1/255).\n"
     );

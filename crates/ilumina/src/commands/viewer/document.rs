@@ -103,7 +103,7 @@ pub fn lesson_documents() -> Result<Vec<Document>, Failure> {
         std::fs::read_to_string(&path).map_err(|e| Failure::other(format!("{}: {e}", path.display())))?;
     let base = SceneFile::parse(&text, &path).map_err(|e| Failure::bad_input(e.to_string()))?;
     let colors = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 0.0]];
-    crate::ex_lighting::SHAPES
+    crate::lesson_cubes::SHAPES
         .iter()
         .enumerate()
         .map(|(i, name)| {
@@ -154,7 +154,7 @@ mod tests {
 
     #[test]
     fn the_lessons_documents_are_the_lessons_scenes() {
-        let lesson = crate::ex_lighting::scenes(crate::lesson::Style::Lesson).unwrap();
+        let lesson = crate::lesson_cubes::scenes(crate::lesson::Style::Lesson).unwrap();
         for (document, (name, scene)) in lesson_documents().unwrap().iter().zip(lesson) {
             assert_eq!(document.name, name);
             let (mut a, mut b) = (document.live.clone(), scene);

@@ -3,8 +3,8 @@
 //! the same names call `main`, and the `ilumina` command (`crates/ilumina`) calls `execute` from
 //! its subcommands.
 
-pub mod ex_lighting;
-pub mod ex_lighting_texture2;
+pub mod cubes;
+pub mod dice;
 pub mod render;
 pub mod tradeoff;
 pub mod viewer;

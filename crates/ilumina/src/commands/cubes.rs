@@ -5,7 +5,7 @@
 use std::process::ExitCode;
 
 use crate::lesson::{in_each_model, save, save_rgb, LessonOptions};
-use crate::{ex_lighting, sheet, Failure};
+use crate::{lesson_cubes, sheet, Failure};
 use clap::Parser;
 use scene::Choice;
 
@@ -25,7 +25,7 @@ fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
     let (out, backend) = (&options.example.out, options.example.backend);
     let mut cells = Vec::new();
     let mut written = Vec::new();
-    for (name, mut scene) in ex_lighting::scenes(options.style)? {
+    for (name, mut scene) in lesson_cubes::scenes(options.style)? {
         options.apply(&mut scene);
         for (shading, image) in in_each_model(&scene, backend)? {
             written.push(save(&image, out, &format!("{name}_{}.png", shading.name()), scene.output.srgb)?);
@@ -37,7 +37,7 @@ fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
         );
     }
     let columns = ["flat", "Gouraud", "Phong"].map(String::from);
-    let rows = ex_lighting::SHAPES.map(String::from);
+    let rows = lesson_cubes::SHAPES.map(String::from);
     let title = "ex_lighting: one point light at (-5,-5,5), Ka 0.2, Kd (0.9,0.5,0.5), Ks 1, shininess 100";
     let contact = sheet::contact_sheet(title, &columns, &rows, &cells);
     written.push(save_rgb(&contact, out, "ex_lighting.png")?);

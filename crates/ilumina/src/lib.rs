@@ -3,9 +3,9 @@
 //! options ([`lesson`]) and labelled contact sheets ([`sheet`]).
 
 pub mod commands;
-pub mod ex_lighting;
-pub mod ex_lighting_texture2;
 pub mod lesson;
+pub mod lesson_cubes;
+pub mod lesson_dice;
 pub mod sheet;
 pub mod tradeoff;
 

@@ -1,5 +1,5 @@
 //! Labelled contact sheets: a grid of rendered cells with column and row labels, drawn with
-//! ab_glyph and the bundled DejaVu Sans (Bitstream Vera licence, `examples/fonts/`).
+//! ab_glyph and the bundled DejaVu Sans (Bitstream Vera licence, `fonts/`).
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
 use image::{Rgb, RgbImage};

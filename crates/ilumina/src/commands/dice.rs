@@ -5,7 +5,7 @@
 use std::process::ExitCode;
 
 use crate::lesson::{in_each_model, save, save_rgb, LessonOptions};
-use crate::{ex_lighting_texture2, sheet, Failure};
+use crate::{lesson_dice, sheet, Failure};
 use clap::Parser;
 use scene::Choice;
 
@@ -23,7 +23,7 @@ pub struct Arguments {
 fn run(arguments: &Arguments) -> Result<Vec<std::path::PathBuf>, Failure> {
     let options = &arguments.options;
     let (out, backend) = (&options.example.out, options.example.backend);
-    let mut scene = ex_lighting_texture2::scene(options.style)?;
+    let mut scene = lesson_dice::scene(options.style)?;
     options.apply(&mut scene);
     let mut written = Vec::new();
     for (shading, image) in in_each_model(&scene, backend)? {

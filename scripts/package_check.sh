@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The crates as crates.io would serve them: every package (the five libraries and the
+# `ilumina` command) packaged and verified by cargo, `cargo test` run inside each unpacked
+# tarball, and a new crate that depends on the tarballs only (.ci/user-crate) built and run.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+root=$PWD
+crates=(ilumina-lighting-math ilumina-mesh ilumina-scene ilumina-shading-cpu ilumina-shading-gpu ilumina)
+version=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
+# Cargo verifies each package against the others through a temporary registry whose crates it
+# unpacks under $CARGO_HOME/registry/src/-<hash>/ and never unpacks again: a checkout at the same
+# path (a reused CI machine) would verify against the last run's sources of the same version.
+rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ilumina* "${CARGO_HOME:-$HOME/.cargo}"/registry/cache/-*/ilumina*
+packages=()
+for crate in "${crates[@]}"; do packages+=(-p "$crate"); done
+CARGO_PROFILE_DEV_DEBUG=false cargo package -j2 --allow-dirty "${packages[@]}"
+
+# A workspace of the unpacked tarballs, each dependency on another resolved to its unpacked
+# copy ([patch.crates-io], as if published), with the repository's lock file and build
+# profiles, so the dependencies' builds are the main workspace's.
+work=target/package-check
+rm -rf "$work"
+mkdir -p "$work"
+for crate in "${crates[@]}"; do
+    tar -xzf "target/package/$crate-$version.crate" -C "$work"
+done
+cp -r .ci/user-crate "$work/user"
+{
+    echo '[workspace]'
+    echo 'resolver = "2"'
+    printf 'members = ['
+    for crate in "${crates[@]}"; do printf '"%s-%s", ' "$crate" "$version"; done
+    echo '"user"]'
+    echo
+    echo '[patch.crates-io]'
+    for crate in "${crates[@]}"; do echo "$crate = { path = \"$crate-$version\" }"; done
+    echo
+    sed -n '/^\[profile/,$p' Cargo.toml
+} >"$work/Cargo.toml"
+cp Cargo.lock "$work/Cargo.lock"
+rm -rf target/package/*.crate target/package/ilumina*/
+
+echo "== cargo test inside each unpacked tarball"
+for crate in "${crates[@]}"; do
+    echo "-- $crate"
+    (cd "$work/$crate-$version" && CARGO_TARGET_DIR="$root/target" cargo test -j2 -q)
+done
+
+echo "== a new crate on the tarballs: the lesson's red cube from code"
+(cd "$work/user" && CARGO_TARGET_DIR="$root/target" cargo run -j2 -q)
+test -s "$work/user/red_cube.png"
