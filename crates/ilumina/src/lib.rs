@@ -1,4 +1,4 @@
-//! Shared pieces of ilumina's programs: the output-safety rule of SPEC §4 (write beside,
+//! Shared pieces of ilumina's programs: the output-safety rule (write beside,
 //! then rename), exit codes, frame timing for `--bench`, the lesson examples' common
 //! options ([`lesson`]) and labelled contact sheets ([`sheet`]).
 
@@ -49,9 +49,9 @@ pub fn parse_choice<T: scene::Choice>(text: &str) -> Result<T, String> {
     T::parse(text).ok_or_else(|| format!("`{text}` is not one of {}", T::spellings()))
 }
 
-/// Exit status for bad input (SPEC §4).
+/// Exit status for bad input.
 pub const EXIT_BAD_INPUT: i32 = 2;
-/// Exit status for any other failure (SPEC §4).
+/// Exit status for any other failure.
 pub const EXIT_FAILURE: i32 = 1;
 
 /// A failure with the exit status it maps to.
@@ -368,7 +368,7 @@ fn bound_threads() {
 }
 
 /// Runs an example's body: prints `wrote PATH` for each file it wrote, or the failure on
-/// standard error, and maps the result to the exit status of SPEC §4.
+/// standard error, and maps the result to the exit status of the command-line contract.
 pub fn run_example(body: impl FnOnce() -> Result<Vec<PathBuf>, Failure>) -> std::process::ExitCode {
     quiet_gpu_probe();
     match body() {
@@ -385,7 +385,7 @@ pub fn run_example(body: impl FnOnce() -> Result<Vec<PathBuf>, Failure>) -> std:
 }
 
 /// A program's command line, or the exit status to end with: 0 after `--help` or
-/// `--version`, 2 for a usage error (SPEC §4), clap's message printed either way.
+/// `--version`, 2 for a usage error, clap's message printed either way.
 pub fn parse_arguments<A: clap::Parser>() -> Result<A, std::process::ExitCode> {
     quiet_gpu_probe();
     A::try_parse().map_err(|e| {

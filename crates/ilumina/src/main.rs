@@ -32,7 +32,7 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Render a scene file or a model file to a PNG or EXR image (SPEC §4).
+    /// Render a scene file or a model file to a PNG or EXR image.
     Render(render::Arguments),
     /// Open the interactive viewer.
     View(viewer::Arguments),
@@ -78,7 +78,7 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
-            // Help and version are successes; a usage error is bad input (SPEC §4: exit 2).
+            // Help and version are successes; a usage error is bad input (exit 2).
             return if e.use_stderr() { ExitCode::from(2) } else { ExitCode::SUCCESS };
         }
     };

@@ -668,7 +668,7 @@ mod tests {
     fn a_link_swapped_while_reading_never_leads_outside() {
         // The check-then-open race: another process swaps `buffer.bin` between a link inside
         // the folder and one to a file outside, as fast as it can, while the model's buffer
-        // is read 600 times. Opened beneath the folder's descriptor, the outside file is never
+        // is read at least 600 times. Opened beneath the folder's descriptor, the outside file is never
         // read (each read gives the inside bytes or an error).
         let dir = scratch("race");
         let model = dir.join("model");
@@ -678,24 +678,29 @@ mod tests {
         let link = model.join("buffer.bin");
         std::os::unix::fs::symlink("inside.bin", &link).unwrap();
         let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        // The swaps so far: on a loaded machine the swapper may start late, so the reads go on
+        // until it has swapped a few hundred times (within a deadline), not for a fixed count.
+        let swaps = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
         let swapper = {
-            let (stop, model) = (stop.clone(), model.clone());
+            let (stop, swaps, model) = (stop.clone(), swaps.clone(), model.clone());
             std::thread::spawn(move || {
-                let mut swaps = 0u64;
                 while !stop.load(Ordering::Relaxed) {
-                    let target = if swaps % 2 == 0 { "../secret.bin" } else { "inside.bin" };
+                    let done = swaps.load(Ordering::Relaxed);
+                    let target = if done % 2 == 0 { "../secret.bin" } else { "inside.bin" };
                     let fresh = model.join("fresh.bin");
                     std::fs::remove_file(&fresh).ok();
                     std::os::unix::fs::symlink(target, &fresh).unwrap();
                     std::fs::rename(&fresh, model.join("buffer.bin")).unwrap();
-                    swaps += 1;
+                    swaps.store(done + 1, Ordering::Relaxed);
                 }
-                swaps
             })
         };
         let folder = ModelFolder::of(&model.join("model.gltf"));
         let (mut inside, mut refused) = (0, 0);
-        for _ in 0..600 {
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+        while inside + refused < 600
+            || (swaps.load(Ordering::Relaxed) < 300 && std::time::Instant::now() < deadline)
+        {
             match folder.read("buffer.bin", &Budget::new(1 << 20), "buffer") {
                 Ok((bytes, _)) => {
                     assert_eq!(bytes, b"inside", "read a file outside the model's folder");
@@ -705,8 +710,9 @@ mod tests {
             }
         }
         stop.store(true, Ordering::Relaxed);
-        let swaps = swapper.join().unwrap();
-        assert!(swaps > 10 && inside + refused == 600, "swaps {swaps}, inside {inside}, refused {refused}");
+        swapper.join().unwrap();
+        let swaps = swaps.load(Ordering::Relaxed);
+        assert!(swaps >= 300, "swaps {swaps}, inside {inside}, refused {refused}");
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -1,4 +1,4 @@
-//! `render SCENE.toml -o OUT.png [flags]`: renders a scene file (SPEC §4), or a model file
+//! `render SCENE.toml -o OUT.png [flags]`: renders a scene file, or a model file
 //! (`.obj`, `.gltf`, `.glb`) framed by the camera and lit by its own lights or the default rig
 //! (`scene::model`); `--write-scene S.toml` saves that scene.
 
@@ -292,7 +292,7 @@ fn write_scene(
 }
 
 /// A GPU failure with the command's advice: the CPU renderer needs no adapter and no GPU
-/// limit (exit 1, SPEC §4).
+/// limit (exit 1).
 fn gpu_failure(error: shading_gpu::GpuError) -> Failure {
     if let shading_gpu::GpuError::Scene(_) = error {
         return Failure::bad_input(error.to_string());
