@@ -25,6 +25,9 @@ for crate in "${crates[@]}"; do
     tar -xzf "target/package/$crate-$version.crate" -C "$work"
 done
 cp -r .ci/user-crate "$work/user"
+# A tarball's files carry one fixed time: without a fresh one, cargo would take a test built
+# from the last run's tarball (same path, same time) for up to date.
+find "$work" -type f -exec touch {} +
 {
     echo '[workspace]'
     echo 'resolver = "2"'
