@@ -51,6 +51,11 @@ pub struct Mesh {
     pub materials: Vec<FileMaterial>,
 }
 
+/// Whether every component is finite, in one pass without early exit (it vectorizes).
+fn all_finite(vectors: &[Vec3]) -> bool {
+    vectors.iter().fold(true, |ok, v| ok & v.x.is_finite() & v.y.is_finite() & v.z.is_finite())
+}
+
 impl Mesh {
     /// A mesh of positions and triangles only.
     #[must_use]
@@ -117,18 +122,26 @@ impl Mesh {
                 format!("{} indices is not a whole number of triangles", self.indices.len()),
             ));
         }
-        for (i, &index) in self.indices.iter().enumerate() {
-            if index as usize >= n {
-                return Err(MeshError::element(
-                    format!("index {i} (triangle {})", i / 3),
-                    format!("refers to vertex {index} but the mesh has {n} vertices"),
-                ));
-            }
+        // The renderers validate every frame: one branch-free pass (the largest index, every
+        // position finite) finds whether anything is wrong; only then is the element looked for.
+        let largest = self.indices.iter().copied().max().unwrap_or(0);
+        if !self.indices.is_empty() && largest as usize >= n {
+            let (i, index) = self
+                .indices
+                .iter()
+                .copied()
+                .enumerate()
+                .find(|&(_, index)| index as usize >= n)
+                .unwrap_or_default();
+            return Err(MeshError::element(
+                format!("index {i} (triangle {})", i / 3),
+                format!("refers to vertex {index} but the mesh has {n} vertices"),
+            ));
         }
-        for (i, p) in self.positions.iter().enumerate() {
-            if !p.is_finite() {
-                return Err(MeshError::element(format!("position {i}"), format!("is not finite: {p}")));
-            }
+        if !all_finite(&self.positions) {
+            let (i, p) =
+                self.positions.iter().copied().enumerate().find(|(_, p)| !p.is_finite()).unwrap_or_default();
+            return Err(MeshError::element(format!("position {i}"), format!("is not finite: {p}")));
         }
         let check_len = |name: &str, len: Option<usize>| match len {
             Some(len) if len != n => {
@@ -139,10 +152,9 @@ impl Mesh {
         check_len("normals", self.normals.as_ref().map(Vec::len))?;
         check_len("uvs", self.uvs.as_ref().map(Vec::len))?;
         check_len("colors", self.colors.as_ref().map(Vec::len))?;
-        if let Some(normals) = &self.normals {
-            if let Some(i) = normals.iter().position(|v| !v.is_finite()) {
-                return Err(MeshError::element(format!("normal {i}"), "is not finite"));
-            }
+        if let Some(normals) = self.normals.as_ref().filter(|normals| !all_finite(normals)) {
+            let i = normals.iter().position(|v| !v.is_finite()).unwrap_or_default();
+            return Err(MeshError::element(format!("normal {i}"), "is not finite"));
         }
         if let Some(uvs) = &self.uvs {
             if let Some(i) = uvs.iter().position(|v| !v.is_finite()) {
