@@ -290,21 +290,22 @@ pub struct SpotCone<S: Real = f32> {
 impl<S: Real> SpotCone<S> {
     /// Builds a cone from half-angles in degrees: `0 < inner ≤ cutoff ≤ 90`, `exponent ≥ 0`.
     pub fn from_degrees(cutoff: S, inner: S, exponent: S) -> Result<Self, ParameterError> {
-        let ninety = S::from_f64(90.0);
-        if !(cutoff.is_finite() && cutoff > S::ZERO && cutoff <= ninety) {
-            return Err(ParameterError::new(Parameter::Cutoff, "must be in (0°, 90°]"));
-        }
-        if !inner.is_finite() || !(inner > S::ZERO) {
-            return Err(ParameterError::new(Parameter::Inner, "must be in (0°, cutoff]"));
-        }
-        if inner > cutoff {
-            return Err(ParameterError::new(Parameter::Inner, "must not be larger than cutoff"));
-        }
-        if !exponent.is_finite() || exponent < S::ZERO {
-            return Err(ParameterError::new(Parameter::Exponent, "must be finite and not negative"));
-        }
-        let radians = |degrees: S| degrees * S::from_f64(core::f64::consts::PI / 180.0);
-        Ok(Self { cos_cutoff: radians(cutoff).cos(), cos_inner: radians(inner).cos(), exponent })
+        let cone = Self::from_degrees_unchecked(cutoff, inner, exponent);
+        cone.validate()?;
+        Ok(cone)
+    }
+
+    /// The cone of these half-angles without the check: an angle outside `(0°, 90°]` is kept
+    /// as a NaN cosine, which [`SpotCone::validate`] refuses naming the angle.
+    fn from_degrees_unchecked(cutoff: S, inner: S, exponent: S) -> Self {
+        let cosine = |degrees: S| {
+            if degrees > S::ZERO && degrees <= S::from_f64(90.0) {
+                (degrees * S::from_f64(core::f64::consts::PI / 180.0)).cos()
+            } else {
+                S::from_f64(f64::NAN)
+            }
+        };
+        Self { cos_cutoff: cosine(cutoff), cos_inner: cosine(inner), exponent }
     }
 
     /// Checks the cosines: `0 ≤ cos_cutoff ≤ cos_inner ≤ 1` (so `0 < inner ≤ cutoff ≤ 90°`)
@@ -439,16 +440,7 @@ impl<V: Vector3> SpotLight<V> {
     /// NaN cosine, so that [`validated`](Self::validated) names it.
     #[must_use]
     pub fn with_cone_degrees(self, cutoff: V::Scalar, inner: V::Scalar, exponent: V::Scalar) -> Self {
-        let cosine = |degrees: V::Scalar| {
-            let in_range = degrees > V::Scalar::ZERO && degrees <= V::Scalar::from_f64(90.0);
-            let radians = degrees * V::Scalar::from_f64(core::f64::consts::PI / 180.0);
-            if in_range {
-                radians.cos()
-            } else {
-                V::Scalar::from_f64(f64::NAN)
-            }
-        };
-        self.with_cone(SpotCone { cos_cutoff: cosine(cutoff), cos_inner: cosine(inner), exponent })
+        self.with_cone(SpotCone::from_degrees_unchecked(cutoff, inner, exponent))
     }
 
     /// Checks every field: as [`SpotLight::new`] does, with a unit `direction` and a valid

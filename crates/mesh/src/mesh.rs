@@ -124,8 +124,7 @@ impl Mesh {
         }
         // The renderers validate every frame: one branch-free pass (the largest index, every
         // position finite) finds whether anything is wrong; only then is the element looked for.
-        let largest = self.indices.iter().copied().max().unwrap_or(0);
-        if !self.indices.is_empty() && largest as usize >= n {
+        if self.indices.iter().copied().max().is_some_and(|largest| largest as usize >= n) {
             let (i, index) = self
                 .indices
                 .iter()

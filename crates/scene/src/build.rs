@@ -111,6 +111,12 @@ impl Camera {
     pub fn looking_at(eye: Vec3, target: Vec3) -> Self {
         Self { eye, target, ..Self::default() }
     }
+
+    /// The same camera with `up` as its up vector.
+    #[must_use]
+    pub fn with_up(self, up: Vec3) -> Self {
+        Self { up, ..self }
+    }
 }
 
 /// Builds a [`Scene`] in code; [`build`](SceneBuilder::build) validates it. Start from
@@ -199,13 +205,5 @@ impl SceneBuilder {
     pub fn build(self) -> Result<Scene, InvalidScene> {
         self.scene.validate_within(self.budget.unwrap_or(DEFAULT_MEMORY_BUDGET))?;
         Ok(self.scene)
-    }
-}
-
-impl Camera {
-    /// The same camera with `up` as its up vector.
-    #[must_use]
-    pub fn with_up(self, up: Vec3) -> Self {
-        Self { up, ..self }
     }
 }

@@ -12,7 +12,7 @@ use mesh::{Mesh, NormalOptions, Texture};
 use crate::budget::{check_budget, framebuffer_bytes, triangle_bytes};
 use crate::context::{scene_key, Context};
 use crate::file::{CameraFile, LightFile, MaterialFile, ObjectFile, OutputFile, ScaleFile, SceneFile};
-use crate::{Camera, Normals, Object, Output, Part, Scene, SceneError};
+use crate::{Camera, Normals, Object, Output, Scene, SceneError};
 
 pub(crate) fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, SceneError> {
     let mut scene = Scene { source: Some(context.file.to_path_buf()), ..Scene::default() };
@@ -332,18 +332,6 @@ fn resolve_object(
     }
     let model = Mat4::from_scale_rotation_translation(scale, rotation, translate);
     let color = context.color(&k("color"), raw.color, Vec3::ONE)?;
-    let overrides = raw.material.clone().unwrap_or_default();
-    let parts = mesh
-        .submeshes_or_whole()
-        .into_iter()
-        .map(|sub| {
-            let file_material = sub.material.map(|m| &mesh.materials[m]);
-            let base = file_material.map(|m| m.material).unwrap_or_default();
-            let material = apply_overrides(context, &k("material"), base, &overrides)?;
-            let texture = scene_texture.clone().or_else(|| file_material.and_then(|m| m.texture.clone()));
-            Ok(Part { indices: sub.indices, material, texture })
-        })
-        .collect::<Result<Vec<_>, SceneError>>()?;
     // A mesh file's lights move with its object.
     let direction = |d: Vec3| lighting_math::normalize(model.transform_vector3(d)).unwrap_or(d);
     let lights = lights.iter().map(|l| l.map_geometry(|p| model.transform_point3(p), direction)).collect();
@@ -351,11 +339,16 @@ fn resolve_object(
         Some(name) => Some(context.choice(&k("shading"), Some(name), crate::Shading::default())?),
         None => None,
     };
-    let object = Object {
-        color,
-        shading,
-        ..Object::with_parts(mesh, model, parts).with_name(format!("{key} ({})", raw.mesh))
-    };
+    // The file's materials and textures, as code gets them, then the scene's overrides.
+    let mut object = Object { color, shading, ..Object::with_file_materials(mesh, model) }
+        .with_name(format!("{key} ({})", raw.mesh));
+    let overrides = raw.material.clone().unwrap_or_default();
+    for part in &mut object.parts {
+        part.material = apply_overrides(context, &k("material"), part.material, &overrides)?;
+        if scene_texture.is_some() {
+            part.texture.clone_from(&scene_texture);
+        }
+    }
     Ok((object, lights, warnings))
 }
 
