@@ -308,10 +308,12 @@ impl<S: Real> SpotCone<S> {
         Self { cos_cutoff: cosine(cutoff), cos_inner: cosine(inner), exponent }
     }
 
-    /// Checks the cosines: `0 ≤ cos_cutoff ≤ cos_inner ≤ 1` (so `0 < inner ≤ cutoff ≤ 90°`)
+    /// Checks the cosines: `0 ≤ cos_cutoff ≤ cos_inner ≤ 1` (so `0 < inner ≤ cutoff ≤ 90°`;
+    /// a cosine down to `−1e-6`, the rounding of `cos 90°`, counts as 0)
     /// and a finite `exponent ≥ 0`.
     pub fn validate(&self) -> Result<(), ParameterError> {
-        let in_unit = |c: S| c.is_finite() && c >= S::ZERO && c <= S::ONE;
+        // cos 90° rounds to −4.4e-8 in f32 (and −6e-17 in f64): a 90° cone is in the domain.
+        let in_unit = |c: S| c.is_finite() && c >= S::from_f64(-1e-6) && c <= S::ONE;
         if !in_unit(self.cos_cutoff) {
             return Err(ParameterError::new(Parameter::Cutoff, "must be in (0°, 90°]"));
         }

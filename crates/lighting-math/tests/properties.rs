@@ -164,7 +164,15 @@ proptest! {
 }
 
 fn degrees() -> impl Strategy<Value = f64> {
-    prop_oneof![Just(0.0), Just(90.0), Just(-30.0), Just(f64::NAN), -10.0..100.0_f64, 0.0..90.0_f64]
+    prop_oneof![
+        Just(0.0),
+        Just(90.0),
+        Just(90.0001),
+        Just(-30.0),
+        Just(f64::NAN),
+        -10.0..100.0_f64,
+        0.0..90.0_f64
+    ]
 }
 
 proptest! {

@@ -304,6 +304,11 @@ mod tests {
         )
         .unwrap();
         assert_eq!(scene.validate(), Ok(()));
+        // A 90° spot: its cosine rounds below 0 in f32, and is still in the domain.
+        let half_space =
+            "[[lights]]\ntype = \"spot\"\nposition = [0.0, 0.0, 5.0]\ndirection = [0.0, 0.0, -1.0]\n\
+                          cutoff = 90.0\n[[objects]]\nmesh = \"cube\"\n";
+        crate::parse_scene(half_space, std::path::Path::new("inline.toml")).unwrap();
         let error: SceneError =
             crate::load::invalid(std::path::Path::new("x.toml"), InvalidScene::at("camera.up", "bad"));
         assert_eq!(error.key.as_deref(), Some("camera.up"));
