@@ -9,9 +9,11 @@ ORACLE="${1:-../shared/tools/gl-oracle}"
 cargo build -q -p examples --bin oracle_scene
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-while read -r name scene shading flat size specular; do
+while read -r name scene shading flat size specular mode; do
     [[ -z "$name" || "$name" == \#* ]] && continue
-    args=(--shading "$shading" --flat-source "$flat" --size "$size")
+    # mode: glsl (default, the equation per vertex or pixel) or fixed (OpenGL's own
+    # fixed-function lighting: GL_EMISSION, GL_LIGHT_MODEL_TWO_SIDE, GL_LIGHT_MODEL_LOCAL_VIEWER).
+    args=(--shading "$shading" --flat-source "$flat" --size "$size" --mode "${mode:-glsl}")
     ./target/debug/oracle_scene "$scene" -o "$work/$name.json" "${args[@]}"
     if [[ "$specular" == "blinn-phong" ]]; then
         python3 - "$work/$name.json" <<'PY'

@@ -11,6 +11,9 @@ struct Material {
     _pad0: f32,
     ks: vec3<f32>,
     _pad1: f32,
+    // E, added by the fragment stage (render.wgsl), after a texture.
+    emission: vec3<f32>,
+    _pad2: f32,
 }
 
 // Point and spot lights share one layout; a point light has cos_cutoff = -2 (never outside).

@@ -13,10 +13,17 @@ override CULL_BACK: bool = false;
 // A batch of several materials: each triangle names its own; with one, it is read at index 0
 // (a constant the compiler folds, as before batching).
 override MANY_MATERIALS: bool = false;
+// GL_LIGHT_MODEL_TWO_SIDE for the batch's materials: back faces (clockwise on screen) lit with
+// the negated normal: per vertex (both sides lit) in Gouraud and flat, per pixel in Phong.
+override TWO_SIDED: bool = false;
+// Some material of the batch emits: E added to every fragment, after the texture.
+override EMISSION: bool = false;
+// The batch's emission texture multiplies E (sampled per pixel, as the base colour).
+override EMISSION_TEXTURED: bool = false;
 
 // A batch of an object's consecutive parts that share a pipeline and a texture, drawn at once
 // from one vertex buffer: their materials, each triangle naming its own (`triangles`).
-const BATCH_MATERIALS: u32 = 256u;
+const BATCH_MATERIALS: u32 = 192u;
 
 struct Object {
     model: mat4x4<f32>,
@@ -39,6 +46,7 @@ struct Object {
 @group(1) @binding(2) var<storage, read> triangles: array<u32>;
 @group(2) @binding(0) var surface_texture: texture_2d<f32>;
 @group(2) @binding(1) var surface_sampler: sampler;
+@group(2) @binding(2) var emission_texture: texture_2d<f32>;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -66,6 +74,9 @@ struct VertexOut {
     @location(7) @interpolate(flat) per_pixel: u32,
     // The triangle's material in `object.materials`.
     @location(8) @interpolate(flat) material: u32,
+    // Two-sided: the lit colors of the back side (the negated normal).
+    @location(9) lit_back: vec3<f32>,
+    @location(10) @interpolate(flat) flat_lit_back: vec3<f32>,
 }
 
 fn normal_matrix() -> mat3x3<f32> {
@@ -96,12 +107,22 @@ fn vertex(v: VertexIn, material: u32) -> VertexOut {
     out.flat_lit = vec3<f32>(0.0);
     out.plane = vec4<f32>(0.0);
     out.per_pixel = 0u;
+    out.lit_back = vec3<f32>(0.0);
+    out.flat_lit_back = vec3<f32>(0.0);
+    let m = object.materials[material_slot(material)];
     if SHADING == 1u || SHADING == 3u {
-        out.lit = shade(object.materials[material_slot(material)], world, out.normal, v.color);
+        out.lit = shade(m, world, out.normal, v.color);
+        if TWO_SIDED {
+            out.lit_back = shade(m, world, -out.normal, v.color);
+        }
     }
     if SHADING == 0u {
         // The face normal comes un-normalized (its direction is all that matters).
-        out.flat_lit = shade(object.materials[material_slot(material)], to_world(v.flat_position), normal_matrix() * v.flat_normal, v.flat_color);
+        let face = normal_matrix() * v.flat_normal;
+        out.flat_lit = shade(m, to_world(v.flat_position), face, v.flat_color);
+        if TWO_SIDED {
+            out.flat_lit_back = shade(m, to_world(v.flat_position), -face, v.flat_color);
+        }
     }
     return out;
 }
@@ -152,26 +173,61 @@ fn rebuilt_position(pixel: vec2<f32>, plane: vec4<f32>, interpolated: vec3<f32>)
     return ray * (plane.w / along);
 }
 
-// The lit color of a fragment, in every model.
-fn surface(world: vec3<f32>, normal: vec3<f32>, color: vec3<f32>, uv: vec2<f32>, lit_vertex: vec3<f32>, flat_lit: vec3<f32>, per_pixel: u32, material: u32) -> vec3<f32> {
+// A fragment's interpolated inputs, as `surface` reads them.
+struct Fragment {
+    world: vec3<f32>,
+    normal: vec3<f32>,
+    color: vec3<f32>,
+    uv: vec2<f32>,
+    lit: vec3<f32>,
+    flat_lit: vec3<f32>,
+    lit_back: vec3<f32>,
+    flat_lit_back: vec3<f32>,
+    per_pixel: u32,
+    material: u32,
+    // A back face of a two-sided batch: lit with the negated normal.
+    back: bool,
+}
+
+// The lit color of a fragment, in every model: I = E + C ⊙ (…), the texture in C.
+fn surface(f: Fragment) -> vec3<f32> {
+    let m = object.materials[material_slot(f.material)];
     var lit: vec3<f32>;
-    if SHADING == 2u || (SHADING == 3u && per_pixel != 0u) {
-        lit = shade(object.materials[material_slot(material)], world, normal, color);
+    if SHADING == 2u || (SHADING == 3u && f.per_pixel != 0u) {
+        var normal = f.normal;
+        if TWO_SIDED && f.back {
+            normal = -normal;
+        }
+        lit = shade(m, f.world, normal, f.color);
     } else if SHADING == 1u || SHADING == 3u {
-        lit = lit_vertex;
+        lit = f.lit;
+        if TWO_SIDED && f.back {
+            lit = f.lit_back;
+        }
     } else {
-        lit = flat_lit;
+        lit = f.flat_lit;
+        if TWO_SIDED && f.back {
+            lit = f.flat_lit_back;
+        }
     }
     if TEXTURED {
-        lit = lit * textureSample(surface_texture, surface_sampler, uv).rgb;
+        lit = lit * textureSample(surface_texture, surface_sampler, f.uv).rgb;
+    }
+    if EMISSION {
+        var glow = m.emission;
+        if EMISSION_TEXTURED {
+            glow = glow * textureSample(emission_texture, surface_sampler, f.uv).rgb;
+        }
+        lit = saturate3(lit + glow);
     }
     return lit;
 }
 
 @fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let world = rebuilt_position(in.clip.xy, in.plane, in.world);
-    return vec4<f32>(surface(world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.per_pixel, in.material), 1.0);
+    let f = Fragment(world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.lit_back, in.flat_lit_back, in.per_pixel, in.material, TWO_SIDED && !front);
+    return vec4<f32>(surface(f), 1.0);
 }
 
 // Wireframe: one instance per triangle edge, its two ends (the flat source is the
@@ -204,6 +260,10 @@ struct EdgeOut {
     @location(7) @interpolate(flat) major: u32,
     @location(8) @interpolate(flat) per_pixel: u32,
     @location(9) @interpolate(flat) material: u32,
+    @location(10) lit_back: vec3<f32>,
+    @location(11) @interpolate(flat) flat_lit_back: vec3<f32>,
+    // 1 where the edge's triangle is a back face (clockwise seen from the eye).
+    @location(12) @interpolate(flat) back: u32,
 }
 
 @vertex
@@ -217,7 +277,8 @@ fn vs_edge(@builtin(vertex_index) index: u32, @builtin(instance_index) instance:
     // A back face (clockwise seen from the eye) draws none of its edges: the same test as the
     // screen's winding, wherever the triangle is clipped.
     let c = to_world(e.opposite);
-    if CULL_BACK && dot(cross(b.world - a.world, c - a.world), frame.eye - a.world) <= 0.0 {
+    let facing = dot(cross(b.world - a.world, c - a.world), frame.eye - a.world);
+    if CULL_BACK && facing <= 0.0 {
         corner.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
     }
     var out: EdgeOut;
@@ -228,6 +289,9 @@ fn vs_edge(@builtin(vertex_index) index: u32, @builtin(instance_index) instance:
     out.uv = mix(a.uv, b.uv, corner.s);
     out.lit = mix(a.lit, b.lit, corner.s);
     out.flat_lit = a.flat_lit;
+    out.lit_back = mix(a.lit_back, b.lit_back, corner.s);
+    out.flat_lit_back = a.flat_lit_back;
+    out.back = u32(TWO_SIDED && facing < 0.0);
     out.ends = edge_ends(corner.screen_a, corner.screen_b);
     out.major = edge_major(corner.screen_a, corner.screen_b);
     out.per_pixel = 0u;
@@ -246,7 +310,8 @@ struct EdgeFragment {
 @fragment
 fn fs_edge(in: EdgeOut) -> EdgeFragment {
     var out: EdgeFragment;
-    out.color = vec4<f32>(surface(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.per_pixel, in.material), 1.0);
+    let f = Fragment(in.world, in.normal, in.color, in.uv, in.lit, in.flat_lit, in.lit_back, in.flat_lit_back, in.per_pixel, in.material, in.back != 0u);
+    out.color = vec4<f32>(surface(f), 1.0);
     out.depth = clamp(edge_depth(in.clip.xy, in.ends, in.major), 0.0, 1.0);
     return out;
 }

@@ -10,6 +10,8 @@ override SPECULAR: bool = true;
 override BLINN: bool = false;
 override ATTENUATION: bool = true;
 override GENERIC: bool = false;
+// GL_LIGHT_MODEL_LOCAL_VIEWER = GL_FALSE: one v, frame.view_direction (n where it is zero).
+override INFINITE_VIEWER: bool = false;
 
 struct Frame {
     view_projection: mat4x4<f32>,
@@ -27,6 +29,8 @@ struct Frame {
     ray_start: vec4<f32>,
     ray_across: vec4<f32>,
     ray_down: vec4<f32>,
+    // The infinite viewer's v (xyz), zero where the camera gives none.
+    view_direction: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -47,8 +51,9 @@ fn directional_count() -> u32 {
     return DIRECTIONAL_COUNT;
 }
 
-// I = C ⊙ (Ka ⊙ ΣLa + Σ f_att · f_spot · (Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S)).
-// A zero or non-finite normal gives ambient only; the eye at p gives v = n.
+// I − E = C ⊙ (Ka ⊙ ΣLa + Σ f_att · f_spot · (Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S)); the
+// fragment stage adds E (after a texture). A zero or non-finite normal gives ambient only;
+// the eye at p gives v = n.
 fn shade(m: Material, p: vec3<f32>, normal: vec3<f32>, c: vec3<f32>) -> vec3<f32> {
     let ambient = saturate3(m.ka * frame.ambient);
     let n = safe_normalize(normal, vec3<f32>(0.0));
@@ -59,7 +64,11 @@ fn shade(m: Material, p: vec3<f32>, normal: vec3<f32>, c: vec3<f32>) -> vec3<f32
     let attenuated = ATTENUATION || GENERIC;
     var v = n;
     if specular {
-        v = safe_normalize(frame.eye - p, n);
+        if INFINITE_VIEWER {
+            v = safe_normalize(frame.view_direction.xyz, n);
+        } else {
+            v = safe_normalize(frame.eye - p, n);
+        }
     }
     var sum = ambient;
     let points = point_count();

@@ -123,3 +123,45 @@ fn every_scene_file_renders_on_both_backends_alike() {
     assert!(count >= 12, "only {count} scene files");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Emission, two-sided lighting and the infinite viewer, alone and together, on both
+/// backends in every shading model, filled, in wireframe and with 4 samples; and a textured
+/// model whose emission texture multiplies `E` (the lamp) with the viewer of each kind.
+#[test]
+fn the_fixed_function_model_renders_alike() {
+    let Some(mut gpu) = shading_gpu::renderer_for_tests() else { return };
+    let mut failures = Vec::new();
+    let lamp = "tests/assets/obj/emissive_cube/lamp.obj";
+    let mut lamp_scene = scene::load_model(&ilumina_tests::root().join(lamp)).unwrap().scene;
+    lamp_scene.objects[0].parts[0].material.two_sided = true;
+    let scenes = [
+        ("emission", load("tests/scenes/fixed_emission.toml")),
+        ("two_sided", load("tests/scenes/fixed_two_sided.toml")),
+        ("infinite", load("tests/scenes/fixed_infinite.toml")),
+        ("all", load("tests/scenes/fixed_all.toml")),
+        ("lamp", lamp_scene),
+    ];
+    for (name, base) in scenes {
+        for shading in Shading::EVERY {
+            for (variant, wireframe, samples) in [("", false, 1), ("_wire", true, 1), ("_x4", false, 4)] {
+                for viewer in scene::Viewer::EVERY {
+                    let mut s = base.clone();
+                    (s.output.width, s.output.height, s.output.samples) = (160, 120, samples);
+                    (s.shading, s.wireframe, s.flat_source) = (shading, wireframe, FlatSource::Centroid);
+                    if name == "lamp" {
+                        s.viewer = viewer;
+                    } else if viewer != s.viewer {
+                        continue;
+                    }
+                    check(
+                        &mut gpu,
+                        &format!("{name}_{}{variant}_{viewer}", shading.name()),
+                        &s,
+                        &mut failures,
+                    );
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -73,7 +73,13 @@ fn ambient() -> Light<DVec3> {
 }
 
 fn material(shininess: f64) -> Material<DVec3> {
-    Material { ka: DVec3::splat(0.2), kd: DVec3::new(0.6, 0.4, 0.3), ks: DVec3::splat(0.5), shininess }
+    Material {
+        ka: DVec3::splat(0.2),
+        kd: DVec3::new(0.6, 0.4, 0.3),
+        ks: DVec3::splat(0.5),
+        shininess,
+        ..Material::default()
+    }
 }
 
 /// A generic configuration: a point at `offset + (0.1, 0.2, 0.3)` facing `(1, 2, 3)`, a point
@@ -273,12 +279,28 @@ pub fn cpu(case: &Case) -> Vec3 {
     let mut out = Vec3Lanes::default();
     let power = Power::new(material.shininess);
     match case.specular {
-        SpecularModel::Phong => {
-            shade_lanes::<true, true, false>(&lights, &material, power, eye, &p, &n, &c, LANES, &mut out)
-        }
-        SpecularModel::BlinnPhong => {
-            shade_lanes::<true, true, true>(&lights, &material, power, eye, &p, &n, &c, LANES, &mut out)
-        }
+        SpecularModel::Phong => shade_lanes::<true, true, false>(
+            &lights,
+            (&material, material.emission),
+            power,
+            eye.into(),
+            &p,
+            &n,
+            &c,
+            LANES,
+            &mut out,
+        ),
+        SpecularModel::BlinnPhong => shade_lanes::<true, true, true>(
+            &lights,
+            (&material, material.emission),
+            power,
+            eye.into(),
+            &p,
+            &n,
+            &c,
+            LANES,
+            &mut out,
+        ),
         other => panic!("the stability cases name no {other:?} kernel"),
     }
     out.get(0)

@@ -7,7 +7,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .with_colors(LightColors::all(Vec3::ONE))
         .attenuated(0.0001, 0.03, 0.01)
         .validated()?;
-    let material = Material { ka: Vec3::splat(0.2), kd: Vec3::new(0.9, 0.5, 0.5), ks: Vec3::ONE, shininess: 100.0 };
+    let material = Material { ka: Vec3::splat(0.2), kd: Vec3::new(0.9, 0.5, 0.5), ..Material::default() };
     let cube = Scene::builder()
         .size(320, 240)
         .camera(Camera::looking_at(Vec3::new(2.1, 2.1, 2.0), Vec3::ZERO).with_up(Vec3::Z))

@@ -83,7 +83,7 @@ fn main() {
                 &lights64,
                 model,
                 SurfacePoint::new(convert(p), convert(n), DVec3::ONE),
-                convert(e),
+                convert::<_, DVec3>(e),
             );
             for c in 0..3 {
                 let ratio = (got[c] - reference[c]).abs() / ((1.0 + alpha) * (1.0 + reference[c].abs()));

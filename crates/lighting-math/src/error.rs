@@ -34,6 +34,8 @@ pub enum Parameter {
     Ks,
     /// `α`.
     Shininess,
+    /// `E`, a material's emission.
+    Emission,
 }
 
 impl Parameter {
@@ -54,6 +56,7 @@ impl Parameter {
             Parameter::Kd => "kd",
             Parameter::Ks => "ks",
             Parameter::Shininess => "shininess",
+            Parameter::Emission => "emission",
         }
     }
 }

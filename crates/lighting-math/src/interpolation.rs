@@ -48,6 +48,13 @@
 //! normal that cancels), the light falls back to the range bound: both `G(p)` and `F(p)` lie
 //! in `[0, sup F]`, so their difference is at most `sup F`.
 //!
+//! Emission, two-sided lighting and the infinite viewer: `E` is the same at every corner and
+//! pixel, so it cancels from `G − F` and the bound ignores it; a back face of a two-sided
+//! material is lit with its negated normals, and the caller passes those (the bound depends on
+//! the normals it is given, nothing else); under the infinite viewer `v` is constant (a jet of
+//! no slope and no curvature, the same `v` at every corner), so every specular term's jet is
+//! at most what the local viewer's is.
+//!
 //! Colour channels use the largest of `Kd ⊙ Ld`, `Ks ⊙ Ls` and `C`, and the colour's
 //! gradient as a vector (`(C·T)″ = C·T″ + 2C′·T′`). Everything is computed in `f64`.
 //!
@@ -56,7 +63,7 @@
 
 use glam::DVec3;
 
-use crate::{LightSet, Material, Real, SpecularModel, ATTENUATION_FLOOR};
+use crate::{Eye, LightSet, Material, Real, SpecularModel, ATTENUATION_FLOOR};
 
 /// The default error budget of the `adaptive` model: one 8-bit step, `1/255`, in linear units.
 pub const DEFAULT_ERROR_BUDGET: f32 = 1.0 / 255.0;
@@ -88,7 +95,8 @@ pub fn gouraud_suffices(bound: f32, budget: f32) -> bool {
 }
 
 /// An upper bound on `|Gouraud − Phong|` over `triangle` (linear units, every channel), lit
-/// by `lights` with `material` and the `specular` model, seen from `eye` (see the
+/// by `lights` with `material` and the `specular` model, seen from `eye` (a position, or an
+/// infinite viewer's [`Eye`]; see the
 /// [module docs](self) for the derivation). `f32::INFINITY` where nothing finite can be said
 /// (a degenerate triangle, a non-finite input).
 ///
@@ -113,9 +121,10 @@ pub fn gouraud_error_bound(
     material: &Material,
     lights: &LightSet,
     specular: SpecularModel,
-    eye: glam::Vec3,
+    eye: impl Into<Eye>,
 ) -> f32 {
-    let Some(geometry) = Geometry::new(triangle, eye.as_dvec3()) else {
+    let eye: Eye<DVec3> = eye.into().convert();
+    let Some(geometry) = Geometry::new(triangle, eye) else {
         return f32::INFINITY;
     };
     let kd = material.kd.as_dvec3();
@@ -288,16 +297,19 @@ struct Geometry {
     normal: Jet,
     /// `C`: the largest channel, and the slope of the colour as a vector.
     color: Jet,
-    eye: DVec3,
+    eye: Eye<DVec3>,
     view: Jet,
 }
 
 impl Geometry {
-    fn new(t: &ShadedTriangle, eye: DVec3) -> Option<Geometry> {
+    fn new(t: &ShadedTriangle, eye: Eye<DVec3>) -> Option<Geometry> {
         let p = t.positions.map(|p| p.as_dvec3());
         let n = t.normals.map(|n| n.as_dvec3());
         let c = t.colors.map(|c| c.as_dvec3());
-        let finite = p.iter().chain(&n).chain(&c).all(|v| v.is_finite()) && eye.is_finite();
+        let eye_finite = match eye {
+            Eye::At(e) | Eye::Toward(e) => e.is_finite(),
+        };
+        let finite = p.iter().chain(&n).chain(&c).all(|v| v.is_finite()) && eye_finite;
         let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
         let area_squared = e1.cross(e2).length_squared();
         if !finite || !(area_squared > 1e-24 * e1.length_squared() * e2.length_squared()) {
@@ -324,11 +336,19 @@ impl Geometry {
             largest_change(e1, e2, [c[1] - c[0], c[2] - c[0]])
         };
         let color = Jet { value: color_max, slope: color_slope, curve: 0.0 };
-        let eye_distance = (eye - centroid).length() - radius;
-        let view = if eye_distance > 0.0 {
-            Jet::normalized(1.0, 0.0, eye_distance)
-        } else {
-            Jet { value: 1.0, slope: f64::INFINITY, curve: f64::INFINITY }
+        let view = match eye {
+            // The same v everywhere: no slope, no curvature. (Without a view axis v = n,
+            // which the bound does not model.)
+            Eye::Toward(v) if v == DVec3::ZERO => return None,
+            Eye::Toward(_) => Jet::ONE,
+            Eye::At(eye) => {
+                let eye_distance = (eye - centroid).length() - radius;
+                if eye_distance > 0.0 {
+                    Jet::normalized(1.0, 0.0, eye_distance)
+                } else {
+                    Jet { value: 1.0, slope: f64::INFINITY, curve: f64::INFINITY }
+                }
+            }
         };
         Some(Geometry { positions: p, centroid, radius_squared, radius, normals, normal, color, eye, view })
     }
@@ -388,9 +408,17 @@ impl Geometry {
         0.5 * with_color.curve * self.radius_squared
     }
 
+    /// `v` at `p` (zero where the eye is at `p`: the bound is infinite there anyway).
+    fn view_at(&self, p: DVec3) -> DVec3 {
+        match self.eye {
+            Eye::At(eye) => (eye - p).normalize_or_zero(),
+            Eye::Toward(v) => v,
+        }
+    }
+
     /// The specular cosine `v·r` (Phong) or `n·h` (Blinn-Phong) over the triangle.
     fn specular_cosine(&self, source: &Source, lights: &[DVec3; 3], model: SpecularModel) -> Option<Scalar> {
-        let views = self.positions.map(|p| (self.eye - p).normalize_or_zero());
+        let views = self.positions.map(|p| self.view_at(p));
         let (n, l, v) = (self.normal, source.direction, self.view);
         match model {
             SpecularModel::Phong => {
@@ -410,9 +438,7 @@ impl Geometry {
             }
             SpecularModel::BlinnPhong => {
                 // h = (l + v)/‖l + v‖, ‖l + v‖ at least its centroid value less its slope · R.
-                let at_centroid = (source.direction_at(self.centroid)
-                    + (self.eye - self.centroid).normalize_or_zero())
-                .length();
+                let at_centroid = (source.direction_at(self.centroid) + self.view_at(self.centroid)).length();
                 let slope = l.slope + v.slope;
                 let shortest = at_centroid - slope * self.radius;
                 if !(shortest > 1e-9) {

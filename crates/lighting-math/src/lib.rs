@@ -15,8 +15,8 @@
 //! or the object's color; `(1,1,1)` when none):
 //!
 //! ```text
-//! I = C ⊙ ( Σ_lights Ka ⊙ La
-//!         + Σ_lights f_att · f_spot · ( Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S ) )
+//! I = E + C ⊙ ( Σ_lights Ka ⊙ La
+//!             + Σ_lights f_att · f_spot · ( Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S ) )
 //! ```
 //!
 //! `⊙` multiplies R, G and B separately (`*` between two vectors here). Per light:
@@ -26,17 +26,34 @@
 //! | `l` | unit vector from `p` to the light: `normalize(P − p)` (point, spot), `−normalize(direction)` (directional) | [`direction_to_light`] |
 //! | `d` | `‖P − p‖` | [`length`] |
 //! | `f_att` | `1 / (kc + kl·d + kq·d²)` for point and spot lights, `1` otherwise; `Ka ⊙ La` is never attenuated | [`attenuation`] |
-//! | `v` | `normalize(e − p)` | [`direction_to_eye`] |
+//! | `v` | `normalize(e − p)`; the infinite viewer: `normalize(e − target)` everywhere | [`direction_to_eye`], [`Eye::direction_from`] |
 //! | `S` (Phong) | `r = 2(n·l)n − l`, `S = max(v·r, 0)^α` | [`specular_factor`], [`reflect`] |
 //! | `S` (Blinn-Phong) | `h = normalize(l + v)`, `S = max(n·h, 0)^α` | [`specular_factor`] |
 //! | `f_spot` | `0` where `cosθ < cos(cutoff)`, else `ramp · max(cosθ, 0)^exponent`, `cosθ = dot(−l, s)`, `ramp = clamp((cosθ − cos(cutoff)) / (cos(inner) − cos(cutoff)), 0, 1)` and `1` when `inner = cutoff` | [`spot_factor`] |
 //! | `Kd ⊙ Ld · max(n·l, 0)` | the diffuse term | [`diffuse`] |
 //! | `Ks ⊙ Ls · S` | the specular term, zero wherever `n·l ≤ 0` | [`specular`] |
+//! | `E` | the material's emission, added once: not attenuated, not multiplied by `C`, lit by no light | [`Material::emission`] |
 //! | `I` | the whole sum | [`shade`], [`LightSet::shade_with`] |
 //!
 //! `x^0 = 1` for every `x ≥ 0`, including `0` ([`power`]). Nothing is clamped here: an
 //! 8-bit image clamps at output ([`quantize_8bit`]: `floor(255·c + 0.5)`), sRGB is optional
 //! ([`srgb_encode`]).
+//!
+//! ## Emission, two-sided lighting and the infinite viewer
+//!
+//! The rest of OpenGL 1.x's fixed-function model, which real files carry (glTF, MTL). A
+//! renderer that meets none of them in a scene runs none of their code.
+//!
+//! | part | OpenGL | rule | here |
+//! |---|---|---|---|
+//! | emission `E` | `GL_EMISSION` | `I = E + C ⊙ (…)`: added once, after the surface colour (and a texture sample, which is part of `C`) multiplies the rest | [`Material::emission`] |
+//! | two-sided lighting | `GL_LIGHT_MODEL_TWO_SIDE` | a back face (clockwise on screen, OpenGL's `glFrontFace(GL_CCW)`) of a two-sided material is lit with `−n`: per vertex in Gouraud, per pixel in Phong, the negated face normal in flat | [`Material::two_sided`], [`Material::facing_normal`] |
+//! | infinite viewer | `GL_LIGHT_MODEL_LOCAL_VIEWER = GL_FALSE` | `v = normalize(e − target)` at every point instead of `normalize(e − p)`; where `e = target`, `v = n` (the rule of the eye at `p`) | [`Viewer`], [`Eye`] |
+//!
+//! The [Gouraud error bound](interpolation) covers all three: `E` is the same at every
+//! point, so interpolating it adds no error; a two-sided back face is bounded with the
+//! negated normals it is lit with; and under the infinite viewer `v` is constant, so its
+//! terms have no slope or curvature from `v` and the bound is tighter, never looser.
 //!
 //! ## Defined at the extremes
 //!
@@ -52,7 +69,8 @@
 //! - the sums and products saturate at the largest finite value ([`Vector3::saturate`]): a
 //!   color of `3e38` lit by several lights, or `Kd ⊙ Ld` beyond `f32::MAX`, gives
 //!   `f32::MAX`, never an infinity, and so never the NaN of `0 · ∞`;
-//! - constructors reject a NaN or infinite number, a negative color, attenuation coefficients
+//! - the infinite viewer with `e = target` (no view axis) gives `v = n`;
+//! - constructors reject a NaN or infinite number, a negative color (an emission too), attenuation coefficients
 //!   below zero or all zero, `shininess < 0`, `cutoff` outside `(0°, 90°]` and `inner > cutoff`
 //!   with a [`ParameterError`] naming the parameter.
 //!
@@ -104,6 +122,7 @@ mod real;
 mod shade;
 mod terms;
 mod vector;
+mod viewer;
 
 pub use color::{clamp_color, quantize_8bit, srgb_decode, srgb_encode};
 pub use error::{Parameter, ParameterError};
@@ -123,14 +142,15 @@ pub use terms::{
     spot_factor, SpecularModel, ATTENUATION_FLOOR,
 };
 pub use vector::{length, normalize, normalize_and_length};
+pub use viewer::{Eye, Viewer};
 
 /// What a program that lights points needs, in one `use ilumina_lighting_math::prelude::*;`:
 /// the light and material types, [`shade`], and glam's `Vec3` and `DVec3`.
 pub mod prelude {
     pub use crate::glam::{DVec3, Vec3};
     pub use crate::{
-        shade, AmbientLight, Attenuation, DirectionalLight, Light, LightColors, Material, ParameterError,
-        PointLight, SpecularModel, SpotCone, SpotLight, SurfacePoint,
+        shade, AmbientLight, Attenuation, DirectionalLight, Eye, Light, LightColors, Material,
+        ParameterError, PointLight, SpecularModel, SpotCone, SpotLight, SurfacePoint, Viewer,
     };
 }
 

@@ -5,8 +5,8 @@ use alloc::vec::Vec;
 
 use crate::one_light;
 use crate::{
-    normalize, DirectionalLight, Light, Material, PointLight, Real, SpecularModel, SpotLight, SurfacePoint,
-    Vector3,
+    normalize, DirectionalLight, Eye, Light, Material, PointLight, Real, SpecularModel, SpotLight,
+    SurfacePoint, Vector3,
 };
 
 /// The terms of the equation a renderer compiles in (its specialisation): the specular
@@ -168,21 +168,22 @@ impl<V: Vector3> LightSet<V> {
     /// - `ATTENUATION = false` takes `f_att = 1` (valid when [`LightSummary::attenuation`] is false);
     /// - `BLINN` picks [`SpecularModel::BlinnPhong`] over Phong.
     ///
-    /// `normal` need not be unit; `eye` is the eye position.
+    /// `normal` need not be unit; `eye` is the eye position or an [`Eye`]. The emission `E`
+    /// is added as in [`shade`](crate::shade).
     #[inline(always)]
     #[must_use]
     pub fn shade_with<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
         &self,
         material: &Material<V>,
         surface: SurfacePoint<V>,
-        eye: V,
+        eye: impl Into<Eye<V>>,
     ) -> V {
         let SurfacePoint { position: point, normal, color } = surface;
         let ambient = (material.ka * self.la).saturate();
         let Some(n) = normalize(normal) else {
-            return (color * ambient).saturate();
+            return (material.emission + color * ambient).saturate();
         };
-        let v = if SPECULAR { crate::direction_to_eye(eye, point, n) } else { n };
+        let v = if SPECULAR { eye.into().direction_from(point, n) } else { n };
         let mut sum = ambient;
         for light in &self.points {
             sum = (sum
@@ -200,12 +201,19 @@ impl<V: Vector3> LightSet<V> {
                 sum = (sum + lit).saturate();
             }
         }
-        (color * sum).saturate()
+        (material.emission + (color * sum).saturate()).saturate()
     }
 
     /// [`LightSet::shade_with`] with the terms picked at run time.
     #[must_use]
-    pub fn shade(&self, terms: Terms, material: &Material<V>, surface: SurfacePoint<V>, eye: V) -> V {
+    pub fn shade(
+        &self,
+        terms: Terms,
+        material: &Material<V>,
+        surface: SurfacePoint<V>,
+        eye: impl Into<Eye<V>>,
+    ) -> V {
+        let eye = eye.into();
         match (terms.specular, terms.attenuation, terms.blinn) {
             (false, false, _) => self.shade_with::<false, false, false>(material, surface, eye),
             (false, true, _) => self.shade_with::<false, true, false>(material, surface, eye),

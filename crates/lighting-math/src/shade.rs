@@ -1,7 +1,7 @@
 //! The whole equation: [`shade`] over a slice of lights.
 
 use crate::one_light;
-use crate::{direction_to_eye, normalize, Light, Material, SpecularModel, Vector3};
+use crate::{normalize, Eye, Light, Material, SpecularModel, Vector3};
 
 /// `Σ Ka ⊙ La` over all lights: the ambient part, never attenuated.
 #[inline]
@@ -70,7 +70,9 @@ impl<V: Vector3> SurfacePoint<V> {
 }
 
 /// The lit color `I` of [the equation](crate#the-lighting-equation) at `surface`, seen
-/// from the eye position `eye`.
+/// from `eye`: an eye position (the local viewer), or an [`Eye`] (an
+/// [infinite viewer](crate#emission-two-sided-lighting-and-the-infinite-viewer) too). The
+/// material's emission `E` is added once, after `C` multiplies the rest.
 ///
 /// ```
 /// use ilumina_lighting_math::glam::Vec3;
@@ -87,20 +89,20 @@ pub fn shade<V: Vector3>(
     lights: &[Light<V>],
     model: SpecularModel,
     surface: SurfacePoint<V>,
-    eye: V,
+    eye: impl Into<Eye<V>>,
 ) -> V {
     let SurfacePoint { position: point, normal, color } = surface;
     let ambient = ambient_term(material, lights);
     let Some(normal) = normalize(normal) else {
-        return (color * ambient).saturate();
+        return (material.emission + color * ambient).saturate();
     };
-    let to_eye = direction_to_eye(eye, point, normal);
+    let to_eye = eye.into().direction_from(point, normal);
     let mut sum = ambient;
     for light in lights {
         // Saturating: finite input gives a finite color (see "Defined at the extremes").
         sum = (sum + light_contribution(light, material, model, point, normal, to_eye)).saturate();
     }
-    (color * sum).saturate()
+    (material.emission + (color * sum).saturate()).saturate()
 }
 
 /// Where `shade` treats a point as unlit apart from ambient: helper for renderers

@@ -386,3 +386,24 @@ fn huge_finite_input_saturates_instead_of_overflowing() {
     );
     assert_eq!(i, Vec3::splat(f32::MAX));
 }
+
+/// The fixed-function parts at their extremes: an emission past `f32::MAX` in the sum
+/// saturates, a negative or non-finite emission is refused by name, and the infinite viewer
+/// without a view axis (`eye = target`) lights as the eye at `p` does (`v = n`).
+#[test]
+fn emission_and_the_infinite_viewer_at_the_extremes() {
+    let glowing = Material { emission: Vec3::splat(f32::MAX), ..Material::default() };
+    let light: Light = PointLight::at(Vec3::new(0.0, 0.0, 2.0)).validated().unwrap().into();
+    let surface = SurfacePoint::at(Vec3::ZERO, Vec3::Z);
+    let i = shade(&glowing, &[light], SpecularModel::Phong, surface, Vec3::Z * 3.0);
+    assert!(i.is_finite() && i.x == f32::MAX, "{i:?}");
+    for bad in [Vec3::new(-0.1, 0.0, 0.0), Vec3::splat(f32::NAN), Vec3::splat(f32::INFINITY)] {
+        let error = Material { emission: bad, ..Material::default() }.validate().unwrap_err();
+        assert_eq!(error.parameter, Parameter::Emission);
+    }
+    let no_axis = Eye::infinite(Vec3::ONE, Vec3::ONE);
+    let m = Material::default();
+    let at_p = shade(&m, &[light], SpecularModel::Phong, surface, Vec3::ZERO);
+    assert_eq!(shade(&m, &[light], SpecularModel::Phong, surface, no_axis), at_p);
+    assert_eq!(Viewer::Infinite.eye(Vec3::ONE, Vec3::ONE), no_axis);
+}

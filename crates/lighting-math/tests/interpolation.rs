@@ -1,6 +1,7 @@
 //! The Gouraud error bound ([`gouraud_error_bound`]) against the exact difference between
 //! per-vertex and per-pixel shading, over the documented domain: it must never be exceeded,
-//! and on the meshes the `adaptive` model is for it must be tight enough to be useful.
+//! and on the meshes the `adaptive` model is for it must be tight enough to be useful. The
+//! cases include emission, back faces of two-sided materials and the infinite viewer.
 
 use glam::{DVec3, Vec3};
 use ilumina_lighting_math::*;
@@ -13,7 +14,7 @@ struct Case {
     lights: Vec<Light>,
     material: Material,
     model: SpecularModel,
-    eye: Vec3,
+    eye: Eye,
 }
 
 fn unit() -> impl Strategy<Value = Vec3> {
@@ -98,14 +99,28 @@ fn case() -> impl Strategy<Value = Case> {
             (color(), color(), color()).prop_map(|(a, b, c)| [a, b, c])
         ];
         let lights = prop::collection::vec(light(center, size), 1..4);
-        let material = (color(), color(), shininess())
-            .prop_map(|(kd, ks, a)| Material::new(Vec3::ZERO, kd, ks, a).unwrap());
+        let emission = prop_oneof![Just(Vec3::ZERO), color()];
+        let material =
+            (color(), color(), shininess(), emission, any::<bool>()).prop_map(|(kd, ks, a, e, two)| {
+                Material { emission: e, two_sided: two, ..Material::new(Vec3::ZERO, kd, ks, a).unwrap() }
+            });
         let model = prop_oneof![Just(SpecularModel::Phong), Just(SpecularModel::BlinnPhong)];
-        let eye = (unit(), log_uniform(0.5, 1000.0)).prop_map(move |(d, k)| center + d * k * size);
+        // The local viewer at a point, or the infinite viewer along a direction.
+        let eye = (unit(), log_uniform(0.5, 1000.0), any::<bool>()).prop_map(move |(d, k, infinite)| {
+            if infinite {
+                Eye::infinite(center + d * k * size, center)
+            } else {
+                Eye::At(center + d * k * size)
+            }
+        });
         (corners, normals, colors, lights, material, model, eye).prop_map(
             |(positions, (a, b, c, bend), colors, lights, material, model, eye)| {
                 let face = (positions[1] - positions[0]).cross(positions[2] - positions[0]).normalize();
-                let normals = [a, b, c].map(|u| (face + u * bend).try_normalize().unwrap_or(face));
+                // Where the material is two-sided, the triangle is a back face: the renderers
+                // bound it with the normals it is lit with, the negated ones.
+                let normals = [a, b, c]
+                    .map(|u| (face + u * bend).try_normalize().unwrap_or(face))
+                    .map(|n| material.facing_normal(n, true));
                 Case { triangle: ShadedTriangle { positions, normals, colors }, lights, material, model, eye }
             },
         )
@@ -122,7 +137,7 @@ fn largest_difference(case: &Case) -> f64 {
     let p = t.positions.map(|p| p.as_dvec3());
     let n = t.normals.map(|n| n.as_dvec3());
     let c = t.colors.map(|c| c.as_dvec3());
-    let eye = case.eye.as_dvec3();
+    let eye: Eye<DVec3> = case.eye.convert();
     let at = |position, normal, color| {
         shade(&material, &lights, case.model, SurfacePoint::new(position, normal, color), eye)
     };
@@ -186,12 +201,18 @@ fn sphere(segments: usize) -> Vec<ShadedTriangle> {
 /// How many triangles of the lit half of a 64-segment sphere may be Gouraud-shaded within one
 /// 8-bit step, and the median of how far above the true difference the bound is there.
 fn sphere_study(material: Material, lights: &[Light]) -> (f64, f64) {
+    sphere_study_from(material, lights, Viewer::Local)
+}
+
+/// [`sphere_study`] under a viewer model.
+fn sphere_study_from(material: Material, lights: &[Light], viewer: Viewer) -> (f64, f64) {
     let set = LightSet::new(lights);
-    let eye = Vec3::new(0.0, 0.0, 4.0);
+    let position = Vec3::new(0.0, 0.0, 4.0);
+    let eye = viewer.eye(position, Vec3::ZERO);
     let (mut visible, mut gouraud, mut ratios) = (0, 0, Vec::new());
     for triangle in sphere(64) {
         let center = (triangle.positions[0] + triangle.positions[1] + triangle.positions[2]) / 3.0;
-        if center.dot(eye - center) <= 0.0 {
+        if center.dot(position - center) <= 0.0 {
             continue;
         }
         visible += 1;
@@ -229,6 +250,25 @@ fn on_a_64_segment_sphere_most_triangles_need_no_per_pixel_shading() {
         share * 100.0
     );
     assert!(share > 0.6, "{share}");
+    let (infinite, ratio) = sphere_study_from(shiny, &[point.into()], Viewer::Infinite);
+    println!(
+        "infinite viewer: {:.1}% Gouraud, bound a median {ratio:.2}× the true difference",
+        infinite * 100.0
+    );
+    assert!(infinite > 0.6, "{infinite}");
+    // The infinite viewer is the local one's limit far away, with v's slope and curvature
+    // gone: triangle by triangle its bound is below a distant local eye's. Emission changes
+    // no decision.
+    let set = LightSet::new(&[point.into()]);
+    for triangle in sphere(64) {
+        let far =
+            gouraud_error_bound(&triangle, &shiny, &set, SpecularModel::Phong, Vec3::new(0.0, 0.0, 1e4));
+        let axis = Eye::Toward(Vec3::Z);
+        let infinite = gouraud_error_bound(&triangle, &shiny, &set, SpecularModel::Phong, axis);
+        assert!(infinite <= far * 1.01 + 1e-9, "{infinite} > {far}");
+    }
+    let glowing = Material { emission: Vec3::new(0.3, 0.1, 0.0), ..shiny };
+    assert_eq!(sphere_study(glowing, &[point.into()]).0, share);
 }
 
 #[test]

@@ -108,7 +108,7 @@ fn f32_agrees_with_f64_on_the_lesson() {
         &[light.convert()],
         SpecularModel::Phong,
         SurfacePoint::new(convert(p), glam::Vec3::Z, glam::Vec3::ONE),
-        convert(eye),
+        convert::<_, glam::Vec3>(eye),
     );
     let back: DVec3 = convert(i32);
     assert_relative_eq!(back, i64, max_relative = 1e-5);

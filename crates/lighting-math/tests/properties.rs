@@ -88,7 +88,7 @@ proptest! {
         prop_assert!(i.min_element() >= 0.0, "{i:?}");
         let m32 = m.convert::<Vec3>();
         let l32: Vec<Light<Vec3>> = lights.iter().map(Light::convert).collect();
-        let i32 = shade(&m32, &l32, model, SurfacePoint::new(convert(p), convert(n), convert(c)), convert(e));
+        let i32 = shade(&m32, &l32, model, SurfacePoint::new(convert(p), convert(n), convert(c)), convert::<_, Vec3>(e));
         prop_assert!(i32.is_finite(), "{i32:?}");
         prop_assert!(i32.min_element() >= 0.0, "{i32:?}");
     }
@@ -109,7 +109,7 @@ proptest! {
         let e32: Vec3 = convert(e);
         let m64r = m32.convert::<DVec3>();
         let l64r: Vec<Light<DVec3>> = l32.iter().map(Light::convert).collect();
-        let reference = shade(&m64r, &l64r, model, SurfacePoint::new(convert(p32), convert(n32), DVec3::ONE), convert(e32));
+        let reference = shade(&m64r, &l64r, model, SurfacePoint::new(convert(p32), convert(n32), DVec3::ONE), convert::<_, DVec3>(e32));
         let i32 = shade(&m32, &l32, model, SurfacePoint::new(p32, n32, Vec3::ONE), e32);
         let got: DVec3 = convert(i32);
         for k in 0..3 {
@@ -212,5 +212,84 @@ proptest! {
         let mut lamp = PointLight::at(DVec3::ZERO).with_colors(LightColors::all(la)).validated().unwrap();
         lamp.ld = -lamp.ld - DVec3::ONE;
         prop_assert_eq!(Light::from(lamp).validate().unwrap_err().parameter, Parameter::Ld);
+    }
+}
+
+fn eye() -> impl Strategy<Value = Eye<DVec3>> {
+    prop_oneof![
+        position().prop_map(Eye::At),
+        (position(), position()).prop_map(|(e, t)| Eye::infinite(e, t)),
+        Just(Eye::Toward(DVec3::ZERO)),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4000))]
+
+    /// Emission is added once, unlit, unattenuated and not multiplied by `C`: `I(E) = E + I(0)`
+    /// for every light set, point and eye, f32 and f64 finite and non-negative.
+    #[test]
+    fn emission_is_added_once(
+        m in material(), emission in color(), lights in proptest::collection::vec(light(), 0..6),
+        p in position(), n in position(), eye in eye(), c in color(), model in model(),
+    ) {
+        let glowing = Material { emission, ..m };
+        let surface = SurfacePoint::new(p, n, c);
+        let lit = shade(&glowing, &lights, model, surface, eye);
+        let unlit = shade(&m, &lights, model, surface, eye);
+        for k in 0..3 {
+            prop_assert!((lit[k] - (emission[k] + unlit[k])).abs() <= 1e-12 * (1.0 + lit[k]), "{lit:?} vs {unlit:?}");
+        }
+        // No light at all: E alone.
+        prop_assert_eq!(shade(&glowing, &[], model, surface, eye), emission);
+        let summary = LightSummary::of(&lights, &[glowing]);
+        let fast = LightSet::new(&lights).shade(Terms::of(&summary, model), &glowing, surface, eye);
+        for k in 0..3 {
+            prop_assert!((fast[k] - lit[k]).abs() <= 1e-9 * (1.0 + lit[k]), "{fast:?} vs {lit:?}");
+        }
+        let g32 = glowing.convert::<Vec3>();
+        let l32: Vec<Light<Vec3>> = lights.iter().map(Light::convert).collect();
+        let s32 = SurfacePoint::new(convert(p), convert(n), convert(c));
+        let i32 = shade(&g32, &l32, model, s32, eye.convert::<Vec3>());
+        prop_assert!(i32.is_finite() && i32.min_element() >= 0.0, "{i32:?}");
+    }
+
+    /// The infinite viewer is a local eye one unit from `p` along `v`, everywhere; without a
+    /// view axis (`eye = target`) it is the eye at `p` (`v = n`).
+    #[test]
+    fn infinite_viewer_is_one_direction_everywhere(
+        m in material(), lights in proptest::collection::vec(light(), 0..6),
+        p in position(), n in direction(), e in position(), t in position(), c in color(), model in model(),
+    ) {
+        let surface = SurfacePoint::new(p, n, c);
+        let infinite = Eye::infinite(e, t);
+        let v = match infinite { Eye::Toward(v) => v, Eye::At(_) => unreachable!() };
+        let as_local = if v == DVec3::ZERO { p } else { p + v };
+        let a = shade(&m, &lights, model, surface, infinite);
+        let b = shade(&m, &lights, model, surface, as_local);
+        prop_assert!(a.is_finite());
+        for k in 0..3 {
+            let tolerance = 1e-9 * (1.0 + m.shininess) * (1.0 + b[k].abs());
+            prop_assert!((a[k] - b[k]).abs() <= tolerance, "{a:?} vs {b:?}");
+        }
+        let i32 = shade(&m.convert::<Vec3>(), &lights.iter().map(Light::convert).collect::<Vec<Light<Vec3>>>(), model,
+            SurfacePoint::new(convert(p), convert(n), convert(c)), infinite.convert::<Vec3>());
+        prop_assert!(i32.is_finite() && i32.min_element() >= 0.0, "{i32:?}");
+    }
+
+    /// A back face of a two-sided material is lit as a front face whose normal is negated;
+    /// one-sided materials and front faces keep their normals.
+    #[test]
+    fn two_sided_back_faces_are_lit_with_the_negated_normal(
+        m in material(), lights in proptest::collection::vec(light(), 0..6),
+        p in position(), n in position(), e in position(), c in color(), model in model(), back in any::<bool>(),
+    ) {
+        let two_sided = Material { two_sided: true, ..m };
+        let facing = two_sided.facing_normal(n, back);
+        prop_assert_eq!(facing, if back { -n } else { n });
+        prop_assert_eq!(m.facing_normal(n, back), n);
+        let lit = shade(&two_sided, &lights, model, SurfacePoint::new(p, facing, c), e);
+        let flipped = shade(&m, &lights, model, SurfacePoint::new(p, if back { -n } else { n }, c), e);
+        prop_assert_eq!(lit, flipped);
     }
 }

@@ -620,13 +620,26 @@ fn convert_material(material: &gltf::Material, textures: &[Option<Texture>]) -> 
     let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
     let ks = Vec3::splat((0.04 + 0.96 * metallic) * (1.0 - roughness));
     let shininess = (2.0 / roughness.max(0.05).powi(4) - 2.0).clamp(1.0, 1e6);
-    let texture = pbr
-        .base_color_texture()
-        .and_then(|info| textures.get(info.texture().source().index()).cloned().flatten());
+    let texture_of = |info: Option<gltf::texture::Info>| {
+        info.and_then(|info| textures.get(info.texture().source().index()).cloned().flatten())
+    };
+    // E = emissiveFactor × KHR_materials_emissive_strength (× emissiveTexture, per pixel),
+    // kept finite and non-negative (a factor past f32 is the largest finite one).
+    let strength = material.emissive_strength().unwrap_or(1.0);
+    let emission =
+        (Vec3::from_array(material.emissive_factor()) * strength).max(Vec3::ZERO).min(Vec3::splat(f32::MAX));
     FileMaterial {
         name: material.name().unwrap_or("default").to_string(),
-        material: lighting_math::Material { ka: kd, kd, ks, shininess },
-        texture,
+        material: lighting_math::Material {
+            ka: kd,
+            kd,
+            ks,
+            shininess,
+            emission,
+            two_sided: material.double_sided(),
+        },
+        texture: texture_of(pbr.base_color_texture()),
+        emission_texture: texture_of(material.emissive_texture()),
     }
 }
 

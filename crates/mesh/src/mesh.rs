@@ -12,10 +12,13 @@ use crate::{MeshError, Texture};
 pub struct FileMaterial {
     /// The material's name in the file.
     pub name: String,
-    /// `Ka`, `Kd`, `Ks`, `α` (see [`lighting_math::Material`]).
+    /// `Ka`, `Kd`, `Ks`, `α`, the emission `E` and two-sidedness (see
+    /// [`lighting_math::Material`]).
     pub material: lighting_math::Material,
     /// The diffuse (base color) texture, decoded, if the file names one that could be read.
     pub texture: Option<Texture>,
+    /// The emission texture (MTL `map_Ke`, glTF `emissiveTexture`), which multiplies `E`.
+    pub emission_texture: Option<Texture>,
 }
 
 /// A range of triangles sharing one material.

@@ -530,8 +530,8 @@ fn build(
                     .in_file(path),
             }
         })?;
-        let texture = m.diffuse_texture.as_ref().and_then(|name| {
-            let texture = find_texture(folder, libraries, name, budget);
+        let mut texture_of = |name: Option<&String>| {
+            let texture = find_texture(folder, libraries, name?, budget);
             match texture {
                 Ok((t, file)) => {
                     files.push(file);
@@ -545,8 +545,10 @@ fn build(
                     None
                 }
             }
-        });
-        mesh.materials.push(FileMaterial { name: m.name.clone(), material, texture });
+        };
+        let texture = texture_of(m.diffuse_texture.as_ref());
+        let emission_texture = texture_of(m.unknown_param.get("map_Ke"));
+        mesh.materials.push(FileMaterial { name: m.name.clone(), material, texture, emission_texture });
     }
     for model in &models {
         let part = convert_model(model);
@@ -667,12 +669,14 @@ fn convert_model(model: &tobj::Model) -> Mesh {
 /// (`Ka` 0.2, `Kd` 0.8, `Ks` 0, `Ns` 0).
 fn convert_material(m: &tobj::Material) -> Result<lighting_math::Material, lighting_math::ParameterError> {
     let v = |c: Option<[f32; 3]>, default: f32| c.map(Vec3::from_array).unwrap_or(Vec3::splat(default));
-    lighting_math::Material::new(
+    let material = lighting_math::Material::new(
         v(m.ambient, 0.2),
         v(m.diffuse, 0.8),
         v(m.specular, 0.0),
         m.shininess.unwrap_or(0.0).min(lighting_math::MAX_SHININESS as f32),
-    )
+    )?;
+    let emission = m.emissive.map_or(Vec3::ZERO, Vec3::from_array);
+    lighting_math::Material { emission, ..material }.validated()
 }
 
 #[cfg(test)]

@@ -137,3 +137,23 @@ fn missing_file_and_unknown_extension() {
     let e = load(Path::new("mesh.stl")).unwrap_err();
     assert!(e.message.contains("unknown mesh format"));
 }
+
+/// Emission and two-sidedness as the files carry them: MTL `Ke` and `map_Ke`; glTF
+/// `emissiveFactor` × `KHR_materials_emissive_strength` and `doubleSided`.
+#[test]
+fn emission_and_two_sidedness_come_from_the_files() {
+    let lamp = load(&asset("obj/emissive_cube/lamp.obj")).unwrap();
+    let material = &lamp.mesh.materials[0];
+    assert_eq!(material.material.emission, glam::Vec3::new(0.8, 0.6, 0.2));
+    let glow = material.emission_texture.as_ref().expect("glow.png");
+    assert_eq!((glow.width(), glow.height()), (8, 8));
+    assert!(material.texture.is_none() && !material.material.two_sided);
+    let cornell = load(&asset("gltf/CornellBox/CornellBox.glb")).unwrap();
+    let light = cornell.mesh.materials.iter().find(|m| m.name == "Emitter_Light_temp").unwrap();
+    assert_eq!(light.material.emission, glam::Vec3::splat(100.0));
+    assert!(cornell.mesh.materials.iter().all(|m| m.material.two_sided));
+    assert!(cornell.mesh.materials.iter().filter(|m| m.material.has_emission()).count() == 1);
+    // A box without either: none.
+    let plain = load(&asset("gltf/Box/Box.glb")).unwrap();
+    assert!(plain.mesh.materials.iter().all(|m| !m.material.has_emission() && !m.material.two_sided));
+}

@@ -26,7 +26,7 @@ impl Object {
     #[must_use]
     pub fn new(mesh: impl Into<Arc<Mesh>>, material: Material, model: Mat4) -> Self {
         let mesh = with_normals(mesh.into());
-        let whole = Part { indices: 0..mesh.indices.len(), material, texture: None };
+        let whole = Part { indices: 0..mesh.indices.len(), material, texture: None, emission_texture: None };
         Self::with_parts(mesh, model, vec![whole])
     }
 
@@ -44,6 +44,7 @@ impl Object {
                     indices: sub.indices,
                     material: file.map(|m| m.material).unwrap_or_default(),
                     texture: file.and_then(|m| m.texture.clone()),
+                    emission_texture: file.and_then(|m| m.emission_texture.clone()),
                 }
             })
             .collect();
@@ -191,6 +192,12 @@ impl SceneBuilder {
     /// The specular model (default Phong's).
     pub fn specular(mut self, specular: SpecularModel) -> Self {
         self.scene.specular = specular;
+        self
+    }
+
+    /// The viewer model (default the local viewer).
+    pub fn viewer(mut self, viewer: lighting_math::Viewer) -> Self {
+        self.scene.viewer = viewer;
         self
     }
 

@@ -61,6 +61,13 @@ impl Choice for Normals {
     }
 }
 
+impl Choice for lighting_math::Viewer {
+    const ALL: &'static [Self] = &lighting_math::Viewer::EVERY;
+    fn name(self) -> &'static str {
+        lighting_math::Viewer::name(self)
+    }
+}
+
 impl Choice for SpecularModel {
     const ALL: &'static [Self] = &SpecularModel::ALL;
     fn name(self) -> &'static str {

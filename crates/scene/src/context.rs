@@ -108,6 +108,7 @@ pub(crate) fn scene_key(parameter: lighting_math::Parameter, ambient_light: bool
         P::Inner => "inner",
         P::Exponent => "exponent",
         P::Shininess => "shininess",
+        P::Emission => "emission",
         // A parameter lighting-math adds later: its own name.
         _ => parameter.name(),
     }

@@ -105,6 +105,12 @@ pub struct MaterialFile {
     /// `α`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub shininess: Option<f64>,
+    /// `E`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub emission: Option<[f64; 3]>,
+    /// Back faces lit with the negated normal.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub two_sided: Option<bool>,
 }
 
 /// `scale = 1.0` or `scale = [sx, sy, sz]`.
@@ -192,6 +198,9 @@ pub struct SceneFile {
     /// Draw triangle edges only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wireframe: Option<bool>,
+    /// `"local"` or `"infinite"`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub viewer: Option<String>,
     /// Draw the lesson's axes, this long each way (none by default).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub axes: Option<f64>,

@@ -62,6 +62,8 @@ pub use framebuffer::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 /// glam, whose vectors and matrices the whole API takes: depend on this crate alone and use
 /// `glam` from it.
 pub use lighting_math::glam;
+/// The viewer models (`viewer = "local" | "infinite"`) and the eye they give, lighting-math's.
+pub use lighting_math::{Eye, Viewer};
 pub use load::{load_scene, load_scene_with, parse_scene, parse_scene_with, LoadOptions};
 pub use model::{is_model_file, load_model, load_model_with, ModelScene, ModelSettings, DEFAULT_RIG};
 pub use scene::{
@@ -78,7 +80,7 @@ pub mod prelude {
     pub use crate::mesh::Mesh;
     pub use crate::{
         load_scene, mesh, parse_scene, Camera, Framebuffer, InvalidScene, Object, Output, Part, Scene,
-        SceneBuilder, SceneError, Shading,
+        SceneBuilder, SceneError, Shading, Viewer,
     };
 }
 

@@ -46,6 +46,8 @@ pub struct ModelSettings {
     pub samples: Option<u32>,
     /// `wireframe`.
     pub wireframe: bool,
+    /// `viewer`.
+    pub viewer: Option<lighting_math::Viewer>,
 }
 
 /// A model file's scene: the scene-file text (the model named by its absolute path) and the
@@ -167,6 +169,9 @@ fn scene_text(object: &str, center: glam::Vec3, radius: f32, rig: bool, settings
     }
     if settings.wireframe {
         out.push_str("wireframe = true\n");
+    }
+    if let Some(viewer) = settings.viewer {
+        let _ = writeln!(out, "viewer = \"{}\"", viewer.name());
     }
     let fov_y = 45.0_f32;
     // Far enough that the bounding sphere fits the vertical field of view, with a margin.

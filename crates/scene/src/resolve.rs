@@ -30,6 +30,7 @@ pub(crate) fn resolve_scene(context: &Context, raw: SceneFile) -> Result<Scene, 
     scene.texture_filter =
         context.choice("texture_filter", raw.texture_filter.as_deref(), scene.texture_filter)?;
     scene.wireframe = raw.wireframe.unwrap_or(false);
+    scene.viewer = context.choice("viewer", raw.viewer.as_deref(), scene.viewer)?;
     if let Some(length) = raw.axes {
         let length = context.scalar("axes", Some(length), 0.0)?;
         if !(length > 0.0) {
@@ -364,6 +365,8 @@ pub(crate) fn apply_overrides(
         kd: context.color(&k("diffuse"), overrides.diffuse, base.kd)?,
         ks: context.color(&k("specular"), overrides.specular, base.ks)?,
         shininess: context.scalar(&k("shininess"), overrides.shininess, base.shininess)?,
+        emission: context.color(&k("emission"), overrides.emission, base.emission)?,
+        two_sided: overrides.two_sided.unwrap_or(base.two_sided),
     };
     material.validate().map_err(|e| context.error(k(scene_key(e.parameter, false)), e.problem))?;
     Ok(material)

@@ -238,6 +238,8 @@ pub struct Part {
     pub material: Material,
     /// The texture: the scene's own, else the mesh file's.
     pub texture: Option<Texture>,
+    /// The mesh file's emission texture, which multiplies the material's `E` per pixel.
+    pub emission_texture: Option<Texture>,
 }
 
 /// An object: a mesh in model space, its model matrix, color and parts.
@@ -350,6 +352,12 @@ pub struct SceneNeeds {
     pub lights: LightSummary,
     /// Whether any part has a texture.
     pub textures: bool,
+    /// Whether any part has an emission texture.
+    pub emission_textures: bool,
+    /// Whether any material emits (`E ≠ 0`).
+    pub emission: bool,
+    /// Whether any material is two-sided.
+    pub two_sided: bool,
     /// Whether any mesh has vertex colors.
     pub vertex_colors: bool,
 }
@@ -374,6 +382,8 @@ pub struct Scene {
     pub texture_filter: TextureFilter,
     /// Draw edges only.
     pub wireframe: bool,
+    /// The local or the infinite viewer.
+    pub viewer: lighting_math::Viewer,
     /// Image settings.
     pub output: Output,
     /// The camera.
@@ -402,6 +412,7 @@ impl Default for Scene {
             cull: Cull::default(),
             texture_filter: TextureFilter::default(),
             wireframe: false,
+            viewer: lighting_math::Viewer::default(),
             output: Output::default(),
             camera: Camera::default(),
             lights: Vec::new(),
@@ -430,12 +441,22 @@ impl Scene {
     /// What the scene needs (see [`lighting_math::LightSummary`]).
     #[must_use]
     pub fn needs(&self) -> SceneNeeds {
-        let materials = self.objects.iter().flat_map(|o| o.parts.iter().map(|p| &p.material));
+        let parts = || self.objects.iter().flat_map(|o| &o.parts);
         SceneNeeds {
-            lights: LightSummary::of_materials(&self.lights, materials),
-            textures: self.objects.iter().any(|o| o.parts.iter().any(|p| p.texture.is_some())),
+            lights: LightSummary::of_materials(&self.lights, parts().map(|p| &p.material)),
+            textures: parts().any(|p| p.texture.is_some()),
+            emission_textures: parts().any(|p| p.emission_texture.is_some()),
+            emission: parts().any(|p| p.material.has_emission()),
+            two_sided: parts().any(|p| p.material.two_sided),
             vertex_colors: self.objects.iter().any(|o| o.mesh.colors.is_some()),
         }
+    }
+
+    /// The eye as the equation sees it under the scene's [`viewer`](Scene::viewer): the
+    /// camera's position, or the direction from its target to it.
+    #[must_use]
+    pub fn eye(&self) -> lighting_math::Eye {
+        self.viewer.eye(self.camera.eye, self.camera.target)
     }
 
     /// Number of triangles over all objects.

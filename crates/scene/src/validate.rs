@@ -281,7 +281,7 @@ mod tests {
             break_it(&mut scene);
             assert_eq!(field_of(&scene), field, "{:?}", scene.validate());
         }
-        let _ = Part { indices: 0..0, material: Material::default(), texture: None };
+        let _ = Part { indices: 0..0, material: Material::default(), texture: None, emission_texture: None };
     }
 
     #[test]

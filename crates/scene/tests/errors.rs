@@ -172,3 +172,33 @@ fn adaptive_shading_its_budget_and_per_object_models() {
     let e = error("[[objects]]\nmesh = \"cube\"\nshading = \"phongg\"\n");
     assert!(e.contains("objects[0].shading") && e.contains("\"adaptive\""), "{e}");
 }
+
+/// SPEC §3's fixed-function keys: `emission`, `two_sided` and `viewer`, their defaults,
+/// and an error naming the key for each bad value.
+#[test]
+fn emission_two_sided_and_viewer() {
+    let s = parse_scene(
+        "viewer = \"infinite\"\n[[objects]]\nmesh = \"plane\"\n[objects.material]\nemission = [0.5, 0.25, 0.0]\ntwo_sided = true\n",
+        Path::new("s.toml"),
+    )
+    .unwrap();
+    assert_eq!(s.viewer, ilumina_scene::Viewer::Infinite);
+    let material = s.objects[0].parts[0].material;
+    assert_eq!(material.emission, glam::Vec3::new(0.5, 0.25, 0.0));
+    assert!(material.two_sided);
+    assert!(s.needs().emission && s.needs().two_sided);
+    let defaults = parse_scene("[[objects]]\nmesh = \"plane\"\n", Path::new("s.toml")).unwrap();
+    assert_eq!(defaults.viewer, ilumina_scene::Viewer::Local);
+    assert!(!defaults.needs().emission && !defaults.needs().two_sided);
+    let object = "[[objects]]\nmesh = \"plane\"\n[objects.material]\n";
+    let e = error(&format!("{object}emission = [-0.1, 0.0, 0.0]\n"));
+    assert!(e.contains("objects[0].material.emission") && e.contains("negative"), "{e}");
+    let e = error(&format!("{object}emission = [nan, 0.0, 0.0]\n"));
+    assert!(e.contains("objects[0].material.emission"), "{e}");
+    let e = error(&format!("{object}emission = [1e39, 0.0, 0.0]\n"));
+    assert!(e.contains("objects[0].material.emission"), "{e}");
+    let e = error(&format!("{object}two_sided = \"yes\"\n"));
+    assert!(e.starts_with("scene.toml:4:") && e.contains("two_sided") && e.contains("boolean"), "{e}");
+    let e = error("viewer = \"orthographic\"\n");
+    assert!(e.contains("viewer") && e.contains("\"local\", \"infinite\""), "{e}");
+}

@@ -12,7 +12,9 @@ use rayon::prelude::*;
 use scene::{Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex, MAX_ATTRIBUTES};
-use crate::model::{flat_color, gouraud_colors, prefetch_vertex, triangle_vertices, AttributeWindow};
+use crate::model::{
+    flat_color, gouraud_colors, lit_colors, lit_material, prefetch_vertex, triangle_vertices, AttributeWindow,
+};
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
 use crate::vertex::{layout, project, Lighting, VertexScratch};
 
@@ -62,6 +64,7 @@ pub(crate) struct Decisions {
     mesh: usize,
     model: glam::Mat4,
     eye: Vec3,
+    view: lighting_math::Eye,
     lights: lighting_math::LightSet,
     materials: Vec<lighting_math::Material>,
     budget: f32,
@@ -79,6 +82,7 @@ impl Decisions {
             && self.per_triangle.len() == object.mesh.triangle_count()
             && self.model == object.model
             && self.eye == frame.eye
+            && self.view == frame.view
             && self.lights == frame.lights
             && self.materials.iter().copied().eq(materials.clone())
             && self.budget == scene.error_budget
@@ -86,7 +90,7 @@ impl Decisions {
         if same {
             return;
         }
-        (self.mesh, self.model, self.eye) = (mesh, object.model, frame.eye);
+        (self.mesh, self.model, self.eye, self.view) = (mesh, object.model, frame.eye, frame.view);
         self.lights.clone_from(&frame.lights);
         self.materials.clear();
         self.materials.extend(materials);
@@ -603,26 +607,37 @@ pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize;
     let (shading, flat_source) = (how.shading, scene.flat_source);
     // A mixed frame keeps Phong's attributes for every triangle.
     let fetched = if how.mixed { Shading::Phong } else { shading };
-    let vertices = triangle_vertices(object, scratch, corners, fetched);
+    // A back face of a two-sided part is lit with its negated normals.
+    let back = part.material.two_sided && scratch.back_facing(corners, lighting.frame.eye);
+    let vertices = triangle_vertices(object, scratch, corners, fetched, back);
     // Lit (and decided) only if some of it is set up (not for a culled or clipped-away face).
     let flat = || {
         if how.mixed || shading != Shading::Flat {
             Vec3::ZERO
         } else {
-            flat_color(object, scratch, corners, &part.material, (shading, flat_source), lighting)
+            let material = lit_material(part);
+            flat_color(object, scratch, (corners, back), &material, (shading, flat_source), lighting)
         }
     };
     let gouraud = || {
         let decision = how.decisions.get(t);
         match decision.map(|d| d.load(Ordering::Relaxed)) {
-            Some(0) => return Some(corners.map(|v| scratch.lit[v])),
+            Some(0) => return Some(corners.map(|v| lit_colors(scratch, back)[v])),
             Some(1) => return None,
             _ => {}
         }
-        let (material, specular) = (&part.material, scene.specular);
+        let (material, specular) = (&lit_material(part), scene.specular);
         let models = (shading, flat_source);
-        let colors =
-            gouraud_colors(object, scratch, corners, material, models, specular, how.budget, lighting);
+        let colors = gouraud_colors(
+            object,
+            scratch,
+            (corners, back),
+            material,
+            models,
+            specular,
+            how.budget,
+            lighting,
+        );
         if let Some(decision) = decision {
             decision.store(colors.is_none() as u8, Ordering::Relaxed);
         }

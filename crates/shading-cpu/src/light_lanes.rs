@@ -12,7 +12,7 @@
 
 use glam::Vec3;
 use lighting_math::SurfacePoint;
-use lighting_math::{LightSet, Material, Vector3, ATTENUATION_FLOOR};
+use lighting_math::{Eye, LightSet, Material, Vector3, ATTENUATION_FLOOR};
 
 use crate::simd::{above, at_least, between, blend_f32, sign_bits};
 // The lane types live with the lane helpers (a leaf module); the lighting is written on them.
@@ -248,9 +248,9 @@ crate::with_avx2! {
 #[inline(always)]
 pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
     lights: &LightSet,
-    material: &Material,
+    (material, emission): (&Material, Vec3),
     power: Power,
-    eye: Vec3,
+    eye: Eye,
     p: &Vec3Lanes,
     normal: &Vec3Lanes,
     c: &Vec3Lanes,
@@ -262,12 +262,21 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
     normalize(&mut n, &mut exceptional);
     let mut v = Vec3Lanes::default();
     if SPECULAR {
-        for i in 0..LANES {
-            v.x[i] = eye.x - p.x[i];
-            v.y[i] = eye.y - p.y[i];
-            v.z[i] = eye.z - p.z[i];
+        match eye {
+            Eye::At(eye) => {
+                for i in 0..LANES {
+                    v.x[i] = eye.x - p.x[i];
+                    v.y[i] = eye.y - p.y[i];
+                    v.z[i] = eye.z - p.z[i];
+                }
+                normalize(&mut v, &mut exceptional);
+            }
+            // The infinite viewer: one v (n where the camera gives none).
+            Eye::Toward(toward) if toward != Vec3::ZERO => {
+                v = Vec3Lanes { x: [toward.x; LANES], y: [toward.y; LANES], z: [toward.z; LANES] };
+            }
+            Eye::Toward(_) => v = n,
         }
-        normalize(&mut v, &mut exceptional);
     }
     let ambient = lights.ambient(material);
     let mut sum = Vec3Lanes { x: [ambient.x; LANES], y: [ambient.y; LANES], z: [ambient.z; LANES] };
@@ -339,16 +348,18 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
         );
     }
     // Every lane at once (those past `count` are not used), then the rare exceptional ones.
+    // `I = E + C ⊙ Σ`: E is `emission` (zero where the kernel adds it after a texture).
     for i in 0..LANES {
-        out.x[i] = (c.x[i] * sum.x[i]).min(f32::MAX);
-        out.y[i] = (c.y[i] * sum.y[i]).min(f32::MAX);
-        out.z[i] = (c.z[i] * sum.z[i]).min(f32::MAX);
+        out.x[i] = (emission.x + (c.x[i] * sum.x[i]).min(f32::MAX)).min(f32::MAX);
+        out.y[i] = (emission.y + (c.y[i] * sum.y[i]).min(f32::MAX)).min(f32::MAX);
+        out.z[i] = (emission.z + (c.z[i] * sum.z[i]).min(f32::MAX)).min(f32::MAX);
     }
     if sign_bits(&exceptional) != 0 {
+        let material = Material { emission, ..*material };
         for i in 0..count {
             if exceptional[i] != 0 {
                 let exact = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
-                    material,
+                    &material,
                     SurfacePoint::new(p.get(i), normal.get(i), c.get(i)),
                     eye,
                 );
@@ -394,7 +405,10 @@ mod tests {
     }
 
     fn material(shininess: f32) -> Material {
-        Material { ka: Vec3::splat(0.3), kd: Vec3::new(0.8, 0.3, 0.2), ks: Vec3::splat(0.7), shininess }
+        let (ka, kd, ks) = (Vec3::splat(0.3), Vec3::new(0.8, 0.3, 0.2), Vec3::splat(0.7));
+        // Odd exponents glow (emission), even ones do not.
+        let emission = if shininess.fract() != 0.0 { Vec3::new(0.2, 0.1, 0.0) } else { Vec3::ZERO };
+        Material { ka, kd, ks, shininess, emission, ..Material::default() }
     }
 
     /// Lanes against lighting-math on a grid of points, normals and exponents, including
@@ -403,8 +417,11 @@ mod tests {
         let lights = lights();
         let material = material(shininess);
         let power = Power::new(shininess);
-        let eye = Vec3::new(0.0, 0.5, 5.0);
+        let position = Vec3::new(0.0, 0.5, 5.0);
+        // The local viewer, the infinite one, and the infinite one without a view axis.
+        let eyes = [Eye::At(position), Eye::infinite(position, Vec3::ZERO), Eye::Toward(Vec3::ZERO)];
         for seed in 0..64 {
+            let eye = eyes[seed % 3];
             let (mut p, mut n, mut c) = (Vec3Lanes::default(), Vec3Lanes::default(), Vec3Lanes::default());
             for i in 0..LANES {
                 let t = (seed * LANES + i) as f32 * 0.37;
@@ -417,13 +434,21 @@ mod tests {
                 n.set(0, Vec3::ZERO);
                 n.set(1, Vec3::splat(1e-30));
                 n.set(2, Vec3::splat(1e30));
-                p.set(3, eye);
+                p.set(3, position);
                 p.set(4, Vec3::new(2.0, 3.0, 4.0));
                 n.set(5, Vec3::NAN);
             }
             let mut out = Vec3Lanes::default();
             shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
-                &lights, &material, power, eye, &p, &n, &c, LANES, &mut out,
+                &lights,
+                (&material, material.emission),
+                power,
+                eye,
+                &p,
+                &n,
+                &c,
+                LANES,
+                &mut out,
             );
             for i in 0..LANES {
                 let expected = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(

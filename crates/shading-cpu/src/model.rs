@@ -6,7 +6,7 @@
 
 use glam::{Vec2, Vec3};
 use lighting_math::{Material, SurfacePoint};
-use scene::{FlatSource, Object, Shading};
+use scene::{FlatSource, Object, Part, Shading};
 
 use crate::clip::{ClipVertex, MAX_ATTRIBUTES};
 use crate::vertex::layout::{self, COLOR, POSITION, UV};
@@ -42,6 +42,35 @@ pub(crate) fn lights_vertices(shading: Shading, flat_source: FlatSource) -> bool
         (shading, flat_source),
         (Shading::Gouraud | Shading::Adaptive, _) | (Shading::Flat, FlatSource::Provoking)
     )
+}
+
+/// Whether a part's emission `E` is part of its lit colors (vertices, faces, pixels): where
+/// no texture multiplies the lit color and no emission texture `E`. Elsewhere the textured
+/// kernel adds `E` (times its texture) after the texture has multiplied the rest.
+#[inline]
+pub(crate) fn folds_emission(part: &Part) -> bool {
+    part.texture.is_none() && part.emission_texture.is_none()
+}
+
+/// The material a part's vertices, faces and pixels are lit with: its own, without `E`
+/// where the kernel adds `E` after the texture ([`folds_emission`]).
+#[inline]
+pub(crate) fn lit_material(part: &Part) -> Material {
+    if folds_emission(part) {
+        part.material
+    } else {
+        part.material.without_emission()
+    }
+}
+
+/// The lit vertex colors of a triangle's side: the back ones of a two-sided part's back face.
+#[inline(always)]
+pub(crate) fn lit_colors(scratch: &VertexScratch, back: bool) -> &[Vec3] {
+    if back {
+        &scratch.lit_back
+    } else {
+        &scratch.lit
+    }
 }
 
 /// The attributes a frame keeps of each corner: `first..first + len` of the
@@ -110,27 +139,31 @@ pub(crate) fn prefetch_vertex(scratch: &VertexScratch, v: usize, shading: Shadin
 }
 
 /// The three clip vertices of a triangle, with the attributes `shading` needs (adaptive: as
-/// Phong; [`gouraud_colors`] says whether its lit colors replace the surface colors).
+/// Phong; [`gouraud_colors`] says whether its lit colors replace the surface colors). `back`:
+/// a back face of a two-sided part, lit with its negated normals.
 #[inline(always)]
 pub(crate) fn triangle_vertices(
     object: &Object,
     scratch: &VertexScratch,
     corners: [usize; 3],
     shading: Shading,
+    back: bool,
 ) -> [ClipVertex; 3] {
+    let sign = if back { -1.0 } else { 1.0 };
     let uvs = object.mesh.uvs.as_deref();
     let mut out = [ClipVertex::default(); 3];
     for (k, &v) in corners.iter().enumerate() {
         let mut a = [0.0f32; MAX_ATTRIBUTES];
         match shading {
             Shading::Gouraud => {
-                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&scratch.lit[v].to_array());
+                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&lit_colors(scratch, back)[v].to_array());
             }
             Shading::Flat => {}
             // Phong, adaptive.
             _ => {
                 a[layout::POSITION..layout::POSITION + 3].copy_from_slice(&scratch.world[v].to_array());
-                a[layout::NORMAL..layout::NORMAL + 3].copy_from_slice(&scratch.normals[v].to_array());
+                a[layout::NORMAL..layout::NORMAL + 3]
+                    .copy_from_slice(&(scratch.normals[v] * sign).to_array());
                 a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&surface_color(object, v).to_array());
             }
         }
@@ -145,11 +178,11 @@ pub(crate) fn triangle_vertices(
 }
 
 /// A flat-shaded triangle's color (zero for the other models): its provoking vertex's lit
-/// color, or the equation at its centroid.
+/// color, or the equation at its centroid (`back`: with the negated face normal).
 pub(crate) fn flat_color(
     object: &Object,
     scratch: &VertexScratch,
-    corners: [usize; 3],
+    (corners, back): ([usize; 3], bool),
     material: &Material,
     (shading, flat_source): (Shading, FlatSource),
     lighting: &Lighting,
@@ -157,11 +190,12 @@ pub(crate) fn flat_color(
     match (shading, flat_source) {
         (Shading::Flat, FlatSource::Provoking) => {
             // OpenGL's provoking vertex is the last one.
-            scratch.lit[corners[2]]
+            lit_colors(scratch, back)[corners[2]]
         }
         (Shading::Flat, FlatSource::Centroid) => {
             let normals = object.mesh.normals.is_some().then(|| corners.map(|v| scratch.normals[v]));
             let (centroid, normal) = mesh::centroid_face(corners.map(|v| scratch.world[v]), normals);
+            let normal = if back { -normal } else { normal };
             let color = corners.iter().map(|&v| surface_color(object, v)).sum::<Vec3>() / 3.0;
             lighting.shade(material, SurfacePoint::new(centroid, normal, color))
         }
@@ -177,7 +211,7 @@ pub(crate) fn flat_color(
 pub(crate) fn gouraud_colors(
     object: &Object,
     scratch: &VertexScratch,
-    corners: [usize; 3],
+    (corners, back): ([usize; 3], bool),
     material: &Material,
     (shading, flat_source): (Shading, FlatSource),
     specular: lighting_math::SpecularModel,
@@ -185,21 +219,24 @@ pub(crate) fn gouraud_colors(
     lighting: &Lighting,
 ) -> Option<[Vec3; 3]> {
     match shading {
-        Shading::Gouraud => Some(corners.map(|v| scratch.lit[v])),
+        Shading::Gouraud => Some(corners.map(|v| lit_colors(scratch, back)[v])),
         Shading::Flat => {
-            let color = flat_color(object, scratch, corners, material, (shading, flat_source), lighting);
+            let color =
+                flat_color(object, scratch, (corners, back), material, (shading, flat_source), lighting);
             Some([color; 3])
         }
         Shading::Adaptive => {
+            // Bounded with the normals the triangle is lit with (negated on a two-sided back face).
             let triangle = lighting_math::ShadedTriangle {
                 positions: corners.map(|v| scratch.world[v]),
-                normals: corners.map(|v| scratch.normals[v]),
+                normals: corners.map(|v| material.facing_normal(scratch.normals[v], back)),
                 colors: corners.map(|v| surface_color(object, v)),
             };
             let frame = lighting.frame;
             let bound =
-                lighting_math::gouraud_error_bound(&triangle, material, &frame.lights, specular, frame.eye);
-            lighting_math::gouraud_suffices(bound, budget).then(|| corners.map(|v| scratch.lit[v]))
+                lighting_math::gouraud_error_bound(&triangle, material, &frame.lights, specular, frame.view);
+            lighting_math::gouraud_suffices(bound, budget)
+                .then(|| corners.map(|v| lit_colors(scratch, back)[v]))
         }
         // Phong.
         _ => None,

@@ -316,6 +316,8 @@ impl Renderer {
         let view = camera.view_f64();
         let view_projection = camera.projection_f64(width, height) * view;
         let needs = scene.needs();
+        // Texture coordinates are kept where a texture or an emission texture is sampled.
+        let textured = needs.textures || needs.emission_textures;
         // The one specialisation of the frame: which terms the kernels compile in.
         let terms = Terms::of(&needs.lights, scene.specular);
         let mut clock = std::time::Instant::now();
@@ -331,13 +333,13 @@ impl Renderer {
         let key = FrameKey {
             model,
             precision: self.options.precision,
-            textured: needs.textures,
+            textured,
             wireframe: scene.wireframe,
             terms,
         };
         let path = frame_path::<P>(&key);
         self.on_strips = path.is_strips();
-        let frame = Frame { view, view_projection, terms, textured: needs.textures, width, height, model };
+        let frame = Frame { view, view_projection, terms, textured, width, height, model };
         self.setup_triangles(scene, &frame);
         self.stage_times.setup = lap();
         self.stage_times.per_pixel = self.set_up.per_pixel();
@@ -426,7 +428,7 @@ impl Renderer {
             for (p, part) in object.parts.iter().enumerate() {
                 if per_vertex {
                     let indices = &object.mesh.indices[part.indices.clone()];
-                    scratch.light_part(object, indices, &part.material, &lighting);
+                    scratch.light_part(object, indices, &crate::model::lit_material(part), &lighting);
                 }
                 let size = (frame.width, frame.height);
                 if self.on_strips {

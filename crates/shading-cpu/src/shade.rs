@@ -341,10 +341,14 @@ fn shade_band_body<
             let (o, p) = inputs.parts[part_id as usize];
             let part = &inputs.scene.objects[o as usize].parts[p as usize];
             let texture = if TEXTURE { part.texture.as_ref() } else { None };
+            let glow = if TEXTURE { part.emission_texture.as_ref() } else { None };
+            // E where the kernel adds it after the texture (else it is in the lit colors).
+            let emission_after = TEXTURE && !model::folds_emission(part);
+            let sampled = texture.is_some() || glow.is_some();
             let x = start as i32;
             let mut a = if uniform {
                 let corners = inputs.attributes.of(id, window);
-                uniform_attributes::<MODEL>(&triangles[id as usize], &corners, texture.is_some(), x, y)
+                uniform_attributes::<MODEL>(&triangles[id as usize], &corners, sampled, x, y)
             } else {
                 let edges = if wireframe { &edges[start..end] } else { &[] };
                 let ids = &ids[start..end];
@@ -353,7 +357,7 @@ fn shade_band_body<
                     (&inputs.attributes, window),
                     ids,
                     edges,
-                    texture.is_some(),
+                    sampled,
                     x,
                     y,
                 )
@@ -373,11 +377,12 @@ fn shade_band_body<
                         &mut a.position,
                     );
                 }
+                let emission = if emission_after { Vec3::ZERO } else { part.material.emission };
                 shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
                     &frame.lights,
-                    &part.material,
+                    (&part.material, emission),
                     inputs.powers[part_id as usize],
-                    frame.eye,
+                    frame.view,
                     &a.position,
                     &a.normal,
                     &a.color,
@@ -393,6 +398,22 @@ fn shade_band_body<
                     let corners = (&triangles[id as usize], &inputs.attributes.of(id, window));
                     let texel = sample_texture(texture, trilinear, corners, uv, x + i as i32, y);
                     lit.set(i, lit.get(i) * texel);
+                }
+            }
+            if emission_after {
+                let emission = part.material.emission;
+                let trilinear = inputs.scene.texture_filter == TextureFilter::Trilinear;
+                for i in 0..count {
+                    let glow = match glow {
+                        Some(glow) => {
+                            let uv = Vec2::new(a.uv[0][i], a.uv[1][i]);
+                            let id = if uniform { id } else { ids[start + i] };
+                            let corners = (&triangles[id as usize], &inputs.attributes.of(id, window));
+                            emission * sample_texture(glow, trilinear, corners, uv, x + i as i32, y)
+                        }
+                        None => emission,
+                    };
+                    lit.set(i, (lit.get(i) + glow).min(Vec3::splat(f32::MAX)));
                 }
             }
             P::store(&lit, inputs.srgb, &mut pixels[start..end]);
@@ -639,9 +660,9 @@ pub fn shade_band_f64<P: Pixel>(
                     .lights64
                     .shade(
                         Terms::of(&inputs.summary, inputs.specular),
-                        &part.material.convert(),
+                        &model::lit_material(part).convert(),
                         SurfacePoint::new(mix(layout::POSITION), mix(layout::NORMAL), mix(layout::COLOR)),
-                        frame.eye64,
+                        frame.view64,
                     )
                     .as_vec3()
                     .min(Vec3::splat(f32::MAX))
@@ -651,6 +672,15 @@ pub fn shade_band_f64<P: Pixel>(
                 let uv = uv(0) * w[0] + uv(1) * w[1] + uv(2) * w[2];
                 let trilinear = inputs.scene.texture_filter == TextureFilter::Trilinear;
                 lit *= sample_texture(texture, trilinear, (t, &corners), uv.as_vec2(), x as i32, y);
+            }
+            if !model::folds_emission(part) {
+                let uv = |k: usize| corners.vec2(k, layout::UV).as_dvec2();
+                let uv = (uv(0) * w[0] + uv(1) * w[1] + uv(2) * w[2]).as_vec2();
+                let trilinear = inputs.scene.texture_filter == TextureFilter::Trilinear;
+                let glow = part.emission_texture.as_ref().map_or(Vec3::ONE, |glow| {
+                    sample_texture(glow, trilinear, (t, &corners), uv, x as i32, y)
+                });
+                lit = (lit + part.material.emission * glow).min(Vec3::splat(f32::MAX));
             }
             *pixel = P::from_linear(lit, inputs.srgb);
         }

@@ -2,7 +2,7 @@
 //! flat) or per-face (centroid flat) lighting, and the attribute layout of each model.
 
 use glam::{DMat4, DVec3, DVec4, Vec3};
-use lighting_math::{LightSet, Material};
+use lighting_math::{Eye, LightSet, Material};
 use rayon::prelude::*;
 use scene::Object;
 
@@ -67,6 +67,11 @@ pub struct ShadingFrame {
     pub eye: Vec3,
     /// The eye in f64 (for [`Precision::F64`]).
     pub eye64: DVec3,
+    /// The eye as the equation sees it: [`ShadingFrame::eye`], or the infinite viewer's
+    /// direction ([`scene::Scene::viewer`]).
+    pub view: Eye,
+    /// The same in f64.
+    pub view64: Eye<DVec3>,
     /// The lights, relative to the origin, sorted by type.
     pub lights: LightSet,
     /// The same in f64 (for [`Precision::F64`]).
@@ -80,6 +85,9 @@ impl ShadingFrame {
         (self.origin, self.at_eye) = (origin.point, origin.at_eye);
         self.eye64 = scene.camera.eye.as_dvec3() - self.origin;
         self.eye = self.eye64.as_vec3();
+        let target = scene.camera.target.as_dvec3() - self.origin;
+        self.view64 = scene.viewer.eye(self.eye64, target);
+        self.view = self.view64.convert();
         let origin = self.origin;
         self.lights.rebuild(scene.lights.iter().map(|l| l.relative_to(origin)));
         if precision == Precision::F64 {
@@ -105,13 +113,13 @@ impl Lighting<'_> {
     pub fn shade(&self, material: &Material, surface: SurfacePoint) -> Vec3 {
         let frame = self.frame;
         match self.precision {
-            Precision::F32 => frame.lights.shade(self.terms, material, surface, frame.eye),
+            Precision::F32 => frame.lights.shade(self.terms, material, surface, frame.view),
             Precision::F64 => {
                 let SurfacePoint { position, normal, color } = surface;
                 let surface = SurfacePoint::new(position.as_dvec3(), normal.as_dvec3(), color.as_dvec3());
                 // Rounded to f32 saturating: a sum past f32::MAX is not infinity (Gouraud would
                 // interpolate it into NaN).
-                let lit = frame.lights64.shade(self.terms, &material.convert(), surface, frame.eye64);
+                let lit = frame.lights64.shade(self.terms, &material.convert(), surface, frame.view64);
                 lit.as_vec3().min(Vec3::splat(f32::MAX))
             }
         }
@@ -142,6 +150,9 @@ pub struct VertexScratch {
     pub snapped: Vec<[i32; 2]>,
     /// Lit color per vertex (Gouraud, provoking flat).
     pub lit: Vec<Vec3>,
+    /// Lit color per vertex with the negated normal, for the back faces of two-sided parts
+    /// (`GL_LIGHT_MODEL_TWO_SIDE`; filled only for those parts' vertices).
+    pub lit_back: Vec<Vec3>,
     /// Marks the vertices [`VertexScratch::light_part`] must light (0) or has lit.
     pub lit_by: Vec<u32>,
 }
@@ -194,6 +205,7 @@ impl VertexScratch {
         }
         self.lit.clear();
         self.lit.resize(n, Vec3::ZERO);
+        self.lit_back.clear();
         self.lit_by.clear();
         self.lit_by.resize(n, u32::MAX);
     }
@@ -209,8 +221,12 @@ impl VertexScratch {
     }
 
     /// Lights every vertex that `indices` (one part's triangles) refer to, in parallel, for
-    /// the per-vertex models (Gouraud, provoking flat).
+    /// the per-vertex models (Gouraud, provoking flat); for a two-sided material, with the
+    /// negated normal too (into [`VertexScratch::lit_back`]).
     pub fn light_part(&mut self, object: &Object, indices: &[u32], material: &Material, lighting: &Lighting) {
+        if material.two_sided {
+            self.lit_back.resize(self.lit.len(), Vec3::ZERO);
+        }
         if indices.len() == object.mesh.indices.len() {
             // The part is the whole mesh: every vertex (one no triangle uses is never read).
             self.lit_by.fill(0);
@@ -220,10 +236,25 @@ impl VertexScratch {
             }
         }
         let (world, normals) = (&self.world, &self.normals);
+        let at = |v: usize, normal: Vec3| {
+            lighting.shade(material, SurfacePoint::new(world[v], normal, surface_color(object, v)))
+        };
+        if material.two_sided {
+            // Before the front colors: those mark the vertices done.
+            let back = |(v, (lit, used)): (usize, (&mut Vec3, &u32))| {
+                if *used == 0 {
+                    *lit = at(v, -normals[v]);
+                }
+            };
+            if self.lit.len() < PARALLEL_VERTICES {
+                self.lit_back.iter_mut().zip(self.lit_by.iter()).enumerate().for_each(back);
+            } else {
+                self.lit_back.par_iter_mut().zip(self.lit_by.par_iter()).enumerate().for_each(back);
+            }
+        }
         let light = |(v, (lit, used)): (usize, (&mut Vec3, &mut u32))| {
             if *used == 0 {
-                *lit = lighting
-                    .shade(material, SurfacePoint::new(world[v], normals[v], surface_color(object, v)));
+                *lit = at(v, normals[v]);
                 *used = u32::MAX;
             }
         };
@@ -232,6 +263,15 @@ impl VertexScratch {
         } else {
             self.lit.par_iter_mut().zip(self.lit_by.par_iter_mut()).enumerate().for_each(light);
         }
+    }
+
+    /// Whether triangle `corners` is a back face seen from `eye` (both in the shading frame):
+    /// its corners run clockwise on screen, which for a perspective camera is the eye on the
+    /// side of its plane its winding's normal `(b − a) × (c − a)` turns away from.
+    #[inline]
+    pub fn back_facing(&self, corners: [usize; 3], eye: Vec3) -> bool {
+        let [a, b, c] = corners.map(|v| self.world[v]);
+        (b - a).cross(c - a).dot(eye - a) < 0.0
     }
 }
 

@@ -89,6 +89,10 @@ pub(crate) fn frame_uniform(
         ambient: ambient.to_array(),
         counts: [summary.points as u32, summary.spots as u32, summary.directionals as u32, 0],
         viewport: [width as f32, height as f32, 0.0, 0.0],
+        view_direction: match scene.eye() {
+            lighting_math::Eye::Toward(v) => v.extend(0.0).to_array(),
+            _ => [0.0; 4],
+        },
         ..GpuFrame::default()
     }
 }

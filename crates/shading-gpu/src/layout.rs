@@ -21,6 +21,10 @@ pub struct GpuMaterial {
     pub ks: [f32; 3],
     /// Padding.
     pub _pad1: f32,
+    /// `E`.
+    pub emission: [f32; 3],
+    /// Padding.
+    pub _pad2: f32,
 }
 
 impl From<&Material> for GpuMaterial {
@@ -30,6 +34,7 @@ impl From<&Material> for GpuMaterial {
             shininess: m.shininess,
             kd: m.kd.to_array(),
             ks: m.ks.to_array(),
+            emission: m.emission.to_array(),
             ..Self::default()
         }
     }
@@ -153,6 +158,8 @@ pub struct GpuFrame {
     pub ray_across: [f32; 4],
     /// Its change per pixel down.
     pub ray_down: [f32; 4],
+    /// The infinite viewer's `v` (`xyz`, unit, or zero where the camera gives none).
+    pub view_direction: [f32; 4],
 }
 
 /// WGSL `Object`.
@@ -170,9 +177,9 @@ pub struct GpuObject {
     pub materials: [GpuMaterial; BATCH_MATERIALS],
 }
 
-/// The most distinct materials one batch draws at once: WGSL `BATCH_MATERIALS` (256 of
-/// 48 bytes keep the uniform within the 16 KiB every adapter binds).
-pub const BATCH_MATERIALS: usize = 256;
+/// The most distinct materials one batch draws at once: WGSL `BATCH_MATERIALS` (192 of
+/// 64 bytes keep the uniform within the 16 KiB every adapter binds).
+pub const BATCH_MATERIALS: usize = 192;
 
 impl GpuObject {
     /// The uniform for a batch of an object's parts (shaded from its centre; see

@@ -34,21 +34,33 @@ pub struct PipelineKey {
     /// A batch of several materials: each triangle names its own (`MANY_MATERIALS`); a
     /// batch of one reads its only material at a constant index, as before batching.
     pub many_materials: bool,
+    /// Back faces lit with the negated normal (the part's material is two-sided).
+    pub two_sided: bool,
+    /// `E` added to every fragment (the part's material emits).
+    pub emission: bool,
+    /// An emission texture multiplies `E`.
+    pub emission_textured: bool,
+    /// The infinite viewer: one `v` for every point.
+    pub infinite_viewer: bool,
 }
 
 impl PipelineKey {
-    /// The key for a scene's lights and switches, for a part drawn with `shading` (its
-    /// object's, [`Scene::shading_of`]), `textured` or not.
+    /// The key for a scene's lights and switches, for `part` drawn with `shading` (its
+    /// object's, [`Scene::shading_of`]): its texture, emission and two-sidedness.
     #[must_use]
     pub fn for_scene(
         scene: &Scene,
         summary: &LightSummary,
-        (shading, textured): (Shading, bool),
+        (shading, part): (Shading, &scene::Part),
         generic: bool,
     ) -> Self {
         Self {
             shading,
-            textured,
+            textured: part.texture.is_some(),
+            two_sided: part.material.two_sided,
+            emission: part.material.has_emission(),
+            emission_textured: part.material.has_emission() && part.emission_texture.is_some(),
+            infinite_viewer: scene.viewer == lighting_math::Viewer::Infinite,
             wireframe: scene.wireframe,
             points: if generic { 0 } else { summary.points as u32 },
             spots: if generic { 0 } else { summary.spots as u32 },
@@ -74,6 +86,10 @@ impl PipelineKey {
             ("ATTENUATION", flag(self.terms.attenuation)),
             ("GENERIC", flag(self.generic)),
             ("MANY_MATERIALS", flag(self.many_materials)),
+            ("TWO_SIDED", flag(self.two_sided)),
+            ("EMISSION", flag(self.emission)),
+            ("EMISSION_TEXTURED", flag(self.emission_textured)),
+            ("INFINITE_VIEWER", flag(self.infinite_viewer)),
         ]
     }
 }
@@ -121,6 +137,16 @@ impl Layouts {
                     binding: 1,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
                     count: None,
                 },
             ],

@@ -89,7 +89,8 @@ pub fn memory_estimate(scene: &Scene) -> u64 {
         for batch in batches(scene, &summary, object, false) {
             total = total.saturating_add(GPU_DRAW_BYTES + std::mem::size_of::<GpuObject>() as u64);
             // Each batch uploads its texture (RGBA, with its mip chain).
-            if let Some(t) = &object.parts[batch.start].texture {
+            let part = &object.parts[batch.start];
+            for t in part.texture.iter().chain(&part.emission_texture) {
                 total = total.saturating_add(mesh::Texture::bytes_for(t.width(), t.height(), true) / 3 * 4);
             }
         }
@@ -254,7 +255,7 @@ impl GpuRenderer {
             ],
         });
         let trilinear = scene.texture_filter == scene::TextureFilter::Trilinear;
-        let texture_view = match &first.texture {
+        let view_of = |texture: &Option<mesh::Texture>| match texture {
             Some(t) => {
                 let rgba = |level: &mesh::MipLevel| {
                     let bytes = level.texels.iter().flat_map(|&[r, g, b]| [r, g, b, 255]).collect();
@@ -269,6 +270,8 @@ impl GpuRenderer {
             }
             None => self.white.clone(),
         };
+        let texture_view = view_of(&first.texture);
+        let emission_view = view_of(&first.emission_texture);
         let texture_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("texture"),
             layout: &layouts.texture,
@@ -281,6 +284,10 @@ impl GpuRenderer {
                     binding: 1,
                     resource: wgpu::BindingResource::Sampler(&self.samplers[trilinear as usize]),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&emission_view),
+                },
             ],
         });
         let edges = scene.wireframe.then(|| {
@@ -292,7 +299,7 @@ impl GpuRenderer {
         });
         let key = PipelineKey {
             many_materials: materials.len() > 1,
-            ..PipelineKey::for_scene(scene, summary, (shading, first.texture.is_some()), self.generic)
+            ..PipelineKey::for_scene(scene, summary, (shading, first), self.generic)
         };
         self.pipelines.build(&self.context.device, key, COLOR_FORMAT);
         Ok(Some(GpuPart {
@@ -325,13 +332,14 @@ pub(crate) fn batches(
     generic: bool,
 ) -> Vec<std::ops::Range<usize>> {
     let shading = scene.shading_of(object);
-    let key = |part: &scene::Part| {
-        PipelineKey::for_scene(scene, summary, (shading, part.texture.is_some()), generic)
-    };
-    let same_texture = |a: &scene::Part, b: &scene::Part| match (&a.texture, &b.texture) {
+    let key = |part: &scene::Part| PipelineKey::for_scene(scene, summary, (shading, part), generic);
+    let same = |a: &Option<mesh::Texture>, b: &Option<mesh::Texture>| match (a, b) {
         (None, None) => true,
         (Some(a), Some(b)) => a.same_image(b),
         _ => false,
+    };
+    let same_texture = |a: &scene::Part, b: &scene::Part| {
+        same(&a.texture, &b.texture) && same(&a.emission_texture, &b.emission_texture)
     };
     let mut out: Vec<std::ops::Range<usize>> = Vec::new();
     // The distinct materials of the run being built.
@@ -550,6 +558,7 @@ fn per_pixel<'a>(
     let model = object.model.as_dmat4();
     let normal_matrix = mesh::normal_matrix(object.model);
     let eye = (scene.camera.eye.as_dvec3() - origin).as_vec3();
+    let view = scene.eye().map_position(|_| eye);
     let color = move |v: usize| mesh.colors.as_ref().map_or(object.color, |c| c[v]);
     let normal = move |v: usize| {
         let n = mesh.normals.as_ref().map_or(Vec3::ZERO, |n| n[v]);
@@ -557,14 +566,18 @@ fn per_pixel<'a>(
     };
     (part.indices.start / 3..part.indices.end / 3).map(move |t| {
         let corners = mesh.triangle(t);
+        let positions =
+            corners.map(|v| (model.transform_point3(mesh.positions[v].as_dvec3()) - origin).as_vec3());
+        // A back face of a two-sided material is bounded with the normals it is lit with.
+        let [a, b, c] = positions;
+        let back = (b - a).cross(c - a).dot(eye - a) < 0.0;
         let triangle = lighting_math::ShadedTriangle {
-            positions: corners
-                .map(|v| (model.transform_point3(mesh.positions[v].as_dvec3()) - origin).as_vec3()),
-            normals: corners.map(normal),
+            positions,
+            normals: corners.map(|v| part.material.facing_normal(normal(v), back)),
             colors: corners.map(color),
         };
         let bound =
-            lighting_math::gouraud_error_bound(&triangle, &part.material, lights, scene.specular, eye);
+            lighting_math::gouraud_error_bound(&triangle, &part.material, lights, scene.specular, view);
         !lighting_math::gouraud_suffices(bound, scene.error_budget)
     })
 }

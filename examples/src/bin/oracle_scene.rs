@@ -33,6 +33,10 @@ struct Arguments {
     /// Override the size, WIDTHxHEIGHT.
     #[arg(long)]
     size: Option<String>,
+    /// The oracle's mode: glsl (the equation per vertex or pixel) or fixed (OpenGL's own
+    /// fixed-function lighting: Blinn-Phong, per vertex).
+    #[arg(long, default_value = "glsl")]
+    mode: String,
 }
 
 fn list(v: Vec3) -> String {
@@ -72,7 +76,7 @@ fn run(arguments: &Arguments) -> Result<(), String> {
             indices.push([base + a, base + b, base + c]);
         }
         for part in &object.parts {
-            if part.texture.is_some() {
+            if part.texture.is_some() || part.emission_texture.is_some() {
                 return Err(format!("{}: the oracle has no textures", object.name));
             }
             match material {
@@ -125,11 +129,13 @@ fn run(arguments: &Arguments) -> Result<(), String> {
   "name": "{name}",
   "mesh": {{"positions": [{positions}], "normals": [{normals}], "colors": [{colors}], "indices": [{indices}]}},
   "camera": {{"eye": {eye}, "target": {target}, "up": {up}, "fov_deg": {fov}, "near": {near}, "far": {far}, "width": {w}, "height": {h}}},
-  "material": {{"Ka": {ka}, "Kd": {kd}, "Ks": {ks}, "shininess": {alpha}}},
+  "material": {{"Ka": {ka}, "Kd": {kd}, "Ks": {ks}, "Ke": {ke}, "shininess": {alpha}}},
+  "two_side": {two_side},
+  "local_viewer": {local_viewer},
   "lights": [{lights}],
   "background": {background},
   "shading": "{shading}",
-  "mode": "glsl",
+  "mode": "{mode}",
   "flat_mode": "{flat}",
   "specular": "{specular}"
 }}
@@ -151,6 +157,10 @@ fn run(arguments: &Arguments) -> Result<(), String> {
         kd = list(m.kd),
         ks = list(m.ks),
         alpha = m.shininess,
+        ke = list(m.emission),
+        two_side = m.two_sided,
+        local_viewer = scene.viewer == lighting_math::Viewer::Local,
+        mode = arguments.mode,
         lights = lights.join(", "),
         background = list(scene.output.background),
         shading = scene.shading.name(),

@@ -38,6 +38,10 @@ pub struct Arguments {
     /// Override the scene's specular model: phong or blinn-phong.
     #[arg(long, value_parser = parse_choice::<lighting_math::SpecularModel>)]
     specular: Option<lighting_math::SpecularModel>,
+    /// Override the scene's viewer model: local (v = normalize(e − p)) or infinite
+    /// (v = normalize(eye − target) everywhere).
+    #[arg(long, value_parser = parse_choice::<lighting_math::Viewer>)]
+    viewer: Option<lighting_math::Viewer>,
     /// Which renderer.
     #[arg(long, value_enum, default_value = "cpu")]
     backend: Backend,
@@ -92,6 +96,9 @@ fn apply_flags(scene: &mut Scene, arguments: &Arguments) -> Result<(), Failure> 
     }
     if let Some(specular) = arguments.specular {
         scene.specular = specular;
+    }
+    if let Some(viewer) = arguments.viewer {
+        scene.viewer = viewer;
     }
     if let Some((w, h)) = arguments.size {
         scene.output.width = w;
@@ -159,6 +166,7 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
             size: arguments.size,
             samples: arguments.samples,
             wireframe: arguments.wireframe,
+            viewer: arguments.viewer,
         };
         let model = scene::load_model_with(&arguments.scene, &settings, &options)
             .map_err(|e| Failure::bad_input(e.to_string()))?;
