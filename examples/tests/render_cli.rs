@@ -275,3 +275,35 @@ fn a_model_file_renders_framed_and_its_scene_renders_the_same_picture() {
     assert_eq!(std::fs::read(&model).unwrap(), std::fs::read(root().join(models[0])).unwrap());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--viewer` overrides the scene's `viewer` (and names the choices when misspelt); a model
+/// file's scene written by `--write-scene` keeps it, and the model's emission and two-sidedness
+/// come from the file itself.
+#[test]
+fn viewer_flag_and_the_fixed_function_model_files() {
+    let dir = temp_dir("viewer");
+    let scene = root().join("tests/scenes/fixed_infinite.toml");
+    let scene = scene.to_str().unwrap();
+    let (infinite, local) = (dir.join("infinite.png"), dir.join("local.png"));
+    let (code, _, err) = run(&[scene, "-o", infinite.to_str().unwrap(), "--size", "64x48"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = run(&[scene, "-o", local.to_str().unwrap(), "--size", "64x48", "--viewer", "local"]);
+    assert_eq!(code, 0, "{err}");
+    assert_ne!(std::fs::read(&infinite).unwrap(), std::fs::read(&local).unwrap());
+    let (code, _, err) = run(&[scene, "-o", local.to_str().unwrap(), "--viewer", "far"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("local") && err.contains("infinite"), "{err}");
+    let lamp = root().join("tests/assets/obj/emissive_cube/lamp.obj");
+    let written = dir.join("lamp.toml");
+    let png = dir.join("lamp.png");
+    let args =
+        [lamp.to_str().unwrap(), "-o", png.to_str().unwrap(), "--size", "64x48", "--viewer", "infinite"];
+    let (code, _, err) = run(&[&args[..], &["--write-scene", written.to_str().unwrap()]].concat());
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&written).unwrap();
+    assert!(text.contains("viewer = \"infinite\""), "{text}");
+    let loaded = scene::load_scene(&written).unwrap();
+    assert_eq!(loaded.objects[0].parts[0].material.emission, glam::Vec3::new(0.8, 0.6, 0.2));
+    assert!(loaded.objects[0].parts[0].emission_texture.is_some());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -26,15 +26,17 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some(ilumina::tradeoff::CSV_HEADER));
     let rows = ilumina::tradeoff::parse_csv(&text).unwrap();
-    // 3 surfaces × 5 models × (f32, f64) × 2 sample counts × 2 light counts on the CPU, and the
-    // f32 half again on the GPU where an adapter exists.
+    // 3 surfaces × 5 models × (f32, f64) × 2 viewers × 2 sample counts × 2 light counts on the
+    // CPU, and the f32 half again on the GPU where an adapter exists.
     let cpu = rows.iter().filter(|r| r.config.backend == ilumina::tradeoff::Backend::Cpu).count();
     let gpu = rows.len() - cpu;
-    assert_eq!(cpu, 120);
-    assert!(gpu == 0 || gpu == 60, "{gpu} GPU rows");
+    assert_eq!(cpu, 240);
+    assert!(gpu == 0 || gpu == 120, "{gpu} GPU rows");
     if std::env::var_os(shading_gpu::REQUIRE_ADAPTER_VARIABLE).is_some() {
-        assert_eq!(gpu, 60, "the GPU rows are required");
+        assert_eq!(gpu, 120, "the GPU rows are required");
     }
+    let infinite = |r: &&ilumina::tradeoff::Row| r.config.viewer == lighting_math::Viewer::Infinite;
+    assert_eq!(rows.iter().filter(infinite).count() * 2, rows.len());
     for r in &rows {
         let e = &r.errors;
         assert!(r.ms > 0.0 && r.ms.is_finite(), "{r:?}");
@@ -54,6 +56,7 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
                     && r.config.lights == 1
                     && r.config.backend == ilumina::tradeoff::Backend::Cpu
                     && r.config.precision == shading_cpu::Precision::F32
+                    && r.config.viewer == lighting_math::Viewer::Local
             })
             .unwrap()
             .errors
@@ -79,6 +82,10 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
     let stdout = String::from_utf8_lossy(&answer.stdout);
     assert!(answer.status.success(), "{stdout}");
     assert!(stdout.starts_with("cheapest with Rmse below 0.01: sphere "), "{stdout}");
+    // The viewer as one more dimension of --budget.
+    let far = tradeoff(&["--from", csv.to_str().unwrap(), "--budget", "0.05", "--viewer", "infinite"]);
+    let far_out = String::from_utf8_lossy(&far.stdout);
+    assert!(far.status.success() && far_out.contains("infinite viewer"), "{far_out}");
     let none = tradeoff(&["--from", csv.to_str().unwrap(), "--budget", "1e-12"]);
     assert_eq!(none.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&none.stdout).contains("no configuration"));
@@ -86,7 +93,7 @@ fn quick_sweep_writes_the_three_files_and_answers_budgets() {
     let broken = out.join("broken.csv");
     std::fs::write(
         &broken,
-        format!("{}\nsphere,phong,8,cpu,f32,phong,1,1,fast,0,0,0,0,1\n", ilumina::tradeoff::CSV_HEADER),
+        format!("{}\nsphere,phong,8,cpu,f32,phong,local,1,1,fast,0,0,0,0,1\n", ilumina::tradeoff::CSV_HEADER),
     )
     .unwrap();
     let bad = tradeoff(&["--from", broken.to_str().unwrap(), "--budget", "0.1"]);

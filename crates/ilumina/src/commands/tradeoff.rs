@@ -1,9 +1,9 @@
 //! `tradeoff`: the speed/accuracy study. Renders every configuration of the sweep (shading
-//! model × tessellation or normal weighting × backend × precision × specular model × samples
+//! model × tessellation or normal weighting × backend × precision × specular model × viewer (local, infinite) × samples
 //! × lights, at 1920×1080), times it, measures its error against an exact reference, and
 //! writes `tradeoff.md`, `tradeoff.csv` and `tradeoff.png` (see `crate::tradeoff`).
 //!
-//! `tradeoff [--quick] [--out DIR] [--budget E [--metric rmse|max|p99|visible] [--mesh M]]
+//! `tradeoff [--quick] [--out DIR] [--budget E [--metric rmse|max|p99|visible] [--mesh M] [--viewer V]]
 //! [--from tradeoff.csv]`
 
 use std::collections::HashMap;
@@ -54,6 +54,9 @@ pub struct Arguments {
     /// With --budget: only rows of this backend.
     #[arg(long, value_enum)]
     backend: Option<Backend>,
+    /// With --budget: only rows of this viewer model (local or infinite).
+    #[arg(long, value_parser = crate::parse_choice::<lighting_math::Viewer>)]
+    viewer: Option<lighting_math::Viewer>,
     /// Answer --budget from an earlier run's CSV instead of measuring.
     #[arg(long, value_name = "CSV")]
     from: Option<PathBuf>,
@@ -80,8 +83,12 @@ fn metric(flag: MetricFlag) -> Metric {
 /// Prints the answer to `--budget`; `false` when no row qualifies.
 fn answer_budget(rows: &[Row], arguments: &Arguments, budget: f64) -> bool {
     let metric = metric(arguments.metric);
-    let filter =
-        Filter { mesh: arguments.mesh.clone(), lights: arguments.lights, backend: arguments.backend };
+    let filter = Filter {
+        mesh: arguments.mesh.clone(),
+        lights: arguments.lights,
+        backend: arguments.backend,
+        viewer: arguments.viewer,
+    };
     match cheapest_within(rows, metric, budget, &filter) {
         Some(row) => {
             let _ = crate::say(format_args!(
@@ -245,7 +252,8 @@ fn run(arguments: &Arguments) -> Result<bool, Failure> {
         let reference = match references.entry(key) {
             std::collections::hash_map::Entry::Occupied(entry) => entry.into_mut(),
             std::collections::hash_map::Entry::Vacant(entry) => {
-                let scene = scenes.scene_for(config);
+                // The exact reference is the local viewer's, for both viewer models.
+                let scene = scene::Scene { viewer: lighting_math::Viewer::Local, ..scenes.scene_for(config) };
                 entry.insert(if is_sphere {
                     sphere_reference(&scene)
                 } else {

@@ -122,6 +122,8 @@ pub struct Filter {
     pub lights: Option<usize>,
     /// The backend.
     pub backend: Option<Backend>,
+    /// The viewer model.
+    pub viewer: Option<lighting_math::Viewer>,
 }
 
 impl Filter {
@@ -131,6 +133,7 @@ impl Filter {
         self.mesh.as_deref().is_none_or(|m| name == m || (m == "bunny" && name.starts_with("bunny-")))
             && self.lights.is_none_or(|l| row.config.lights == l)
             && self.backend.is_none_or(|b| row.config.backend == b)
+            && self.viewer.is_none_or(|v| row.config.viewer == v)
     }
 }
 
@@ -160,6 +163,7 @@ pub(crate) mod tests {
                 backend: Backend::Cpu,
                 precision: Precision::F32,
                 specular: SpecularModel::Phong,
+                viewer: lighting_math::Viewer::Local,
                 samples: 1,
                 lights: 1,
             },

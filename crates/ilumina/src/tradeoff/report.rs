@@ -36,11 +36,11 @@ pub fn groups(rows: &[Row]) -> Vec<(String, Vec<usize>)> {
 
 /// The CSV header.
 pub const CSV_HEADER: &str =
-    "mesh,shading,segments,backend,precision,specular,samples,lights,ms,rmse,max,p99,visible,per_pixel";
+    "mesh,shading,segments,backend,precision,specular,viewer,samples,lights,ms,rmse,max,p99,visible,per_pixel";
 
 /// The configuration columns shared by the CSV and the Markdown table: mesh, shading,
-/// segments, backend, precision, specular, samples, lights.
-fn config_columns(c: &Config) -> [String; 8] {
+/// segments, backend, precision, specular, viewer, samples, lights.
+fn config_columns(c: &Config) -> [String; 9] {
     [
         c.surface.mesh_name(),
         c.model.name().into(),
@@ -48,6 +48,7 @@ fn config_columns(c: &Config) -> [String; 8] {
         c.backend.name().into(),
         c.precision.name().into(),
         c.specular.name().into(),
+        c.viewer.name().into(),
         c.samples.to_string(),
         c.lights.to_string(),
     ]
@@ -88,8 +89,8 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
         }
         let at = |m: String| format!("line {}: {m}", index + 1);
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() != 14 {
-            return Err(at(format!("expected 14 fields, found {}", f.len())));
+        if f.len() != 15 {
+            return Err(at(format!("expected 15 fields, found {}", f.len())));
         }
         let number =
             |i: usize| f[i].trim().parse::<f64>().map_err(|_| at(format!("`{}` is not a number", f[i])));
@@ -118,18 +119,21 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
             .into_iter()
             .find(|s| s.name() == f[5])
             .ok_or_else(|| at(format!("unknown specular model `{}`", f[5])))?;
+        let viewer =
+            lighting_math::Viewer::from_name(f[6]).ok_or_else(|| at(format!("unknown viewer `{}`", f[6])))?;
         let config = Config {
             surface,
             model,
             backend,
             precision,
             specular,
-            samples: number(6)? as u32,
-            lights: number(7)? as usize,
+            viewer,
+            samples: number(7)? as u32,
+            lights: number(8)? as usize,
         };
         let errors =
-            Errors { rmse: number(9)?, max: number(10)?, p99: number(11)?, visible: number(12)?, pixels: 0 };
-        rows.push(Row { config, ms: number(8)?, errors, per_pixel: number(13)? });
+            Errors { rmse: number(10)?, max: number(11)?, p99: number(12)?, visible: number(13)?, pixels: 0 };
+        rows.push(Row { config, ms: number(9)?, errors, per_pixel: number(14)? });
     }
     Ok(rows)
 }
@@ -160,9 +164,9 @@ pub fn markdown(rows: &[Row], machine: &str, width: u32, height: u32) -> String 
 fn table<'a>(out: &mut String, rows: impl Iterator<Item = &'a Row>) {
     let _ = writeln!(
         out,
-        "| mesh | shading | segments | backend | precision | specular | samples | lights | ms | rmse | max | p99 | visible | per pixel |"
+        "| mesh | shading | segments | backend | precision | specular | viewer | samples | lights | ms | rmse | max | p99 | visible | per pixel |"
     );
-    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let e = &r.errors;
         let _ = writeln!(
@@ -183,7 +187,8 @@ fn table<'a>(out: &mut String, rows: impl Iterator<Item = &'a Row>) {
 pub const PANELS: [(&str, usize); 4] = [("sphere", 1), ("sphere", 8), ("bunny", 1), ("bunny", 8)];
 
 /// `tradeoff.png`: time against RMSE, log-log, one panel per scene of [`PANELS`] (Phong
-/// specular): every configuration a dot in its model's color, each model's own Pareto front
+/// specular): every configuration a dot in its model's color (a triangle for the infinite
+/// viewer), each model's own Pareto front
 /// a line, the panel's overall front ringed in black.
 pub fn plot(rows: &[Row], path: &Path, width: u32, height: u32) -> Result<(), String> {
     use plotters::prelude::*;
@@ -198,7 +203,7 @@ pub fn plot(rows: &[Row], path: &Path, width: u32, height: u32) -> Result<(), St
             .titled("Time against error (log-log); ringed: the Pareto front", ("sans-serif", 24))
             .map_err(e)?;
         for ((mesh, lights), area) in PANELS.into_iter().zip(root.split_evenly((2, 2))) {
-            let filter = Filter { mesh: Some(mesh.into()), lights: Some(lights), backend: None };
+            let filter = Filter { mesh: Some(mesh.into()), lights: Some(lights), ..Filter::default() };
             let panel: Vec<Row> = rows
                 .iter()
                 .filter(|r| filter.admits(r) && r.config.specular == SpecularModel::Phong)
@@ -259,7 +264,13 @@ fn draw_panel<DB: plotters::prelude::DrawingBackend>(
     ];
     for (model, color) in Model::all().into_iter().zip(colors.into_iter().cycle()) {
         let mine: Vec<Row> = rows.iter().filter(|r| r.config.model == model).cloned().collect();
-        chart.draw_series(mine.iter().map(|r| Circle::new(point(r), 2, color.filled()))).map_err(e)?;
+        // The local viewer's configurations as dots, the infinite viewer's as triangles.
+        let (local, infinite): (Vec<&Row>, Vec<&Row>) =
+            mine.iter().partition(|r| r.config.viewer == lighting_math::Viewer::Local);
+        chart.draw_series(local.iter().map(|r| Circle::new(point(r), 2, color.filled()))).map_err(e)?;
+        chart
+            .draw_series(infinite.iter().map(|r| TriangleMarker::new(point(r), 4, color.stroke_width(1))))
+            .map_err(e)?;
         let front: Vec<(f64, f64)> = pareto_front(&mine).iter().map(|&i| point(&mine[i])).collect();
         chart
             .draw_series(LineSeries::new(front, color.stroke_width(2)))
@@ -294,8 +305,13 @@ mod tests {
         assert_eq!(back.len(), 2);
         assert_eq!(back[1].config, rows[1].config);
         assert!((back[1].errors.rmse - 1e-5).abs() < 1e-12);
-        let broken = format!("{CSV_HEADER}\nsphere,phong,8,cpu,f32,phong,1,1,abc,0,0,0,0,1\n");
+        let broken = format!("{CSV_HEADER}\nsphere,phong,8,cpu,f32,phong,local,1,1,abc,0,0,0,0,1\n");
         assert_eq!(parse_csv(&broken).unwrap_err(), "line 2: `abc` is not a number");
+        let far = format!("{CSV_HEADER}\nsphere,phong,8,cpu,f32,phong,far,1,1,1,0,0,0,0,1\n");
+        assert_eq!(parse_csv(&far).unwrap_err(), "line 2: unknown viewer `far`");
+        let mut infinite = rows.clone();
+        infinite[0].config.viewer = lighting_math::Viewer::Infinite;
+        assert_eq!(parse_csv(&csv(&infinite)).unwrap()[0].config, infinite[0].config);
         assert!(parse_csv("mesh,shading\n").unwrap_err().starts_with("line 1"));
     }
 }

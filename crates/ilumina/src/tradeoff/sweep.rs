@@ -105,6 +105,9 @@ pub struct Config {
     pub precision: Precision,
     /// Phong or Blinn-Phong.
     pub specular: SpecularModel,
+    /// The local or the infinite viewer (errors always against the local viewer's exact
+    /// reference).
+    pub viewer: lighting_math::Viewer,
     /// Samples per pixel: 1 or 4.
     pub samples: u32,
     /// 1 (ambient and one point light) or 8 (the full set).
@@ -119,11 +122,12 @@ impl Config {
             Surface::Bunny { weighting } => format!("bunny, {} normals", weighting.name()),
         };
         format!(
-            "{surface}, {}, {} {}, {}, {} sample{}, {} light{}",
+            "{surface}, {}, {} {}, {}, {} viewer, {} sample{}, {} light{}",
             self.model.name(),
             self.backend,
             self.precision,
             self.specular,
+            self.viewer,
             self.samples,
             if self.samples == 1 { "" } else { "s" },
             self.lights,
@@ -143,6 +147,8 @@ pub struct Sweep {
     pub backends: Vec<Backend>,
     /// Specular models.
     pub speculars: Vec<SpecularModel>,
+    /// Viewer models.
+    pub viewers: Vec<lighting_math::Viewer>,
     /// Samples per pixel.
     pub samples: Vec<u32>,
     /// Light counts.
@@ -158,6 +164,7 @@ impl Sweep {
             weightings: vec![Weighting::Uniform, Weighting::Area, Weighting::Angle],
             backends: vec![Backend::Cpu, Backend::Gpu],
             speculars: vec![SpecularModel::Phong, SpecularModel::BlinnPhong],
+            viewers: lighting_math::Viewer::EVERY.to_vec(),
             samples: vec![1, 4],
             lights: vec![1, 8],
         }
@@ -170,6 +177,7 @@ impl Sweep {
             weightings: vec![Weighting::Angle],
             backends: vec![Backend::Cpu, Backend::Gpu],
             speculars: vec![SpecularModel::Phong],
+            viewers: lighting_math::Viewer::EVERY.to_vec(),
             samples: vec![1, 4],
             lights: vec![1, 8],
         }
@@ -184,7 +192,9 @@ impl Sweep {
             .chain(self.weightings.iter().map(|&weighting| Surface::Bunny { weighting }))
             .collect();
         let mut out = Vec::new();
-        for &specular in &self.speculars {
+        for (&specular, &viewer) in
+            self.speculars.iter().flat_map(|s| self.viewers.iter().map(move |v| (s, v)))
+        {
             for &lights in &self.lights {
                 for &surface in &surfaces {
                     for &samples in &self.samples {
@@ -201,6 +211,7 @@ impl Sweep {
                                         backend,
                                         precision,
                                         specular,
+                                        viewer,
                                         samples,
                                         lights,
                                     });
@@ -275,6 +286,7 @@ impl Scenes {
         scene.objects[0] = self.object(config.surface);
         config.model.apply(&mut scene);
         scene.specular = config.specular;
+        scene.viewer = config.viewer;
         scene.output.samples = config.samples;
         keep_lights(&mut scene, config.lights);
         scene

@@ -70,7 +70,8 @@ pub fn show(
     }
     ui.separator();
     egui::ScrollArea::vertical().show(ui, |ui| {
-        let before = (view.shading, view.specular, view.srgb, view.wireframe, view.axes, view.term);
+        let before =
+            (view.shading, view.specular, view.viewer, view.srgb, view.wireframe, view.axes, view.term);
         egui::Grid::new("switches").num_columns(2).show(ui, |ui| {
             ui.label("shading");
             choice(ui, "shading", &mut view.shading, Shading::EVERY.iter().map(|&s| (s, s.name())));
@@ -78,6 +79,10 @@ pub fn show(
             ui.label("specular");
             let models = SpecularModel::ALL;
             choice(ui, "specular", &mut view.specular, models.iter().map(|&s| (s, s.name())));
+            ui.end_row();
+            ui.label("viewer");
+            let viewers = lighting_math::Viewer::EVERY;
+            choice(ui, "viewer", &mut view.viewer, viewers.iter().map(|&v| (v, v.name())));
             ui.end_row();
             ui.label("terms");
             choice(ui, "terms", &mut view.term, Term::EVERY.iter().map(|&t| (t, t.label())));
@@ -90,7 +95,9 @@ pub fn show(
             ui.checkbox(&mut view.axes, "axes");
             ui.checkbox(&mut view.gizmos, "light gizmos");
         });
-        if before != (view.shading, view.specular, view.srgb, view.wireframe, view.axes, view.term) {
+        if before
+            != (view.shading, view.specular, view.viewer, view.srgb, view.wireframe, view.axes, view.term)
+        {
             view.changed = true;
         }
         let mut edited = false;
@@ -430,7 +437,23 @@ fn objects(ui: &mut Ui, view: &mut View, layout: &mut Layout) -> bool {
                         0.5,
                         0.0..=1e6,
                     );
+                    edited |= vector(
+                        ui,
+                        layout,
+                        &name("E"),
+                        &mut overrides.emission,
+                        array(m.emission),
+                        0.01,
+                        0.0..=1e6,
+                    );
                 });
+                let mut two_sided = overrides.two_sided.unwrap_or(m.two_sided);
+                let check = ui.checkbox(&mut two_sided, "two-sided (back faces lit with −n)");
+                layout.insert(name("two-sided"), check.rect);
+                if check.changed() {
+                    overrides.two_sided = Some(two_sided);
+                    edited = true;
+                }
                 if *overrides == MaterialFile::default() && !edited {
                     raw.material = None;
                 }

@@ -67,9 +67,12 @@ impl Term {
         }
     }
 
-    /// `material` showing only this term.
+    /// `material` showing only this term (an isolated term shows no emission).
     fn isolate(self, material: &mut lighting_math::Material) {
         let [ka, kd, ks] = self.zeroes();
+        if self != Term::All {
+            material.emission = Vec3::ZERO;
+        }
         for (zero, k) in [(ka, &mut material.ka), (kd, &mut material.kd), (ks, &mut material.ks)] {
             if zero {
                 *k = Vec3::ZERO;
@@ -80,6 +83,9 @@ impl Term {
     /// The same, as overrides of a scene file's material.
     fn isolate_file(self, material: &mut MaterialFile) {
         let [ka, kd, ks] = self.zeroes();
+        if self != Term::All {
+            material.emission = Some([0.0; 3]);
+        }
         for (zero, k) in
             [(ka, &mut material.ambient), (kd, &mut material.diffuse), (ks, &mut material.specular)]
         {
@@ -126,6 +132,8 @@ pub struct View {
     pub shading: Shading,
     /// The specular model.
     pub specular: SpecularModel,
+    /// The local or the infinite viewer.
+    pub viewer: lighting_math::Viewer,
     /// The sRGB transfer function on output.
     pub srgb: bool,
     /// Draw edges only.
@@ -171,6 +179,7 @@ impl View {
         Self {
             shading,
             specular: first.specular,
+            viewer: first.viewer,
             srgb: first.output.srgb,
             wireframe: first.wireframe,
             axes: true,
@@ -274,6 +283,7 @@ impl View {
         }
         scene.shading = self.shading;
         scene.specular = self.specular;
+        scene.viewer = self.viewer;
         scene.output.srgb = self.srgb;
         scene.wireframe = self.wireframe;
         scene.output.width = width.max(1);
@@ -302,6 +312,7 @@ impl View {
         }
         file.shading = Some(self.shading.name().to_string());
         file.specular = Some(self.specular.name().to_string());
+        file.viewer = Some(self.viewer.name().to_string());
         file.wireframe = self.wireframe.then_some(true);
         file.axes = match (self.axes, file.axes) {
             (false, _) => None,
@@ -580,9 +591,13 @@ mod tests {
             exponent: Some(3.0),
         });
         document.file.objects[0].material.as_mut().unwrap().shininess = Some(7.5);
+        document.file.objects[0].material.as_mut().unwrap().emission = Some([0.25, 0.0, 0.5]);
+        document.file.objects[0].material.as_mut().unwrap().two_sided = Some(true);
         document.file.objects[0].shading = Some("gouraud".into());
         document.refresh();
+        v.viewer = lighting_math::Viewer::Infinite;
         assert_eq!(v.document().error, None);
+        assert_eq!(v.document().live.objects[0].parts[0].material.emission, Vec3::new(0.25, 0.0, 0.5));
         let shown = v.scene(97, 61);
         assert_eq!(shown.lights.len(), 2);
         let text = v.scene_file(97, 61).to_toml();
@@ -594,6 +609,9 @@ mod tests {
         let mut expected = shown.clone();
         (loaded.inputs, expected.inputs, loaded.source, expected.source) = (vec![], vec![], None, None);
         assert_eq!(loaded, expected, "{text}");
+        // The viewer model and two-sidedness are saved (the isolated term shows no emission).
+        assert_eq!(loaded.viewer, lighting_math::Viewer::Infinite);
+        assert!(loaded.objects[0].parts[0].material.two_sided);
         assert_eq!(
             shading_cpu::render(&loaded).unwrap().pixels(),
             shading_cpu::render(&shown).unwrap().pixels()
