@@ -149,14 +149,15 @@ pub(crate) fn triangle_vertices(
     shading: Shading,
     back: bool,
 ) -> [ClipVertex; 3] {
-    let sign = if back { -1.0 } else { 1.0 };
+    // The side's lit colors and the normals' sign, once for the three corners.
+    let (lit, sign) = if back { (&scratch.lit_back, -1.0) } else { (&scratch.lit, 1.0) };
     let uvs = object.mesh.uvs.as_deref();
     let mut out = [ClipVertex::default(); 3];
     for (k, &v) in corners.iter().enumerate() {
         let mut a = [0.0f32; MAX_ATTRIBUTES];
         match shading {
             Shading::Gouraud => {
-                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&lit_colors(scratch, back)[v].to_array());
+                a[layout::COLOR..layout::COLOR + 3].copy_from_slice(&lit[v].to_array());
             }
             Shading::Flat => {}
             // Phong, adaptive.
