@@ -307,3 +307,30 @@ fn viewer_flag_and_the_fixed_function_model_files() {
     assert!(loaded.objects[0].parts[0].emission_texture.is_some());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `render SCENE --probe X,Y` explains a pixel of the lesson's cube: the terms, the sum, the
+/// value drawn; a pixel outside the image is bad input; the background says so.
+#[test]
+fn probe_explains_a_pixel() {
+    let (code, out, err) = run(&[&scene_path(), "--probe", "300,200"]);
+    assert_eq!(code, 0, "{err}");
+    for expected in [
+        "pixel (300, 200): objects[0] (lesson-cube)",
+        "light 0 (point): l = (",
+        "n·l = ",
+        "f_att = ",
+        "S = ",
+        "I per pixel (Phong)",
+        "drawn: [255, 0, 0]/255",
+    ] {
+        assert!(out.contains(expected), "{expected:?} missing from:\n{out}");
+    }
+    let (code, out, err) = run(&[&scene_path(), "--probe", "2,2", "--shading", "gouraud"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("the background"), "{out}");
+    let (code, _, err) = run(&[&scene_path(), "--probe", "600,10"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("outside the 600x600 image"), "{err}");
+    let (code, _, err) = run(&[&scene_path(), "--probe", "3"]);
+    assert_eq!(code, 2, "{err}");
+}

@@ -6,6 +6,7 @@ pub mod commands;
 pub mod lesson;
 pub mod lesson_cubes;
 pub mod lesson_dice;
+pub mod probe;
 pub mod sheet;
 pub mod tradeoff;
 

@@ -33,7 +33,7 @@
 //! | `Kd ⊙ Ld · max(n·l, 0)` | the diffuse term | [`diffuse`] |
 //! | `Ks ⊙ Ls · S` | the specular term, zero wherever `n·l ≤ 0` | [`specular`] |
 //! | `E` | the material's emission, added once: not attenuated, not multiplied by `C`, lit by no light | [`Material::emission`] |
-//! | `I` | the whole sum | [`shade`], [`LightSet::shade_with`] |
+//! | `I` | the whole sum | [`shade`], [`LightSet::shade_with`]; term by term: [`explain`] |
 //!
 //! `x^0 = 1` for every `x ≥ 0`, including `0` ([`power`]). Nothing is clamped here: an
 //! 8-bit image clamps at output ([`quantize_8bit`]: `floor(255·c + 0.5)`), sRGB is optional
@@ -113,6 +113,7 @@ extern crate alloc;
 
 mod color;
 mod error;
+mod explain;
 pub mod interpolation;
 mod light;
 mod light_set;
@@ -126,6 +127,7 @@ mod viewer;
 
 pub use color::{clamp_color, quantize_8bit, srgb_decode, srgb_encode};
 pub use error::{Parameter, ParameterError};
+pub use explain::{explain, Explanation, LightKind, LightTerm};
 pub use interpolation::{gouraud_error_bound, gouraud_suffices, ShadedTriangle, DEFAULT_ERROR_BUDGET};
 pub use light::{
     AmbientLight, Attenuation, DirectionalLight, Light, LightColors, PointLight, SpotCone, SpotLight,

@@ -40,6 +40,7 @@ pub mod file;
 mod framebuffer;
 mod load;
 pub mod model;
+mod pick;
 mod resolve;
 #[doc = include_str!("../schema.md")]
 pub mod schema {
@@ -66,6 +67,7 @@ pub use lighting_math::glam;
 pub use lighting_math::{Eye, Viewer};
 pub use load::{load_scene, load_scene_with, parse_scene, parse_scene_with, LoadOptions};
 pub use model::{is_model_file, load_model, load_model_with, ModelScene, ModelSettings, DEFAULT_RIG};
+pub use pick::Pick;
 pub use scene::{
     axes, Camera, Cull, FlatSource, Line, Normals, Object, Output, Part, PixelRays, Scene, SceneNeeds,
     Shading, ShadingOrigin, TextureFilter,

@@ -71,9 +71,42 @@ pub struct Arguments {
     /// Render threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
+    /// Explain pixel X,Y (column, row; row 0 at the top): the surface point, each light's
+    /// vectors and factors, each term, their sum and the value drawn. `-o` is then optional.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel)]
+    probe: Option<(u32, u32)>,
     /// Memory budget in MiB for the framebuffer and triangles.
     #[arg(long, value_name = "MIB", default_value_t = scene::DEFAULT_MEMORY_BUDGET >> 20)]
     memory_budget: u64,
+}
+
+fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
+    let (x, y) = text.split_once(',').ok_or_else(|| format!("`{text}` is not X,Y"))?;
+    let number =
+        |t: &str| t.trim().parse::<u32>().map_err(|_| format!("`{t}` in `{text}` is not a pixel coordinate"));
+    Ok((number(x)?, number(y)?))
+}
+
+/// Prints the explanation of the `--probe` pixel of `scene`, whose 8-bit image `drawn` gives.
+fn report_probe(scene: &scene::Scene, (x, y): (u32, u32), drawn: &image::RgbImage) -> Result<(), Failure> {
+    let pixel = drawn.get_pixel(x, y).0;
+    let text = match crate::probe::probe(scene, x, y) {
+        Some(probe) => {
+            let mut text = probe.text(scene, Some(pixel));
+            if scene.output.samples > 1 {
+                text.push_str(
+                    "  (4 samples a pixel: the drawn value averages them; the model's is at the centre)\n",
+                );
+            }
+            if scene.wireframe {
+                text.push_str("  (wireframe: only the triangles' edges are drawn)\n");
+            }
+            text
+        }
+        None => format!("pixel ({x}, {y}): the background, drawn {pixel:?}/255\n"),
+    };
+    crate::say(text.trim_end())?;
+    Ok(())
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -125,8 +158,10 @@ fn apply_flags(scene: &mut Scene, arguments: &Arguments) -> Result<(), Failure> 
 }
 
 fn run(arguments: &Arguments) -> Result<(), Failure> {
-    if arguments.output.is_none() && arguments.bench.is_none() {
-        return Err(Failure::bad_input("an output is required: -o OUT.png (optional only with --bench)"));
+    if arguments.output.is_none() && arguments.bench.is_none() && arguments.probe.is_none() {
+        return Err(Failure::bad_input(
+            "an output is required: -o OUT.png (optional only with --bench or --probe)",
+        ));
     }
     if arguments.backend == Backend::Cpu && arguments.gpu_generic {
         return Err(Failure::bad_input("--gpu-generic is the GPU renderer's only (add --backend gpu)"));
@@ -178,6 +213,16 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     };
     crate::warn_all(&scene.warnings);
     apply_flags(&mut scene, arguments)?;
+    if let Some((x, y)) = arguments.probe {
+        let (width, height) = (scene.output.width, scene.output.height);
+        if x >= width || y >= height {
+            return Err(Failure::bad_input(format!(
+                "--probe {x},{y} is outside the {width}x{height} image (columns 0 to {}, rows 0 to {})",
+                width - 1,
+                height - 1
+            )));
+        }
+    }
     // The output must not be any file the scene read: meshes, material libraries, buffers,
     // textures.
     inputs.extend(scene.inputs.iter().cloned());
@@ -221,6 +266,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         if let (Some(output), Some(format)) = (&arguments.output, format) {
             write_image(&image, output, format, scene.output.srgb)?;
         }
+        if let Some(pixel) = arguments.probe {
+            report_probe(&scene, pixel, &image.to_rgb8(scene.output.srgb))?;
+        }
         return Ok(());
     }
     let precision = match arguments.precision {
@@ -245,6 +293,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
         if let Some(output) = &arguments.output {
             write_image(&image, output, shading_cpu::ImageFormat::Exr, scene.output.srgb)?;
         }
+        if let Some(pixel) = arguments.probe {
+            report_probe(&scene, pixel, &image.to_rgb8(scene.output.srgb))?;
+        }
         return Ok(());
     }
     let mut image = shading_cpu::Rgba8Framebuffer::default();
@@ -264,6 +315,9 @@ fn run(arguments: &Arguments) -> Result<(), Failure> {
     bench_again(arguments.bench, || _ = renderer.render_rgba8_into(&scene, &mut image))?;
     if let Some(output) = &arguments.output {
         write_png8(&image, output)?;
+    }
+    if let Some(pixel) = arguments.probe {
+        report_probe(&scene, pixel, &image.to_rgb8())?;
     }
     Ok(())
 }
