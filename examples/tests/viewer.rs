@@ -275,3 +275,93 @@ fn the_panel_changes_values_and_its_saved_scene_renders_the_same_picture() {
     drop(display);
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// Starts the viewer on `display` with `args` and `--report`, its output piped.
+fn spawn_viewer(display: &Display, dir: &std::path::Path, args: &[&str]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_viewer"))
+        .args(args)
+        .arg("--report")
+        .envs(display.variables.clone())
+        .env("XDG_RUNTIME_DIR", dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Waits for `viewer` (after an Escape) and returns what it printed.
+fn finish(display: &Display, viewer: std::process::Child) -> String {
+    display.xdotool(&["key", "Escape"]);
+    let output = viewer.wait_with_output().unwrap();
+    let text =
+        String::from_utf8_lossy(&output.stdout).into_owned() + &String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "viewer failed: {text}");
+    text
+}
+
+/// The camera's orbit the viewer printed at exit.
+fn azimuth(printed: &str) -> f64 {
+    let line =
+        printed.lines().find(|l| l.starts_with("view azimuth=")).unwrap_or_else(|| panic!("{printed}"));
+    line["view azimuth=".len()..].split_whitespace().next().unwrap().parse().unwrap()
+}
+
+/// A drag of 150 pixels in 0.3 s orbits as far at 5 frames a second (a forced 200 ms frame,
+/// on the bunny) as at full speed: every motion event counts, whenever the frame comes. An idle
+/// window uses no CPU. A click on the picture explains its pixel. On the default renderer
+/// (the CPU one where the only adapter is CPU-emulated, as in CI).
+#[test]
+fn no_input_is_lost_an_idle_window_is_idle_and_a_click_explains_a_pixel() {
+    let dir = std::env::temp_dir().join(format!("ilumina-viewer-input-rate-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let Some(display) = Display::start(&dir) else { return };
+    let bunny = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/bench/bunny.toml");
+    let mut orbits = Vec::new();
+    for slow in ["0", "200"] {
+        let viewer = spawn_viewer(&display, &dir, &[bunny, "--slow-frame", slow]);
+        display.xdotool(&["search", "--sync", "--name", "ilumina", "windowfocus", "--sync"]);
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        // 150 pixels to the right in six steps of 50 ms, press to release within 0.3 s.
+        let mut script = String::from("mousemove 200 300 mousedown 1");
+        for step in 1..=6 {
+            script += &format!(" mousemove {} 300 sleep 0.05", 200 + 25 * step);
+        }
+        script += " mouseup 1";
+        display.xdotool(&script.split_whitespace().collect::<Vec<_>>());
+        orbits.push(azimuth(&finish(&display, viewer)));
+    }
+    assert!((orbits[0] - -1.5).abs() < 1e-6, "full speed: the drag orbited {}", orbits[0]);
+    assert!(
+        (orbits[1] - orbits[0]).abs() < 1e-6,
+        "at 5 fps the drag orbited {}, at full speed {}",
+        orbits[1],
+        orbits[0]
+    );
+
+    // Idle: no input, nothing moving, for 3 s after the window settles.
+    let viewer = spawn_viewer(&display, &dir, &[]);
+    display.xdotool(&["search", "--sync", "--name", "ilumina", "windowfocus", "--sync"]);
+    std::thread::sleep(std::time::Duration::from_millis(2000));
+    let ticks = |pid: u32| {
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+        let fields: Vec<&str> = stat.rsplit_once(')').unwrap().1.split_whitespace().collect();
+        fields[11].parse::<u64>().unwrap() + fields[12].parse::<u64>().unwrap()
+    };
+    let (before, start) = (ticks(viewer.id()), std::time::Instant::now());
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let used = (ticks(viewer.id()) - before) as f64 / 100.0 / start.elapsed().as_secs_f64();
+    assert!(used < 0.02, "an idle viewer used {:.1}% of a core", used * 100.0);
+    // A click on the picture (the lesson's cube, at the window's centre left).
+    display.xdotool(&["mousemove", "300", "320", "click", "1"]);
+    let printed = finish(&display, viewer);
+    assert!(printed.contains("pixel (300, 320): objects[0] (lesson-cube)"), "{printed}");
+    assert!(printed.contains("light 0 (point): l = ("), "{printed}");
+    assert!(
+        printed.contains("frame_ms median=")
+            && printed.contains(" picture=")
+            && printed.contains(" present=")
+    );
+    drop(display);
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -6,23 +6,28 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use winit::application::ApplicationHandler;
-use winit::event::{ElementState, KeyEvent, WindowEvent};
-use winit::event_loop::ActiveEventLoop;
+use winit::event::{ElementState, KeyEvent, StartCause, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow};
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Window, WindowId};
 
 use super::document::open;
 use super::gizmos;
-use super::panel::{self, Status, PANEL_WIDTH};
-use super::present::{PanelWindow, PlainWindow, Presenter};
+use super::panel::{Status, PANEL_WIDTH};
+use super::present::{FrameTimes, PanelWindow, Presenter, SoftwareWindow};
 use super::view::{View, KEY_HELP};
 use crate::lesson::Backend;
 use crate::Failure;
 
 /// What the command line asks of the viewer (see `Arguments`).
 pub(super) struct Options {
-    /// Which renderer draws the picture.
-    pub backend: Backend,
+    /// Which renderer draws the picture; `None`: the fastest on the machine (the GPU one on a
+    /// real GPU, else the CPU one, presented without a GPU round trip).
+    pub backend: Option<Backend>,
+    /// Sleep this long in every frame (tests: a slow frame must lose no input).
+    pub slow_frame: Option<Duration>,
+    /// Print the frame times and the camera at exit (as `--frames` does).
+    pub report: bool,
     /// Render this many frames, save the last and exit.
     pub frames: Option<u64>,
     /// Where screenshots go.
@@ -53,6 +58,14 @@ pub(super) struct App {
     last_turn: Instant,
     /// How long the last frame took to draw.
     frame_time: Duration,
+    /// Where the frames' time went, frame by frame (for `--frames`'s report).
+    times: Vec<FrameTimes>,
+    /// The left button's press on the picture, where it was (a release there is a click).
+    press: Option<(f64, f64)>,
+    /// The last pixel clicked, explained.
+    probe: String,
+    /// Where the cursor is, window pixels.
+    cursor: (f64, f64),
     /// What the panel says of the last save.
     pub(super) message: String,
     /// The layout last written to `--layout`.
@@ -74,6 +87,10 @@ impl App {
             last_frame: Instant::now(),
             last_turn: Instant::now(),
             frame_time: Duration::ZERO,
+            times: Vec::new(),
+            press: None,
+            cursor: (0.0, 0.0),
+            probe: String::new(),
             message: String::new(),
             written_layout: String::new(),
             failure: None,
@@ -88,10 +105,6 @@ impl App {
         let now = Instant::now();
         self.view.advance(now.duration_since(self.last_turn).as_secs_f32().min(0.25));
         self.last_turn = now;
-        if let Some(Presenter::Plain(_)) = self.presenter {
-            let size = window.inner_size();
-            self.picture_size = (size.width.max(1), size.height.max(1));
-        }
         let (width, height) = self.picture_size;
         let scene = self.view.scene(width, height);
         let mut display = scene.clone();
@@ -99,29 +112,33 @@ impl App {
             display.lines.extend(gizmos::gizmos(&scene));
         }
         let start = Instant::now();
+        let last = self.times.last().copied().unwrap_or_default();
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
         let status = Status {
-            milliseconds: self.frame_time.as_secs_f64() * 1e3,
-            backend: match &self.presenter {
-                Some(Presenter::Panel(p)) => p.backend(),
-                _ => "CPU".into(),
-            },
+            milliseconds: ms(self.frame_time),
+            breakdown: [ms(last.picture), ms(last.panel), ms(last.present)],
+            probe: self.probe.clone(),
+            backend: self.presenter.as_ref().map_or_else(String::new, Presenter::backend),
             gpu_available: matches!(self.presenter, Some(Presenter::Panel(_))),
             message: self.message.clone(),
         };
+        let size = &mut self.picture_size;
         let actions = match self.presenter.as_mut() {
-            Some(Presenter::Panel(p)) => {
-                match p.frame(&mut self.view, &display, &status, &mut self.picture_size)? {
-                    Some(actions) => actions,
-                    None => return Ok(()),
-                }
-            }
-            Some(Presenter::Plain(p)) => {
-                p.present(&display)?;
-                panel::Actions::default()
-            }
+            Some(Presenter::Panel(p)) => p.frame(&mut self.view, &display, &status, size)?,
+            Some(Presenter::Software(p)) => p.frame(&mut self.view, &display, &status, size)?,
             None => return Ok(()),
         };
+        let Some(actions) = actions else {
+            window.request_redraw();
+            return Ok(());
+        };
+        if let Some(slow) = self.options.slow_frame {
+            std::thread::sleep(slow);
+        }
         self.frame_time = start.elapsed();
+        if let Some(presenter) = &self.presenter {
+            self.times.push(presenter.times());
+        }
         window.set_title(&self.view.title(self.frame_time.as_secs_f64() * 1e3, &status.backend));
         self.frames += 1;
         self.write_layout();
@@ -138,15 +155,40 @@ impl App {
             event_loop.exit();
             return Ok(());
         }
-        self.throttle(&window);
-        window.request_redraw();
+        // The next frame only while something moves, egui animates, or frames are counted:
+        // an idle window draws nothing.
+        let repaint = self.presenter.as_ref().and_then(Presenter::repaint);
+        if self.options.frames.is_some() || self.view.moving() || repaint == Some(Duration::ZERO) {
+            self.throttle(&window);
+            window.request_redraw();
+        } else if let Some(delay) = repaint.filter(|d| *d < Duration::from_secs(10)) {
+            event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + delay));
+        }
         Ok(())
+    }
+
+    /// A click on the picture at `(x, y)` (window pixels): the pixel explained, printed and
+    /// shown on the panel.
+    fn click(&mut self, (x, y): (f64, f64)) {
+        let (width, height) = self.picture_size;
+        let (px, py) = (x.max(0.0) as u32, y.max(0.0) as u32);
+        if px >= width || py >= height {
+            return;
+        }
+        let scene = self.view.scene(width, height);
+        let drawn = self.presenter.as_mut().and_then(|p| p.render(&scene).ok());
+        let drawn = drawn.map(|image| image.to_rgb8(scene.output.srgb));
+        self.probe = match crate::probe::probe(&scene, px, py) {
+            Some(probe) => probe.text(&scene, drawn.map(|d| d.get_pixel(px, py).0)),
+            None => format!("pixel ({px}, {py}): the background\n"),
+        };
+        let _ = crate::say(self.probe.trim_end());
     }
 
     /// Writes the panel's layout to `--layout` where it changed (atomically: a reader never
     /// sees half of it).
     fn write_layout(&mut self) {
-        let (Some(path), Some(Presenter::Panel(p))) = (&self.options.layout, &self.presenter) else {
+        let (Some(path), Some(p)) = (&self.options.layout, &self.presenter) else {
             return;
         };
         let entries: Vec<String> = p
@@ -186,7 +228,7 @@ impl App {
             }
             KeyCode::KeyH => {
                 self.view.key(code);
-                if matches!(self.presenter, Some(Presenter::Plain(_))) {
+                if !self.view.panel {
                     let _ = crate::say(KEY_HELP);
                 }
             }
@@ -221,18 +263,27 @@ impl ApplicationHandler for App {
                 return;
             }
         };
-        let presenter = match PanelWindow::open(&window, event_loop, self.options.backend == Backend::Cpu) {
-            Ok(p) => Ok(Presenter::Panel(Box::new(p))),
-            Err(e) => {
-                if self.options.backend == Backend::Gpu {
-                    crate::complain(&format!(
-                        "warning: GPU renderer unavailable ({}); falling back to the CPU renderer",
-                        crate::bounded(&e.to_string())
-                    ));
-                }
-                PlainWindow::open(&window).map(|c| Presenter::Plain(Box::new(c)))
-            }
+        event_loop.set_control_flow(ControlFlow::Wait);
+        let presenter = match self.options.backend {
+            // The CPU renderer, asked for: drawn without a GPU at all.
+            Some(Backend::Cpu) => Err(None),
+            backend => match PanelWindow::open(&window, event_loop, false) {
+                // A CPU-emulated GPU draws slower than the CPU renderer, and presenting through
+                // it costs more than the picture: unless the GPU is asked for, the CPU draws.
+                Ok(p) if backend.is_none() && p.emulated() => Err(None),
+                Ok(p) => Ok(Presenter::Panel(Box::new(p))),
+                Err(e) => Err(Some(e)),
+            },
         };
+        let presenter = presenter.or_else(|error| {
+            if let (Some(e), Some(Backend::Gpu)) = (error, self.options.backend) {
+                crate::complain(&format!(
+                    "warning: GPU renderer unavailable ({}); falling back to the CPU renderer",
+                    crate::bounded(&e.to_string())
+                ));
+            }
+            SoftwareWindow::open(&window, event_loop).map(|c| Presenter::Software(Box::new(c)))
+        });
         match presenter {
             Ok(p) => self.presenter = Some(p),
             Err(e) => {
@@ -250,8 +301,23 @@ impl ApplicationHandler for App {
         // field) does not reach the view.
         // Keys go to the view unless the user is typing into one of the panel's fields.
         let (consumed, typing) = match self.presenter.as_mut() {
-            Some(Presenter::Panel(p)) => p.handle_event(&event, self.view.panel),
-            _ => (false, false),
+            Some(p) => p.handle_event(&event, self.view.panel),
+            None => (false, false),
+        };
+        // Input is applied as it arrives, whatever the frame rate; a frame is asked for where
+        // it may change the picture or the panel.
+        let redraw = match &event {
+            WindowEvent::RedrawRequested => false,
+            // The cursor over the picture changes nothing unless it drags.
+            WindowEvent::CursorMoved { position, .. } => {
+                self.view.drag.is_some() || position.x >= self.picture_size.0 as f64 || consumed
+            }
+            _ => true,
+        };
+        // Where the cursor is: over the picture (not the panel, nor the key window over it).
+        let over_picture = {
+            let (x, y) = self.cursor;
+            x < self.picture_size.0 as f64 && y < self.picture_size.1 as f64 && !self.view.help
         };
         let result = match event {
             WindowEvent::CloseRequested => {
@@ -261,9 +327,9 @@ impl ApplicationHandler for App {
             WindowEvent::Resized(size) => {
                 if let Some(Presenter::Panel(p)) = self.presenter.as_mut() {
                     p.resize(size.width, size.height);
-                    let panel = if self.view.panel { PANEL_WIDTH as u32 } else { 0 };
-                    self.picture_size = (size.width.saturating_sub(panel).max(1), size.height.max(1));
                 }
+                let panel = if self.view.panel { PANEL_WIDTH as u32 } else { 0 };
+                self.picture_size = (size.width.saturating_sub(panel).max(1), size.height.max(1));
                 Ok(())
             }
             WindowEvent::KeyboardInput {
@@ -283,13 +349,29 @@ impl ApplicationHandler for App {
             }
             WindowEvent::MouseInput { state, button, .. } => {
                 let pressed = state == ElementState::Pressed;
-                // A release always ends the view's drag.
-                if !pressed || !consumed {
+                // A press over the picture is the view's, whatever egui knew of the cursor at
+                // its last frame (it may be many events old); a release always ends a drag.
+                if !pressed || over_picture || !consumed {
                     self.view.button(button, pressed);
+                }
+                if button == winit::event::MouseButton::Left {
+                    match (pressed, self.press) {
+                        (true, _) if over_picture => self.press = Some(self.cursor),
+                        // A release where it was pressed is a click: that pixel explained.
+                        (false, Some((x, y))) => {
+                            let (cx, cy) = self.cursor;
+                            if (cx - x).abs() + (cy - y).abs() < 3.0 && !self.view.shift {
+                                self.click((cx, cy));
+                            }
+                            self.press = None;
+                        }
+                        _ => self.press = None,
+                    }
                 }
                 Ok(())
             }
             WindowEvent::CursorMoved { position, .. } => {
+                self.cursor = (position.x, position.y);
                 self.view.moved((position.x, position.y), self.picture_size.1);
                 Ok(())
             }
@@ -320,6 +402,52 @@ impl ApplicationHandler for App {
         if let Err(e) = result {
             self.failure = Some(Failure::other(e));
             event_loop.exit();
+            return;
+        }
+        if redraw {
+            if let Some(window) = &self.window {
+                window.request_redraw();
+            }
         }
     }
+
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        // `--frames` (and `--report`) say where the frames' time went and where the camera is.
+        if self.options.frames.is_some() || self.options.report {
+            let backend = self.presenter.as_ref().map_or_else(String::new, Presenter::backend);
+            let _ = crate::say(breakdown(&self.times, &backend));
+            let v = &self.view;
+            let _ = crate::say(format_args!(
+                "view azimuth={:.6} elevation={:.6} zoom={:.6}",
+                v.azimuth, v.elevation, v.zoom
+            ));
+        }
+    }
+
+    fn new_events(&mut self, event_loop: &ActiveEventLoop, cause: StartCause) {
+        // The time egui asked to be drawn again came.
+        if let StartCause::ResumeTimeReached { .. } = cause {
+            event_loop.set_control_flow(ControlFlow::Wait);
+            if let Some(window) = &self.window {
+                window.request_redraw();
+            }
+        }
+    }
+}
+
+/// `frame_ms` of the frames drawn, and where their time went: the median of each part.
+fn breakdown(times: &[FrameTimes], backend: &str) -> String {
+    let median = |part: fn(&FrameTimes) -> Duration| {
+        let mut ms: Vec<f64> = times.iter().map(|t| part(t).as_secs_f64() * 1e3).collect();
+        ms.sort_by(f64::total_cmp);
+        ms.get(ms.len() / 2).copied().unwrap_or(0.0)
+    };
+    format!(
+        "frame_ms median={:.3} picture={:.3} panel={:.3} present={:.3} frames={} renderer={backend}",
+        median(FrameTimes::total),
+        median(|t| t.picture),
+        median(|t| t.panel),
+        median(|t| t.present),
+        times.len()
+    )
 }

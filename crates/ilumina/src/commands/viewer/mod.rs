@@ -15,11 +15,14 @@
 //!   model file (`.obj`, `.gltf`, `.glb`) dropped onto the window opens; the window resizes.
 //!
 //! `viewer [SCENE] [--backend gpu|cpu] [--no-panel] [--frames N --screenshot FILE]
-//! [--save-scene FILE]`: the window is a wgpu surface; the GPU renderer draws the picture into a
-//! texture, or the CPU renderer into an image, and egui shows it beside the panel. Without an
-//! adapter the CPU renderer draws through softbuffer, without the panel. With `--frames N` it
-//! renders N frames, saves the last one to `--screenshot` and exits (for tests). Frames are
-//! throttled to the monitor's refresh rate.
+//! [--save-scene FILE] [--report]`: on a real GPU the window is a wgpu surface where the GPU
+//! renderer draws the picture and egui shows it beside the panel; where the only adapter is a
+//! CPU-emulated one, or there is none, the CPU renderer draws the picture and egui's panel is
+//! rasterized on the CPU, both presented through softbuffer. A frame is drawn only when
+//! something changes (input, an edit, an arrow held); input is applied event by event. A click
+//! on the picture explains its pixel (`crate::probe`). With `--frames N` it renders N frames,
+//! saves the last one to `--screenshot` and exits, printing where the frames' time went (for
+//! tests). Frames are throttled to the monitor's refresh rate.
 
 mod app;
 mod document;
@@ -27,6 +30,7 @@ mod gizmos;
 mod panel;
 mod present;
 mod save;
+mod ui_raster;
 mod view;
 
 use std::path::PathBuf;
@@ -48,9 +52,11 @@ pub struct Arguments {
     /// A scene file, or a model file (framed and lit); keys 1–5 then show its objects one at a
     /// time (0 shows all).
     scene: Option<PathBuf>,
-    /// Which renderer draws the picture (the CPU one is also the fallback without an adapter).
-    #[arg(long, value_enum, default_value = "gpu")]
-    backend: Backend,
+    /// Which renderer draws the picture. By default the fastest on the machine: the GPU one on
+    /// a real GPU; the CPU one, drawn without a GPU round trip, where the only adapter is a
+    /// CPU-emulated one (lavapipe) or there is none.
+    #[arg(long, value_enum)]
+    backend: Option<Backend>,
     /// Start with the panel hidden (Tab shows it).
     #[arg(long)]
     no_panel: bool,
@@ -69,6 +75,14 @@ pub struct Arguments {
     /// them: for tests that click them.
     #[arg(long, hide = true)]
     layout: Option<PathBuf>,
+    /// Sleeps this many milliseconds in every frame: for tests that no input is lost in a
+    /// slow frame.
+    #[arg(long, hide = true, value_name = "MS")]
+    slow_frame: Option<u64>,
+    /// At exit, print where the frames' time went (picture, panel, present) and the camera's
+    /// orbit, as `--frames` does.
+    #[arg(long)]
+    report: bool,
 }
 
 /// Runs the viewer with the process's arguments.
@@ -91,6 +105,8 @@ pub fn execute(arguments: Arguments) -> std::process::ExitCode {
         let event_loop = EventLoop::new().map_err(|e| Failure::other(format!("no display: {e}")))?;
         let options = Options {
             backend: arguments.backend,
+            slow_frame: arguments.slow_frame.map(std::time::Duration::from_millis),
+            report: arguments.report,
             frames: arguments.frames,
             screenshot: arguments.screenshot,
             save_scene: arguments.save_scene,

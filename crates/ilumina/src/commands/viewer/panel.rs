@@ -29,6 +29,10 @@ pub struct Actions {
 pub struct Status {
     /// The last frame's time, milliseconds.
     pub milliseconds: f64,
+    /// Where it went: the picture, the panel and the present, milliseconds.
+    pub breakdown: [f64; 3],
+    /// The last pixel clicked, explained (`ilumina::probe`), or empty.
+    pub probe: String,
     /// The renderer that drew it (the adapter's name, or CPU).
     pub backend: String,
     /// Whether a GPU is there to switch to.
@@ -51,6 +55,11 @@ pub fn show(
     let mut actions = Actions::default();
     ui.heading("ilumina");
     ui.label(format!("{:.1} ms a frame", status.milliseconds));
+    let [picture, panel, present] = status.breakdown;
+    ui.label(
+        egui::RichText::new(format!("picture {picture:.1}, panel {panel:.1}, present {present:.1} ms"))
+            .small(),
+    );
     ui.add(egui::Label::new(egui::RichText::new(&status.backend).small()).truncate());
     ui.horizontal(|ui| {
         ui.label("renderer");
@@ -112,6 +121,11 @@ pub fn show(
         }
         if let Some(error) = &view.document().error {
             ui.colored_label(Color32::from_rgb(220, 60, 60), error);
+        }
+        if !status.probe.is_empty() {
+            egui::CollapsingHeader::new("Pixel (click the picture)").default_open(true).show(ui, |ui| {
+                ui.add(egui::Label::new(egui::RichText::new(&status.probe).monospace().small()).wrap());
+            });
         }
         egui::CollapsingHeader::new("Keys (H)").default_open(false).show(ui, |ui| {
             ui.monospace(KEY_HELP);

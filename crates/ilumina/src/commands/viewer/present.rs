@@ -1,9 +1,14 @@
-//! Presentation: the window with the panel (a wgpu surface where egui draws the panel and the
-//! picture, drawn by the GPU or the CPU renderer), or without an adapter the CPU renderer's
-//! picture through softbuffer.
+//! Presentation, two ways, each with the panel:
+//! - a wgpu surface where egui-wgpu draws the panel and the picture, drawn by the GPU or the
+//!   CPU renderer (a real GPU);
+//! - softbuffer, where the CPU renderer's picture and egui's panel, rasterized on the CPU
+//!   (`ui_raster.rs`), reach the window without a GPU round trip (the only adapter a
+//!   CPU-emulated one, or none): there a present through the emulated GPU costs more than the
+//!   picture.
 
 use std::num::NonZeroU32;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use scene::Scene;
 use shading_cpu::Framebuffer;
@@ -11,7 +16,118 @@ use winit::event_loop::ActiveEventLoop;
 use winit::window::Window;
 
 use super::panel::{self, Layout, Status, PANEL_WIDTH};
+use super::ui_raster::{Target, UiRasterizer};
 use super::view::{View, KEY_HELP};
+
+/// Where a frame's time went.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct FrameTimes {
+    /// Drawing the picture (the CPU renderer's frame, or the GPU's commands recorded).
+    pub picture: Duration,
+    /// Laying the panel out and painting it.
+    pub panel: Duration,
+    /// Handing the frame to the window (the GPU's work too, where it draws).
+    pub present: Duration,
+}
+
+impl FrameTimes {
+    /// The three together.
+    pub fn total(&self) -> Duration {
+        self.picture + self.panel + self.present
+    }
+}
+
+/// The panel's state, whichever way it is painted: egui, its window input and the widgets'
+/// places.
+struct PanelUi {
+    window: Arc<Window>,
+    egui: egui::Context,
+    state: egui_winit::State,
+    layout: Layout,
+    /// When egui asks to be drawn again without input (an animation, a tooltip).
+    repaint: Option<Duration>,
+}
+
+impl PanelUi {
+    fn new(window: &Arc<Window>, event_loop: &ActiveEventLoop, max_texture_side: Option<usize>) -> PanelUi {
+        let egui = egui::Context::default();
+        let state = egui_winit::State::new(
+            egui.clone(),
+            egui::ViewportId::ROOT,
+            event_loop,
+            Some(window.scale_factor() as f32),
+            None,
+            max_texture_side,
+        );
+        PanelUi { window: window.clone(), egui, state, layout: Layout::new(), repaint: None }
+    }
+
+    /// Lays the panel and the picture out with egui: the panel's actions and egui's output;
+    /// `picture_size` becomes the room left for the picture. `texture`: the picture, where
+    /// egui paints it.
+    fn run(
+        &mut self,
+        view: &mut View,
+        (display, texture): (&Scene, Option<egui::TextureId>),
+        (status, use_cpu): (&Status, &mut bool),
+        picture_size: &mut (u32, u32),
+    ) -> (panel::Actions, egui::FullOutput) {
+        let (width, height) = (display.output.width, display.output.height);
+        let input = self.state.take_egui_input(&self.window);
+        self.layout.clear();
+        let mut actions = panel::Actions::default();
+        let mut area = None;
+        let layout = &mut self.layout;
+        let mut output = self.egui.run_ui(input, |ui| {
+            if view.panel {
+                egui::Panel::right("parameters")
+                    .default_size(PANEL_WIDTH)
+                    .show(ui, |ui| actions = panel::show(ui, view, status, use_cpu, layout));
+            }
+            let available = ui.available_rect_before_wrap();
+            let ppp = ui.ctx().pixels_per_point();
+            if let Some(id) = texture {
+                let shown = egui::Rect::from_min_size(
+                    available.min,
+                    egui::vec2(width as f32 / ppp, height as f32 / ppp),
+                );
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                ui.painter().image(id, shown, uv, egui::Color32::WHITE);
+            }
+            area = Some(available);
+            if view.help {
+                egui::Window::new("Keys")
+                    .open(&mut view.help)
+                    .collapsible(false)
+                    .show(ui.ctx(), |ui| ui.monospace(KEY_HELP));
+            }
+        });
+        self.state.handle_platform_output(&self.window, std::mem::take(&mut output.platform_output));
+        self.repaint = output.viewport_output.get(&egui::ViewportId::ROOT).map(|v| v.repaint_delay);
+        let ppp = output.pixels_per_point;
+        if let Some(area) = area {
+            let pixels = |points: f32| ((points * ppp).round() as u32).max(1);
+            *picture_size = (pixels(area.width()), pixels(area.height()));
+        }
+        for rect in self.layout.values_mut() {
+            *rect = egui::Rect::from_min_max(
+                (rect.min.to_vec2() * ppp).to_pos2(),
+                (rect.max.to_vec2() * ppp).to_pos2(),
+            );
+        }
+        (actions, output)
+    }
+
+    /// Gives `event` to the panel first: whether it took it (a click on a widget), and whether
+    /// the user is typing into one of its fields. A hidden panel takes nothing.
+    fn handle_event(&mut self, event: &winit::event::WindowEvent, shown: bool) -> (bool, bool) {
+        let consumed = self.state.on_window_event(&self.window, event).consumed;
+        match shown {
+            true => (consumed, self.egui.text_edit_focused()),
+            false => (false, false),
+        }
+    }
+}
 
 /// The 3D picture as a texture egui shows: drawn through `target` (raw bytes) or `encoded`
 /// (the sRGB transfer function applied by the hardware), sampled as raw bytes.
@@ -53,7 +169,6 @@ impl Picture {
 
 /// The window with the panel: a wgpu surface where egui draws the panel and the picture.
 pub(super) struct PanelWindow {
-    window: Arc<Window>,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     gpu: shading_gpu::GpuRenderer,
@@ -65,17 +180,22 @@ pub(super) struct PanelWindow {
     cpu_texture: Option<egui::TextureHandle>,
     /// Draw with the CPU renderer (the panel switches).
     use_cpu: bool,
-    egui: egui::Context,
-    state: egui_winit::State,
+    ui: PanelUi,
     painter: egui_wgpu::Renderer,
-    layout: Layout,
+    /// Where the last frame's time went.
+    pub(super) times: FrameTimes,
 }
 
-/// The window without an adapter: the CPU renderer through softbuffer, no panel.
-pub(super) struct PlainWindow {
+/// The window without a GPU round trip: the CPU renderer's picture and the panel rasterized
+/// on the CPU, through softbuffer.
+pub(super) struct SoftwareWindow {
     surface: softbuffer::Surface<Arc<Window>, Arc<Window>>,
     renderer: shading_cpu::Renderer,
-    image: Framebuffer,
+    image: shading_cpu::Rgba8Framebuffer,
+    ui: PanelUi,
+    raster: UiRasterizer,
+    /// Where the last frame's time went.
+    pub(super) times: FrameTimes,
 }
 
 /// The most lights the viewer shades on a CPU-emulated GPU (lavapipe) before it draws with
@@ -132,17 +252,9 @@ impl PanelWindow {
             format,
             egui_wgpu::RendererOptions { dithering: false, ..Default::default() },
         );
-        let egui = egui::Context::default();
-        let state = egui_winit::State::new(
-            egui.clone(),
-            egui::ViewportId::ROOT,
-            event_loop,
-            Some(window.scale_factor() as f32),
-            None,
-            Some(context.device.limits().max_texture_dimension_2d as usize),
-        );
+        let ui =
+            PanelUi::new(window, event_loop, Some(context.device.limits().max_texture_dimension_2d as usize));
         Ok(PanelWindow {
-            window: window.clone(),
             surface,
             config,
             gpu: shading_gpu::GpuRenderer::with_context(context),
@@ -153,11 +265,20 @@ impl PanelWindow {
             cpu_image: Framebuffer::default(),
             cpu_texture: None,
             use_cpu,
-            egui,
-            state,
+            ui,
             painter,
-            layout: Layout::new(),
+            times: FrameTimes::default(),
         })
+    }
+
+    /// Whether the adapter is a CPU-emulated GPU (lavapipe, llvmpipe, SwiftShader).
+    pub(super) fn emulated(&self) -> bool {
+        self.gpu.context().adapter.get_info().device_type == wgpu::DeviceType::Cpu
+    }
+
+    /// How long until egui wants another frame without input (`None`: never).
+    pub(super) fn repaint(&self) -> Option<Duration> {
+        self.ui.repaint
     }
 
     /// One frame: the picture of `display` (the scene plus the gizmos) drawn at the picture's
@@ -171,12 +292,19 @@ impl PanelWindow {
         picture_size: &mut (u32, u32),
     ) -> Result<Option<panel::Actions>, String> {
         let device = self.gpu.context().device.clone();
+        let start = Instant::now();
         let mut encoder = device.create_command_encoder(&Default::default());
         self.choose_renderer(view, display);
         let texture = self.draw_picture(view, display, &mut encoder)?;
         view.changed = false;
-        let (actions, output) = self.run_panel(view, (display, texture), status, picture_size);
-        Ok(self.paint(output, display, encoder)?.then_some(actions))
+        let drawn = Instant::now();
+        let (actions, output) =
+            self.ui.run(view, (display, texture), (status, &mut self.use_cpu), picture_size);
+        let laid_out = Instant::now();
+        let presented = self.paint(output, display, encoder)?;
+        self.times =
+            FrameTimes { picture: drawn - start, panel: laid_out - drawn, present: laid_out.elapsed() };
+        Ok(presented.then_some(actions))
     }
 
     /// Where the GPU's copy of `display` would pass the memory budget, or a CPU-emulated GPU
@@ -238,7 +366,7 @@ impl PanelWindow {
                 Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
                 None => {
                     self.cpu_texture =
-                        Some(self.egui.load_texture("picture", image, egui::TextureOptions::NEAREST))
+                        Some(self.ui.egui.load_texture("picture", image, egui::TextureOptions::NEAREST))
                 }
             }
             Ok(self.cpu_texture.as_ref().map(|t| t.id()))
@@ -280,60 +408,6 @@ impl PanelWindow {
         }
     }
 
-    /// Lays the panel and the picture out with egui: the panel's actions and egui's output;
-    /// `picture_size` becomes the room left for the picture.
-    fn run_panel(
-        &mut self,
-        view: &mut View,
-        (display, texture): (&Scene, Option<egui::TextureId>),
-        status: &Status,
-        picture_size: &mut (u32, u32),
-    ) -> (panel::Actions, egui::FullOutput) {
-        let (width, height) = (display.output.width, display.output.height);
-        let input = self.state.take_egui_input(&self.window);
-        self.layout.clear();
-        let mut actions = panel::Actions::default();
-        let mut area = None;
-        let (use_cpu, layout) = (&mut self.use_cpu, &mut self.layout);
-        let mut output = self.egui.run_ui(input, |ui| {
-            if view.panel {
-                egui::Panel::right("parameters")
-                    .default_size(PANEL_WIDTH)
-                    .show(ui, |ui| actions = panel::show(ui, view, status, use_cpu, layout));
-            }
-            let available = ui.available_rect_before_wrap();
-            let ppp = ui.ctx().pixels_per_point();
-            if let Some(id) = texture {
-                let shown = egui::Rect::from_min_size(
-                    available.min,
-                    egui::vec2(width as f32 / ppp, height as f32 / ppp),
-                );
-                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                ui.painter().image(id, shown, uv, egui::Color32::WHITE);
-            }
-            area = Some(available);
-            if view.help {
-                egui::Window::new("Keys")
-                    .open(&mut view.help)
-                    .collapsible(false)
-                    .show(ui.ctx(), |ui| ui.monospace(KEY_HELP));
-            }
-        });
-        self.state.handle_platform_output(&self.window, std::mem::take(&mut output.platform_output));
-        let ppp = output.pixels_per_point;
-        if let Some(area) = area {
-            let pixels = |points: f32| ((points * ppp).round() as u32).max(1);
-            *picture_size = (pixels(area.width()), pixels(area.height()));
-        }
-        for rect in self.layout.values_mut() {
-            *rect = egui::Rect::from_min_max(
-                (rect.min.to_vec2() * ppp).to_pos2(),
-                (rect.max.to_vec2() * ppp).to_pos2(),
-            );
-        }
-        (actions, output)
-    }
-
     /// Uploads egui's textures and shapes and presents the frame, the picture's commands in
     /// `encoder` first: `false` where the surface was lost (reconfigured for the next frame).
     fn paint(
@@ -345,7 +419,7 @@ impl PanelWindow {
         let device = self.gpu.context().device.clone();
         let queue = self.gpu.context().queue.clone();
         let ppp = output.pixels_per_point;
-        let primitives = self.egui.tessellate(output.shapes, ppp);
+        let primitives = self.ui.egui.tessellate(output.shapes, ppp);
         let mut textures = output.textures_delta;
         for (id, deltas) in &textures.set {
             for delta in deltas {
@@ -402,17 +476,12 @@ impl PanelWindow {
 
     /// Where the panel's named widgets are (pixels), as the last frame laid them out.
     pub(super) fn layout(&self) -> &Layout {
-        &self.layout
+        &self.ui.layout
     }
 
-    /// Gives `event` to the panel first: whether it took it (a click on a widget), and whether
-    /// the user is typing into one of its fields. A hidden panel takes nothing.
+    /// Gives `event` to the panel first (see [`PanelUi::handle_event`]).
     pub(super) fn handle_event(&mut self, event: &winit::event::WindowEvent, shown: bool) -> (bool, bool) {
-        let consumed = self.state.on_window_event(&self.window, event).consumed;
-        match shown {
-            true => (consumed, self.egui.text_edit_focused()),
-            false => (false, false),
-        }
+        self.ui.handle_event(event, shown)
     }
 
     /// Fits the surface to a window of `width × height` pixels.
@@ -432,28 +501,78 @@ impl PanelWindow {
     }
 }
 
-impl PlainWindow {
-    /// The window without an adapter: softbuffer on `window`.
-    pub(super) fn open(window: &Arc<Window>) -> Result<PlainWindow, String> {
+impl SoftwareWindow {
+    /// The window drawn on the CPU: softbuffer on `window`.
+    pub(super) fn open(window: &Arc<Window>, event_loop: &ActiveEventLoop) -> Result<SoftwareWindow, String> {
         let context = softbuffer::Context::new(window.clone()).map_err(|e| e.to_string())?;
         let surface = softbuffer::Surface::new(&context, window.clone()).map_err(|e| e.to_string())?;
-        Ok(PlainWindow { surface, renderer: shading_cpu::Renderer::new(), image: Framebuffer::default() })
+        Ok(SoftwareWindow {
+            surface,
+            renderer: shading_cpu::Renderer::new(),
+            image: shading_cpu::Rgba8Framebuffer::default(),
+            ui: PanelUi::new(window, event_loop, None),
+            raster: UiRasterizer::default(),
+            times: FrameTimes::default(),
+        })
     }
 
-    /// Renders `scene` and copies it, quantized, into the window's buffer.
-    pub(super) fn present(&mut self, scene: &Scene) -> Result<(), String> {
-        self.renderer.render_into(scene, &mut self.image).map_err(|e| e.to_string())?;
-        let (w, h) = (self.image.width(), self.image.height());
-        if let (Some(nw), Some(nh)) = (NonZeroU32::new(w), NonZeroU32::new(h)) {
-            self.surface.resize(nw, nh).map_err(|e| e.to_string())?;
-            let mut buffer = self.surface.buffer_mut().map_err(|e| e.to_string())?;
-            for (pixel, &color) in buffer.iter_mut().zip(self.image.pixels()) {
-                let [r, g, b] = display_pixel(color, scene.output.srgb).map(u32::from);
-                *pixel = (r << 16) | (g << 8) | b;
+    /// One frame: the picture of `display` by the CPU renderer (8-bit, as the window shows
+    /// it), the panel laid out by egui and rasterized over it, the whole presented. Returns
+    /// the panel's actions.
+    pub(super) fn frame(
+        &mut self,
+        view: &mut View,
+        display: &Scene,
+        status: &Status,
+        picture_size: &mut (u32, u32),
+    ) -> Result<Option<panel::Actions>, String> {
+        let start = Instant::now();
+        self.renderer.render_rgba8_into(display, &mut self.image).map_err(|e| e.to_string())?;
+        view.changed = false;
+        let drawn = Instant::now();
+        let mut use_cpu = true;
+        let (actions, output) = self.ui.run(view, (display, None), (status, &mut use_cpu), picture_size);
+        let size = self.ui.window.inner_size();
+        let (Some(width), Some(height)) = (NonZeroU32::new(size.width), NonZeroU32::new(size.height)) else {
+            return Ok(Some(actions));
+        };
+        self.surface.resize(width, height).map_err(|e| e.to_string())?;
+        let mut buffer = self.surface.buffer_mut().map_err(|e| e.to_string())?;
+        let (w, h) = (width.get() as usize, height.get() as usize);
+        let [r, g, b] = display_pixel(display.output.background, false).map(u32::from);
+        buffer.fill((r << 16) | (g << 8) | b);
+        // The picture at the top left, as egui lays it out.
+        let (pw, ph) = (self.image.width() as usize, self.image.height() as usize);
+        for (y, row) in self.image.pixels().chunks_exact(pw.max(1)).take(h.min(ph)).enumerate() {
+            for (out, &[r, g, b, _]) in buffer[y * w..y * w + w.min(pw)].iter_mut().zip(row) {
+                *out = (u32::from(r) << 16) | (u32::from(g) << 8) | u32::from(b);
             }
-            buffer.present().map_err(|e| e.to_string())?;
         }
-        Ok(())
+        let ppp = output.pixels_per_point;
+        let primitives = self.ui.egui.tessellate(output.shapes, ppp);
+        self.raster.update(&output.textures_delta);
+        self.raster.paint(&primitives, ppp, &mut Target { pixels: &mut buffer, width: w, height: h });
+        self.raster.free(output.textures_delta);
+        let painted = Instant::now();
+        buffer.present().map_err(|e| e.to_string())?;
+        self.times =
+            FrameTimes { picture: drawn - start, panel: painted - drawn, present: painted.elapsed() };
+        Ok(Some(actions))
+    }
+
+    /// How long until egui wants another frame without input (`None`: never).
+    pub(super) fn repaint(&self) -> Option<Duration> {
+        self.ui.repaint
+    }
+
+    /// Where the panel's named widgets are (pixels), as the last frame laid them out.
+    pub(super) fn layout(&self) -> &Layout {
+        &self.ui.layout
+    }
+
+    /// Gives `event` to the panel first (see [`PanelUi::handle_event`]).
+    pub(super) fn handle_event(&mut self, event: &winit::event::WindowEvent, shown: bool) -> (bool, bool) {
+        self.ui.handle_event(event, shown)
     }
 }
 
@@ -461,8 +580,8 @@ impl PlainWindow {
 pub(super) enum Presenter {
     /// The window with the panel.
     Panel(Box<PanelWindow>),
-    /// The window without an adapter.
-    Plain(Box<PlainWindow>),
+    /// The window drawn on the CPU.
+    Software(Box<SoftwareWindow>),
 }
 
 impl Presenter {
@@ -478,8 +597,48 @@ impl Presenter {
             // The window's own renderer: its buffers are reused, not doubled (a scene of
             // 100,000 objects would otherwise hold two renderers' worth at once).
             Presenter::Panel(p) => p.cpu.render(scene).map_err(|e| e.to_string())?,
-            Presenter::Plain(p) => p.renderer.render(scene).map_err(|e| e.to_string())?,
+            Presenter::Software(p) => p.renderer.render(scene).map_err(|e| e.to_string())?,
         })
+    }
+
+    /// Where the last frame's time went.
+    pub(super) fn times(&self) -> FrameTimes {
+        match self {
+            Presenter::Panel(p) => p.times,
+            Presenter::Software(p) => p.times,
+        }
+    }
+
+    /// Where the panel's named widgets are.
+    pub(super) fn layout(&self) -> &Layout {
+        match self {
+            Presenter::Panel(p) => p.layout(),
+            Presenter::Software(p) => p.layout(),
+        }
+    }
+
+    /// Gives `event` to the panel first: whether it took it, and whether the user is typing.
+    pub(super) fn handle_event(&mut self, event: &winit::event::WindowEvent, shown: bool) -> (bool, bool) {
+        match self {
+            Presenter::Panel(p) => p.handle_event(event, shown),
+            Presenter::Software(p) => p.handle_event(event, shown),
+        }
+    }
+
+    /// How long until egui wants another frame without input (`None`: never).
+    pub(super) fn repaint(&self) -> Option<Duration> {
+        match self {
+            Presenter::Panel(p) => p.repaint(),
+            Presenter::Software(p) => p.repaint(),
+        }
+    }
+
+    /// The renderer's name, for the title and the panel.
+    pub(super) fn backend(&self) -> String {
+        match self {
+            Presenter::Panel(p) => p.backend(),
+            Presenter::Software(_) => "CPU".into(),
+        }
     }
 }
 

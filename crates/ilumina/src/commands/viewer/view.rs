@@ -350,6 +350,11 @@ impl View {
         self.elevation = (self.elevation + up - down).clamp(-1.2, 1.2);
     }
 
+    /// Whether the camera moves without input (an arrow held): frames are drawn until it stops.
+    pub fn moving(&self) -> bool {
+        self.turning.iter().any(|&held| held)
+    }
+
     /// Records an arrow pressed or released; returns whether `code` is an arrow.
     pub fn hold(&mut self, code: KeyCode, pressed: bool) -> bool {
         match ARROWS.iter().position(|&a| a == code) {
