@@ -289,6 +289,24 @@ fn spawn_viewer(display: &Display, dir: &std::path::Path, args: &[&str]) -> std:
         .unwrap()
 }
 
+/// Gives the viewer's window the keyboard once it is mapped (tries for up to 30 s: a window
+/// found before it is shown cannot take the focus yet).
+fn focus(display: &Display) {
+    for _ in 0..150 {
+        let status = Command::new("/usr/bin/xdotool")
+            .args(["search", "--sync", "--onlyvisible", "--name", "ilumina", "windowfocus", "--sync"])
+            .envs(display.variables.clone())
+            .stderr(std::process::Stdio::null())
+            .status()
+            .unwrap();
+        if status.success() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    }
+    panic!("the viewer's window never took the focus");
+}
+
 /// Waits for `viewer` (after an Escape) and returns what it printed.
 fn finish(display: &Display, viewer: std::process::Child) -> String {
     display.xdotool(&["key", "Escape"]);
@@ -320,7 +338,7 @@ fn no_input_is_lost_an_idle_window_is_idle_and_a_click_explains_a_pixel() {
     let mut orbits = Vec::new();
     for slow in ["0", "200"] {
         let viewer = spawn_viewer(&display, &dir, &[bunny, "--slow-frame", slow]);
-        display.xdotool(&["search", "--sync", "--name", "ilumina", "windowfocus", "--sync"]);
+        focus(&display);
         std::thread::sleep(std::time::Duration::from_millis(1500));
         // 150 pixels to the right in six steps of 50 ms, press to release within 0.3 s.
         let mut script = String::from("mousemove 200 300 mousedown 1");
@@ -341,7 +359,7 @@ fn no_input_is_lost_an_idle_window_is_idle_and_a_click_explains_a_pixel() {
 
     // Idle: no input, nothing moving, for 3 s after the window settles.
     let viewer = spawn_viewer(&display, &dir, &[]);
-    display.xdotool(&["search", "--sync", "--name", "ilumina", "windowfocus", "--sync"]);
+    focus(&display);
     std::thread::sleep(std::time::Duration::from_millis(2000));
     let ticks = |pid: u32| {
         let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();

@@ -278,31 +278,12 @@ pub fn cpu(case: &Case) -> Vec3 {
     let (p, n, c) = (splat(point), splat(case.normal.as_vec3()), splat(case.color.as_vec3()));
     let mut out = Vec3Lanes::default();
     let power = Power::new(material.shininess);
-    match case.specular {
-        SpecularModel::Phong => shade_lanes::<true, true, false>(
-            &lights,
-            (&material, material.emission),
-            power,
-            eye.into(),
-            &p,
-            &n,
-            &c,
-            LANES,
-            &mut out,
-        ),
-        SpecularModel::BlinnPhong => shade_lanes::<true, true, true>(
-            &lights,
-            (&material, material.emission),
-            power,
-            eye.into(),
-            &p,
-            &n,
-            &c,
-            LANES,
-            &mut out,
-        ),
+    let kernel = match case.specular {
+        SpecularModel::Phong => shade_lanes::<true, true, false>,
+        SpecularModel::BlinnPhong => shade_lanes::<true, true, true>,
         other => panic!("the stability cases name no {other:?} kernel"),
-    }
+    };
+    kernel(&lights, (&material, material.emission), power, eye.into(), &p, &n, &c, LANES, &mut out);
     out.get(0)
 }
 

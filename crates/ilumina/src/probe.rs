@@ -148,6 +148,11 @@ fn v(v: DVec3) -> String {
     format!("({:.6}, {:.6}, {:.6})", v.x, v.y, v.z)
 }
 
+/// `(x, y, z)` with 9 decimals: the sums a hand computation is checked against.
+fn total(v: DVec3) -> String {
+    format!("({:.9}, {:.9}, {:.9})", v.x, v.y, v.z)
+}
+
 /// The 8-bit value of a linear colour, as the image stores it.
 fn bytes(color: DVec3, srgb: bool) -> [u8; 3] {
     let c = color.as_vec3().clamp(Vec3::ZERO, Vec3::ONE);
@@ -233,12 +238,12 @@ impl Probe {
         if let Some(glow) = self.glow {
             let _ = writeln!(out, "  emission texture sample (multiplies E) = {}", v(glow));
         }
-        let _ = writeln!(out, "  I per pixel (Phong) = E + C ⊙ (Σ) = {}", v(self.per_pixel_value));
+        let _ = writeln!(out, "  I per pixel (Phong) = E + C ⊙ (Σ) = {}", total(self.per_pixel_value));
         let srgb = scene.output.srgb;
         let model = match self.rule {
             Rule::Phong => "per pixel".to_string(),
             Rule::Gouraud => {
-                let totals = self.corners.each_ref().map(|c| v(c.total));
+                let totals = self.corners.each_ref().map(|c| total(c.total));
                 let _ = writeln!(out, "  corners' I = {}, {}, {}", totals[0], totals[1], totals[2]);
                 "the corners interpolated (Gouraud)".to_string()
             }
@@ -255,7 +260,7 @@ impl Probe {
             out,
             "  {} shading{adaptive}: {model} = {} → {:?}/255",
             self.shading.name(),
-            v(self.expected),
+            total(self.expected),
             bytes
         );
         if let Some(drawn) = drawn {
