@@ -223,6 +223,45 @@ fn load_buffers(
 }
 
 /// The encoded bytes of an image: a buffer view (inside its buffer) or a URI.
+/// The images a material's base colour or emission texture samples: what the classic model
+/// reads of a glTF material.
+fn sampled_images(document: &gltf::Document) -> std::collections::BTreeSet<usize> {
+    let image = |info: Option<gltf::texture::Info>| info.map(|i| i.texture().source().index());
+    document
+        .materials()
+        .flat_map(|m| [image(m.pbr_metallic_roughness().base_color_texture()), image(m.emissive_texture())])
+        .flatten()
+        .collect()
+}
+
+/// Decodes each image of `sources` (`None`: not read), the work shared by up to one thread a
+/// core; each result in its image's place.
+fn decode_in_parallel(
+    sources: &[Option<std::borrow::Cow<[u8]>>],
+    budget: &Budget,
+) -> Vec<Option<Result<Texture, String>>> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(sources.len().max(1));
+    let mut out: Vec<Option<Result<Texture, String>>> = sources.iter().map(|_| None).collect();
+    let decode = |bytes: &[u8]| Texture::decode(bytes, budget).map_err(|e| e.message);
+    if threads <= 1 || sources.iter().flatten().count() <= 1 {
+        for (slot, source) in out.iter_mut().zip(sources) {
+            *slot = source.as_deref().map(decode);
+        }
+        return out;
+    }
+    let per_thread = sources.len().div_ceil(threads);
+    std::thread::scope(|scope| {
+        for (slots, chunk) in out.chunks_mut(per_thread).zip(sources.chunks(per_thread)) {
+            scope.spawn(move || {
+                for (slot, source) in slots.iter_mut().zip(chunk) {
+                    *slot = source.as_deref().map(decode);
+                }
+            });
+        }
+    });
+    out
+}
+
 fn image_bytes<'a>(
     folder: &ModelFolder,
     image: &gltf::Image,
@@ -360,9 +399,16 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
     let buffers = load_buffers(path, &folder, document, blob, budget, &mut files)?;
     let mut warnings = Vec::new();
 
-    // Images: decode each; an unreadable one is a warning (the material renders untextured).
-    let mut textures: Vec<Option<Texture>> = Vec::new();
+    // Images: only those the classic model samples (a material's base colour and emission;
+    // not its normal, metal-roughness or occlusion maps), read in order, then decoded in
+    // parallel. An unreadable one is a warning (the material renders untextured).
+    let used = sampled_images(document);
+    let mut sources: Vec<Option<std::borrow::Cow<[u8]>>> = Vec::new();
     for image in document.images() {
+        if !used.contains(&image.index()) {
+            sources.push(None);
+            continue;
+        }
         // gltf's `Image::source` unwraps these: an image with a bufferView must give its
         // mimeType, one without must give a uri.
         let json = &document.as_json().images[image.index()];
@@ -377,23 +423,38 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
                 path.display(),
                 image.index()
             ));
-            textures.push(None);
+            sources.push(None);
             continue;
         }
-        let decoded = image_bytes(&folder, &image, &buffers, budget, &mut files)
-            .and_then(|data| Texture::decode(&data, budget).map_err(|e| e.message));
-        textures.push(
-            decoded
-                .map_err(|e| {
-                    warnings.push(format!(
-                        "{}: images[{}]: {}; rendering untextured",
-                        path.display(),
-                        image.index(),
-                        escape_control(&e)
-                    ))
-                })
-                .ok(),
-        );
+        match image_bytes(&folder, &image, &buffers, budget, &mut files) {
+            Ok(bytes) => sources.push(Some(bytes)),
+            Err(e) => {
+                warnings.push(format!(
+                    "{}: images[{}]: {}; rendering untextured",
+                    path.display(),
+                    image.index(),
+                    escape_control(&e)
+                ));
+                sources.push(None);
+            }
+        }
+    }
+    let decoded = decode_in_parallel(&sources, budget);
+    let mut textures: Vec<Option<Texture>> = Vec::with_capacity(decoded.len());
+    for (index, result) in decoded.into_iter().enumerate() {
+        textures.push(match result {
+            Some(Ok(texture)) => Some(texture),
+            Some(Err(e)) => {
+                warnings.push(format!(
+                    "{}: images[{}]: {}; rendering untextured",
+                    path.display(),
+                    index,
+                    escape_control(&e)
+                ));
+                None
+            }
+            None => None,
+        });
     }
 
     let mut loaded = Loaded { mesh: Mesh::default(), lights: Vec::new(), warnings, files: Vec::new() };

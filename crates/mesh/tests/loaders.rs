@@ -157,3 +157,36 @@ fn emission_and_two_sidedness_come_from_the_files() {
     let plain = load(&asset("gltf/Box/Box.glb")).unwrap();
     assert!(plain.mesh.materials.iter().all(|m| !m.material.has_emission() && !m.material.two_sided));
 }
+
+/// Only the images the classic model samples are read and decoded: a material's base colour
+/// and emission. Its normal map here is not even a PNG, and is neither read nor warned about.
+#[test]
+fn only_base_colour_and_emission_images_are_decoded() {
+    let dir = std::env::temp_dir().join(format!("ilumina-gltf-images-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(asset("obj/emissive_cube/glow.png"), dir.join("colour.png")).unwrap();
+    std::fs::copy(asset("obj/emissive_cube/glow.png"), dir.join("glow.png")).unwrap();
+    std::fs::write(dir.join("normals.png"), b"not a PNG at all").unwrap();
+    let gltf = r#"{
+      "asset": {"version": "2.0"},
+      "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}},
+                     "emissiveTexture": {"index": 2}, "emissiveFactor": [1, 1, 1],
+                     "normalTexture": {"index": 1}}],
+      "textures": [{"source": 0}, {"source": 1}, {"source": 2}],
+      "images": [{"uri": "colour.png"}, {"uri": "normals.png"}, {"uri": "glow.png"}],
+      "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                     "min": [0, 0, 0], "max": [1, 1, 0]}]
+    }"#;
+    let path = dir.join("maps.gltf");
+    std::fs::write(&path, gltf).unwrap();
+    let loaded = load(&path).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let material = &loaded.mesh.materials[0];
+    assert!(material.texture.is_some() && material.emission_texture.is_some());
+    assert!(!loaded.files.iter().any(|f| f.ends_with("normals.png")), "{:?}", loaded.files);
+    std::fs::remove_dir_all(&dir).ok();
+}
