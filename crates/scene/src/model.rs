@@ -77,8 +77,11 @@ pub fn load_model_with(
     let spelled = model.to_string_lossy().into_owned();
     let object = format!("[[objects]]\nmesh = {}\n", quoted(&spelled));
     let named = |e: SceneError| model_error(e, path, &model, &anchor);
+    // The model is read once, in a scene of the final output's size (so that the memory budget
+    // counts its framebuffer as the final scene's does); the framed scene reuses its objects.
+    let loading = scene_text(&object, glam::Vec3::ZERO, 1.0, false, settings);
     let probe =
-        crate::load::parse_model_scene(&object, &anchor, options, (&spelled, &model)).map_err(named)?;
+        crate::load::parse_model_scene(&loading, &anchor, options, (&spelled, &model)).map_err(named)?;
     let (low, high) =
         probe.objects.iter().fold((glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY), |b, o| {
             let (l, h) = o.bounds;
@@ -105,9 +108,18 @@ pub fn load_model_with(
             ),
         ));
     }
-    let text = scene_text(&object, center.as_vec3(), radius as f32, probe.lights.is_empty(), settings);
+    let rig = probe.lights.is_empty();
+    let text = scene_text(&object, center.as_vec3(), radius as f32, rig, settings);
+    // The framed scene without its object (nothing to read), then the object as loaded: what
+    // loading `text` gives, without reading the model twice.
+    let frame = scene_text("", center.as_vec3(), radius as f32, rig, settings);
     let mut scene =
-        crate::load::parse_model_scene(&text, &anchor, options, (&spelled, &model)).map_err(named)?;
+        crate::load::parse_model_scene(&frame, &anchor, options, (&spelled, &model)).map_err(named)?;
+    scene.objects = probe.objects;
+    scene.lights.extend(probe.lights);
+    scene.warnings.extend(probe.warnings);
+    scene.inputs.extend(probe.inputs);
+    scene.validate_within(options.memory_budget).map_err(|e| crate::load::invalid(path, e))?;
     scene.source = Some(path.to_path_buf());
     scene.inputs.insert(0, path.to_path_buf());
     Ok(ModelScene { text, scene })
@@ -240,5 +252,31 @@ mod tests {
         let distance = (scene.camera.eye - scene.camera.target).length();
         assert!(0.5 / distance < (22.5_f32).to_radians().sin());
         assert!(scene.camera.near < distance - 0.5 && scene.camera.far > distance + 0.5);
+    }
+
+    /// A model's scene is what its written text loads to: the model read once gives the same
+    /// scene as the text that names it (with its own lights, and with the default rig).
+    #[test]
+    fn the_model_read_once_is_the_scene_its_text_loads() {
+        let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets");
+        for model in ["gltf/lights/bevy_Cubes.glb", "obj/cornell_box/cornell_box.obj"] {
+            let path = assets.join(model);
+            let settings = ModelSettings { size: Some((64, 48)), ..Default::default() };
+            let loaded = load_model_with(&path, &settings, &LoadOptions::default()).unwrap();
+            let anchor = scene_path_beside(&std::path::absolute(&path).unwrap());
+            let spelled = std::path::absolute(&path).unwrap();
+            let again = crate::load::parse_model_scene(
+                &loaded.text,
+                &anchor,
+                &LoadOptions::default(),
+                (&spelled.to_string_lossy(), &spelled),
+            )
+            .unwrap();
+            let mut scene = loaded.scene.clone();
+            (scene.source, scene.inputs) = (None, Vec::new());
+            let again = Scene { source: None, inputs: Vec::new(), ..again };
+            assert_eq!(scene, again, "{model}");
+            assert!(!loaded.scene.objects.is_empty() && !loaded.scene.lights.is_empty());
+        }
     }
 }
