@@ -20,31 +20,15 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import time_to_picture  # noqa: E402 (the sphere writer, shared)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def sphere_obj(path, segments):
     """A UV sphere of radius 1 with `segments` around and `segments // 2` rings, exact normals."""
-    rings = max(segments // 2, 2)
-    with open(path, "w") as out:
-        for j in range(rings + 1):
-            theta = math.pi * j / rings
-            for i in range(segments + 1):
-                phi = 2 * math.pi * i / segments
-                x, y, z = math.sin(theta) * math.cos(phi), math.cos(theta), math.sin(theta) * math.sin(phi)
-                out.write(f"v {x:.7f} {y:.7f} {z:.7f}\nvn {x:.7f} {y:.7f} {z:.7f}\n")
-        triangles = 0
-        for j in range(rings):
-            for i in range(segments):
-                a = j * (segments + 1) + i + 1
-                b, c, d = a + 1, a + segments + 2, a + segments + 1
-                if j > 0:
-                    out.write(f"f {a}//{a} {c}//{c} {b}//{b}\n")
-                    triangles += 1
-                if j < rings - 1:
-                    out.write(f"f {a}//{a} {d}//{d} {c}//{c}\n")
-                    triangles += 1
-    return triangles
+    return time_to_picture.sphere_obj(path, segments)
 
 
 def lights(count):

@@ -142,7 +142,9 @@ pub fn load_gltf(path: &Path) -> Result<Loaded, MeshError> {
 /// Loads a `.gltf` or `.glb` file within `budget`: every mesh of the default scene (or of
 /// all root nodes) with its node transform baked in, its materials and its punctual lights.
 pub fn load_gltf_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> {
+    let started = std::time::Instant::now();
     let bytes = read_input(path, budget, "glTF file")?;
+    let read = started.elapsed();
     let length = bytes.len() as u64;
     precheck(path, &bytes)?;
     let parsing = json_of(&bytes).map_or(0, |j| j.len() as u64).saturating_mul(JSON_BYTES_PER_BYTE);
@@ -157,10 +159,13 @@ pub fn load_gltf_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError>
     CATCHING.with(|c| c.set(false));
     budget.release(parsing);
     budget.release(length);
-    result.unwrap_or_else(|_| {
+    let mut loaded = result.unwrap_or_else(|_| {
         CAUGHT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         Err(MeshError::file(path, "the glTF parser failed on this malformed file"))
-    })
+    })?;
+    loaded.times =
+        crate::LoadTimes { read, parse: started.elapsed().saturating_sub(read), ..Default::default() };
+    Ok(loaded)
 }
 
 /// A URI of the file, percent-decoded, resolved inside its folder (or a `data:` URI decoded)
@@ -457,7 +462,7 @@ fn load_gltf_bytes(path: &Path, bytes: Vec<u8>, budget: &Budget) -> Result<Loade
         });
     }
 
-    let mut loaded = Loaded { mesh: Mesh::default(), lights: Vec::new(), warnings, files: Vec::new() };
+    let mut loaded = Loaded { mesh: Mesh::default(), lights: Vec::new(), warnings, ..Loaded::default() };
     // Material slots: glTF materials by index, plus one for the default material.
     let mut material_slot: std::collections::HashMap<Option<usize>, usize> = Default::default();
 

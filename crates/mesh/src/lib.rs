@@ -35,6 +35,9 @@ mod mesh;
 mod normals;
 #[cfg(feature = "obj")]
 mod obj;
+#[cfg(feature = "obj")]
+mod obj_text;
+mod parallel;
 pub mod primitives;
 mod texture;
 mod winding;
@@ -84,6 +87,20 @@ pub struct Loaded {
     pub warnings: Vec<String>,
     /// Every file the load read: the mesh file, its material libraries, buffers and textures.
     pub files: Vec<std::path::PathBuf>,
+    /// How long the load took, by stage.
+    pub times: LoadTimes,
+}
+
+/// How long a load took, by stage (the time-to-picture table of the performance notes).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LoadTimes {
+    /// Reading the model file into memory.
+    pub read: std::time::Duration,
+    /// Everything else but the normals: parsing, the files it names (material libraries,
+    /// buffers, textures, read and decoded), building the mesh.
+    pub parse: std::time::Duration,
+    /// Computing the normals an OBJ lacks (a glTF's are part of `parse`).
+    pub normals: std::time::Duration,
 }
 
 /// Loads a mesh file by its extension: `.obj`, `.gltf` or `.glb`, within the default

@@ -2,7 +2,7 @@
 //! with uniform, area or angle weighting, crease-angle splitting, position welding and
 //! the normal matrix.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 use glam::{Mat3, Mat4, Vec3};
 
@@ -48,12 +48,10 @@ pub fn centroid_face(corners: [Vec3; 3], normals: Option<[Vec3; 3]>) -> (Vec3, V
 /// The unit normal of every triangle (zero for degenerate ones, never NaN).
 #[must_use]
 pub fn face_normals(mesh: &Mesh) -> Vec<Vec3> {
-    (0..mesh.triangle_count())
-        .map(|t| {
-            let [a, b, c] = mesh.triangle(t);
-            face_normal(mesh.positions[a], mesh.positions[b], mesh.positions[c])
-        })
-        .collect()
+    crate::parallel::map(mesh.triangle_count(), |t| {
+        let [a, b, c] = mesh.triangle(t);
+        face_normal(mesh.positions[a], mesh.positions[b], mesh.positions[c])
+    })
 }
 
 /// How the faces around a vertex are weighted when their normals are averaged.
@@ -116,36 +114,74 @@ fn corner_angle(a: Vec3, b: Vec3, c: Vec3) -> f32 {
 
 /// The weight of triangle `t`'s contribution at each of its three corners, times its unit normal.
 fn corner_contributions(mesh: &Mesh, weighting: Weighting, unit: &[Vec3]) -> Vec<[Vec3; 3]> {
-    (0..mesh.triangle_count())
-        .map(|t| {
-            let [ia, ib, ic] = mesh.triangle(t);
-            let (a, b, c) = (mesh.positions[ia], mesh.positions[ib], mesh.positions[ic]);
-            let n = unit[t];
-            match weighting {
-                Weighting::Uniform => [n; 3],
-                Weighting::Area => {
-                    let area = 0.5 * (b - a).cross(c - a).length();
-                    [n * area; 3]
-                }
-                Weighting::Angle => {
-                    [n * corner_angle(a, b, c), n * corner_angle(b, c, a), n * corner_angle(c, a, b)]
-                }
+    crate::parallel::map(mesh.triangle_count(), |t| {
+        let [ia, ib, ic] = mesh.triangle(t);
+        let (a, b, c) = (mesh.positions[ia], mesh.positions[ib], mesh.positions[ic]);
+        let n = unit[t];
+        match weighting {
+            Weighting::Uniform => [n; 3],
+            Weighting::Area => {
+                let area = 0.5 * (b - a).cross(c - a).length();
+                [n * area; 3]
             }
+            Weighting::Angle => {
+                [n * corner_angle(a, b, c), n * corner_angle(b, c, a), n * corner_angle(c, a, b)]
+            }
+        }
+    })
+}
+
+/// Each position's first index among the equal ones (`-0` and `0` equal): one hash map per
+/// thread, each for the keys that hash to it, so that the result is the sequential one.
+fn weld_exact(positions: &[Vec3]) -> Vec<u32> {
+    // One integer key (an array key is compared with memcmp); `+ 0.0` makes -0 into 0.
+    let key = |p: Vec3| {
+        let [x, y, z] = [p.x, p.y, p.z].map(|c| u128::from((c + 0.0).to_bits()));
+        x | (y << 32) | (z << 64)
+    };
+    let shards = if positions.len() < 65_536 { 1 } else { crate::parallel::threads().next_power_of_two() };
+    // The shard of a key: high bits of a multiplicative hash (the map hashes it again).
+    let shard_of = |k: u128| {
+        let folded = (k as u64) ^ ((k >> 64) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        (folded.wrapping_mul(0xff51_afd7_ed55_8ccd) >> 40) as usize & (shards - 1)
+    };
+    let ids: Vec<usize> = (0..shards).collect();
+    let firsts = crate::parallel::each(&ids, |_, &shard| {
+        let mut seen: FxHashMap<u128, u32> = FxHashMap::default();
+        seen.reserve(positions.len() / shards + 1);
+        let mut firsts = Vec::with_capacity(positions.len() / shards + 1);
+        for (i, &p) in positions.iter().enumerate() {
+            let k = key(p);
+            if shard_of(k) == shard {
+                firsts.push(*seen.entry(k).or_insert(i as u32));
+            }
+        }
+        firsts
+    });
+    // Each shard's results in index order: merged by walking the shards again.
+    let mut cursors = vec![0usize; shards];
+    positions
+        .iter()
+        .map(|&p| {
+            let shard = if shards == 1 { 0 } else { shard_of(key(p)) };
+            let first = firsts[shard][cursors[shard]];
+            cursors[shard] += 1;
+            first
         })
         .collect()
 }
 
-/// Maps each vertex to a representative of the vertices within `tolerance` of it
-/// (a grid of cells of the tolerance's size; exact matches for `tolerance = 0`).
+/// Maps each vertex to a representative of the vertices within `tolerance` of it: the
+/// first vertex of its position (`-0` and `0` are one), and for `tolerance > 0` the first earlier representative
+/// found within `tolerance` (a grid of cells twice the tolerance, so that eight cells hold
+/// every candidate); exact matches only for `tolerance = 0`.
 #[must_use]
 pub fn weld_positions(positions: &[Vec3], tolerance: f32) -> Vec<u32> {
-    let mut canonical = Vec::with_capacity(positions.len());
-    if tolerance <= 0.0 || !tolerance.is_finite() {
-        let mut seen: HashMap<[u32; 3], u32> = HashMap::with_capacity(positions.len());
-        for (i, p) in positions.iter().enumerate() {
-            let key = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
-            canonical.push(*seen.entry(key).or_insert(i as u32));
-        }
+    // Exact matches first (a seam's vertices share their position bit for bit): the grid
+    // below searches only the distinct positions.
+    let mut canonical = weld_exact(positions);
+    let distinct: Vec<u32> = (0..positions.len() as u32).filter(|&i| canonical[i as usize] == i).collect();
+    if tolerance <= 0.0 || !tolerance.is_finite() || distinct.len() < 2 {
         return canonical;
     }
     // A cell index must stay well inside i64 (the neighbours' ±1 included): past it (a vertex
@@ -153,38 +189,46 @@ pub fn weld_positions(positions: &[Vec3], tolerance: f32) -> Vec<u32> {
     // vertex welds only with the exact same position (no search: thousands of them in one
     // saturated cell would be compared pairwise).
     const CELL_LIMIT: f32 = 4.0e18;
-    let cell = |p: Vec3| -> Option<[i64; 3]> {
-        let q = (p / tolerance).floor();
-        (q.abs().max_element() < CELL_LIMIT).then_some([q.x as i64, q.y as i64, q.z as i64])
-    };
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
-    let mut exact: HashMap<[u32; 3], u32> = HashMap::new();
-    for (i, &p) in positions.iter().enumerate() {
-        let Some([cx, cy, cz]) = cell(p) else {
-            let key = [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
-            canonical.push(*exact.entry(key).or_insert(i as u32));
+    let side = 2.0 * tolerance;
+    // Each cell's representatives, chained: the cell's last in `heads`, the one before in
+    // `next`.
+    let mut heads: FxHashMap<[i64; 3], u32> = FxHashMap::default();
+    let mut next: Vec<u32> = vec![u32::MAX; positions.len()];
+    let mut representative: Vec<u32> = (0..positions.len() as u32).collect();
+    for &i in &distinct {
+        let p = positions[i as usize];
+        let q = p / side;
+        let cell = q.floor();
+        if !(cell.abs().max_element() < CELL_LIMIT) {
             continue;
-        };
+        }
+        let c = [cell.x as i64, cell.y as i64, cell.z as i64];
+        // The neighbour along each axis on the side of the cell `p` is nearer to.
+        let f = q - cell;
+        let toward = [f.x, f.y, f.z].map(|f| if f < 0.5 { -1i64 } else { 1 });
         let mut found = None;
-        'search: for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    if let Some(list) = grid.get(&[cx + dx, cy + dy, cz + dz]) {
-                        for &j in list {
-                            if positions[j as usize].distance(p) <= tolerance {
-                                found = Some(j);
-                                break 'search;
-                            }
-                        }
-                    }
+        'search: for corner in 0..8 {
+            let key = [0, 1, 2].map(|k| c[k] + if corner & (1 << k) != 0 { toward[k] } else { 0 });
+            let mut j = heads.get(&key).copied().unwrap_or(u32::MAX);
+            while j != u32::MAX {
+                if positions[j as usize].distance(p) <= tolerance {
+                    found = Some(j);
+                    break 'search;
                 }
+                j = next[j as usize];
             }
         }
-        let representative = found.unwrap_or(i as u32);
-        if found.is_none() {
-            grid.entry([cx, cy, cz]).or_default().push(i as u32);
+        match found {
+            Some(j) => representative[i as usize] = j,
+            None => {
+                let head = heads.entry(c).or_insert(u32::MAX);
+                next[i as usize] = *head;
+                *head = i;
+            }
         }
-        canonical.push(representative);
+    }
+    for c in &mut canonical {
+        *c = representative[*c as usize];
     }
     canonical
 }
@@ -220,13 +264,13 @@ pub fn smooth_normals(mesh: &Mesh, options: &NormalOptions) -> Mesh {
                 sums[canonical[vertex] as usize] += corners[k];
             }
         }
-        let normals = (0..mesh.positions.len())
-            .map(|v| lighting_math::normalize(sums[canonical[v] as usize]).unwrap_or(Vec3::ZERO))
-            .collect();
+        let normals = crate::parallel::map(mesh.positions.len(), |v| {
+            lighting_math::normalize(sums[canonical[v] as usize]).unwrap_or(Vec3::ZERO)
+        });
         return Mesh { normals: Some(normals), ..mesh.clone() };
     };
     // Corners grouped by welded vertex.
-    let mut incident: HashMap<u32, Vec<(usize, usize)>> = HashMap::new();
+    let mut incident: FxHashMap<u32, Vec<(usize, usize)>> = FxHashMap::default();
     for t in 0..mesh.triangle_count() {
         for (k, &vertex) in mesh.triangle(t).iter().enumerate() {
             incident.entry(canonical[vertex]).or_default().push((t, k));
@@ -236,7 +280,7 @@ pub fn smooth_normals(mesh: &Mesh, options: &NormalOptions) -> Mesh {
     let mut out = Mesh { normals: None, ..mesh.clone() };
     let mut normals = vec![Vec3::ZERO; mesh.positions.len()];
     let mut assigned = vec![false; mesh.positions.len()];
-    let mut split: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
+    let mut split: FxHashMap<(u32, [u32; 3]), u32> = FxHashMap::default();
     for t in 0..mesh.triangle_count() {
         for (k, &vertex) in mesh.triangle(t).iter().enumerate() {
             let mut sum = Vec3::ZERO;
@@ -364,6 +408,25 @@ pub fn triangle_plane([a, b, c]: [glam::DVec3; 3]) -> [f32; 4] {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn the_sharded_exact_weld_is_the_sequential_one() {
+        // Past 65,536 positions the exact weld runs one hash map per thread.
+        let mut random = crate::Random(3);
+        let mut positions: Vec<Vec3> = (0..70_000)
+            .map(|_| Vec3::new((random.next_f32() * 40.0).floor(), (random.next_f32() * 40.0).floor(), 0.5))
+            .collect();
+        positions[5] = Vec3::new(-0.0, 0.0, 0.5);
+        positions[9] = Vec3::new(0.0, -0.0, 0.5);
+        let mut first = std::collections::HashMap::new();
+        let expected: Vec<u32> = positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| *first.entry((p + Vec3::ZERO).to_array().map(f32::to_bits)).or_insert(i as u32))
+            .collect();
+        assert_eq!(weld_positions(&positions, 0.0), expected);
+        assert_eq!(weld_positions(&positions, 0.0)[9], 5, "-0 and 0 are one");
+    }
 
     fn quad_with_degenerate() -> Mesh {
         Mesh::new(

@@ -1,72 +1,38 @@
-//! OBJ + MTL loading (through `tobj`): triangulated, one index per vertex, MTL materials
-//! and `map_Kd` textures, sub-meshes per object, normals computed where absent.
+//! OBJ + MTL loading: triangulated, one index per vertex, MTL materials (through tobj's MTL
+//! reader) and `map_Kd`/`map_Ke` textures, sub-meshes per object, normals computed where
+//! absent.
 //!
-//! Before `tobj` parses the file, [`check_obj`] scans it line by line with tobj's own rules,
-//! so that a malformed file is reported with its line number (tobj's own errors name no
-//! line), and counts the triangles so that the [`Budget`] refuses a file too large before
-//! tobj allocates for it. Should tobj still refuse the file, the line is found by parsing
-//! ever shorter prefixes (a bisection), so every error names its line. The library and
-//! texture names the file gives are resolved by the [`ModelFolder`]: nothing outside the
-//! OBJ's own folder is read.
+//! The text is parsed by our own reader, in parallel ([`obj_text`]): it first counts the
+//! file's triangles so that the [`Budget`] refuses a file too large before anything is
+//! allocated for it, then parses every chunk of lines with the rules of [`check_obj`], so that
+//! a malformed file is reported with its line number. The library and texture names the
+//! file gives are resolved by the [`ModelFolder`]: nothing outside the OBJ's own folder is
+//! read.
 
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use glam::{Vec2, Vec3};
 
 use crate::input::{escape_control, read_input, Budget, ModelFolder};
+use crate::obj_text;
 use crate::{FileMaterial, Loaded, Mesh, MeshError, NormalOptions, SubMesh, Texture, Weighting};
 
-/// Parses the numbers after the keyword: at least `minimum`, at most `maximum`, finite. Reads
-/// at most `maximum + 1` fields, however long the line.
-fn floats<'a>(
-    fields: impl Iterator<Item = &'a str>,
-    minimum: usize,
-    maximum: usize,
-    what: &str,
-) -> Result<Vec<f32>, String> {
-    let fields: Vec<&str> = fields.take(maximum + 1).collect();
-    if fields.len() < minimum {
-        return Err(format!("`{what}` needs {minimum} numbers, found {}", fields.len()));
-    }
-    if fields.len() > maximum {
-        return Err(format!("`{what}` takes at most {maximum} numbers, found more"));
-    }
-    fields
-        .iter()
-        .map(|f| match f.parse::<f32>() {
-            Ok(x) if x.is_finite() => Ok(x),
-            Ok(_) => match f.parse::<f64>() {
-                Ok(x) if x.is_finite() => Err(format!(
-                    "`{what}` has `{}`, beyond the range of a 32-bit float (±3.4e38)",
-                    escape_control(f)
-                )),
-                _ => Err(format!("`{what}` has a non-finite number `{}`", escape_control(f))),
-            },
-            Err(_) => Err(format!("`{what}` has `{}`, which is not a number", escape_control(f))),
-        })
-        .collect()
-}
-
-/// What [`check_obj`] finds: the material libraries by line, the counts the budget needs, and
-/// the text as tobj should read it.
+/// What [`check_obj`] finds: the material libraries by line and the counts the budget needs.
 #[derive(Clone, Debug, Default)]
 pub struct ObjSummary {
     /// `(line, name)` of each distinct `mtllib` (a library named again is read once).
     pub libraries: Vec<(usize, String)>,
-    /// Face corners (each a vertex tobj may create).
+    /// Face corners (each a vertex the load may create).
     pub corners: u64,
     /// Triangles after fan triangulation.
     pub triangles: u64,
-    /// Parts tobj may start: one, and one more for each `o`, `g` and `usemtl` line.
+    /// Parts the load may start: one, and one more for each `o`, `g` and `usemtl` line.
     pub parts: u64,
-    /// The text as tobj reads it: comments (tobj takes a `#` after a vertex for a fourth
-    /// number), a byte-order mark and repeated `mtllib` lines blanked with spaces, so that
-    /// line numbers and lengths stay.
-    pub text: String,
 }
 
-/// The most memory loading an OBJ takes per face corner, besides its text: tobj's face list
-/// and index map, a vertex with every attribute, our copy, the normals computed where the
+/// The most memory loading an OBJ takes per face corner, besides its text: the parsed
+/// corners and the index map, a vertex with every attribute, the normals computed where the
 /// file has none (measured: a 6-million-corner fan peaks below 270).
 pub const OBJ_BYTES_PER_CORNER: u64 = 300;
 
@@ -82,19 +48,21 @@ impl ObjSummary {
     }
 }
 
-/// Checks an OBJ text line by line with tobj's rules: numbers parse and are finite (`v` 3, 4
-/// or 6 of them, `vt` 2 or 3, `vn` 3), every face has at least three vertices, every index
-/// refers to a `v`/`vt`/`vn` that comes before it, and either every `v` or none has a color.
+/// Checks an OBJ text line by line with the loader's rules: numbers parse and are finite
+/// (`v` 3, 4 or 6 of them, `vt` 2 or 3, `vn` 3), every face has at least three vertices,
+/// every index refers to a `v`/`vt`/`vn` that comes before it, and either every `v` or none
+/// has a color. A comment runs from `#` to the line's end; a byte-order mark before the
+/// first line is not part of it; fields are separated by ASCII whitespace.
 ///
 /// The scan stops at the first line where what the file has asked for so far (its corners
 /// and parts, and `budget`'s cost per triangle) no longer fits what `budget` has left, with
 /// an error naming that line: a huge file is refused as soon as it is known to be too large.
-pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummary, MeshError> {
+/// [`load_obj_with`] checks the same rules in parallel, and runs this scan to name the line
+/// where a file does not fit.
+pub fn check_obj(path: &Path, text: &str, budget: &Budget) -> Result<ObjSummary, MeshError> {
     let mut summary = ObjSummary { parts: 1, ..ObjSummary::default() };
-    let (mut v, mut vt, mut vn) = (0i64, 0i64, 0i64);
+    let mut seen = obj_text::Seen::default();
     let mut colored: Option<(bool, usize)> = None;
-    // Byte ranges to blank before tobj reads the text.
-    let mut blank: Vec<std::ops::Range<usize>> = Vec::new();
     let mut seen_libraries = std::collections::HashSet::new();
     let available = budget.remaining();
     // What the faces and parts so far need, with `extra` corners of a face still being read
@@ -119,39 +87,16 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
             ),
         ))
     };
-    let mut offset = 0usize;
-    for (number, raw_with_end) in text.split_inclusive('\n').enumerate() {
-        let line_start = offset;
-        offset += raw_with_end.len();
-        let raw = raw_with_end.trim_end_matches(['\n', '\r']);
-        // A byte-order mark (an editor's) before the first line is not part of it.
-        let mark = if number == 0 { raw.len() - raw.trim_start_matches('\u{feff}').len() } else { 0 };
-        if mark > 0 {
-            blank.push(0..mark);
-        }
-        let raw = &raw[mark..];
-        let raw_start = line_start + mark;
+    for (number, raw) in obj_text::lines(text).enumerate() {
         let line_no = number + 1;
-        let line = match raw.find('#') {
-            Some(hash) => {
-                blank.push(raw_start + hash..raw_start + raw.len());
-                &raw[..hash]
-            }
-            None => raw,
-        };
-        let mut fields = line.split_whitespace();
+        let line = obj_text::content(raw, number == 0);
+        let mut fields = line.split_ascii_whitespace();
         let Some(keyword) = fields.next() else { continue };
         let error = |message: String| MeshError::line(path, line_no, message);
         match keyword {
             "v" => {
-                let numbers = floats(fields, 3, 6, "v").map_err(error)?;
-                if numbers.len() == 5 {
-                    return Err(error("`v` takes 3 numbers, 4 (with w) or 6 (with a color), found 5".into()));
-                }
-                if numbers.len() == 4 && numbers[3] == 0.0 {
-                    return Err(error("`v` has w = 0".into()));
-                }
-                let has_color = numbers.len() == 6;
+                let (_, color) = obj_text::parse_position(fields).map_err(error)?;
+                let has_color = color.is_some();
                 match colored {
                     None => colored = Some((has_color, line_no)),
                     Some((first, first_line)) if first != has_color => {
@@ -163,52 +108,22 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
                     }
                     _ => {}
                 }
-                v += 1;
+                seen.v += 1;
             }
             "vt" => {
-                floats(fields, 2, 3, "vt").map_err(error)?;
-                vt += 1;
+                obj_text::floats(fields, 2, 3, "vt").map_err(error)?;
+                seen.vt += 1;
             }
             "vn" => {
-                floats(fields, 3, 3, "vn").map_err(error)?;
-                vn += 1;
+                obj_text::floats(fields, 3, 3, "vn").map_err(error)?;
+                seen.vn += 1;
             }
             "f" | "l" => {
                 let least = if keyword == "f" { 3 } else { 2 };
                 let mut count = 0u64;
                 for corner in fields {
                     count += 1;
-                    let mut parts = corner.split('/');
-                    let seen = [("v", v), ("vt", vt), ("vn", vn)];
-                    let mut k = 0;
-                    for part in parts.by_ref().take(3) {
-                        if k == 0 && part.is_empty() {
-                            break;
-                        }
-                        if !part.is_empty() {
-                            let (name, before) = seen[k];
-                            let index: i64 = part.parse().map_err(|_| {
-                                error(format!(
-                                    "`{}` in `{}` is not an index",
-                                    escape_control(part),
-                                    escape_control(corner)
-                                ))
-                            })?;
-                            let resolved = if index < 0 { before + index } else { index - 1 };
-                            if index == 0 || resolved < 0 || resolved >= before {
-                                return Err(error(format!(
-                                    "{name} index {index} is out of range (the file has {before} `{name}` lines before this one)"
-                                )));
-                            }
-                        }
-                        k += 1;
-                    }
-                    if k == 0 || parts.next().is_some() {
-                        return Err(error(format!(
-                            "`{}` is not a face vertex (v, v/vt, v//vn or v/vt/vn)",
-                            escape_control(corner)
-                        )));
-                    }
+                    obj_text::parse_corner(corner, &seen).map_err(error)?;
                     if keyword == "f" && count % 65_536 == 0 {
                         fits(&summary, count, line_no)?;
                     }
@@ -237,25 +152,13 @@ pub fn check_obj(path: &Path, text: String, budget: &Budget) -> Result<ObjSummar
                 if name.is_empty() {
                     return Err(error("`mtllib` needs a file name".into()));
                 }
-                // Named again: read once (tobj would read and append it again).
                 if seen_libraries.insert(name.to_string()) {
                     summary.libraries.push((line_no, name.to_string()));
-                } else {
-                    blank.push(raw_start..raw_start + raw.len());
                 }
             }
             _ => {}
         }
     }
-    drop(seen_libraries);
-    let mut bytes = text.into_bytes();
-    for range in blank {
-        bytes[range].fill(b' ');
-    }
-    // Whole characters were blanked (from an ASCII `#` or a line start to the line's end, or
-    // the 3 bytes of the byte-order mark): still UTF-8.
-    summary.text = String::from_utf8(bytes)
-        .map_err(|_| MeshError::file(path, "is not UTF-8 once its comments are removed"))?;
     Ok(summary)
 }
 
@@ -280,9 +183,6 @@ fn failing_line(text: &str, parse: impl Fn(&str) -> bool) -> Option<usize> {
     Some(high + 1)
 }
 
-const TOBJ_OPTIONS: tobj::LoadOptions =
-    tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
-
 /// A texture path from an MTL file made usable: `\` to `/`, a leading `./` or `.\` dropped.
 fn clean_texture_name(name: &str) -> String {
     let unified = name.trim().replace('\\', "/");
@@ -299,8 +199,13 @@ pub fn load_obj(path: &Path) -> Result<Loaded, MeshError> {
 /// A material library or texture outside the OBJ's folder is refused (an error for a
 /// library, a warning for a texture); a missing one is a warning in [`Loaded::warnings`] and
 /// the load goes on without it. A malformed OBJ is an error naming the file and line.
+///
+/// The text is parsed in parallel, one chunk of lines a thread (see
+/// [`std::thread::available_parallelism`]), with the rules of [`check_obj`].
 pub fn load_obj_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> {
+    let started = Instant::now();
     let bytes = read_input(path, budget, "OBJ file")?;
+    let read = started.elapsed();
     let length = bytes.len() as u64;
     // UTF-8 as it is, without a copy; anything else read lossily (a copy, counted).
     let (text, copy) = match String::from_utf8(bytes) {
@@ -312,28 +217,115 @@ pub fn load_obj_with(path: &Path, budget: &Budget) -> Result<Loaded, MeshError> 
             (String::from_utf8_lossy(e.as_bytes()).into_owned(), length)
         }
     };
-    let summary = check_obj(path, text, budget);
+    let parsed = parse_text(path, &text, budget);
+    drop(text);
     budget.release(copy);
-    let summary = summary.inspect_err(|_| budget.release(length))?;
-    let working = summary.bytes();
-    let rendering = summary.triangles.saturating_mul(budget.triangle_cost());
-    budget
-        .reserve_for(
-            path,
-            working.saturating_add(rendering),
-            format!("loading and rendering its {} triangles", summary.triangles),
-        )
-        .inspect_err(|_| budget.release(length))?;
-    let loaded = parse(path, &summary, budget);
-    drop(summary);
-    budget.release(working);
     budget.release(length);
-    let loaded = loaded?;
+    let (parsed, working) = parsed?;
+    let loaded = build(path, parsed, budget);
+    budget.release(working);
+    let (mut loaded, normals) = loaded?;
     budget.reserve_for(path, loaded.mesh.bytes(), "the mesh")?;
+    let total = started.elapsed();
+    loaded.times = crate::LoadTimes { read, parse: total.saturating_sub(read + normals), normals };
     Ok(loaded)
 }
 
-/// A material library read for tobj: its path, text and the line of each `newmtl`.
+/// An OBJ's text as parsed: the file's vertex data, its triangles by chunk, where the parts
+/// begin and the libraries it names.
+struct ParsedText {
+    positions: Vec<Vec3>,
+    colors: Option<Vec<Vec3>>,
+    uvs: Vec<Vec2>,
+    normals: Vec<Vec3>,
+    chunks: Vec<obj_text::Chunk>,
+    /// `(line, name)` of each distinct `mtllib`.
+    libraries: Vec<(usize, String)>,
+}
+
+/// Parses the text in parallel (see [`obj_text`]), within `budget`; returns what it reserved
+/// for the load's working memory besides.
+fn parse_text(path: &Path, text: &str, budget: &Budget) -> Result<(ParsedText, u64), MeshError> {
+    // A chunk a thread, four times over (lines are not all alike); small files in one.
+    let pieces = if text.len() < (1 << 20) { 1 } else { 4 * crate::parallel::threads() };
+    parse_text_in(path, text, budget, pieces)
+}
+
+/// [`parse_text`] in about `pieces` chunks.
+fn parse_text_in(
+    path: &Path,
+    text: &str,
+    budget: &Budget,
+    pieces: usize,
+) -> Result<(ParsedText, u64), MeshError> {
+    let chunks = obj_text::cut(text, pieces);
+    let counts = crate::parallel::each(&chunks, |i, chunk| obj_text::count_chunk(chunk, i == 0));
+    let summary = ObjSummary {
+        libraries: Vec::new(),
+        corners: counts.iter().map(|c| c.corners).sum(),
+        triangles: counts.iter().map(|c| c.triangles).sum(),
+        parts: 1 + counts.iter().map(|c| c.parts).sum::<u64>(),
+    };
+    let working = summary.bytes();
+    let rendering = summary.triangles.saturating_mul(budget.triangle_cost());
+    if working.saturating_add(rendering) > budget.remaining() {
+        // The line at which the budget runs out (or an earlier bad line), as the sequential
+        // check finds it.
+        check_obj(path, text, budget)?;
+    }
+    budget.reserve_for(
+        path,
+        working.saturating_add(rendering),
+        format!("loading and rendering its {} triangles", summary.triangles),
+    )?;
+    // Where each chunk starts: its first line and the lines before it.
+    let mut starts = Vec::with_capacity(chunks.len());
+    let mut first_position = None;
+    let (mut line, mut seen) = (1usize, obj_text::Seen::default());
+    for c in &counts {
+        if first_position.is_none() {
+            first_position = c.first_position.map(|(local, colored)| (line + local, colored));
+        }
+        starts.push((line, seen));
+        line += c.lines;
+        seen = obj_text::Seen { v: seen.v + c.seen.v, vt: seen.vt + c.seen.vt, vn: seen.vn + c.seen.vn };
+    }
+    let parsed = crate::parallel::each(&chunks, |i, chunk| {
+        let (line, seen) = starts[i];
+        let start = obj_text::Start { line, seen, file_start: i == 0, first_position };
+        obj_text::parse_chunk(chunk, start, &counts[i])
+    });
+    let refuse = |e: MeshError| {
+        budget.release(working);
+        Err(e)
+    };
+    if let Some((line, message)) = parsed.iter().find_map(|c| c.error.clone()) {
+        return refuse(MeshError::line(path, line, message));
+    }
+    let mut libraries: Vec<(usize, String)> = Vec::new();
+    for (line, name) in parsed.iter().flat_map(|c| c.libraries.iter()) {
+        // Named again: read once.
+        if !libraries.iter().any(|(_, n)| n == name) {
+            libraries.push((*line, name.clone()));
+        }
+    }
+    let gather = |part: fn(&obj_text::Chunk) -> usize| parsed.iter().map(part).sum::<usize>();
+    let mut positions = Vec::with_capacity(gather(|c| c.positions.len()));
+    let mut colors = Vec::with_capacity(gather(|c| c.colors.len()));
+    let mut uvs = Vec::with_capacity(gather(|c| c.uvs.len()));
+    let mut normals = Vec::with_capacity(gather(|c| c.normals.len()));
+    let mut chunks = parsed;
+    for c in &mut chunks {
+        positions.append(&mut c.positions);
+        colors.append(&mut c.colors);
+        uvs.append(&mut c.uvs);
+        normals.append(&mut c.normals);
+    }
+    let colors = first_position.is_some_and(|(_, colored)| colored).then_some(colors);
+    Ok((ParsedText { positions, colors, uvs, normals, chunks, libraries }, working))
+}
+
+/// A material library as read: its path, text and the line of each `newmtl`.
 struct Library {
     path: PathBuf,
     text: String,
@@ -352,125 +344,95 @@ impl Library {
     }
 }
 
-fn parse(path: &Path, summary: &ObjSummary, budget: &Budget) -> Result<Loaded, MeshError> {
-    let folder = ModelFolder::of(path);
-    let mut files = vec![path.to_path_buf()];
-    // Every library must lie inside the OBJ's folder: refused with its line before anything is
-    // read (the callback below opens it beneath the folder).
-    let mut libraries = Vec::new();
-    for (line, name) in &summary.libraries {
-        folder.resolve(name).map_err(|reason| {
-            MeshError::line(path, *line, format!("mtllib `{}` {reason}", escape_control(name)))
-        })?;
-        libraries.push(name.clone());
-    }
-    // tobj's material callback is a `Fn`: what it finds goes through cells.
-    let library_files = std::cell::RefCell::new(Vec::<Library>::new());
-    let library_warnings = std::cell::RefCell::new(Vec::new());
-    // Each file read once, however many names lead to it (`m.mtl`, `./m.mtl`, a link).
-    let read_files = std::cell::RefCell::new(std::collections::HashSet::new());
-    let materials_counted = std::cell::Cell::new(0u64);
-    let mut reader = std::io::Cursor::new(summary.text.as_bytes());
-    let parsed = tobj::load_obj_buf(&mut reader, &TOBJ_OPTIONS, |mtl| {
-        let name = mtl.to_string_lossy();
-        let empty = || Ok((Vec::new(), Default::default()));
-        if !libraries.iter().any(|n| *n == name) {
-            return empty();
-        }
-        let (file, resolved) = match folder.open(&name) {
+/// The materials of an OBJ's libraries, in the order it names them (a later material of the
+/// same name takes its name), with the libraries read and the warnings of those left out.
+struct Materials {
+    materials: Vec<tobj::Material>,
+    by_name: std::collections::HashMap<String, usize>,
+    files: Vec<Library>,
+    warnings: Vec<String>,
+    /// Materials counted against the budget while the mesh is built.
+    counted: u64,
+}
+
+/// Reads the libraries (each file once, however many names lead to it), parsing each with
+/// tobj's MTL reader. A library that cannot be used is a warning.
+fn read_libraries(folder: &ModelFolder, names: &[String], budget: &Budget) -> Materials {
+    let mut out = Materials {
+        materials: Vec::new(),
+        by_name: std::collections::HashMap::new(),
+        files: Vec::new(),
+        warnings: Vec::new(),
+        counted: 0,
+    };
+    let mut read_files = std::collections::HashSet::new();
+    for name in names {
+        let (file, resolved) = match folder.open(name) {
             Ok(opened) => opened,
             Err(e) => {
-                library_warnings.borrow_mut().push(format!(
+                out.warnings.push(format!(
                     "material library `{}` {e}; rendering without its materials",
-                    escape_control(&name)
+                    escape_control(name)
                 ));
-                return empty();
+                continue;
             }
         };
         if let Some(identity) = file_identity(&file) {
-            if !read_files.borrow_mut().insert(identity) {
-                return empty();
+            if !read_files.insert(identity) {
+                continue;
             }
         }
-        match crate::input::read_opened(file, &resolved, budget, "material library") {
-            Ok(bytes) => {
-                let length = bytes.len() as u64;
-                let text = String::from_utf8_lossy(&bytes).into_owned();
-                drop(bytes);
-                let text = text.strip_prefix('\u{feff}').map(str::to_string).unwrap_or(text);
-                // tobj panics on a color with fewer than three numbers: refused first.
-                let result = match short_color(&text) {
-                    Some(line) => {
-                        library_warnings.borrow_mut().push(format!(
-                            "{}:{line}: a color needs three numbers; its materials are not used",
-                            resolved.display()
-                        ));
-                        budget.release(length);
-                        library_files.borrow_mut().push(Library { path: resolved, text });
-                        return empty();
-                    }
-                    None => tobj::load_mtl_buf(&mut std::io::Cursor::new(text.as_bytes())),
-                };
-                budget.release(length);
-                let result = match result {
-                    Ok((materials, map)) => {
-                        // Materials stay with the mesh: counted, and the load refused past the budget.
-                        let count = materials.len() as u64;
-                        match budget.reserve(
-                            count.saturating_mul(OBJ_BYTES_PER_PART),
-                            format!("the {count} materials of {}", resolved.display()),
-                        ) {
-                            Ok(()) => {
-                                materials_counted.set(materials_counted.get() + count);
-                                Ok((materials, map))
-                            }
-                            Err(e) => {
-                                library_warnings
-                                    .borrow_mut()
-                                    .push(format!("{}: {e}; its materials are not used", resolved.display()));
-                                empty()
-                            }
-                        }
+        let bytes = match crate::input::read_opened(file, &resolved, budget, "material library") {
+            Ok(bytes) => bytes,
+            Err(e) => {
+                out.warnings.push(format!("{e}; rendering without its materials"));
+                continue;
+            }
+        };
+        let length = bytes.len() as u64;
+        let text = String::from_utf8_lossy(&bytes).into_owned();
+        drop(bytes);
+        budget.release(length);
+        let text = text.strip_prefix('\u{feff}').map(str::to_string).unwrap_or(text);
+        // tobj panics on a color with fewer than three numbers: refused first.
+        if let Some(line) = short_color(&text) {
+            out.warnings.push(format!(
+                "{}:{line}: a color needs three numbers; its materials are not used",
+                resolved.display()
+            ));
+            out.files.push(Library { path: resolved, text });
+            continue;
+        }
+        match tobj::load_mtl_buf(&mut std::io::Cursor::new(text.as_bytes())) {
+            Ok((materials, map)) => {
+                // Materials stay with the mesh: counted, and the load refused past the budget.
+                let count = materials.len() as u64;
+                match budget.reserve(
+                    count.saturating_mul(OBJ_BYTES_PER_PART),
+                    format!("the {count} materials of {}", resolved.display()),
+                ) {
+                    Ok(()) => {
+                        out.counted += count;
+                        let offset = out.materials.len();
+                        out.materials.extend(materials);
+                        out.by_name.extend(map.into_iter().map(|(name, i)| (name, i + offset)));
                     }
                     Err(e) => {
-                        let line = failing_line(&text, |t| {
-                            tobj::load_mtl_buf(&mut std::io::Cursor::new(t.as_bytes())).is_ok()
-                        });
-                        let at = line.map_or(String::new(), |l| format!(":{l}"));
-                        library_warnings
-                            .borrow_mut()
-                            .push(format!("{}{at}: {e}; its materials are not used", resolved.display()));
-                        empty()
+                        out.warnings.push(format!("{}: {e}; its materials are not used", resolved.display()))
                     }
-                };
-                library_files.borrow_mut().push(Library { path: resolved, text });
-                result
+                }
             }
             Err(e) => {
-                library_warnings.borrow_mut().push(format!("{e}; rendering without its materials"));
-                empty()
+                let line = failing_line(&text, |t| {
+                    tobj::load_mtl_buf(&mut std::io::Cursor::new(t.as_bytes())).is_ok()
+                });
+                let at = line.map_or(String::new(), |l| format!(":{l}"));
+                out.warnings.push(format!("{}{at}: {e}; its materials are not used", resolved.display()));
             }
         }
-    })
-    .map_err(|e| {
-        let line = failing_line(&summary.text, |t| {
-            tobj::load_obj_buf(&mut std::io::Cursor::new(t.as_bytes()), &TOBJ_OPTIONS, |_| {
-                Ok((Vec::new(), Default::default()))
-            })
-            .is_ok()
-        });
-        match line {
-            Some(line) => MeshError::line(path, line, format!("OBJ parse error: {e}")),
-            None => MeshError::file(path, format!("OBJ parse error: {e}")),
-        }
-    });
-    let parsed = parsed.map(|(models, materials)| {
-        (models, materials, library_files.into_inner(), library_warnings.into_inner())
-    });
-    let result = build(path, &folder, &libraries, parsed, budget, &mut files);
-    // The materials' count moves to the mesh's own bytes once it is built.
-    budget.release(materials_counted.get().saturating_mul(OBJ_BYTES_PER_PART));
-    result.map(|(mesh, warnings)| Loaded { mesh, lights: Vec::new(), warnings, files })
+        out.files.push(Library { path: resolved, text });
+    }
+    out
 }
 
 /// The 1-based line of the first `Ka`, `Kd`, `Ks` or `Ke` with fewer than three values, as
@@ -498,28 +460,178 @@ fn file_identity(file: &std::fs::File) -> Option<(u64, u64)> {
     }
 }
 
-type Parsed = (Vec<tobj::Model>, Result<Vec<tobj::Material>, tobj::LoadError>, Vec<Library>, Vec<String>);
+/// A part of the file: triangles `start..end` (counted over the chunks in order), its name
+/// and material, as a sequential reader splits them: a new `o`/`g` name or a different
+/// material starts a part where the current one has triangles.
+struct PartRange {
+    name: String,
+    material: Option<usize>,
+    start: usize,
+    end: usize,
+}
 
-/// The mesh from tobj's models and materials, with the warnings of what was left out.
+fn part_ranges(
+    chunks: &[obj_text::Chunk],
+    by_name: &std::collections::HashMap<String, usize>,
+) -> Vec<PartRange> {
+    let mut parts = Vec::new();
+    let mut current = PartRange { name: "unnamed_object".into(), material: None, start: 0, end: 0 };
+    let mut before = 0;
+    for chunk in chunks {
+        for event in &chunk.events {
+            let at = before + event.at;
+            match &event.kind {
+                obj_text::EventKind::Name(name) => {
+                    if at > current.start {
+                        let next =
+                            PartRange { name: name.clone(), material: current.material, start: at, end: at };
+                        parts.push(PartRange { end: at, ..std::mem::replace(&mut current, next) });
+                    } else {
+                        current.name = name.clone();
+                    }
+                }
+                obj_text::EventKind::Material(name) => {
+                    let material = by_name.get(name).copied();
+                    if material != current.material && at > current.start {
+                        let next = PartRange { name: current.name.clone(), material, start: at, end: at };
+                        parts.push(PartRange { end: at, ..std::mem::replace(&mut current, next) });
+                    } else {
+                        current.material = material;
+                    }
+                }
+            }
+        }
+        before += chunk.triangles.len();
+    }
+    parts.push(PartRange { end: before, ..current });
+    parts
+}
+
+/// A part's corners made vertices: one per distinct (`v`, `vt`, `vn`), in the order they first
+/// appear; uvs and normals where every corner has them.
+struct Vertices {
+    /// Per `v` of the file: the part it was last used in, and the first of its vertices
+    /// there (the rest are chained in `next`).
+    stamp: Vec<u32>,
+    head: Vec<u32>,
+}
+
+impl Vertices {
+    fn new(positions: usize) -> Self {
+        Self { stamp: vec![u32::MAX; positions], head: vec![obj_text::NONE; positions] }
+    }
+
+    fn part(
+        &mut self,
+        id: u32,
+        file: &ParsedText,
+        triangles: impl Iterator<Item = [obj_text::Corner; 3]>,
+    ) -> Mesh {
+        use obj_text::NONE;
+        let mut keys: Vec<obj_text::Corner> = Vec::new();
+        let mut next: Vec<u32> = Vec::new();
+        let mut indices = Vec::new();
+        for triangle in triangles {
+            for corner in triangle {
+                let v = corner[0] as usize;
+                if self.stamp[v] != id {
+                    self.stamp[v] = id;
+                    self.head[v] = NONE;
+                }
+                let mut vertex = self.head[v];
+                // Compared field by field (an array compare calls memcmp).
+                while vertex != NONE && {
+                    let key = &keys[vertex as usize];
+                    key[0] != corner[0] || key[1] != corner[1] || key[2] != corner[2]
+                } {
+                    vertex = next[vertex as usize];
+                }
+                if vertex == NONE {
+                    vertex = keys.len() as u32;
+                    keys.push(corner);
+                    next.push(self.head[v]);
+                    self.head[v] = vertex;
+                }
+                indices.push(vertex);
+            }
+        }
+        drop(next);
+        let all = |k: usize| !keys.is_empty() && keys.iter().all(|c| c[k] != NONE);
+        Mesh {
+            positions: keys.iter().map(|c| file.positions[c[0] as usize]).collect(),
+            uvs: all(1).then(|| keys.iter().map(|c| file.uvs[c[1] as usize]).collect()),
+            normals: all(2).then(|| keys.iter().map(|c| file.normals[c[2] as usize]).collect()),
+            colors: file
+                .colors
+                .as_ref()
+                .filter(|_| !keys.is_empty())
+                .map(|colors| keys.iter().map(|c| colors[c[0] as usize]).collect()),
+            indices,
+            ..Mesh::default()
+        }
+    }
+}
+
+/// The triangles `start..end` counted over the chunks in order.
+fn triangles_of(
+    chunks: &[obj_text::Chunk],
+    start: usize,
+    end: usize,
+) -> impl Iterator<Item = [obj_text::Corner; 3]> + '_ {
+    let mut before = 0;
+    chunks.iter().flat_map(move |chunk| {
+        let (low, high) = (start.max(before), end.min(before + chunk.triangles.len()));
+        let local =
+            if low < high { &chunk.triangles[low - before..high - before] } else { &chunk.triangles[..0] };
+        before += chunk.triangles.len();
+        local.iter().copied()
+    })
+}
+
+/// The mesh from the parsed text and its libraries, with the warnings of what was left out
+/// and the time the normals it computed took.
 fn build(
+    path: &Path,
+    parsed: ParsedText,
+    budget: &Budget,
+) -> Result<(Loaded, std::time::Duration), MeshError> {
+    let folder = ModelFolder::of(path);
+    let mut files = vec![path.to_path_buf()];
+    // Every library must lie inside the OBJ's folder: refused with its line before anything is
+    // read.
+    let mut libraries = Vec::new();
+    for (line, name) in &parsed.libraries {
+        folder.resolve(name).map_err(|reason| {
+            MeshError::line(path, *line, format!("mtllib `{}` {reason}", escape_control(name)))
+        })?;
+        libraries.push(name.clone());
+    }
+    let found = read_libraries(&folder, &libraries, budget);
+    let result = build_mesh(path, &folder, &libraries, &parsed, &found, budget, &mut files);
+    // The materials' count moves to the mesh's own bytes once it is built.
+    budget.release(found.counted.saturating_mul(OBJ_BYTES_PER_PART));
+    let (mesh, mut warnings, normals) = result?;
+    let mut all = found.warnings;
+    all.append(&mut warnings);
+    Ok((Loaded { mesh, lights: Vec::new(), warnings: all, files, ..Loaded::default() }, normals))
+}
+
+fn build_mesh(
     path: &Path,
     folder: &ModelFolder,
     libraries: &[String],
-    parsed: Result<Parsed, MeshError>,
+    parsed: &ParsedText,
+    found: &Materials,
     budget: &Budget,
     files: &mut Vec<PathBuf>,
-) -> Result<(Mesh, Vec<String>), MeshError> {
-    let (models, materials, library_files, mut warnings) = parsed?;
-    files.extend(library_files.iter().map(|l| l.path.clone()));
-    let materials = materials.unwrap_or_else(|e| {
-        warnings.push(format!("{}: material library: {e}", path.display()));
-        Vec::new()
-    });
+) -> Result<(Mesh, Vec<String>, std::time::Duration), MeshError> {
+    let mut warnings = Vec::new();
+    files.extend(found.files.iter().map(|l| l.path.clone()));
     let mut mesh = Mesh::default();
-    for m in &materials {
+    for m in &found.materials {
         let material = convert_material(m).map_err(|e| {
             // The library and line that define it, where it is found.
-            let defined = library_files.iter().find_map(|l| l.line_of(&m.name).map(|line| (l, line)));
+            let defined = found.files.iter().find_map(|l| l.line_of(&m.name).map(|line| (l, line)));
             match defined {
                 Some((library, line)) => MeshError::line(
                     &library.path,
@@ -550,12 +662,14 @@ fn build(
         let emission_texture = texture_of(m.unknown_param.get("map_Ke"));
         mesh.materials.push(FileMaterial { name: m.name.clone(), material, texture, emission_texture });
     }
-    for model in &models {
-        let part = convert_model(model);
-        let material = model.mesh.material_id.filter(|&id| id < mesh.materials.len());
-        let start = mesh.indices.len();
-        let mut part_mesh = part;
-        if part_mesh.normals.is_none() {
+    let mut vertices = Vertices::new(parsed.positions.len());
+    let mut normals_time = std::time::Duration::ZERO;
+    for (id, part) in part_ranges(&parsed.chunks, &found.by_name).into_iter().enumerate() {
+        let mut part_mesh =
+            vertices.part(id as u32, parsed, triangles_of(&parsed.chunks, part.start, part.end));
+        let material = part.material.filter(|&id| id < mesh.materials.len());
+        if part_mesh.normals.is_none() && !part_mesh.indices.is_empty() {
+            let started = Instant::now();
             part_mesh = crate::smooth_normals(
                 &part_mesh,
                 &NormalOptions {
@@ -564,21 +678,28 @@ fn build(
                     weld_tolerance: Some(0.0),
                 },
             );
+            normals_time += started.elapsed();
         }
-        let base = mesh.positions.len() as u32;
-        mesh.append_vertices(&part_mesh);
-        mesh.indices.extend(part_mesh.indices.iter().map(|i| i + base));
-        mesh.submeshes.push(SubMesh {
-            name: model.name.clone(),
-            indices: start..mesh.indices.len(),
-            material,
-        });
+        let start = mesh.indices.len();
+        if mesh.positions.is_empty() && mesh.indices.is_empty() {
+            // The first part: moved, not copied.
+            mesh.positions = part_mesh.positions;
+            mesh.normals = part_mesh.normals;
+            mesh.uvs = part_mesh.uvs;
+            mesh.colors = part_mesh.colors;
+            mesh.indices = part_mesh.indices;
+        } else {
+            let base = mesh.positions.len() as u32;
+            mesh.append_vertices(&part_mesh);
+            mesh.indices.extend(part_mesh.indices.iter().map(|i| i + base));
+        }
+        mesh.submeshes.push(SubMesh { name: part.name, indices: start..mesh.indices.len(), material });
     }
     if mesh.indices.is_empty() {
         return Err(MeshError::file(path, "no triangles (no `f` lines with 3 or more vertices)"));
     }
     mesh.validate().map_err(|e| e.in_file(path))?;
-    Ok((mesh, warnings))
+    Ok((mesh, warnings, normals_time))
 }
 
 /// A `map_Kd` texture: relative to its material library's folder, then to the OBJ's, inside
@@ -649,22 +770,6 @@ fn texture_file_name(value: &str) -> &str {
     }
 }
 
-fn convert_model(model: &tobj::Model) -> Mesh {
-    let m = &model.mesh;
-    let vec3s = |v: &[f32]| v.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect::<Vec<_>>();
-    let n = m.positions.len() / 3;
-    Mesh {
-        positions: vec3s(&m.positions),
-        normals: (m.normals.len() == 3 * n && n > 0).then(|| vec3s(&m.normals)),
-        // OBJ's v points up; ilumina's v = 0 is the image's top row.
-        uvs: (m.texcoords.len() == 2 * n && n > 0)
-            .then(|| m.texcoords.chunks_exact(2).map(|c| Vec2::new(c[0], 1.0 - c[1])).collect()),
-        colors: (m.vertex_color.len() == 3 * n && n > 0).then(|| vec3s(&m.vertex_color)),
-        indices: m.indices.clone(),
-        ..Mesh::default()
-    }
-}
-
 /// MTL `Ka Kd Ks Ns` to a material; absent keys take the MTL defaults
 /// (`Ka` 0.2, `Kd` 0.8, `Ks` 0, `Ns` 0).
 fn convert_material(m: &tobj::Material) -> Result<lighting_math::Material, lighting_math::ParameterError> {
@@ -684,7 +789,7 @@ mod tests {
     use super::*;
 
     fn check(text: &str) -> Result<ObjSummary, MeshError> {
-        check_obj(Path::new("test.obj"), text.to_string(), &Budget::default())
+        check_obj(Path::new("test.obj"), text, &Budget::default())
     }
 
     #[test]
@@ -734,8 +839,6 @@ mod tests {
             check("# c\nmtllib my lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0 # tail\nf -3 -2 -1\n").unwrap();
         assert_eq!(summary.libraries, vec![(2, "my lib.mtl".to_string())]);
         assert_eq!((summary.corners, summary.triangles), (3, 1));
-        // tobj reads the text without its comments.
-        assert!(!summary.text.contains('#'));
         assert!(check("v 0 0 0\nf -2 -1 -1\n").is_err());
         let fan = check("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3 4\n").unwrap();
         assert_eq!((fan.corners, fan.triangles), (4, 2));
@@ -753,15 +856,12 @@ mod tests {
     fn a_byte_order_mark_is_not_part_of_the_first_line() {
         let summary = check("\u{feff}v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
         assert_eq!(summary.triangles, 1);
-        assert!(summary.text.starts_with("   v 0 0 0\n"), "{:?}", &summary.text[..12]);
     }
 
     #[test]
     fn a_library_named_again_is_read_once() {
         let summary = check("mtllib m.mtl\nmtllib m.mtl # again\nmtllib other.mtl\nmtllib m.mtl\n").unwrap();
         assert_eq!(summary.libraries, vec![(1, "m.mtl".to_string()), (3, "other.mtl".to_string())]);
-        assert_eq!(summary.text.matches("mtllib").count(), 2);
-        assert_eq!(summary.text.lines().count(), 4, "line numbers stay");
     }
 
     #[test]
@@ -773,14 +873,14 @@ mod tests {
         let summary = check(&text).unwrap();
         assert_eq!(summary.parts, 2001);
         let budget = Budget::new(100 * OBJ_BYTES_PER_PART);
-        let e = check_obj(Path::new("test.obj"), text.clone(), &budget).unwrap_err();
+        let e = check_obj(Path::new("test.obj"), &text, &budget).unwrap_err();
         let crate::Location::Line(line) = e.location else { panic!("{e}") };
         assert!(line < 300, "refused at line {line}: {e}");
         assert!(e.message.contains("memory budget"), "{e}");
         // One face of many corners is refused while its line is read.
         let mut fan = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nf");
         fan.push_str(&" 1 2 3".repeat(100_000));
-        let e = check_obj(Path::new("fan.obj"), fan, &Budget::new(1 << 20)).unwrap_err();
+        let e = check_obj(Path::new("fan.obj"), &fan, &Budget::new(1 << 20)).unwrap_err();
         assert_eq!(e.location, crate::Location::Line(4));
     }
 
@@ -805,5 +905,209 @@ mod tests {
     fn texture_names_are_cleaned() {
         assert_eq!(clean_texture_name(".\\textures\\wood.png"), "textures/wood.png");
         assert_eq!(clean_texture_name("  this has spaces.jpg "), "this has spaces.jpg");
+    }
+
+    /// A random valid OBJ text: positions (with colors or w, or neither), uvs, normals, faces of
+    /// 3 to 6 corners in every index form (negative ones too), `o`/`g`/`usemtl` lines, comments,
+    /// blank lines, tabs and CRLF line ends.
+    fn random_obj(seed: u64) -> String {
+        let mut random = crate::Random(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+        let mut below = |n: usize| ((random.next_f32() * n as f32) as usize).min(n.saturating_sub(1));
+        let colored = below(2) == 0;
+        let end = if below(3) == 0 { "\r\n" } else { "\n" };
+        let mut text = String::new();
+        if below(4) == 0 {
+            text.push('\u{feff}');
+        }
+        let (mut v, mut vt, mut vn) = (0usize, 0usize, 0usize);
+        for _ in 0..(20 + below(200)) {
+            let number = |r: usize| format!("{:.3}", r as f32 / 7.0 - 3.0);
+            match below(10) {
+                0..=2 => {
+                    let (x, y, z) = (number(below(50)), number(below(50)), number(below(50)));
+                    if colored {
+                        text.push_str(&format!("v {x} {y} {z} 0.5 {:.3} 1{end}", below(9) as f32 / 8.0));
+                    } else if below(5) == 0 {
+                        text.push_str(&format!("v\t{x} {y}  {z} 2.0{end}"));
+                    } else {
+                        text.push_str(&format!("v {x} {y} {z}{end}"));
+                    }
+                    v += 1;
+                }
+                3 => {
+                    text.push_str(&format!("vt {} {}{end}", number(below(20)), number(below(20))));
+                    vt += 1;
+                }
+                4 => {
+                    text.push_str(&format!(
+                        "vn {} {} 1 # a normal{end}",
+                        number(below(20)),
+                        number(below(20))
+                    ));
+                    vn += 1;
+                }
+                5..=7 if v > 0 => {
+                    // One form for the whole face, so that a part's vertices agree.
+                    let form = below(4);
+                    text.push('f');
+                    for _ in 0..(3 + below(4)) {
+                        let index = |count: usize, below: &mut dyn FnMut(usize) -> usize| {
+                            let k = below(count);
+                            if below(3) == 0 {
+                                format!("-{}", count - k)
+                            } else {
+                                format!("{}", k + 1)
+                            }
+                        };
+                        let p = index(v, &mut below);
+                        let corner = match form {
+                            1 if vt > 0 => format!("{p}/{}", index(vt, &mut below)),
+                            2 if vn > 0 => format!("{p}//{}", index(vn, &mut below)),
+                            3 if vt > 0 && vn > 0 => {
+                                format!("{p}/{}/{}", index(vt, &mut below), index(vn, &mut below))
+                            }
+                            _ => p,
+                        };
+                        text.push(' ');
+                        text.push_str(&corner);
+                    }
+                    text.push_str(end);
+                }
+                8 => text.push_str(["o part", "g", "usemtl red", "# f 1 2 3", "", "g group two"][below(6)]),
+                _ => text.push_str(end),
+            }
+            if !text.ends_with('\n') {
+                text.push_str(end);
+            }
+        }
+        text
+    }
+
+    /// What tobj reads of the same text, without our comments and byte-order mark.
+    fn tobj_models(text: &str) -> Vec<tobj::Model> {
+        let plain: String = text
+            .trim_start_matches('\u{feff}')
+            .split_inclusive('\n')
+            .map(|l| match l.find('#') {
+                Some(hash) => format!("{}\n", &l[..hash]),
+                None => l.to_string(),
+            })
+            .collect();
+        let options = tobj::LoadOptions {
+            single_index: true,
+            triangulate: true,
+            ignore_points: true,
+            ignore_lines: true,
+        };
+        tobj::load_obj_buf(&mut std::io::Cursor::new(plain.as_bytes()), &options, |_| {
+            Ok((Vec::new(), Default::default()))
+        })
+        .expect("tobj reads the text")
+        .0
+    }
+
+    fn load_in_pieces(text: &str, pieces: usize) -> Result<Mesh, MeshError> {
+        let path = Path::new("random.obj");
+        let budget = Budget::default();
+        let (parsed, working) = parse_text_in(path, text, &budget, pieces)?;
+        let built = build(path, parsed, &budget);
+        budget.release(working);
+        Ok(built?.0.mesh)
+    }
+
+    #[test]
+    fn the_parallel_reader_reads_what_tobj_reads_in_any_number_of_chunks() {
+        let mut compared = 0;
+        for seed in 0..120 {
+            let text = random_obj(seed);
+            let models: Vec<tobj::Model> =
+                tobj_models(&text).into_iter().filter(|m| !m.mesh.indices.is_empty()).collect();
+            let whole = match load_in_pieces(&text, 1) {
+                Ok(mesh) => mesh,
+                Err(e) => {
+                    assert!(models.is_empty(), "seed {seed}: {e}");
+                    continue;
+                }
+            };
+            for pieces in [2, 3, 7, 50] {
+                let mesh = load_in_pieces(&text, pieces).unwrap();
+                assert_eq!(mesh.positions, whole.positions, "seed {seed}, {pieces} pieces");
+                assert_eq!(mesh.indices, whole.indices, "seed {seed}, {pieces} pieces");
+                assert_eq!(mesh.submeshes, whole.submeshes, "seed {seed}, {pieces} pieces");
+            }
+            let parts: Vec<&SubMesh> = whole.submeshes.iter().filter(|s| !s.indices.is_empty()).collect();
+            assert_eq!(parts.len(), models.len(), "seed {seed}");
+            for (part, model) in parts.iter().zip(&models) {
+                let m = &model.mesh;
+                let indices = &whole.indices[part.indices.clone()];
+                let base = indices.iter().min().copied().unwrap_or(0);
+                assert_eq!(part.name, model.name, "seed {seed}");
+                assert_eq!(indices.iter().map(|i| i - base).collect::<Vec<_>>(), m.indices, "seed {seed}");
+                let count = m.positions.len() / 3;
+                let range = base as usize..base as usize + count;
+                let flat = |v: &[Vec3]| v.iter().flat_map(|p| p.to_array()).collect::<Vec<f32>>();
+                assert_eq!(flat(&whole.positions[range.clone()]), m.positions, "seed {seed}");
+                if m.texcoords.len() == 2 * count {
+                    let uvs = &whole.uvs.as_ref().expect("uvs")[range.clone()];
+                    let flipped: Vec<Vec2> =
+                        m.texcoords.chunks(2).map(|c| Vec2::new(c[0], 1.0 - c[1])).collect();
+                    assert_eq!(uvs, flipped, "seed {seed}");
+                }
+                if m.normals.len() == 3 * count {
+                    assert_eq!(
+                        flat(&whole.normals.as_ref().expect("normals")[range.clone()]),
+                        m.normals,
+                        "seed {seed}"
+                    );
+                }
+                if !m.vertex_color.is_empty() {
+                    assert_eq!(
+                        flat(&whole.colors.as_ref().expect("colors")[range]),
+                        m.vertex_color,
+                        "seed {seed}"
+                    );
+                }
+                compared += 1;
+            }
+        }
+        assert!(compared > 120, "only {compared} parts compared");
+    }
+
+    #[test]
+    fn a_bad_line_is_found_by_every_number_of_chunks_as_check_obj_finds_it() {
+        let spoilers = [
+            "v 1 2",
+            "f 1 2",
+            "vt x 0",
+            "f 0 1 2",
+            "v 0 0 0 1 1 1",
+            "f 1/1/1/1 1 1",
+            "usemtl",
+            "vn 1 1 1e39",
+            "f 99999 1 1",
+        ];
+        for seed in 0..60 {
+            let text = random_obj(seed);
+            let lines: Vec<&str> = text.split_inclusive('\n').collect();
+            let at = (seed as usize * 7) % lines.len();
+            let spoiled: String = lines[..at]
+                .iter()
+                .copied()
+                .chain(std::iter::once(&*format!("{}\n", spoilers[seed as usize % spoilers.len()])))
+                .chain(lines[at..].iter().copied())
+                .collect();
+            let expected = check_obj(Path::new("random.obj"), &spoiled, &Budget::default()).map(|_| ());
+            for pieces in [1, 2, 5, 40] {
+                let got = load_in_pieces(&spoiled, pieces).map(|_| ());
+                match (&expected, &got) {
+                    (Err(e), Err(g)) => {
+                        assert_eq!(e.to_string(), g.to_string(), "seed {seed}, {pieces} pieces")
+                    }
+                    // A valid text may still have no triangles: then both agree it parses.
+                    (Ok(()), _) => assert!(got.is_ok() || got.unwrap_err().message.contains("no triangles")),
+                    (Err(e), Ok(())) => panic!("seed {seed}, {pieces} pieces: read, but check_obj says {e}"),
+                }
+            }
+        }
     }
 }

@@ -1,7 +1,9 @@
 //! Winding: find faces wound against their neighbours, and orient a mesh consistently
 //! (outward, for a closed mesh).
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
+
+use rustc_hash::FxHashMap;
 
 use crate::normals::weld_positions;
 use crate::Mesh;
@@ -16,7 +18,7 @@ fn edges(mesh: &Mesh, canonical: &[u32], t: usize) -> [(u32, u32); 3] {
 /// (a consistently wound pair traverses the shared edge in opposite directions).
 fn adjacency(mesh: &Mesh) -> Vec<Vec<(usize, bool)>> {
     let canonical = weld_positions(&mesh.positions, 0.0);
-    let mut by_edge: HashMap<(u32, u32), Vec<(usize, bool)>> = HashMap::new();
+    let mut by_edge: FxHashMap<(u32, u32), Vec<(usize, bool)>> = FxHashMap::default();
     for t in 0..mesh.triangle_count() {
         for (a, b) in edges(mesh, &canonical, t) {
             if a == b {
@@ -93,9 +95,10 @@ pub const CLOSED_TOLERANCE: f32 = 1.0e-6;
 
 /// Whether the mesh is closed and consistently wound: every edge is shared by exactly two
 /// triangles that traverse it in opposite directions. Vertices are compared by position, so
-/// split normals and uv seams count as joined, and positions closer than
-/// [`CLOSED_TOLERANCE`] of the mesh's size are one (a seam written as `-0` and `2.4e-17`
-/// is closed). Triangles with two joined corners are ignored (they have no area). Such a
+/// split normals and uv seams count as joined; a mesh that is open so is checked again with
+/// positions closer than [`CLOSED_TOLERANCE`] of the mesh's size as one (a seam written as
+/// `-0` and `2.4e-17` is closed). Triangles with two joined corners are ignored (they have no
+/// area). Such a
 /// mesh seen from outside hides its back faces behind its front faces, which renderers use
 /// to skip them.
 ///
@@ -112,25 +115,66 @@ pub fn is_closed(mesh: &Mesh) -> bool {
     if mesh.triangle_count() == 0 {
         return false;
     }
+    // Equal positions first: closed with them is closed (and most meshes are). Only a mesh
+    // open with them is welded within the tolerance, which costs a grid search.
+    if closed_with(mesh, &weld_positions(&mesh.positions, 0.0)) {
+        return true;
+    }
     let size = mesh.bounds().map_or(0.0, |(low, high)| (high - low).length());
-    let canonical = weld_positions(&mesh.positions, size * CLOSED_TOLERANCE);
-    // Per undirected edge: how often it is traversed low → high and high → low.
-    let mut uses: HashMap<(u32, u32), (u32, u32)> = HashMap::new();
+    let tolerance = size * CLOSED_TOLERANCE;
+    tolerance > 0.0 && closed_with(mesh, &weld_positions(&mesh.positions, tolerance))
+}
+
+/// Whether, with vertices joined as `canonical` says, every edge of a triangle with three
+/// distinct corners is traversed once in each direction. The edges are bucketed by their lower
+/// vertex (a counting sort: no hashing), each bucket checked on its own.
+fn closed_with(mesh: &Mesh, canonical: &[u32]) -> bool {
+    let n = mesh.positions.len();
+    let usable = |t: usize| {
+        let e = edges(mesh, canonical, t);
+        (!e.iter().any(|&(a, b)| a == b)).then_some(e)
+    };
+    let mut start = vec![0u32; n + 1];
     for t in 0..mesh.triangle_count() {
-        let e = edges(mesh, &canonical, t);
-        if e.iter().any(|&(a, b)| a == b) {
-            continue;
-        }
-        for (a, b) in e {
-            let entry = uses.entry((a.min(b), a.max(b))).or_default();
-            if a < b {
-                entry.0 += 1;
-            } else {
-                entry.1 += 1;
+        if let Some(e) = usable(t) {
+            for (a, b) in e {
+                start[a.min(b) as usize + 1] += 1;
             }
         }
     }
-    !uses.is_empty() && uses.values().all(|&u| u == (1, 1))
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let total = start[n] as usize;
+    if total == 0 {
+        return false;
+    }
+    // Per lower vertex: the upper vertex, shifted, with the low bit set where the edge runs
+    // low → high.
+    let mut slots = vec![0u64; total];
+    let mut cursor: Vec<u32> = start[..n].to_vec();
+    for t in 0..mesh.triangle_count() {
+        if let Some(e) = usable(t) {
+            for (a, b) in e {
+                let (low, high) = (a.min(b) as usize, a.max(b) as u64);
+                slots[cursor[low] as usize] = (high << 1) | u64::from(a < b);
+                cursor[low] += 1;
+            }
+        }
+    }
+    drop(cursor);
+    (0..n).all(|v| {
+        let bucket = &mut slots[start[v] as usize..start[v + 1] as usize];
+        bucket.sort_unstable();
+        // Pairs: the same upper vertex, once high → low (bit 0) and once low → high (bit 1).
+        bucket.len() % 2 == 0
+            && bucket.chunks_exact(2).enumerate().all(|(k, pair)| {
+                pair[0] >> 1 == pair[1] >> 1
+                    && pair[0] & 1 == 0
+                    && pair[1] & 1 == 1
+                    && (k == 0 || bucket[2 * k - 1] >> 1 != pair[0] >> 1)
+            })
+    })
 }
 
 /// The signed volume enclosed by a closed mesh (positive when wound outward).
