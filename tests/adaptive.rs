@@ -19,7 +19,9 @@ fn adaptive_error(scene: &Scene) -> (f32, f64) {
     scene.output.background = Vec3::splat(UNCOVERED);
     scene.output.samples = 1;
     scene.shading = Shading::Adaptive;
-    let mut renderer = Renderer::new();
+    // Adaptive's own decisions, at this small size too (where the renderer would draw Phong).
+    let options = RenderOptions::default().with_adaptive_fallback(false);
+    let mut renderer = Renderer::with_options(options).unwrap();
     let adaptive = renderer.render(&scene).unwrap();
     let times = renderer.stage_times();
     let share = times.per_pixel as f64 / times.triangles.max(1) as f64;
@@ -143,4 +145,35 @@ fn objects_of_different_models_look_as_each_model_alone() {
             }
         }
     }
+}
+
+#[test]
+fn adaptive_draws_tiny_triangles_as_phong_which_costs_less_there() {
+    // 640×480: a 384-segment sphere's triangles cover about a pixel each, a 32-segment one's
+    // about 130.
+    let at = |segments| {
+        let mut scene = sphere(segments, false);
+        (scene.output.width, scene.output.height) = (640, 480);
+        scene.shading = Shading::Adaptive;
+        scene
+    };
+    let (fine, coarse) = (at(384), at(32));
+    let options = RenderOptions::default();
+    assert_eq!(shading_cpu::drawn_as(&fine, &fine.objects[0], 480, &options), Shading::Phong);
+    assert_eq!(shading_cpu::drawn_as(&coarse, &coarse.objects[0], 480, &options), Shading::Adaptive);
+    let mut renderer = Renderer::new();
+    let adaptive = renderer.render(&fine).unwrap();
+    let times = renderer.stage_times();
+    assert_eq!(times.per_pixel, times.triangles, "every triangle per pixel");
+    let mut phong = fine.clone();
+    phong.shading = Shading::Phong;
+    assert!(adaptive.pixels() == Renderer::new().render(&phong).unwrap().pixels(), "the Phong image");
+    // Off, the fine sphere is drawn adaptively; the coarse one always is.
+    let off = RenderOptions::default().with_adaptive_fallback(false);
+    let mut renderer = Renderer::with_options(off).unwrap();
+    renderer.render(&fine).unwrap();
+    assert!(renderer.stage_times().per_pixel < renderer.stage_times().triangles);
+    let mut renderer = Renderer::new();
+    renderer.render(&coarse).unwrap();
+    assert!(renderer.stage_times().per_pixel < renderer.stage_times().triangles);
 }

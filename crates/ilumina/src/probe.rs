@@ -93,7 +93,9 @@ pub fn probe(scene: &Scene, x: u32, y: u32) -> Option<Probe> {
     let (centroid, face_normal) = mesh::centroid_face(pick.world_corners.map(|p| p.as_vec3()), normals);
     let mean_color = (pick.corner_colors[0] + pick.corner_colors[1] + pick.corner_colors[2]) / 3.0;
     let face = at(centroid.as_dvec3(), face_normal.as_dvec3(), mean_color);
-    let shading = scene.shading_of(object);
+    // As the CPU renderer draws it (an adaptive object of tiny triangles as Phong).
+    let shading =
+        shading_cpu::drawn_as(scene, object, scene.output.height, &shading_cpu::RenderOptions::default());
     let rule = match shading {
         Shading::Flat => Rule::Flat(scene.flat_source),
         Shading::Gouraud => Rule::Gouraud,
@@ -139,8 +141,7 @@ fn adaptive_interpolates(scene: &Scene, pick: &Pick, material: &Material, back: 
     let lights =
         lighting_math::LightSet::new(&scene.lights.iter().map(|l| l.relative_to(origin)).collect::<Vec<_>>());
     let eye = scene.eye().map_position(|e| local(e.as_dvec3()));
-    let bound = lighting_math::gouraud_error_bound(&triangle, material, &lights, scene.specular, eye);
-    lighting_math::gouraud_suffices(bound, scene.error_budget)
+    lighting_math::gouraud_within(&triangle, material, &lights, scene.specular, eye, scene.error_budget)
 }
 
 /// `(x, y, z)` with 6 decimals.

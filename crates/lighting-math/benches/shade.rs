@@ -84,6 +84,66 @@ fn benches(c: &mut Criterion) {
     run::<DVec3>(c, "f64");
 }
 
+/// The adaptive model's decision on every lit triangle of a 64-segment sphere with a tight
+/// highlight (α = 120) from a close point light (issue #30's case): the analytic bound alone
+/// against `gouraud_within`, which refines it where it does not settle the triangle.
+fn decisions(c: &mut Criterion) {
+    let (segments, rings) = (64usize, 32usize);
+    let point = |i: usize, j: usize| {
+        let (theta, phi) = (
+            std::f32::consts::PI * j as f32 / rings as f32,
+            std::f32::consts::TAU * i as f32 / segments as f32,
+        );
+        Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+    };
+    let eye = Vec3::new(0.0, 0.0, 4.0);
+    let mut triangles = Vec::new();
+    for j in 0..rings {
+        for i in 0..segments {
+            let q = [point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j + 1)];
+            for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+                let center = (t[0] + t[1] + t[2]) / 3.0;
+                if (t[1] - t[0]).cross(t[2] - t[0]).length() > 1e-9 && center.dot(eye - center) > 0.0 {
+                    triangles.push(ShadedTriangle { positions: t, normals: t, colors: [Vec3::ONE; 3] });
+                }
+            }
+        }
+    }
+    let material = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.2, 0.2), Vec3::splat(0.9), 120.0).unwrap();
+    let light = PointLight::new(
+        Vec3::new(1.0, 1.0, 2.0),
+        LightColors::all(Vec3::ONE),
+        Attenuation::new(1.0, 0.0, 0.05).unwrap(),
+    )
+    .unwrap();
+    let lights = LightSet::new(&[light.into()]);
+    let mut group = c.benchmark_group(format!("decide_{}_triangles", triangles.len()));
+    group.bench_function("analytic bound", |b| {
+        b.iter(|| {
+            triangles
+                .iter()
+                .filter(|t| {
+                    gouraud_suffices(
+                        gouraud_error_bound(t, &material, &lights, SpecularModel::Phong, eye),
+                        DEFAULT_ERROR_BUDGET,
+                    )
+                })
+                .count()
+        })
+    });
+    group.bench_function("gouraud_within", |b| {
+        b.iter(|| {
+            triangles
+                .iter()
+                .filter(|t| {
+                    gouraud_within(t, &material, &lights, SpecularModel::Phong, eye, DEFAULT_ERROR_BUDGET)
+                })
+                .count()
+        })
+    });
+    group.finish();
+}
+
 fn config() -> Criterion {
     Criterion::default()
         .warm_up_time(std::time::Duration::from_millis(500))
@@ -94,6 +154,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = shade_benches;
     config = config();
-    targets = benches
+    targets = benches, decisions
 }
 criterion_main!(shade_benches);

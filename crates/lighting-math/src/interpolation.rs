@@ -1,6 +1,8 @@
 //! How far Gouraud shading can be from Phong shading on one triangle: an upper bound on
 //! `|I_gouraud(p) − I_phong(p)|` over the triangle, from which the `adaptive` model decides
-//! per triangle whether per-vertex interpolation is good enough ([`gouraud_error_bound`]).
+//! per triangle whether per-vertex interpolation is good enough ([`gouraud_error_bound`];
+//! [`refined_gouraud_error_bound`] sharpens it by subdividing the triangle, and
+//! [`gouraud_within`], the renderers' decision, takes the cheapest of the two that settles it).
 //!
 //! ## The setting
 //!
@@ -124,8 +126,55 @@ pub fn gouraud_error_bound(
     eye: impl Into<Eye>,
 ) -> f32 {
     let eye: Eye<DVec3> = eye.into().convert();
-    let Some(geometry) = Geometry::new(triangle, eye) else {
-        return f32::INFINITY;
+    let corners = Corners::of(triangle);
+    to_f32(analytic_bound(&corners, material, lights, specular, eye))
+}
+
+/// A bound as `f32`: NaN (no finite statement) becomes infinity.
+fn to_f32(bound: f64) -> f32 {
+    if bound.is_nan() {
+        f32::INFINITY
+    } else {
+        bound as f32
+    }
+}
+
+/// A triangle's corners in `f64`: positions, Phong's interpolated normals `m` (any length:
+/// a sub-triangle's corners inside a triangle carry `m` there) and colours.
+#[derive(Clone, Copy, Debug)]
+struct Corners {
+    positions: [DVec3; 3],
+    normals: [DVec3; 3],
+    colors: [DVec3; 3],
+}
+
+impl Corners {
+    fn of(t: &ShadedTriangle) -> Corners {
+        Corners {
+            positions: t.positions.map(|p| p.as_dvec3()),
+            normals: t.normals.map(|n| n.as_dvec3()),
+            colors: t.colors.map(|c| c.as_dvec3()),
+        }
+    }
+
+    /// The point of barycentric weights `b`: every attribute interpolated.
+    fn at(&self, b: [f64; 3]) -> (DVec3, DVec3, DVec3) {
+        let mix = |v: &[DVec3; 3]| v[0] * b[0] + v[1] * b[1] + v[2] * b[2];
+        (mix(&self.positions), mix(&self.normals), mix(&self.colors))
+    }
+}
+
+/// The bound of the [module docs](self) on one triangle, in `f64` (NaN or infinity where
+/// nothing finite can be said).
+fn analytic_bound(
+    corners: &Corners,
+    material: &Material,
+    lights: &LightSet,
+    specular: SpecularModel,
+    eye: Eye<DVec3>,
+) -> f64 {
+    let Some(geometry) = Geometry::new(corners, eye) else {
+        return f64::INFINITY;
     };
     let kd = material.kd.as_dvec3();
     let ks = material.ks.as_dvec3();
@@ -149,10 +198,192 @@ pub fn gouraud_error_bound(
         let source = Source::positional(&geometry, light.position.as_dvec3(), &light.attenuation, cone);
         total += bound(source, light.ld, light.ls);
     }
-    if total.is_nan() {
-        f32::INFINITY
-    } else {
-        total as f32
+    total
+}
+
+/// The analytic bound sharpened by subdividing the triangle `levels` times (`k = 2^levels`
+/// segments an edge, `k²` sub-triangles). `G_k`, the interpolation of Phong's `F` at the
+/// grid's points, splits the difference in two:
+///
+/// ```text
+/// |G − F| ≤ |G − G_k| + |G_k − F| ≤ max over the grid |G − F|  +  max over sub-triangles B(Tⱼ)
+/// ```
+///
+/// `G − G_k` is linear on each sub-triangle (both are), so it is largest at a grid point,
+/// where `G_k = F` and the difference is computed exactly (lighting-math's
+/// [`shade`](crate::shade), in `f64`); `G_k − F` is each sub-triangle's own interpolation
+/// error, which [`gouraud_error_bound`]'s analytic bound covers with a radius `k` times
+/// smaller (the error shrinks as `R²`) and sups over a smaller piece. It is never above the
+/// analytic bound of the whole triangle (the smaller of the two is returned), and
+/// `levels = 0` is that bound.
+#[must_use]
+pub fn refined_gouraud_error_bound(
+    triangle: &ShadedTriangle,
+    material: &Material,
+    lights: &LightSet,
+    specular: SpecularModel,
+    eye: impl Into<Eye>,
+    levels: u32,
+) -> f32 {
+    let eye: Eye<DVec3> = eye.into().convert();
+    let corners = Corners::of(triangle);
+    let whole = analytic_bound(&corners, material, lights, specular, eye);
+    if levels == 0 {
+        return to_f32(whole);
+    }
+    let exact = Exact::new(&corners, material, lights, specular, eye);
+    let refined = exact.grid_difference(levels.min(6))
+        + sub_bounds(&corners, material, lights, specular, eye, levels.min(6));
+    to_f32(if refined < whole { refined } else { whole })
+}
+
+/// Whether Gouraud is within `budget` of Phong on `triangle`, as the `adaptive` model decides:
+/// [`gouraud_suffices`] of the cheapest bound that settles it. The analytic bound first
+/// (one per triangle); where it does not suffice, the exact difference at the edges' midpoints
+/// (above the budget: per pixel, no bound can say otherwise), then
+/// [`refined_gouraud_error_bound`] at one level and at two. Most triangles are settled by the
+/// first step; only those near the budget pay for the others.
+#[must_use]
+pub fn gouraud_within(
+    triangle: &ShadedTriangle,
+    material: &Material,
+    lights: &LightSet,
+    specular: SpecularModel,
+    eye: impl Into<Eye>,
+    budget: f32,
+) -> bool {
+    let eye: Eye<DVec3> = eye.into().convert();
+    let corners = Corners::of(triangle);
+    let suffices = |bound: f64| !bound.is_nan() && gouraud_suffices(to_f32(bound), budget);
+    if suffices(analytic_bound(&corners, material, lights, specular, eye)) {
+        return true;
+    }
+    let exact = Exact::new(&corners, material, lights, specular, eye);
+    for levels in 1..=2 {
+        let grid = exact.grid_difference(levels);
+        // A difference seen at a grid point: Gouraud is not within the budget there.
+        if !suffices(grid) {
+            return false;
+        }
+        if suffices(grid + sub_bounds(&corners, material, lights, specular, eye, levels)) {
+            return true;
+        }
+    }
+    false
+}
+
+/// The largest analytic bound of the `4^levels` sub-triangles.
+fn sub_bounds(
+    corners: &Corners,
+    material: &Material,
+    lights: &LightSet,
+    specular: SpecularModel,
+    eye: Eye<DVec3>,
+    levels: u32,
+) -> f64 {
+    let k = 1u32 << levels;
+    let point = |i: u32, j: u32| {
+        let b = [f64::from(k - i - j), f64::from(i), f64::from(j)].map(|x| x / f64::from(k));
+        corners.at(b)
+    };
+    let sub = |a: (DVec3, DVec3, DVec3), b: (DVec3, DVec3, DVec3), c: (DVec3, DVec3, DVec3)| Corners {
+        positions: [a.0, b.0, c.0],
+        normals: [a.1, b.1, c.1],
+        colors: [a.2, b.2, c.2],
+    };
+    let mut largest: f64 = 0.0;
+    for i in 0..k {
+        for j in 0..k - i {
+            // The upward sub-triangle at (i, j), and the downward one beside it.
+            let up = sub(point(i, j), point(i + 1, j), point(i, j + 1));
+            let mut bound = analytic_bound(&up, material, lights, specular, eye);
+            if i + j + 1 < k {
+                let down = sub(point(i + 1, j), point(i + 1, j + 1), point(i, j + 1));
+                bound = bound.max(analytic_bound(&down, material, lights, specular, eye));
+            }
+            if !(bound <= largest) {
+                largest = bound;
+            }
+            if largest.is_nan() || largest == f64::INFINITY {
+                return f64::INFINITY;
+            }
+        }
+    }
+    largest
+}
+
+/// Phong and Gouraud evaluated exactly (`f64`, lighting-math's equation) on a triangle.
+struct Exact<'a> {
+    corners: &'a Corners,
+    material: Material<DVec3>,
+    lights: LightSet<DVec3>,
+    terms: crate::Terms,
+    eye: Eye<DVec3>,
+    /// `F` at the three corners, which Gouraud interpolates.
+    lit: [DVec3; 3],
+}
+
+impl<'a> Exact<'a> {
+    fn new(
+        corners: &'a Corners,
+        material: &Material,
+        lights: &LightSet,
+        specular: SpecularModel,
+        eye: Eye<DVec3>,
+    ) -> Self {
+        let convert = |l: crate::Light| l.convert::<DVec3>();
+        let ambient = crate::Light::from(crate::AmbientLight { la: lights.la });
+        let all: Vec<crate::Light<DVec3>> = std::iter::once(convert(ambient))
+            .chain(lights.points.iter().map(|&l| convert(l.into())))
+            .chain(lights.directionals.iter().map(|&l| convert(l.into())))
+            .chain(lights.spots.iter().map(|&l| convert(l.into())))
+            .collect();
+        let mut exact = Exact {
+            corners,
+            material: material.convert(),
+            lights: LightSet::new(&all),
+            terms: crate::Terms::all(specular),
+            eye,
+            lit: [DVec3::ZERO; 3],
+        };
+        exact.lit = [0, 1, 2].map(|k| {
+            let mut b = [0.0; 3];
+            b[k] = 1.0;
+            exact.phong(b)
+        });
+        exact
+    }
+
+    /// Phong's `F` at barycentric weights `b`.
+    fn phong(&self, b: [f64; 3]) -> DVec3 {
+        let (position, normal, color) = self.corners.at(b);
+        self.lights.shade(
+            self.terms,
+            &self.material,
+            crate::SurfacePoint { position, normal, color },
+            self.eye,
+        )
+    }
+
+    /// The largest `|G − F|` (any channel) at the points of the grid of `2^levels` segments
+    /// an edge (the corners, where both agree, left out).
+    fn grid_difference(&self, levels: u32) -> f64 {
+        let k = 1u32 << levels;
+        let mut largest: f64 = 0.0;
+        for i in 0..=k {
+            for j in 0..=k - i {
+                if (i == 0 && j == 0) || i == k || j == k {
+                    continue;
+                }
+                let b = [f64::from(k - i - j), f64::from(i), f64::from(j)].map(|x| x / f64::from(k));
+                let gouraud = self.lit[0] * b[0] + self.lit[1] * b[1] + self.lit[2] * b[2];
+                let difference = (gouraud - self.phong(b)).abs().max_element();
+                if !(difference <= largest) {
+                    largest = difference;
+                }
+            }
+        }
+        largest
     }
 }
 
@@ -302,10 +533,8 @@ struct Geometry {
 }
 
 impl Geometry {
-    fn new(t: &ShadedTriangle, eye: Eye<DVec3>) -> Option<Geometry> {
-        let p = t.positions.map(|p| p.as_dvec3());
-        let n = t.normals.map(|n| n.as_dvec3());
-        let c = t.colors.map(|c| c.as_dvec3());
+    fn new(t: &Corners, eye: Eye<DVec3>) -> Option<Geometry> {
+        let (p, n, c) = (t.positions, t.normals, t.colors);
         let eye_finite = match eye {
             Eye::At(e) | Eye::Toward(e) => e.is_finite(),
         };
@@ -327,8 +556,9 @@ impl Geometry {
         }
         let normal_slope = largest_change(e1, e2, [n[1] - n[0], n[2] - n[0]]);
         let normal = Jet::normalized(normal_slope, 0.0, least);
-        // Unit or zero already (a zero normal's corner is caught by `least` above).
-        let normals = n;
+        // The unit normals at the corners (a sub-triangle's are `m`, shorter; a zero normal's
+        // corner is caught by `least` above).
+        let normals = n.map(|q| q.normalize_or_zero());
         let color_max = c.iter().map(|q| q.max_element()).fold(0.0, f64::max);
         let color_slope = if c[0] == c[1] && c[1] == c[2] {
             0.0

@@ -128,7 +128,10 @@ mod viewer;
 pub use color::{clamp_color, quantize_8bit, srgb_decode, srgb_encode};
 pub use error::{Parameter, ParameterError};
 pub use explain::{explain, Explanation, LightKind, LightTerm};
-pub use interpolation::{gouraud_error_bound, gouraud_suffices, ShadedTriangle, DEFAULT_ERROR_BUDGET};
+pub use interpolation::{
+    gouraud_error_bound, gouraud_suffices, gouraud_within, refined_gouraud_error_bound, ShadedTriangle,
+    DEFAULT_ERROR_BUDGET,
+};
 pub use light::{
     AmbientLight, Attenuation, DirectionalLight, Light, LightColors, PointLight, SpotCone, SpotLight,
 };

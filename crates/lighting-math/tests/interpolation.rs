@@ -171,6 +171,19 @@ proptest! {
         prop_assert!(!bound.is_nan());
         let difference = largest_difference(&case);
         prop_assert!(difference <= bound as f64 * (1.0 + 1e-6), "difference {difference} above the bound {bound}");
+        // Subdivided: never above the whole triangle's bound, never below the difference.
+        let set = LightSet::new(&case.lights);
+        for levels in 1..=2 {
+            let refined = refined_gouraud_error_bound(&case.triangle, &case.material, &set, case.model, case.eye, levels);
+            prop_assert!(refined <= bound, "level {levels}: {refined} above {bound}");
+            prop_assert!(difference <= refined as f64 * (1.0 + 1e-6), "level {levels}: difference {difference} above {refined}");
+        }
+        // The staged decision never keeps Gouraud where the difference is over the budget.
+        for budget in [1.0 / 255.0, 0.02, 0.1] {
+            if gouraud_within(&case.triangle, &case.material, &set, case.model, case.eye, budget) {
+                prop_assert!(difference <= budget as f64, "kept Gouraud at {difference} over the budget {budget}");
+            }
+        }
     }
 }
 
@@ -312,4 +325,147 @@ fn the_property_cases_often_have_a_useful_bound() {
         .count();
     println!("{useful} of {cases} cases have a bound below 0.1");
     assert!(useful * 5 > cases, "{useful} of {cases}");
+}
+
+/// How tight the bound is: its ratio to the true difference over the property test's cases
+/// (where both are finite and the difference is above 1e-6), and on the speed issue's (#30)
+/// hard case, a 64-segment sphere with a tight highlight (α = 120) from a close point light:
+/// the share of visible triangles the bound sends per pixel against the share whose true
+/// difference needs it. `cargo test -p ilumina-lighting-math --test interpolation tightness --
+/// --nocapture` prints them (docs/results.md, "Adaptive").
+#[test]
+fn tightness() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let strategy = case();
+    let (mut ratios, mut refined_ratios) = (Vec::new(), Vec::new());
+    for _ in 0..2000 {
+        let case = strategy.new_tree(&mut runner).expect("a case").current();
+        let (bound, difference) = (bound(&case) as f64, largest_difference(&case));
+        if bound.is_finite() && difference > 1e-6 {
+            ratios.push(bound / difference);
+            let set = LightSet::new(&case.lights);
+            let refined =
+                refined_gouraud_error_bound(&case.triangle, &case.material, &set, case.model, case.eye, 2);
+            refined_ratios.push(refined as f64 / difference);
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    refined_ratios.sort_by(f64::total_cmp);
+    let refined_at = |q: f64| refined_ratios[((refined_ratios.len() - 1) as f64 * q) as usize];
+    println!(
+        "property cases, two levels: bound / difference median {:.2}, 90th percentile {:.1}",
+        refined_at(0.5),
+        refined_at(0.9)
+    );
+    let at = |q: f64| ratios[((ratios.len() - 1) as f64 * q) as usize];
+    println!(
+        "property cases: {} compared, bound / difference median {:.2}, 90th percentile {:.1}",
+        ratios.len(),
+        at(0.5),
+        at(0.9)
+    );
+    assert!(at(0.0) >= 1.0 - 1e-6, "the bound is below the difference");
+    let material = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.2, 0.2), Vec3::splat(0.9), 120.0).unwrap();
+    let point = PointLight::new(
+        Vec3::new(1.0, 1.0, 2.0),
+        LightColors::all(Vec3::ONE),
+        Attenuation::new(1.0, 0.0, 0.05).unwrap(),
+    )
+    .unwrap();
+    let highlight = sphere_decisions(material, &[point.into()]);
+    println!(
+        "tight highlight: {:.1}% of {} visible triangles per pixel by the bound, {:.1}% by gouraud_within, {:.1}% by the true difference; bound / difference median {:.2}, two levels {:.2}",
+        highlight.share(highlight.by_bound),
+        highlight.visible,
+        highlight.share(highlight.by_decision),
+        highlight.share(highlight.by_truth),
+        highlight.bound_ratio,
+        highlight.refined_ratio
+    );
+    assert!(highlight.by_decision * 3 < highlight.by_bound, "the refinement sends far fewer per pixel");
+    // The narrow spot of examples/scenes/bench/adaptive_spot.toml: a 10° hard-edged cone.
+    let material = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.2, 0.2), Vec3::splat(0.5), 30.0).unwrap();
+    let cone = SpotCone::from_degrees(10.0, 10.0, 8.0).unwrap();
+    let spot = SpotLight::new(
+        Vec3::new(0.0, 0.0, 3.0),
+        Vec3::NEG_Z,
+        LightColors::all(Vec3::ONE),
+        Attenuation::NONE,
+        cone,
+    )
+    .unwrap();
+    let narrow = sphere_decisions(material, &[spot.into()]);
+    println!(
+        "narrow spot: {:.1}% per pixel by the bound, {:.1}% by gouraud_within, {:.1}% by the true difference",
+        narrow.share(narrow.by_bound),
+        narrow.share(narrow.by_decision),
+        narrow.share(narrow.by_truth)
+    );
+}
+
+/// The visible triangles of a 64-segment sphere seen from `(0, 0, 4)` under `lights`: how many
+/// the analytic bound, `gouraud_within` and the true difference send per pixel (at the
+/// default budget), and the median bound / difference of the bound and of the two-level one.
+struct Decided {
+    visible: usize,
+    by_bound: usize,
+    by_decision: usize,
+    by_truth: usize,
+    bound_ratio: f64,
+    refined_ratio: f64,
+}
+
+impl Decided {
+    fn share(&self, count: usize) -> f64 {
+        100.0 * count as f64 / self.visible as f64
+    }
+}
+
+fn sphere_decisions(material: Material, lights: &[Light]) -> Decided {
+    let set = LightSet::new(lights);
+    let eye = Vec3::new(0.0, 0.0, 4.0);
+    let mut out = Decided {
+        visible: 0,
+        by_bound: 0,
+        by_decision: 0,
+        by_truth: 0,
+        bound_ratio: 0.0,
+        refined_ratio: 0.0,
+    };
+    let (mut ratios, mut refined) = (Vec::new(), Vec::new());
+    for triangle in sphere(64) {
+        let center = (triangle.positions[0] + triangle.positions[1] + triangle.positions[2]) / 3.0;
+        if center.dot(eye - center) <= 0.0 {
+            continue;
+        }
+        out.visible += 1;
+        let bound = gouraud_error_bound(&triangle, &material, &set, SpecularModel::Phong, eye);
+        let within =
+            gouraud_within(&triangle, &material, &set, SpecularModel::Phong, eye, DEFAULT_ERROR_BUDGET);
+        let two_levels =
+            refined_gouraud_error_bound(&triangle, &material, &set, SpecularModel::Phong, eye, 2);
+        let case = Case {
+            triangle,
+            lights: lights.to_vec(),
+            material,
+            model: SpecularModel::Phong,
+            eye: eye.into(),
+        };
+        let difference = largest_difference(&case);
+        out.by_bound += usize::from(!gouraud_suffices(bound, DEFAULT_ERROR_BUDGET));
+        out.by_decision += usize::from(!within);
+        out.by_truth += usize::from(!gouraud_suffices(difference as f32, DEFAULT_ERROR_BUDGET));
+        if difference > 1e-5 && bound.is_finite() {
+            ratios.push(bound as f64 / difference);
+            refined.push(two_levels as f64 / difference);
+        }
+    }
+    for list in [&mut ratios, &mut refined] {
+        list.sort_by(f64::total_cmp);
+    }
+    out.bound_ratio = ratios.get(ratios.len() / 2).copied().unwrap_or(0.0);
+    out.refined_ratio = refined.get(refined.len() / 2).copied().unwrap_or(0.0);
+    assert!(out.by_bound >= out.by_decision && out.by_decision >= out.by_truth);
+    out
 }

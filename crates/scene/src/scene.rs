@@ -19,7 +19,7 @@ pub enum Shading {
     /// The normal interpolated, the equation at every pixel.
     #[default]
     Phong = 2,
-    /// Per triangle, Gouraud where [`lighting_math::gouraud_error_bound`] shows it within the
+    /// Per triangle, Gouraud where [`lighting_math::gouraud_within`] shows it within the
     /// scene's [`Scene::error_budget`] of Phong, Phong where it may not be.
     Adaptive = 3,
 }

@@ -83,7 +83,7 @@ mod simd;
 
 pub use assemble::BAND_ROWS;
 pub use pixel::Pixel;
-pub use renderer::{render, RenderError, RenderOptions, Renderer, StageTimes};
+pub use renderer::{drawn_as, render, RenderError, RenderOptions, Renderer, StageTimes, ADAPTIVE_MIN_PIXELS};
 pub use scene::{Framebuffer, ImageFormat, Rgba8Framebuffer};
 pub use vertex::Precision;
 

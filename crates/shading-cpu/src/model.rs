@@ -207,7 +207,7 @@ pub(crate) fn flat_color(
 /// The corner colors a triangle of an object drawn with `shading` in a frame of several models
 /// (or an adaptive one) interpolates, or `None` where it is shaded per pixel: Gouraud's lit
 /// corners, a flat triangle's one color three times, and for [`Shading::Adaptive`] the lit
-/// corners where [`lighting_math::gouraud_error_bound`] keeps Gouraud within `budget`.
+/// corners where [`lighting_math::gouraud_within`] keeps Gouraud within `budget`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn gouraud_colors(
     object: &Object,
@@ -234,9 +234,7 @@ pub(crate) fn gouraud_colors(
                 colors: corners.map(|v| surface_color(object, v)),
             };
             let frame = lighting.frame;
-            let bound =
-                lighting_math::gouraud_error_bound(&triangle, material, &frame.lights, specular, frame.view);
-            lighting_math::gouraud_suffices(bound, budget)
+            lighting_math::gouraud_within(&triangle, material, &frame.lights, specular, frame.view, budget)
                 .then(|| corners.map(|v| lit_colors(scratch, back)[v]))
         }
         // Phong.

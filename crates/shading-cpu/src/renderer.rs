@@ -76,7 +76,19 @@ pub struct RenderOptions {
     /// triangles against it ([`Scene::validate_within`]): [`scene::DEFAULT_MEMORY_BUDGET`]
     /// (2 GiB) by default.
     pub memory_budget: u64,
+    /// Draw an adaptive object as Phong where its triangles are so small on screen that
+    /// Phong is the faster of the two (see [`ADAPTIVE_MIN_PIXELS`]): `true` by default. Phong
+    /// is the reference adaptive approximates, so the image is at least as exact; off, an
+    /// adaptive object is always drawn adaptively (for its decisions' own tests).
+    pub adaptive_falls_back: bool,
 }
+
+/// Below this many pixels per triangle on average (estimated from an object's mean triangle
+/// area at its distance, half of them facing away), an adaptive object is drawn as Phong:
+/// per-triangle work (lighting the corners as well) then outweighs what interpolation saves.
+/// Measured on the 2-core VM at 1920×1080 (docs/results.md, "Adaptive"): adaptive was 0.94×
+/// Phong at about 10 pixels a triangle and 1.10× at 8.
+pub const ADAPTIVE_MIN_PIXELS: f64 = 9.0;
 
 impl Default for RenderOptions {
     fn default() -> Self {
@@ -85,11 +97,19 @@ impl Default for RenderOptions {
             precision: Precision::default(),
             draw_hidden_faces: false,
             memory_budget: scene::DEFAULT_MEMORY_BUDGET,
+            adaptive_falls_back: true,
         }
     }
 }
 
 impl RenderOptions {
+    /// These options with adaptive objects of tiny triangles drawn as Phong or not (see
+    /// [`RenderOptions::adaptive_falls_back`]).
+    #[must_use]
+    pub fn with_adaptive_fallback(self, falls_back: bool) -> Self {
+        Self { adaptive_falls_back: falls_back, ..self }
+    }
+
     /// These options with a memory budget of `bytes` (see [`RenderOptions::memory_budget`]).
     #[must_use]
     pub fn with_memory_budget(self, bytes: u64) -> Self {
@@ -178,6 +198,11 @@ pub struct Renderer {
     frames: Vec<ShadingFrame>,
     /// Each adaptive object's per-triangle decisions (kept while the view and lights stay).
     decisions: Vec<Decisions>,
+    /// Each object's model this frame: its scene model, or Phong for an adaptive object of
+    /// triangles too small for adaptive to pay ([`RenderOptions::adaptive_falls_back`]).
+    shadings: Vec<Shading>,
+    /// Each object's mesh (by address) and its mean triangle area, for the fallback.
+    mean_areas: Vec<(usize, f64)>,
     /// `(object, part)` of each part id (reused between frames).
     parts: Vec<(u32, u32)>,
     /// The specular power of each part id (reused between frames).
@@ -328,8 +353,13 @@ impl Renderer {
             elapsed
         };
         self.gather_lights_and_parts(scene);
+        self.choose_models(scene, scene.output.height);
         // Adaptive, or objects of several models: each triangle says how it is shaded.
-        let model = if scene.one_model() { scene.shading } else { Shading::Adaptive };
+        let model = match self.shadings.first() {
+            Some(&first) if self.shadings.iter().all(|&s| s == first) => first,
+            Some(_) => Shading::Adaptive,
+            None => scene.shading,
+        };
         let key = FrameKey {
             model,
             precision: self.options.precision,
@@ -376,6 +406,22 @@ impl Renderer {
         }
     }
 
+    /// Each object's model this frame (see [`Renderer::shadings`]).
+    fn choose_models(&mut self, scene: &Scene, height: u32) {
+        self.shadings.clear();
+        self.mean_areas.resize(scene.objects.len(), (0, 0.0));
+        for (object, cached) in scene.objects.iter().zip(&mut self.mean_areas) {
+            let mesh = std::sync::Arc::as_ptr(&object.mesh) as usize;
+            let shading = drawn_as_with(scene, object, height, &self.options, || {
+                if cached.0 != mesh {
+                    *cached = (mesh, mean_triangle_area(&object.mesh));
+                }
+                cached.1
+            });
+            self.shadings.push(shading);
+        }
+    }
+
     /// Vertex stage, clipping and setup of every part, in submission order.
     fn setup_triangles(&mut self, scene: &Scene, frame: &Frame) {
         let mixed = frame.model == Shading::Adaptive;
@@ -402,7 +448,7 @@ impl Renderer {
             .zip(&mut self.scratches)
             .enumerate()
         {
-            let shading = scene.shading_of(object);
+            let shading = self.shadings[o];
             if shading == Shading::Adaptive {
                 decisions.refresh(scene, object, shading_frame);
             }
@@ -630,6 +676,58 @@ impl Renderer {
     }
 }
 
+/// The model the CPU renderer draws `object` of `scene` with, in an image `height` pixels
+/// tall: the object's model, or Phong for an adaptive object whose triangles are too small
+/// on screen for adaptive to pay (see [`RenderOptions::adaptive_falls_back`] and
+/// [`ADAPTIVE_MIN_PIXELS`]).
+#[must_use]
+pub fn drawn_as(scene: &Scene, object: &scene::Object, height: u32, options: &RenderOptions) -> Shading {
+    drawn_as_with(scene, object, height, options, || mean_triangle_area(&object.mesh))
+}
+
+/// [`drawn_as`] with the object's mean triangle area from `mean_area` (asked only for an
+/// adaptive object that may fall back).
+fn drawn_as_with(
+    scene: &Scene,
+    object: &scene::Object,
+    height: u32,
+    options: &RenderOptions,
+    mean_area: impl FnOnce() -> f64,
+) -> Shading {
+    let shading = scene.shading_of(object);
+    if shading != Shading::Adaptive || !options.adaptive_falls_back || scene.wireframe {
+        return shading;
+    }
+    let camera = &scene.camera;
+    // Pixels per unit length at unit distance.
+    let focal = 0.5 * f64::from(height) / (0.5 * f64::from(camera.fov_y_degrees)).to_radians().tan();
+    // Areas scale with the model's linear scale squared.
+    let scale = object.model.as_dmat4().determinant().abs().cbrt();
+    let distance = object.center().map_or(0.0, |c| (c - camera.eye.as_dvec3()).length());
+    let pixels = mean_area() * scale * scale * (focal / distance).powi(2) * 0.5;
+    if distance > 0.0 && pixels.is_finite() && pixels < ADAPTIVE_MIN_PIXELS {
+        Shading::Phong
+    } else {
+        Shading::Adaptive
+    }
+}
+
+/// A mesh's mean triangle area (0 without triangles).
+fn mean_triangle_area(mesh: &mesh::Mesh) -> f64 {
+    let count = mesh.triangle_count();
+    let total: f64 = (0..count)
+        .map(|t| {
+            let [a, b, c] = mesh.triangle(t).map(|v| mesh.positions[v].as_dvec3());
+            0.5 * (b - a).cross(c - a).length()
+        })
+        .sum();
+    if count == 0 {
+        0.0
+    } else {
+        total / count as f64
+    }
+}
+
 /// One thread's depth and triangle ids for one band or strip (see [`Renderer::scratch`]).
 #[derive(Default)]
 struct BandScratch {
@@ -798,7 +896,9 @@ mod tests {
         assert!(bins + wide <= 2 * 600, "{bins} bin entries and {wide} wide for 600 triangles");
         scene.shading = Shading::Adaptive;
         scene.error_budget = f32::INFINITY;
-        let mut listed = Renderer::with_threads(2).unwrap();
+        // Adaptive itself, though its triangles are small enough to fall back to Phong.
+        let options = RenderOptions::default().with_threads(2).with_adaptive_fallback(false);
+        let mut listed = Renderer::with_options(options).unwrap();
         let expected = listed.render(&scene).unwrap();
         assert!(!listed.on_strips && listed.stage_times().per_pixel == 0);
         let covered = expected.pixels().iter().filter(|&&p| p != scene.output.background).count();
@@ -841,7 +941,9 @@ mod tests {
         assert!(immediate.on_strips);
         scene.shading = Shading::Adaptive;
         scene.error_budget = f32::INFINITY;
-        let mut listed = Renderer::with_threads(2).unwrap();
+        // Adaptive itself, though its triangles are small enough to fall back to Phong.
+        let options = RenderOptions::default().with_threads(2).with_adaptive_fallback(false);
+        let mut listed = Renderer::with_options(options).unwrap();
         let expected = listed.render(&scene).unwrap();
         assert!(!listed.on_strips);
         let (set_up, slots) = (listed.stage_times().triangles, scene.objects[0].mesh.indices.len() / 3);

@@ -544,7 +544,7 @@ pub(crate) fn rebuilds_positions(scene: &Scene, shading: Shading, origin: Shadin
 }
 
 /// For an adaptive object: per triangle of `part`, whether it is shaded per pixel, where
-/// [`lighting_math::gouraud_error_bound`] does not keep Gouraud within the scene's budget (the
+/// [`lighting_math::gouraud_within`] does not keep Gouraud within the scene's budget (the
 /// CPU renderer's decision, from the same inputs: positions and `lights` relative to `origin`,
 /// unit world normals).
 fn per_pixel<'a>(
@@ -576,8 +576,13 @@ fn per_pixel<'a>(
             normals: corners.map(|v| part.material.facing_normal(normal(v), back)),
             colors: corners.map(color),
         };
-        let bound =
-            lighting_math::gouraud_error_bound(&triangle, &part.material, lights, scene.specular, view);
-        !lighting_math::gouraud_suffices(bound, scene.error_budget)
+        !lighting_math::gouraud_within(
+            &triangle,
+            &part.material,
+            lights,
+            scene.specular,
+            view,
+            scene.error_budget,
+        )
     })
 }
