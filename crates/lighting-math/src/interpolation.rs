@@ -203,19 +203,19 @@ fn analytic_bound(
 
 /// The analytic bound sharpened by subdividing the triangle `levels` times (`k = 2^levels`
 /// segments an edge, `k²` sub-triangles). `G_k`, the interpolation of Phong's `F` at the
-/// grid's points, splits the difference in two:
+/// grid's points, splits the difference in two, on each sub-triangle `Tⱼ`:
 ///
 /// ```text
-/// |G − F| ≤ |G − G_k| + |G_k − F| ≤ max over the grid |G − F|  +  max over sub-triangles B(Tⱼ)
+/// |G − F| ≤ |G − G_k| + |G_k − F| ≤ max over Tⱼ's corners |G − F|  +  B(Tⱼ)   on Tⱼ
 /// ```
 ///
-/// `G − G_k` is linear on each sub-triangle (both are), so it is largest at a grid point,
-/// where `G_k = F` and the difference is computed exactly (lighting-math's
-/// [`shade`](crate::shade), in `f64`); `G_k − F` is each sub-triangle's own interpolation
-/// error, which [`gouraud_error_bound`]'s analytic bound covers with a radius `k` times
-/// smaller (the error shrinks as `R²`) and sups over a smaller piece. It is never above the
-/// analytic bound of the whole triangle (the smaller of the two is returned), and
-/// `levels = 0` is that bound.
+/// `G − G_k` is linear on each sub-triangle (both are), so it is largest at one of its
+/// corners, grid points where `G_k = F` and the difference is computed exactly
+/// (lighting-math's [`shade`](crate::shade), in `f64`); `G_k − F` is the sub-triangle's own
+/// interpolation error, which [`gouraud_error_bound`]'s analytic bound `B` covers with a
+/// radius `k` times smaller (the error shrinks as `R²`) and sups over a smaller piece. The
+/// bound is the largest over the sub-triangles, and never above the analytic bound of the
+/// whole triangle (the smaller of the two is returned); `levels = 0` is that bound.
 #[must_use]
 pub fn refined_gouraud_error_bound(
     triangle: &ShadedTriangle,
@@ -232,17 +232,18 @@ pub fn refined_gouraud_error_bound(
         return to_f32(whole);
     }
     let exact = Exact::new(&corners, material, lights, specular, eye);
-    let refined = exact.grid_difference(levels.min(6))
-        + sub_bounds(&corners, material, lights, specular, eye, levels.min(6));
+    let grid = Grid::new(&exact, levels.min(6));
+    let refined = grid.bound(material, lights, specular, f64::INFINITY);
     to_f32(if refined < whole { refined } else { whole })
 }
 
 /// Whether Gouraud is within `budget` of Phong on `triangle`, as the `adaptive` model decides:
 /// [`gouraud_suffices`] of the cheapest bound that settles it. The analytic bound first
-/// (one per triangle); where it does not suffice, the exact difference at the edges' midpoints
-/// (above the budget: per pixel, no bound can say otherwise), then
-/// [`refined_gouraud_error_bound`] at one level and at two. Most triangles are settled by the
-/// first step; only those near the budget pay for the others.
+/// (one per triangle); where it does not suffice, at one level of subdivision and then two
+/// ([`refined_gouraud_error_bound`]): the exact difference at the grid's points (above the
+/// budget: per pixel, no bound can say otherwise), then the sub-triangles' bounds, stopping at
+/// the first over the budget. Most triangles are settled by the first step; only those near
+/// the budget pay for the others.
 #[must_use]
 pub fn gouraud_within(
     triangle: &ShadedTriangle,
@@ -258,66 +259,105 @@ pub fn gouraud_within(
     if suffices(analytic_bound(&corners, material, lights, specular, eye)) {
         return true;
     }
+    // What `gouraud_suffices` accepts, in f64 (a sub-triangle past it ends the search).
+    let limit = f64::from(budget) * (1.0 - f64::from(ROUNDING_RESERVE));
     let exact = Exact::new(&corners, material, lights, specular, eye);
     for levels in 1..=2 {
-        let grid = exact.grid_difference(levels);
+        let grid = Grid::new(&exact, levels);
         // A difference seen at a grid point: Gouraud is not within the budget there.
-        if !suffices(grid) {
+        if !suffices(grid.largest()) {
             return false;
         }
-        if suffices(grid + sub_bounds(&corners, material, lights, specular, eye, levels)) {
+        if suffices(grid.bound(material, lights, specular, limit)) {
             return true;
         }
     }
     false
 }
 
-/// The largest analytic bound of the `4^levels` sub-triangles.
-fn sub_bounds(
-    corners: &Corners,
-    material: &Material,
-    lights: &LightSet,
-    specular: SpecularModel,
-    eye: Eye<DVec3>,
-    levels: u32,
-) -> f64 {
-    let k = 1u32 << levels;
-    let point = |i: u32, j: u32| {
-        let b = [f64::from(k - i - j), f64::from(i), f64::from(j)].map(|x| x / f64::from(k));
-        corners.at(b)
-    };
-    let sub = |a: (DVec3, DVec3, DVec3), b: (DVec3, DVec3, DVec3), c: (DVec3, DVec3, DVec3)| Corners {
-        positions: [a.0, b.0, c.0],
-        normals: [a.1, b.1, c.1],
-        colors: [a.2, b.2, c.2],
-    };
-    let mut largest: f64 = 0.0;
-    for i in 0..k {
-        for j in 0..k - i {
-            // The upward sub-triangle at (i, j), and the downward one beside it.
-            let up = sub(point(i, j), point(i + 1, j), point(i, j + 1));
-            let mut bound = analytic_bound(&up, material, lights, specular, eye);
-            if i + j + 1 < k {
-                let down = sub(point(i + 1, j), point(i + 1, j + 1), point(i, j + 1));
-                bound = bound.max(analytic_bound(&down, material, lights, specular, eye));
-            }
-            if !(bound <= largest) {
-                largest = bound;
-            }
-            if largest.is_nan() || largest == f64::INFINITY {
-                return f64::INFINITY;
+/// A triangle's grid of `2^levels` segments an edge: `|G − F|` at each point, exactly.
+struct Grid<'a> {
+    exact: &'a Exact<'a>,
+    k: u32,
+    /// `|G − F|` (largest channel) at point `(i, j)`, row by row (`i` then `j ≤ k − i`).
+    differences: Vec<f64>,
+}
+
+impl<'a> Grid<'a> {
+    fn new(exact: &'a Exact<'a>, levels: u32) -> Self {
+        let k = 1u32 << levels;
+        let mut differences = Vec::with_capacity(((k + 1) * (k + 2) / 2) as usize);
+        for i in 0..=k {
+            for j in 0..=k - i {
+                let corner = (i == 0 && j == 0) || i == k || j == k;
+                differences.push(if corner { 0.0 } else { exact.difference(Self::weights(k, i, j)) });
             }
         }
+        Grid { exact, k, differences }
     }
-    largest
+
+    fn weights(k: u32, i: u32, j: u32) -> [f64; 3] {
+        [f64::from(k - i - j), f64::from(i), f64::from(j)].map(|x| x / f64::from(k))
+    }
+
+    fn at(&self, i: u32, j: u32) -> f64 {
+        // Rows before `i` hold (k + 1) + k + … + (k − i + 2) points.
+        let row = (i * (2 * self.k + 3 - i) / 2) as usize;
+        self.differences[row + j as usize]
+    }
+
+    /// The largest difference at a grid point (NaN if any is).
+    fn largest(&self) -> f64 {
+        self.differences.iter().fold(0.0, |m: f64, &d| if d <= m { m } else { d })
+    }
+
+    /// The largest, over the sub-triangles, of their corners' largest difference plus their
+    /// analytic bound; the search ends at the first above `limit` (returned).
+    fn bound(&self, material: &Material, lights: &LightSet, specular: SpecularModel, limit: f64) -> f64 {
+        let (k, corners, eye) = (self.k, self.exact.corners, self.exact.eye);
+        let point = |i: u32, j: u32| corners.at(Self::weights(k, i, j));
+        let mut largest: f64 = 0.0;
+        let mut consider = |vertices: [(u32, u32); 3]| {
+            let [a, b, c] = vertices.map(|(i, j)| point(i, j));
+            let sub =
+                Corners { positions: [a.0, b.0, c.0], normals: [a.1, b.1, c.1], colors: [a.2, b.2, c.2] };
+            // NaN carries on (and becomes infinity below).
+            let at_corners = vertices
+                .iter()
+                .fold(0.0, |m: f64, &(i, j)| if self.at(i, j) <= m { m } else { self.at(i, j) });
+            let bound = at_corners + analytic_bound(&sub, material, lights, specular, eye);
+            if !(bound <= largest) {
+                largest = if bound.is_nan() { f64::INFINITY } else { bound };
+            }
+            largest <= limit
+        };
+        for i in 0..k {
+            for j in 0..k - i {
+                // The upward sub-triangle at (i, j), and the downward one beside it.
+                if !consider([(i, j), (i + 1, j), (i, j + 1)]) {
+                    return largest;
+                }
+                if i + j + 1 < k && !consider([(i + 1, j), (i + 1, j + 1), (i, j + 1)]) {
+                    return largest;
+                }
+            }
+        }
+        largest
+    }
 }
+
+/// The most lights [`Exact`] holds without allocating.
+const EXACT_LIGHTS: usize = 16;
 
 /// Phong and Gouraud evaluated exactly (`f64`, lighting-math's equation) on a triangle.
 struct Exact<'a> {
     corners: &'a Corners,
     material: Material<DVec3>,
-    lights: LightSet<DVec3>,
-    terms: crate::Terms,
+    /// The lights in `f64`, the ambient sum first: on the stack up to [`EXACT_LIGHTS`].
+    few: [crate::Light<DVec3>; EXACT_LIGHTS],
+    many: Vec<crate::Light<DVec3>>,
+    count: usize,
+    specular: SpecularModel,
     eye: Eye<DVec3>,
     /// `F` at the three corners, which Gouraud interpolates.
     lit: [DVec3; 3],
@@ -331,21 +371,31 @@ impl<'a> Exact<'a> {
         specular: SpecularModel,
         eye: Eye<DVec3>,
     ) -> Self {
-        let convert = |l: crate::Light| l.convert::<DVec3>();
         let ambient = crate::Light::from(crate::AmbientLight { la: lights.la });
-        let all: Vec<crate::Light<DVec3>> = std::iter::once(convert(ambient))
-            .chain(lights.points.iter().map(|&l| convert(l.into())))
-            .chain(lights.directionals.iter().map(|&l| convert(l.into())))
-            .chain(lights.spots.iter().map(|&l| convert(l.into())))
-            .collect();
+        let all = std::iter::once(ambient)
+            .chain(lights.points.iter().map(|&l| l.into()))
+            .chain(lights.directionals.iter().map(|&l| l.into()))
+            .chain(lights.spots.iter().map(|&l| l.into()))
+            .map(|l: crate::Light| l.convert::<DVec3>());
+        let count = 1 + lights.points.len() + lights.directionals.len() + lights.spots.len();
+        let unlit = crate::Light::from(crate::AmbientLight { la: DVec3::ZERO });
         let mut exact = Exact {
             corners,
             material: material.convert(),
-            lights: LightSet::new(&all),
-            terms: crate::Terms::all(specular),
+            few: [unlit; EXACT_LIGHTS],
+            many: Vec::new(),
+            count,
+            specular,
             eye,
             lit: [DVec3::ZERO; 3],
         };
+        if count <= EXACT_LIGHTS {
+            for (slot, light) in exact.few.iter_mut().zip(all) {
+                *slot = light;
+            }
+        } else {
+            exact.many = all.collect();
+        }
         exact.lit = [0, 1, 2].map(|k| {
             let mut b = [0.0; 3];
             b[k] = 1.0;
@@ -357,33 +407,20 @@ impl<'a> Exact<'a> {
     /// Phong's `F` at barycentric weights `b`.
     fn phong(&self, b: [f64; 3]) -> DVec3 {
         let (position, normal, color) = self.corners.at(b);
-        self.lights.shade(
-            self.terms,
+        let lights = if self.count <= EXACT_LIGHTS { &self.few[..self.count] } else { &self.many[..] };
+        crate::shade(
             &self.material,
+            lights,
+            self.specular,
             crate::SurfacePoint { position, normal, color },
             self.eye,
         )
     }
 
-    /// The largest `|G − F|` (any channel) at the points of the grid of `2^levels` segments
-    /// an edge (the corners, where both agree, left out).
-    fn grid_difference(&self, levels: u32) -> f64 {
-        let k = 1u32 << levels;
-        let mut largest: f64 = 0.0;
-        for i in 0..=k {
-            for j in 0..=k - i {
-                if (i == 0 && j == 0) || i == k || j == k {
-                    continue;
-                }
-                let b = [f64::from(k - i - j), f64::from(i), f64::from(j)].map(|x| x / f64::from(k));
-                let gouraud = self.lit[0] * b[0] + self.lit[1] * b[1] + self.lit[2] * b[2];
-                let difference = (gouraud - self.phong(b)).abs().max_element();
-                if !(difference <= largest) {
-                    largest = difference;
-                }
-            }
-        }
-        largest
+    /// `|G − F|` (the largest channel) at barycentric weights `b`.
+    fn difference(&self, b: [f64; 3]) -> f64 {
+        let gouraud = self.lit[0] * b[0] + self.lit[1] * b[1] + self.lit[2] * b[2];
+        (gouraud - self.phong(b)).abs().max_element()
     }
 }
 
