@@ -177,3 +177,76 @@ fn adaptive_draws_tiny_triangles_as_phong_which_costs_less_there() {
     renderer.render(&coarse).unwrap();
     assert!(renderer.stage_times().per_pixel < renderer.stage_times().triangles);
 }
+
+/// On the bench scenes of issue #30, what the analytic bound, the renderers' decision
+/// (`gouraud_within`) and the true difference (a 231-point grid, f64) send per pixel, over the
+/// front-facing triangles: the decision is never below the truth, never above the bound.
+/// `cargo test -p ilumina-tests --test adaptive decisions -- --nocapture` prints the counts
+/// (docs/results.md, "Adaptive after issue #30").
+#[test]
+fn decisions_on_the_bench_scenes_against_the_true_difference() {
+    use glam::DVec3;
+    for name in ["adaptive_highlight", "adaptive_spot"] {
+        let scene = load(&format!("examples/scenes/bench/{name}.toml"));
+        let object = &scene.objects[0];
+        let mesh = &object.mesh;
+        let lights: Vec<lighting_math::Light> =
+            scene.lights.iter().map(|l| l.relative_to(DVec3::ZERO)).collect();
+        let exact: Vec<lighting_math::Light<DVec3>> = lights.iter().map(|l| l.convert()).collect();
+        let set = lighting_math::LightSet::new(&lights);
+        let material = object.parts[0].material;
+        let (eye, budget) = (scene.camera.eye, scene.error_budget);
+        let (mut front, mut by_bound, mut by_decision, mut by_truth) = (0, 0, 0, 0);
+        for t in 0..mesh.triangle_count() {
+            let corners = mesh.triangle(t);
+            let p = corners.map(|v| mesh.positions[v]);
+            if (p[1] - p[0]).cross(p[2] - p[0]).dot(eye - (p[0] + p[1] + p[2]) / 3.0) <= 0.0 {
+                continue;
+            }
+            front += 1;
+            let normals = mesh.normals.as_ref().expect("normals");
+            let triangle = lighting_math::ShadedTriangle {
+                positions: p,
+                normals: corners.map(|v| normals[v]),
+                colors: [object.color; 3],
+            };
+            let bound = lighting_math::gouraud_error_bound(&triangle, &material, &set, scene.specular, eye);
+            let within =
+                lighting_math::gouraud_within(&triangle, &material, &set, scene.specular, eye, budget);
+            let at = |b: [f64; 3]| {
+                let mix =
+                    |v: [Vec3; 3]| v[0].as_dvec3() * b[0] + v[1].as_dvec3() * b[1] + v[2].as_dvec3() * b[2];
+                let point = lighting_math::SurfacePoint::new(
+                    mix(triangle.positions),
+                    mix(triangle.normals),
+                    mix(triangle.colors),
+                );
+                lighting_math::shade(
+                    &material.convert::<DVec3>(),
+                    &exact,
+                    scene.specular,
+                    point,
+                    eye.as_dvec3(),
+                )
+            };
+            let lit = [at([1.0, 0.0, 0.0]), at([0.0, 1.0, 0.0]), at([0.0, 0.0, 1.0])];
+            let mut largest: f64 = 0.0;
+            for i in 0..=20 {
+                for j in 0..=20 - i {
+                    let b = [i as f64 / 20.0, j as f64 / 20.0, (20 - i - j) as f64 / 20.0];
+                    let gouraud = lit[0] * b[0] + lit[1] * b[1] + lit[2] * b[2];
+                    largest = largest.max((gouraud - at(b)).abs().max_element());
+                }
+            }
+            let needs = !lighting_math::gouraud_suffices(largest as f32, budget);
+            by_bound += usize::from(!lighting_math::gouraud_suffices(bound, budget));
+            by_decision += usize::from(!within);
+            by_truth += usize::from(needs);
+            assert!(!(within && needs), "{name}: triangle {t} kept Gouraud at a difference of {largest}");
+        }
+        println!(
+            "{name}: of {front} front-facing triangles, per pixel by the bound {by_bound}, by the decision {by_decision}, by the true difference {by_truth}"
+        );
+        assert!(by_truth <= by_decision && by_decision <= by_bound, "{name}");
+    }
+}
