@@ -63,6 +63,7 @@
 //! The bound holds for exact arithmetic. A renderer's own rounding comes on top:
 //! [`gouraud_suffices`] keeps [`ROUNDING_RESERVE`] of the budget for it.
 
+use alloc::vec::Vec;
 use glam::DVec3;
 
 use crate::{Eye, LightSet, Material, Real, SpecularModel, ATTENUATION_FLOOR};
@@ -372,7 +373,7 @@ impl<'a> Exact<'a> {
         eye: Eye<DVec3>,
     ) -> Self {
         let ambient = crate::Light::from(crate::AmbientLight { la: lights.la });
-        let all = std::iter::once(ambient)
+        let all = core::iter::once(ambient)
             .chain(lights.points.iter().map(|&l| l.into()))
             .chain(lights.directionals.iter().map(|&l| l.into()))
             .chain(lights.spots.iter().map(|&l| l.into()))
