@@ -11,6 +11,10 @@ version=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
 # unpacks under $CARGO_HOME/registry/src/-<hash>/ and never unpacks again: a checkout at the same
 # path (a reused CI machine) would verify against the last run's sources of the same version.
 rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ilumina* "${CARGO_HOME:-$HOME/.cargo}"/registry/cache/-*/ilumina*
+# The verification builds too: a package's files carry one fixed time, so a dependency built
+# from the last run's package of the same version (same path, same time) would pass for up to
+# date, and a package would be verified against an older copy of the crates it uses.
+rm -rf target/package
 packages=()
 for crate in "${crates[@]}"; do packages+=(-p "$crate"); done
 CARGO_PROFILE_DEV_DEBUG=false cargo package -j2 --allow-dirty "${packages[@]}"

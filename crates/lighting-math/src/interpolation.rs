@@ -240,8 +240,8 @@ pub fn refined_gouraud_error_bound(
 
 /// Whether Gouraud is within `budget` of Phong on `triangle`, as the `adaptive` model decides:
 /// [`gouraud_suffices`] of the cheapest bound that settles it. The analytic bound first
-/// (one per triangle); where it does not suffice, at one level of subdivision and then two
-/// ([`refined_gouraud_error_bound`]): the exact difference at the grid's points (above the
+/// (one per triangle); where it does not suffice, at one, two and three levels of
+/// subdivision ([`refined_gouraud_error_bound`]): the exact difference at the grid's points (above the
 /// budget: per pixel, no bound can say otherwise), then the sub-triangles' bounds, stopping at
 /// the first over the budget. Most triangles are settled by the first step; only those near
 /// the budget pay for the others.
@@ -263,7 +263,7 @@ pub fn gouraud_within(
     // What `gouraud_suffices` accepts, in f64 (a sub-triangle past it ends the search).
     let limit = f64::from(budget) * (1.0 - f64::from(ROUNDING_RESERVE));
     let exact = Exact::new(&corners, material, lights, specular, eye);
-    for levels in 1..=2 {
+    for levels in 1..=3 {
         let grid = Grid::new(&exact, levels);
         // A difference seen at a grid point: Gouraud is not within the budget there.
         if !suffices(grid.largest()) {

@@ -173,7 +173,7 @@ proptest! {
         prop_assert!(difference <= bound as f64 * (1.0 + 1e-6), "difference {difference} above the bound {bound}");
         // Subdivided: never above the whole triangle's bound, never below the difference.
         let set = LightSet::new(&case.lights);
-        for levels in 1..=2 {
+        for levels in 1..=3 {
             let refined = refined_gouraud_error_bound(&case.triangle, &case.material, &set, case.model, case.eye, levels);
             prop_assert!(refined <= bound, "level {levels}: {refined} above {bound}");
             prop_assert!(difference <= refined as f64 * (1.0 + 1e-6), "level {levels}: difference {difference} above {refined}");
