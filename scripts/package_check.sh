@@ -15,6 +15,10 @@ rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ilumina* "${CARGO_HOME:-$HO
 # from the last run's package of the same version (same path, same time) would pass for up to
 # date, and a package would be verified against an older copy of the crates it uses.
 rm -rf target/package
+# Cargo takes a registry crate's build for up to date whatever its sources (a registry's crates
+# never change), so a reused target would link the verification against our crates' last build
+# of the same name and version: those builds go (ours only; the dependencies' stay).
+rm -rf target/debug/.fingerprint/ilumina-* target/debug/deps/libilumina_* target/debug/deps/ilumina_*
 packages=()
 for crate in "${crates[@]}"; do packages+=(-p "$crate"); done
 CARGO_PROFILE_DEV_DEBUG=false cargo package -j2 --allow-dirty "${packages[@]}"
