@@ -133,7 +133,7 @@ fn corner_contributions(mesh: &Mesh, weighting: Weighting, unit: &[Vec3]) -> Vec
 
 /// Each position's first index among the equal ones (`-0` and `0` equal): one hash map per
 /// thread, each for the keys that hash to it, so that the result is the sequential one.
-fn weld_exact(positions: &[Vec3]) -> Vec<u32> {
+pub(crate) fn weld_exact(positions: &[Vec3]) -> Vec<u32> {
     // One integer key (an array key is compared with memcmp); `+ 0.0` makes -0 into 0.
     let key = |p: Vec3| {
         let [x, y, z] = [p.x, p.y, p.z].map(|c| u128::from((c + 0.0).to_bits()));
@@ -171,17 +171,25 @@ fn weld_exact(positions: &[Vec3]) -> Vec<u32> {
         .collect()
 }
 
-/// Maps each vertex to a representative of the vertices within `tolerance` of it: the
-/// first vertex of its position (`-0` and `0` are one), and for `tolerance > 0` the first earlier representative
-/// found within `tolerance` (a grid of cells twice the tolerance, so that eight cells hold
-/// every candidate); exact matches only for `tolerance = 0`.
+/// Maps each vertex to a representative of the vertices within `tolerance` of it: the first
+/// vertex of its position (`-0` and `0` are one), and for `tolerance > 0` the first earlier
+/// representative found within `tolerance` (a grid of cells twice the tolerance, so that
+/// eight cells hold every candidate); exact matches only for `tolerance = 0`.
 #[must_use]
 pub fn weld_positions(positions: &[Vec3], tolerance: f32) -> Vec<u32> {
     // Exact matches first (a seam's vertices share their position bit for bit): the grid
-    // below searches only the distinct positions.
-    let mut canonical = weld_exact(positions);
+    // searches only the distinct positions.
+    weld_within(positions, weld_exact(positions), tolerance)
+}
+
+/// [`weld_positions`] from the exact weld `canonical` ([`weld_exact`]'s) on: the distinct
+/// positions joined within `tolerance`.
+pub(crate) fn weld_within(positions: &[Vec3], mut canonical: Vec<u32>, tolerance: f32) -> Vec<u32> {
+    if tolerance <= 0.0 || !tolerance.is_finite() {
+        return canonical;
+    }
     let distinct: Vec<u32> = (0..positions.len() as u32).filter(|&i| canonical[i as usize] == i).collect();
-    if tolerance <= 0.0 || !tolerance.is_finite() || distinct.len() < 2 {
+    if distinct.len() < 2 {
         return canonical;
     }
     // A cell index must stay well inside i64 (the neighbours' ±1 included): past it (a vertex

@@ -5,7 +5,7 @@ use std::collections::VecDeque;
 
 use rustc_hash::FxHashMap;
 
-use crate::normals::weld_positions;
+use crate::normals::{weld_exact, weld_positions, weld_within};
 use crate::Mesh;
 
 /// Directed edges of each triangle, keyed by welded vertex ids.
@@ -117,12 +117,13 @@ pub fn is_closed(mesh: &Mesh) -> bool {
     }
     // Equal positions first: closed with them is closed (and most meshes are). Only a mesh
     // open with them is welded within the tolerance, which costs a grid search.
-    if closed_with(mesh, &weld_positions(&mesh.positions, 0.0)) {
+    let exact = weld_exact(&mesh.positions);
+    if closed_with(mesh, &exact) {
         return true;
     }
     let size = mesh.bounds().map_or(0.0, |(low, high)| (high - low).length());
     let tolerance = size * CLOSED_TOLERANCE;
-    tolerance > 0.0 && closed_with(mesh, &weld_positions(&mesh.positions, tolerance))
+    tolerance > 0.0 && closed_with(mesh, &weld_within(&mesh.positions, exact, tolerance))
 }
 
 /// Whether, with vertices joined as `canonical` says, every edge of a triangle with three

@@ -201,8 +201,9 @@ pub struct Renderer {
     /// Each object's model this frame: its scene model, or Phong for an adaptive object of
     /// triangles too small for adaptive to pay ([`RenderOptions::adaptive_falls_back`]).
     shadings: Vec<Shading>,
-    /// Each object's mesh (by address) and its mean triangle area, for the fallback.
-    mean_areas: Vec<(usize, f64)>,
+    /// Each object's mesh (by address and triangle count, as [`Decisions`] keys it) and its
+    /// mean triangle area, for the fallback.
+    mean_areas: Vec<((usize, usize), f64)>,
     /// `(object, part)` of each part id (reused between frames).
     parts: Vec<(u32, u32)>,
     /// The specular power of each part id (reused between frames).
@@ -409,9 +410,9 @@ impl Renderer {
     /// Each object's model this frame (see [`Renderer::shadings`]).
     fn choose_models(&mut self, scene: &Scene, height: u32) {
         self.shadings.clear();
-        self.mean_areas.resize(scene.objects.len(), (0, 0.0));
+        self.mean_areas.resize(scene.objects.len(), ((0, 0), 0.0));
         for (object, cached) in scene.objects.iter().zip(&mut self.mean_areas) {
-            let mesh = std::sync::Arc::as_ptr(&object.mesh) as usize;
+            let mesh = (std::sync::Arc::as_ptr(&object.mesh) as usize, object.mesh.triangle_count());
             let shading = drawn_as_with(scene, object, height, &self.options, || {
                 if cached.0 != mesh {
                     *cached = (mesh, mean_triangle_area(&object.mesh));
