@@ -2,7 +2,8 @@
 //! `|I_gouraud(p) − I_phong(p)|` over the triangle, from which the `adaptive` model decides
 //! per triangle whether per-vertex interpolation is good enough ([`gouraud_error_bound`];
 //! [`refined_gouraud_error_bound`] sharpens it by subdividing the triangle, and
-//! [`gouraud_within`], the renderers' decision, takes the cheapest of the two that settles it).
+//! [`gouraud_within`], the renderers' decision, takes the cheapest of the two that settles it;
+//! [`gouraud_regions`] says where on a triangle it does not, sub-triangle by sub-triangle).
 //!
 //! ## The setting
 //!
@@ -66,7 +67,7 @@
 use alloc::vec::Vec;
 use glam::DVec3;
 
-use crate::{Eye, LightSet, Material, Real, SpecularModel, ATTENUATION_FLOOR};
+use crate::{Eye, LightSet, Material, PerPixelRegions, Real, SpecularModel, ATTENUATION_FLOOR};
 
 /// The default error budget of the `adaptive` model: one 8-bit step, `1/255`, in linear units.
 pub const DEFAULT_ERROR_BUDGET: f32 = 1.0 / 255.0;
@@ -256,24 +257,103 @@ pub fn gouraud_within(
 ) -> bool {
     let eye: Eye<DVec3> = eye.into().convert();
     let corners = Corners::of(triangle);
-    let suffices = |bound: f64| !bound.is_nan() && gouraud_suffices(to_f32(bound), budget);
-    if suffices(analytic_bound(&corners, material, lights, specular, eye)) {
+    let search = Search { material, lights, specular, budget };
+    if search.suffices(analytic_bound(&corners, material, lights, specular, eye)) {
         return true;
     }
-    // What `gouraud_suffices` accepts, in f64 (a sub-triangle past it ends the search).
-    let limit = f64::from(budget) * (1.0 - f64::from(ROUNDING_RESERVE));
     let exact = Exact::new(&corners, material, lights, specular, eye);
-    for levels in 1..=3 {
-        let grid = Grid::new(&exact, levels);
-        // A difference seen at a grid point: Gouraud is not within the budget there.
-        if !suffices(grid.largest()) {
-            return false;
-        }
-        if suffices(grid.bound(material, lights, specular, limit)) {
-            return true;
+    search.settles(&exact, 3)
+}
+
+/// Where on `triangle` Gouraud may not be within `budget` of Phong, sub-triangle by
+/// sub-triangle ([`PerPixelRegions`]): none where [`gouraud_within`] keeps Gouraud, else each
+/// of the 64 sub-triangles of three levels whose bound in [`refined_gouraud_error_bound`]
+/// (its corners' exact difference plus its analytic bound) does not suffice. That bound is
+/// of `|G − F|` on the sub-triangle with `G` the *whole* triangle's interpolation, so a
+/// renderer may interpolate the triangle's lit corners wherever the regions say so, and
+/// shade only the rest per pixel. `gouraud_regions(…).is_none()` is `gouraud_within(…)`.
+///
+/// ```
+/// use ilumina_lighting_math::glam::Vec3;
+/// use ilumina_lighting_math::*;
+/// // Lit from a directional light with one normal: Gouraud is exact everywhere.
+/// let lights = LightSet::new(&[DirectionalLight::new(Vec3::NEG_Z, LightColors::direct(Vec3::ONE))?.into()]);
+/// let material = Material::new(Vec3::ZERO, Vec3::ONE, Vec3::ZERO, 1.0)?;
+/// let flat = ShadedTriangle {
+///     positions: [Vec3::ZERO, Vec3::X, Vec3::Y],
+///     normals: [Vec3::Z; 3],
+///     colors: [Vec3::ONE; 3],
+/// };
+/// let eye = Vec3::Z * 5.0;
+/// let regions = gouraud_regions(&flat, &material, &lights, SpecularModel::Phong, eye, DEFAULT_ERROR_BUDGET);
+/// assert!(regions.is_none());
+/// // A point light on the triangle: nothing finite can be said, per pixel everywhere.
+/// let on = LightSet::new(&[PointLight::new(Vec3::new(0.2, 0.2, 0.0), LightColors::direct(Vec3::ONE), Attenuation::NONE)?.into()]);
+/// let regions = gouraud_regions(&flat, &material, &on, SpecularModel::Phong, eye, DEFAULT_ERROR_BUDGET);
+/// assert!(regions.is_all() && regions.per_pixel_at(0.3, 0.3));
+/// # Ok::<(), ParameterError>(())
+/// ```
+#[must_use]
+pub fn gouraud_regions(
+    triangle: &ShadedTriangle,
+    material: &Material,
+    lights: &LightSet,
+    specular: SpecularModel,
+    eye: impl Into<Eye>,
+    budget: f32,
+) -> PerPixelRegions {
+    let eye: Eye<DVec3> = eye.into().convert();
+    let corners = Corners::of(triangle);
+    let search = Search { material, lights, specular, budget };
+    if search.suffices(analytic_bound(&corners, material, lights, specular, eye)) {
+        return PerPixelRegions::NONE;
+    }
+    let exact = Exact::new(&corners, material, lights, specular, eye);
+    if search.settles(&exact, 2) {
+        return PerPixelRegions::NONE;
+    }
+    let grid = Grid::new(&exact, 3);
+    let mut regions = PerPixelRegions::NONE;
+    for (index, vertices) in grid.sub_triangles().enumerate() {
+        if !search.suffices(grid.sub_bound(vertices, material, lights, specular)) {
+            regions = regions.with(index as u32);
         }
     }
-    false
+    regions
+}
+
+/// The staged search of [`gouraud_within`] past the analytic bound.
+struct Search<'a> {
+    material: &'a Material,
+    lights: &'a LightSet,
+    specular: SpecularModel,
+    budget: f32,
+}
+
+impl Search<'_> {
+    /// Whether `bound` keeps Gouraud ([`gouraud_suffices`]; NaN does not).
+    fn suffices(&self, bound: f64) -> bool {
+        !bound.is_nan() && gouraud_suffices(to_f32(bound), self.budget)
+    }
+
+    /// Whether the grids of one to `levels` levels settle Gouraud: at each, the exact
+    /// difference at the grid's points (above the budget: no bound can keep Gouraud), then the
+    /// sub-triangles' bounds, stopping at the first over the budget.
+    fn settles(&self, exact: &Exact, levels: u32) -> bool {
+        let (material, lights, specular) = (self.material, self.lights, self.specular);
+        // What `gouraud_suffices` accepts, in f64 (a sub-triangle past it ends the search).
+        let limit = f64::from(self.budget) * (1.0 - f64::from(ROUNDING_RESERVE));
+        for levels in 1..=levels {
+            let grid = Grid::new(exact, levels);
+            if !self.suffices(grid.largest()) {
+                return false;
+            }
+            if self.suffices(grid.bound(material, lights, specular, limit)) {
+                return true;
+            }
+        }
+        false
+    }
 }
 
 /// A triangle's grid of `2^levels` segments an edge: `|G − F|` at each point, exactly.
@@ -312,35 +392,47 @@ impl<'a> Grid<'a> {
         self.differences.iter().fold(0.0, |m: f64, &d| if d <= m { m } else { d })
     }
 
+    /// The sub-triangles, as the corners' grid points, in [`PerPixelRegions`]'s order: row by
+    /// row, the one pointing away from corner 0 at `(i, j)`, then the one beside it.
+    fn sub_triangles(&self) -> impl Iterator<Item = [(u32, u32); 3]> {
+        let k = self.k;
+        (0..k).flat_map(move |i| {
+            (0..k - i).flat_map(move |j| {
+                let beside = (i + j + 1 < k).then_some([(i + 1, j), (i + 1, j + 1), (i, j + 1)]);
+                core::iter::once([(i, j), (i + 1, j), (i, j + 1)]).chain(beside)
+            })
+        })
+    }
+
+    /// One sub-triangle's bound on `|G − F|`: its corners' largest difference plus its own
+    /// analytic bound (NaN where nothing finite can be said).
+    fn sub_bound(
+        &self,
+        vertices: [(u32, u32); 3],
+        material: &Material,
+        lights: &LightSet,
+        specular: SpecularModel,
+    ) -> f64 {
+        let (k, corners, eye) = (self.k, self.exact.corners, self.exact.eye);
+        let [a, b, c] = vertices.map(|(i, j)| corners.at(Self::weights(k, i, j)));
+        let sub = Corners { positions: [a.0, b.0, c.0], normals: [a.1, b.1, c.1], colors: [a.2, b.2, c.2] };
+        // NaN carries on.
+        let at_corners =
+            vertices.iter().fold(0.0, |m: f64, &(i, j)| if self.at(i, j) <= m { m } else { self.at(i, j) });
+        at_corners + analytic_bound(&sub, material, lights, specular, eye)
+    }
+
     /// The largest, over the sub-triangles, of their corners' largest difference plus their
     /// analytic bound; the search ends at the first above `limit` (returned).
     fn bound(&self, material: &Material, lights: &LightSet, specular: SpecularModel, limit: f64) -> f64 {
-        let (k, corners, eye) = (self.k, self.exact.corners, self.exact.eye);
-        let point = |i: u32, j: u32| corners.at(Self::weights(k, i, j));
         let mut largest: f64 = 0.0;
-        let mut consider = |vertices: [(u32, u32); 3]| {
-            let [a, b, c] = vertices.map(|(i, j)| point(i, j));
-            let sub =
-                Corners { positions: [a.0, b.0, c.0], normals: [a.1, b.1, c.1], colors: [a.2, b.2, c.2] };
-            // NaN carries on (and becomes infinity below).
-            let at_corners = vertices
-                .iter()
-                .fold(0.0, |m: f64, &(i, j)| if self.at(i, j) <= m { m } else { self.at(i, j) });
-            let bound = at_corners + analytic_bound(&sub, material, lights, specular, eye);
+        for vertices in self.sub_triangles() {
+            let bound = self.sub_bound(vertices, material, lights, specular);
             if !(bound <= largest) {
                 largest = if bound.is_nan() { f64::INFINITY } else { bound };
             }
-            largest <= limit
-        };
-        for i in 0..k {
-            for j in 0..k - i {
-                // The upward sub-triangle at (i, j), and the downward one beside it.
-                if !consider([(i, j), (i + 1, j), (i, j + 1)]) {
-                    return largest;
-                }
-                if i + j + 1 < k && !consider([(i + 1, j), (i + 1, j + 1), (i, j + 1)]) {
-                    return largest;
-                }
+            if largest > limit {
+                break;
             }
         }
         largest

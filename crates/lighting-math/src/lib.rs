@@ -120,6 +120,7 @@ mod light_set;
 mod material;
 mod one_light;
 mod real;
+mod regions;
 mod shade;
 mod terms;
 mod vector;
@@ -129,8 +130,8 @@ pub use color::{clamp_color, quantize_8bit, srgb_decode, srgb_encode};
 pub use error::{Parameter, ParameterError};
 pub use explain::{explain, Explanation, LightKind, LightTerm};
 pub use interpolation::{
-    gouraud_error_bound, gouraud_suffices, gouraud_within, refined_gouraud_error_bound, ShadedTriangle,
-    DEFAULT_ERROR_BUDGET,
+    gouraud_error_bound, gouraud_regions, gouraud_suffices, gouraud_within, refined_gouraud_error_bound,
+    ShadedTriangle, DEFAULT_ERROR_BUDGET,
 };
 pub use light::{
     AmbientLight, Attenuation, DirectionalLight, Light, LightColors, PointLight, SpotCone, SpotLight,
@@ -138,6 +139,7 @@ pub use light::{
 pub use light_set::{LightSet, LightSummary, Terms};
 pub use material::{Material, MAX_SHININESS};
 pub use real::{convert, Real, Vector3};
+pub use regions::PerPixelRegions;
 pub use shade::{ambient_term, is_degenerate_normal, light_contribution, shade, SurfacePoint};
 
 /// glam, whose vectors the whole API takes: depend on this crate alone and use `glam` from it.

@@ -131,6 +131,12 @@ fn case() -> impl Strategy<Value = Case> {
 /// Gouraud (the corners' exact colours interpolated) and Phong (the equation at the point),
 /// both in f64.
 fn largest_difference(case: &Case) -> f64 {
+    differences(case, 20).into_iter().fold(0.0, |m, (_, d)| m.max(d))
+}
+
+/// The difference (as [`largest_difference`]'s) at each point of a grid of `steps` segments an
+/// edge, with the point's barycentric weights.
+fn differences(case: &Case, steps: u32) -> Vec<([f64; 3], f64)> {
     let lights: Vec<Light<DVec3>> = case.lights.iter().map(|l| l.convert()).collect();
     let material: Material<DVec3> = case.material.convert();
     let t = &case.triangle;
@@ -142,8 +148,7 @@ fn largest_difference(case: &Case) -> f64 {
         shade(&material, &lights, case.model, SurfacePoint::new(position, normal, color), eye)
     };
     let corners = [0, 1, 2].map(|k| at(p[k], n[k], c[k]));
-    let steps = 20;
-    let mut largest: f64 = 0.0;
+    let mut out = Vec::new();
     for i in 0..=steps {
         for j in 0..=steps - i {
             let b = [i as f64, j as f64, (steps - i - j) as f64].map(|x| x / steps as f64);
@@ -151,10 +156,10 @@ fn largest_difference(case: &Case) -> f64 {
             let phong = at(mix(p), mix(n), mix(c));
             let gouraud = mix(corners);
             let tolerance = 1e-9 * (1.0 + phong.abs().max_element());
-            largest = largest.max((gouraud - phong).abs().max_element() - tolerance);
+            out.push((b, 0.0f64.max((gouraud - phong).abs().max_element() - tolerance)));
         }
     }
-    largest
+    out
 }
 
 fn bound(case: &Case) -> f32 {
@@ -182,6 +187,24 @@ proptest! {
         for budget in [1.0 / 255.0, 0.02, 0.1] {
             if gouraud_within(&case.triangle, &case.material, &set, case.model, case.eye, budget) {
                 prop_assert!(difference <= budget as f64, "kept Gouraud at {difference} over the budget {budget}");
+            }
+        }
+    }
+
+    /// The per-pixel regions keep Gouraud only where the difference is within the budget, and
+    /// none are shaded per pixel exactly where the staged decision keeps Gouraud.
+    #[test]
+    fn the_regions_keep_gouraud_only_within_the_budget(case in case()) {
+        let set = LightSet::new(&case.lights);
+        let points = differences(&case, 40);
+        for budget in [1.0 / 255.0, 0.02, 0.1] {
+            let regions = gouraud_regions(&case.triangle, &case.material, &set, case.model, case.eye, budget);
+            let within = gouraud_within(&case.triangle, &case.material, &set, case.model, case.eye, budget);
+            prop_assert_eq!(regions.is_none(), within, "{:?}", regions);
+            for &(b, difference) in &points {
+                if !regions.per_pixel_at(b[1] as f32, b[2] as f32) {
+                    prop_assert!(difference <= budget as f64, "Gouraud kept at {:?}: {} over the budget {}", b, difference, budget);
+                }
             }
         }
     }
@@ -383,6 +406,16 @@ fn tightness() {
         highlight.bound_ratio,
         highlight.refined_ratio
     );
+    println!(
+        "tight highlight: the area per pixel, in triangles: {:.1} by gouraud_within, {:.1} by gouraud_regions, {:.1} by the true difference",
+        highlight.by_decision,
+        highlight.by_regions,
+        highlight.truth_area
+    );
+    assert!(
+        highlight.by_regions * 1.5 < highlight.by_decision as f64,
+        "the regions send far less area per pixel"
+    );
     assert!(highlight.by_decision * 3 < highlight.by_bound, "the refinement sends far fewer per pixel");
     // The narrow spot of examples/scenes/bench/adaptive_spot.toml: a 10° hard-edged cone.
     let material = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.2, 0.2), Vec3::splat(0.5), 30.0).unwrap();
@@ -402,6 +435,12 @@ fn tightness() {
         narrow.share(narrow.by_decision),
         narrow.share(narrow.by_truth)
     );
+    println!(
+        "narrow spot: the area per pixel, in triangles: {} by gouraud_within, {:.1} by gouraud_regions, {:.1} by the true difference",
+        narrow.by_decision,
+        narrow.by_regions,
+        narrow.truth_area
+    );
 }
 
 /// The visible triangles of a 64-segment sphere seen from `(0, 0, 4)` under `lights`: how many
@@ -414,6 +453,10 @@ struct Decided {
     by_truth: usize,
     bound_ratio: f64,
     refined_ratio: f64,
+    /// The area `gouraud_regions` sends per pixel, in triangles (each sub-triangle `1/64`).
+    by_regions: f64,
+    /// The area whose true difference needs it, in triangles (the share of a grid's points).
+    truth_area: f64,
 }
 
 impl Decided {
@@ -432,6 +475,8 @@ fn sphere_decisions(material: Material, lights: &[Light]) -> Decided {
         by_truth: 0,
         bound_ratio: 0.0,
         refined_ratio: 0.0,
+        by_regions: 0.0,
+        truth_area: 0.0,
     };
     let (mut ratios, mut refined) = (Vec::new(), Vec::new());
     for triangle in sphere(64) {
@@ -452,7 +497,13 @@ fn sphere_decisions(material: Material, lights: &[Light]) -> Decided {
             model: SpecularModel::Phong,
             eye: eye.into(),
         };
-        let difference = largest_difference(&case);
+        let regions =
+            gouraud_regions(&case.triangle, &material, &set, SpecularModel::Phong, eye, DEFAULT_ERROR_BUDGET);
+        out.by_regions += f64::from(regions.count()) / 64.0;
+        let points = differences(&case, 24);
+        let over = points.iter().filter(|(_, d)| !gouraud_suffices(*d as f32, DEFAULT_ERROR_BUDGET)).count();
+        out.truth_area += over as f64 / points.len() as f64;
+        let difference = points.iter().fold(0.0, |m: f64, &(_, d)| m.max(d));
         out.by_bound += usize::from(!gouraud_suffices(bound, DEFAULT_ERROR_BUDGET));
         out.by_decision += usize::from(!within);
         out.by_truth += usize::from(!gouraud_suffices(difference as f32, DEFAULT_ERROR_BUDGET));
@@ -467,5 +518,6 @@ fn sphere_decisions(material: Material, lights: &[Light]) -> Decided {
     out.bound_ratio = ratios.get(ratios.len() / 2).copied().unwrap_or(0.0);
     out.refined_ratio = refined.get(refined.len() / 2).copied().unwrap_or(0.0);
     assert!(out.by_bound >= out.by_decision && out.by_decision >= out.by_truth);
+    assert!(out.by_regions <= out.by_decision as f64 && out.by_regions >= out.truth_area * 0.9);
     out
 }

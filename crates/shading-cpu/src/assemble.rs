@@ -5,15 +5,17 @@
 //! and the bins are merged in submission order (so the image is the same for any number of
 //! threads).
 
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicU8, Ordering};
 
 use glam::{Vec2, Vec3};
+use lighting_math::PerPixelRegions;
 use rayon::prelude::*;
 use scene::{Scene, Shading};
 
 use crate::clip::{classify, clip_triangle, ClipVertex, MAX_ATTRIBUTES};
 use crate::model::{
-    flat_color, gouraud_colors, lit_colors, lit_material, prefetch_vertex, triangle_vertices, AttributeWindow,
+    flat_color, interpolation, lit_colors, lit_material, prefetch_vertex, triangle_vertices, AttributeWindow,
+    Interpolation,
 };
 use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
 use crate::vertex::{layout, project, Lighting, VertexScratch};
@@ -49,12 +51,57 @@ pub(crate) struct PartShading<'a> {
     pub shading: Shading,
     pub mixed: bool,
     pub budget: f32,
-    /// Adaptive: the object's decisions so far, per mesh triangle (see [`Decisions`]).
-    pub decisions: &'a [AtomicU8],
+    /// Adaptive: the object's decisions so far, per mesh triangle (see [`Decisions`]); else
+    /// none.
+    pub decisions: Decided<'a>,
 }
 
-/// A triangle whose decision is not known yet (else 0: interpolated, 1: per pixel).
-pub(crate) const UNDECIDED: u8 = 2;
+/// A triangle whose decision is not known yet.
+const UNDECIDED: u8 = 0;
+/// A triangle interpolated everywhere.
+const INTERPOLATED: u8 = 1;
+/// A triangle shaded per pixel everywhere.
+const PER_PIXEL: u8 = 2;
+/// A triangle shaded per pixel in some regions: they are in [`Decisions::regions`].
+const PARTLY: u8 = 3;
+
+/// An adaptive object's decisions, as the setup reads and writes them.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Decided<'a> {
+    /// Per mesh triangle: [`UNDECIDED`], [`INTERPOLATED`], [`PER_PIXEL`] or [`PARTLY`].
+    states: &'a [AtomicU8],
+    /// Per mesh triangle: the regions of a [`PARTLY`] one.
+    regions: &'a [AtomicU64],
+}
+
+impl Decided<'_> {
+    /// Mesh triangle `t`'s regions shaded per pixel, where decided.
+    #[inline(always)]
+    fn get(&self, t: usize) -> Option<PerPixelRegions> {
+        match self.states.get(t)?.load(Ordering::Acquire) {
+            INTERPOLATED => Some(PerPixelRegions::NONE),
+            PER_PIXEL => Some(PerPixelRegions::ALL),
+            PARTLY => Some(PerPixelRegions::from_bits(self.regions[t].load(Ordering::Relaxed))),
+            _ => None,
+        }
+    }
+
+    /// Keeps mesh triangle `t`'s decision (nothing where the object keeps none).
+    #[inline(always)]
+    fn set(&self, t: usize, regions: PerPixelRegions) {
+        let Some(state) = self.states.get(t) else { return };
+        let decided = if regions.is_none() {
+            INTERPOLATED
+        } else if regions.is_all() {
+            PER_PIXEL
+        } else {
+            self.regions[t].store(regions.bits(), Ordering::Relaxed);
+            PARTLY
+        };
+        // Release: the regions are seen by whoever sees the state.
+        state.store(decided, Ordering::Release);
+    }
+}
 
 /// An adaptive object's per-triangle decisions, kept while nothing they depend on changes
 /// (the mesh, the model matrix, the eye, the lights, the materials, the budget, the specular
@@ -69,8 +116,10 @@ pub(crate) struct Decisions {
     materials: Vec<lighting_math::Material>,
     budget: f32,
     specular: lighting_math::SpecularModel,
-    /// Per mesh triangle: 0, 1 or [`UNDECIDED`].
-    pub per_triangle: Vec<AtomicU8>,
+    /// Per mesh triangle: [`UNDECIDED`], [`INTERPOLATED`], [`PER_PIXEL`] or [`PARTLY`].
+    states: Vec<AtomicU8>,
+    /// Per mesh triangle: the regions of a [`PARTLY`] one.
+    regions: Vec<AtomicU64>,
 }
 
 impl Decisions {
@@ -79,7 +128,7 @@ impl Decisions {
         let mesh = std::sync::Arc::as_ptr(&object.mesh) as usize;
         let materials = object.parts.iter().map(|p| p.material);
         let same = self.mesh == mesh
-            && self.per_triangle.len() == object.mesh.triangle_count()
+            && self.states.len() == object.mesh.triangle_count()
             && self.model == object.model
             && self.eye == frame.eye
             && self.view == frame.view
@@ -95,8 +144,16 @@ impl Decisions {
         self.materials.clear();
         self.materials.extend(materials);
         (self.budget, self.specular) = (scene.error_budget, scene.specular);
-        self.per_triangle.clear();
-        self.per_triangle.resize_with(object.mesh.triangle_count(), || AtomicU8::new(UNDECIDED));
+        let count = object.mesh.triangle_count();
+        self.states.clear();
+        self.states.resize_with(count, || AtomicU8::new(UNDECIDED));
+        // Read only where a state says so: the old values may stay.
+        self.regions.resize_with(count, AtomicU64::default);
+    }
+
+    /// The decisions, for the setup to read and write.
+    pub fn decided(&self) -> Decided<'_> {
+        Decided { states: &self.states, regions: &self.regions }
     }
 }
 
@@ -119,19 +176,6 @@ impl<'a> CornerAttributes<'a> {
         let (AttributeWindow { first, len }, stride) = (window, window.stride());
         let start = id as usize * stride;
         Corners { values: &self.data[start..start + stride], first, len }
-    }
-}
-
-impl CornerAttributes<'_> {
-    /// Asks the CPU to bring triangle `id`'s corners in (a hint, see
-    /// [`crate::raster::prefetch`]).
-    #[inline(always)]
-    pub fn prefetch(&self, id: u32, window: AttributeWindow) {
-        let values: &[f32] = self.of(id, window).values;
-        if let (Some(first), Some(last)) = (values.first(), values.last()) {
-            crate::simd::prefetch_lines(first);
-            crate::simd::prefetch_lines(last);
-        }
     }
 }
 
@@ -527,8 +571,16 @@ pub(crate) struct PartJob<'a> {
 /// Where set-up triangles go: a chunk's lists, or a kernel that shades them at once.
 pub(crate) trait Sink {
     /// Takes one set-up triangle (a piece of a mesh triangle) and its corners' attributes
-    /// (the frame's [`AttributeWindow`], in the triangle's vertex order).
+    /// (the [`Sink::window`] of the frame's [`AttributeWindow`], in the triangle's vertex
+    /// order).
     fn push(&mut self, t: Triangle, corners: &[f32]);
+
+    /// The attributes it takes of a triangle's corners: the frame's `window`, or (a sink that
+    /// shades a mixed frame's interpolated triangles at once) only what those read.
+    #[inline(always)]
+    fn window(&self, window: AttributeWindow, _per_pixel: bool) -> AttributeWindow {
+        window
+    }
 }
 
 /// What every chunk of one part's setup shares.
@@ -605,8 +657,15 @@ pub(crate) fn prefetch_corners(job: &PartJob, corners: [usize; 3]) {
 pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize; 3], out: &mut S) -> usize {
     let PartJob { scene, object, part, scratch, lighting, target, how, window } = *job;
     let (shading, flat_source) = (how.shading, scene.flat_source);
-    // A mixed frame keeps Phong's attributes for every triangle.
-    let fetched = if how.mixed { Shading::Phong } else { shading };
+    // A mixed frame keeps Phong's attributes for a triangle that may be shaded per pixel; one
+    // known to be interpolated reads its lit colors only (the others stay zero).
+    let interpolated =
+        shading == Shading::Gouraud || how.decisions.get(t).is_some_and(PerPixelRegions::is_none);
+    let fetched = match how.mixed {
+        true if interpolated => Shading::Gouraud,
+        true => Shading::Phong,
+        false => shading,
+    };
     // A back face of a two-sided part is lit with its negated normals.
     let back = part.material.two_sided && scratch.back_facing(corners, lighting.frame.eye);
     let vertices = triangle_vertices(object, scratch, corners, fetched, back);
@@ -620,28 +679,16 @@ pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize;
         }
     };
     let gouraud = || {
-        let decision = how.decisions.get(t);
-        match decision.map(|d| d.load(Ordering::Relaxed)) {
-            Some(0) => return Some(corners.map(|v| lit_colors(scratch, back)[v])),
-            Some(1) => return None,
-            _ => {}
+        let lit = || corners.map(|v| lit_colors(scratch, back)[v]);
+        if let Some(regions) = how.decisions.get(t) {
+            return Interpolation { lit: (!regions.is_all()).then(lit), regions };
         }
         let (material, specular) = (&lit_material(part), scene.specular);
         let models = (shading, flat_source);
-        let colors = gouraud_colors(
-            object,
-            scratch,
-            (corners, back),
-            material,
-            models,
-            specular,
-            how.budget,
-            lighting,
-        );
-        if let Some(decision) = decision {
-            decision.store(colors.is_none() as u8, Ordering::Relaxed);
-        }
-        colors
+        let decided =
+            interpolation(object, scratch, (corners, back), material, models, specular, how.budget, lighting);
+        how.decisions.set(t, decided.regions);
+        decided
     };
     let decide = Decide { mixed: how.mixed, per_pixel: shading.is_per_pixel(), gouraud };
     let projected = corners.map(|v| scratch.screen[v]);
@@ -651,19 +698,24 @@ pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize;
 }
 
 /// How [`emit`] decides whether a triangle is shaded per pixel.
-struct Decide<G: Fn() -> Option<[Vec3; 3]>> {
-    /// A mixed frame: `gouraud` decides (its colors replace the surface colors).
+struct Decide<G: Fn() -> Interpolation> {
+    /// A mixed frame: `gouraud` decides (its colors replace the surface colors where it is
+    /// interpolated everywhere, and go to [`layout::LIT`] where only in some regions).
     mixed: bool,
     /// Otherwise: whether the frame's model is shaded per pixel.
     per_pixel: bool,
-    /// The corner colors of a triangle not shaded per pixel ([`gouraud_colors`]).
+    /// How a triangle is shaded ([`interpolation`]).
     gouraud: G,
 }
 
-/// Writes `colors` over the surface colors of `vertices`.
-fn replace_colors(vertices: &mut [ClipVertex], colors: [Vec3; 3]) {
-    for (v, c) in vertices.iter_mut().zip(colors) {
-        v.attributes[layout::COLOR..layout::COLOR + 3].copy_from_slice(&c.to_array());
+/// Writes `colors` over attributes `at..at + 3` of three vertices' `attributes`.
+fn replace_colors<'a>(
+    attributes: impl Iterator<Item = &'a mut [f32; MAX_ATTRIBUTES]>,
+    colors: [Vec3; 3],
+    at: usize,
+) {
+    for (a, c) in attributes.zip(colors) {
+        a[at..at + 3].copy_from_slice(&c.to_array());
     }
 }
 
@@ -673,7 +725,7 @@ fn replace_colors(vertices: &mut [ClipVertex], colors: [Vec3; 3]) {
 /// corners' `window` of attributes; returns how many triangles it appended (a clipped
 /// triangle becomes a fan, a hidden one none).
 #[inline(always)]
-fn emit<S: Sink, G: Fn() -> Option<[Vec3; 3]>>(
+fn emit<S: Sink, G: Fn() -> Interpolation>(
     out: &mut S,
     window: AttributeWindow,
     (mut vertices, projected, class): ([ClipVertex; 3], [[f32; 4]; 3], Option<bool>),
@@ -684,15 +736,20 @@ fn emit<S: Sink, G: Fn() -> Option<[Vec3; 3]>>(
     let flat_color = None;
     let Target { width, height, .. } = target;
     // Decided once, when the first piece is set up; a clipped triangle's corners interpolate
-    // the colors, so there they are replaced before clipping.
-    let mut decided: Option<Option<[Vec3; 3]>> = None;
+    // the colors, so there they are replaced before clipping. Its pieces' weights are not
+    // the triangle's, so they cannot find its regions: it is shaded per pixel everywhere
+    // unless it is interpolated everywhere.
+    let mut decided: Option<Interpolation> = None;
     let recolor = class != Some(true);
     if decide.mixed && !recolor {
-        let colors = (decide.gouraud)();
-        if let Some(colors) = colors {
-            replace_colors(&mut vertices, colors);
+        let mut interpolation = (decide.gouraud)();
+        match interpolation.lit {
+            Some(lit) if interpolation.regions.is_none() => {
+                replace_colors(vertices.iter_mut().map(|v| &mut v.attributes), lit, layout::COLOR)
+            }
+            _ => interpolation = Interpolation::PER_PIXEL,
         }
-        decided = Some(colors);
+        decided = Some(interpolation);
     }
     let at = |[x, y, z, inv_w]: [f32; 4], v: &ClipVertex| ScreenVertex {
         x,
@@ -722,7 +779,7 @@ fn emit<S: Sink, G: Fn() -> Option<[Vec3; 3]>>(
 
 /// What [`emit`] sets up the pieces of one triangle with (a struct with an inlined method,
 /// not a closure: a closure is compiled apart, without the AVX2 of the setup it runs in).
-struct Pieces<'a, S: Sink, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> {
+struct Pieces<'a, S: Sink, F: Fn() -> Vec3, G: Fn() -> Interpolation> {
     out: &'a mut S,
     window: AttributeWindow,
     target: Target,
@@ -731,14 +788,14 @@ struct Pieces<'a, S: Sink, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> {
     flat_color: Option<Vec3>,
     decide: Decide<G>,
     /// The decision, once made.
-    decided: Option<Option<[Vec3; 3]>>,
+    decided: Option<Interpolation>,
     /// Whether a decided triangle's corner colors are replaced here (not before clipping).
     recolor: bool,
     /// How many pieces it has set up.
     pushed: usize,
 }
 
-impl<S: Sink, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> Pieces<'_, S, F, G> {
+impl<S: Sink, F: Fn() -> Vec3, G: Fn() -> Interpolation> Pieces<'_, S, F, G> {
     /// Sets up one piece (the triangle, or a triangle of its clipped fan) and appends it.
     #[inline(always)]
     fn push(&mut self, mut tri: [ScreenVertex; 3], edges: u8) {
@@ -748,18 +805,20 @@ impl<S: Sink, F: Fn() -> Vec3, G: Fn() -> Option<[Vec3; 3]>> Pieces<'_, S, F, G>
             t.flat_color = *self.flat_color.get_or_insert_with(&self.flat);
             t.edges = edges;
             t.per_pixel = self.decide.per_pixel;
+            t.regions = if t.per_pixel { PerPixelRegions::ALL } else { PerPixelRegions::NONE };
             if self.decide.mixed {
-                let colors = *self.decided.get_or_insert_with(&self.decide.gouraud);
-                t.per_pixel = colors.is_none();
-                if let (Some(colors), true) = (colors, self.recolor) {
-                    for (v, c) in tri.iter_mut().zip(colors) {
-                        v.attributes[layout::COLOR..layout::COLOR + 3].copy_from_slice(&c.to_array());
-                    }
+                let Interpolation { lit, regions } = *self.decided.get_or_insert_with(&self.decide.gouraud);
+                t.per_pixel = !regions.is_none();
+                // In the set-up vertex order.
+                t.regions = if t.swapped { regions.swapped() } else { regions };
+                if let (Some(lit), true) = (lit, self.recolor) {
+                    let at = if regions.is_none() { layout::COLOR } else { layout::LIT };
+                    replace_colors(tri.iter_mut().map(|v| &mut v.attributes), lit, at);
                 }
             }
             // Setup swapped corners 1 and 2 to make the triangle clockwise.
             let order = if t.swapped { [0, 2, 1] } else { [0, 1, 2] };
-            let window = self.window;
+            let window = self.out.window(self.window, t.per_pixel);
             let range = window.first..window.first + window.len;
             let mut corners = [0.0; 3 * MAX_ATTRIBUTES];
             for (k, &corner) in order.iter().enumerate() {

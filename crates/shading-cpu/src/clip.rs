@@ -4,7 +4,7 @@
 use glam::DVec4;
 
 /// Attributes carried per vertex through clipping (the longest layout is Phong's 11).
-pub const MAX_ATTRIBUTES: usize = 11;
+pub const MAX_ATTRIBUTES: usize = 14;
 
 /// A vertex in clip space with its attributes.
 ///

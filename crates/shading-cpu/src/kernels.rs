@@ -8,7 +8,7 @@ use lighting_math::Terms;
 use scene::Shading;
 
 use crate::model::{ADAPTIVE, FLAT, GOURAUD, PHONG};
-use crate::shade::{forward_band, shade_band, shade_band_f64, ForwardKernel, Kernel};
+use crate::shade::{shade_band, shade_band_f64, Kernel};
 use crate::strip::{forward_strip, StripKernel};
 use crate::vertex::Precision;
 use crate::Pixel;
@@ -27,21 +27,27 @@ pub(crate) struct FrameKey {
     pub wireframe: bool,
     /// The terms of the equation the kernels compile in.
     pub terms: Terms,
+    /// Whether the strip path may be taken (else every frame goes through the visibility
+    /// buffer: the renderer's tests compare the two).
+    pub strips: bool,
 }
 
 /// The two ways a frame reaches its pixels.
 pub(crate) enum FramePath<P> {
-    /// Strip by strip (`strip.rs`): flat and Gouraud without a texture or wireframe. The
-    /// setup stage only bins the mesh triangles by strip; each strip sets its triangles up
-    /// and shades them as it rasterizes, keeping no triangle list and no ids.
-    Strips(StripKernel<P>),
+    /// Strip by strip (`strip.rs`): flat, Gouraud and (in f32) adaptive or mixed frames,
+    /// without a texture or wireframe. The setup stage only bins the mesh triangles by strip;
+    /// each strip sets its triangles up and shades them as it rasterizes, keeping no triangle
+    /// list; a mixed frame's strip keeps its per-pixel triangles (and their ids) for
+    /// `deferred`.
+    Strips {
+        /// The strip kernel.
+        kernel: StripKernel<P>,
+        /// A mixed frame's per-pixel pass over each strip's ids.
+        deferred: Option<Kernel<P>>,
+    },
     /// Through a visibility buffer: triangles set up and binned by band (`assemble.rs`), each
     /// band rasterized into triangle ids and `deferred` shading each covered pixel once.
-    /// Adaptive frames (f32, untextured, filled) shade their interpolated triangles as they
-    /// rasterize (`interpolated`) and leave only the per-pixel ones' ids to `deferred`.
     VisibilityBuffer {
-        /// The pass that shades interpolated triangles while rasterizing, where there is one.
-        interpolated: Option<ForwardKernel<P>>,
         /// The per-pixel pass over the ids.
         deferred: Kernel<P>,
     },
@@ -50,22 +56,27 @@ pub(crate) enum FramePath<P> {
 impl<P> FramePath<P> {
     /// Whether the frame is drawn strip by strip.
     pub fn is_strips(&self) -> bool {
-        matches!(self, FramePath::Strips(_))
+        matches!(self, FramePath::Strips { .. })
     }
 }
 
 /// The path and kernels of a frame of `key`.
 pub(crate) fn frame_path<P: Pixel>(key: &FrameKey) -> FramePath<P> {
-    let FrameKey { model, precision, textured, wireframe, terms } = *key;
+    let FrameKey { model, precision, textured, wireframe, terms, strips } = *key;
+    let deferred = deferred_kernel(precision, model, textured, terms);
     match (model, textured, wireframe) {
-        (Shading::Flat, false, false) => return FramePath::Strips(forward_strip::<P, FLAT>),
-        (Shading::Gouraud, false, false) => return FramePath::Strips(forward_strip::<P, GOURAUD>),
-        _ => {}
+        (Shading::Flat, false, false) if strips => {
+            FramePath::Strips { kernel: forward_strip::<P, FLAT>, deferred: None }
+        }
+        (Shading::Gouraud, false, false) if strips => {
+            FramePath::Strips { kernel: forward_strip::<P, GOURAUD>, deferred: None }
+        }
+        // The f64 kernel shades every pixel itself.
+        (Shading::Adaptive, false, false) if strips && precision == Precision::F32 => {
+            FramePath::Strips { kernel: forward_strip::<P, ADAPTIVE>, deferred: Some(deferred) }
+        }
+        _ => FramePath::VisibilityBuffer { deferred },
     }
-    // The f64 kernel shades every pixel itself.
-    let interpolated = (model == Shading::Adaptive && !textured && !wireframe && precision == Precision::F32)
-        .then_some(forward_band::<P, ADAPTIVE> as ForwardKernel<P>);
-    FramePath::VisibilityBuffer { interpolated, deferred: deferred_kernel(precision, model, textured, terms) }
 }
 
 /// The per-pixel pass for a precision, a model, texturing and the terms the scene needs.

@@ -5,11 +5,11 @@
 //! not know yet ([`Shading`] is `#[non_exhaustive]`) is drawn as Phong.
 
 use glam::{Vec2, Vec3};
-use lighting_math::{Material, SurfacePoint};
+use lighting_math::{Material, PerPixelRegions, SurfacePoint};
 use scene::{FlatSource, Object, Part, Shading};
 
 use crate::clip::{ClipVertex, MAX_ATTRIBUTES};
-use crate::vertex::layout::{self, COLOR, POSITION, UV};
+use crate::vertex::layout::{self, COLOR, LIT, POSITION, UV};
 use crate::vertex::{surface_color, Lighting, VertexScratch};
 
 /// [`Shading::Flat`] as the kernels' `MODEL` parameter (stable Rust has no enum const
@@ -30,6 +30,7 @@ pub(crate) fn window(model: u8, textured: bool) -> AttributeWindow {
     let shading = match model {
         FLAT => Shading::Flat,
         GOURAUD => Shading::Gouraud,
+        ADAPTIVE => Shading::Adaptive,
         _ => Shading::Phong,
     };
     AttributeWindow::of(shading, textured)
@@ -94,7 +95,12 @@ impl AttributeWindow {
             // Phong, adaptive.
             _ => POSITION,
         };
-        let end = if textured { UV + 2 } else { UV };
+        let end = match shading {
+            // Every attribute, the texture coordinates kept (unused) where not textured.
+            Shading::Adaptive => LIT + 3,
+            _ if textured => UV + 2,
+            _ => UV,
+        };
         Self { first, len: end - first }
     }
 
@@ -139,7 +145,7 @@ pub(crate) fn prefetch_vertex(scratch: &VertexScratch, v: usize, shading: Shadin
 }
 
 /// The three clip vertices of a triangle, with the attributes `shading` needs (adaptive: as
-/// Phong; [`gouraud_colors`] says whether its lit colors replace the surface colors). `back`:
+/// Phong; [`interpolation`] says whether its lit colors replace the surface colors). `back`:
 /// a back face of a two-sided part, lit with its negated normals.
 #[inline(always)]
 pub(crate) fn triangle_vertices(
@@ -204,12 +210,33 @@ pub(crate) fn flat_color(
     }
 }
 
-/// The corner colors a triangle of an object drawn with `shading` in a frame of several models
-/// (or an adaptive one) interpolates, or `None` where it is shaded per pixel: Gouraud's lit
-/// corners, a flat triangle's one color three times, and for [`Shading::Adaptive`] the lit
-/// corners where [`lighting_math::gouraud_within`] keeps Gouraud within `budget`.
+/// How a triangle of a frame of several models (or an adaptive one) is shaded: the corner
+/// colors it interpolates (`None`: none, it is shaded per pixel everywhere) and where it is
+/// shaded per pixel instead.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Interpolation {
+    /// The lit corner colors, where some of the triangle interpolates them.
+    pub lit: Option<[Vec3; 3]>,
+    /// Where it is shaded per pixel (in the mesh's corner order).
+    pub regions: PerPixelRegions,
+}
+
+impl Interpolation {
+    /// Per pixel everywhere.
+    pub const PER_PIXEL: Interpolation = Interpolation { lit: None, regions: PerPixelRegions::ALL };
+
+    /// Interpolated everywhere.
+    pub fn everywhere(lit: [Vec3; 3]) -> Self {
+        Interpolation { lit: Some(lit), regions: PerPixelRegions::NONE }
+    }
+}
+
+/// How a triangle of an object drawn with `shading` in a frame of several models (or an
+/// adaptive one) is shaded: Gouraud's lit corners, a flat triangle's one color three times,
+/// and for [`Shading::Adaptive`] the lit corners wherever [`lighting_math::gouraud_regions`]
+/// keeps Gouraud within `budget`; Phong everywhere per pixel.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn gouraud_colors(
+pub(crate) fn interpolation(
     object: &Object,
     scratch: &VertexScratch,
     (corners, back): ([usize; 3], bool),
@@ -218,13 +245,13 @@ pub(crate) fn gouraud_colors(
     specular: lighting_math::SpecularModel,
     budget: f32,
     lighting: &Lighting,
-) -> Option<[Vec3; 3]> {
+) -> Interpolation {
     match shading {
-        Shading::Gouraud => Some(corners.map(|v| lit_colors(scratch, back)[v])),
+        Shading::Gouraud => Interpolation::everywhere(corners.map(|v| lit_colors(scratch, back)[v])),
         Shading::Flat => {
             let color =
                 flat_color(object, scratch, (corners, back), material, (shading, flat_source), lighting);
-            Some([color; 3])
+            Interpolation::everywhere([color; 3])
         }
         Shading::Adaptive => {
             // Bounded with the normals the triangle is lit with (negated on a two-sided back face).
@@ -234,10 +261,18 @@ pub(crate) fn gouraud_colors(
                 colors: corners.map(|v| surface_color(object, v)),
             };
             let frame = lighting.frame;
-            lighting_math::gouraud_within(&triangle, material, &frame.lights, specular, frame.view, budget)
-                .then(|| corners.map(|v| lit_colors(scratch, back)[v]))
+            let regions = lighting_math::gouraud_regions(
+                &triangle,
+                material,
+                &frame.lights,
+                specular,
+                frame.view,
+                budget,
+            );
+            let lit = (!regions.is_all()).then(|| corners.map(|v| lit_colors(scratch, back)[v]));
+            Interpolation { lit, regions }
         }
         // Phong.
-        _ => None,
+        _ => Interpolation::PER_PIXEL,
     }
 }

@@ -6,6 +6,7 @@
 //! leave a gap. Depth test "less".
 
 use glam::Vec3;
+use lighting_math::PerPixelRegions;
 
 use crate::clip::MAX_ATTRIBUTES;
 use crate::light_lanes::{Lanes, Mask, LANES};
@@ -71,6 +72,10 @@ pub struct Triangle {
     /// Whether the triangle is shaded per pixel (Phong; in a mixed or adaptive frame, as
     /// decided per triangle), else its corner colors are interpolated.
     pub per_pixel: bool,
+    /// Where a triangle shaded per pixel is (in this triangle's vertex order; all of it but
+    /// for an adaptive one whose other regions interpolate the lit corners of
+    /// [`LIT`](crate::vertex::layout::LIT)), none where it is not.
+    pub regions: PerPixelRegions,
     /// Whether it [fits the lanes](Triangle::fits_lanes).
     pub narrow: bool,
     /// Pixel bounding box: columns `x0..x1`, rows `y0..y1`, clamped to the viewport.

@@ -16,7 +16,9 @@ use lighting_math::Terms;
 use rayon::prelude::*;
 use scene::{Cull, Scene, SceneNeeds, Shading};
 
-use crate::assemble::{assemble_part, Chunk, Decisions, PartJob, PartShading, SetUp, Target, BAND_ROWS};
+use crate::assemble::{
+    assemble_part, Chunk, Decided, Decisions, PartJob, PartShading, SetUp, Target, BAND_ROWS,
+};
 use crate::cull::culling;
 use crate::kernels::{frame_path, FrameKey, FramePath};
 use crate::light_lanes::Power;
@@ -24,7 +26,7 @@ use crate::line::draw_lines;
 use crate::model::{lights_vertices, AttributeWindow};
 use crate::raster::{rasterize_bin, CullFace};
 use crate::shade::ShadeInputs;
-use crate::strip::{StripFrame, Strips, STRIP_ROWS};
+use crate::strip::{Deferral, PerPixelList, StripFrame, Strips, STRIP_ROWS};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 use crate::{Framebuffer, Pixel, Rgba8Framebuffer};
 
@@ -190,8 +192,13 @@ pub struct Renderer {
     strips: Strips,
     /// Whether this frame is drawn strip by strip.
     on_strips: bool,
-    /// How many triangles the strips of a frame drawn strip by strip set up.
-    strip_triangles: usize,
+    /// Whether its strips keep their per-pixel triangles for a deferred pass (a mixed frame).
+    strips_defer: bool,
+    /// Every frame through the visibility buffer (for tests that compare the two paths).
+    lists_only: bool,
+    /// How many triangles the strips of a frame drawn strip by strip set up, and how many of
+    /// those they shade per pixel.
+    strip_triangles: (usize, usize),
     /// Per-chunk triangle lists, reused between frames.
     chunks: Vec<Chunk>,
     /// Each object's shading frame (reused between frames).
@@ -367,20 +374,25 @@ impl Renderer {
             textured,
             wireframe: scene.wireframe,
             terms,
+            strips: !self.lists_only,
         };
         let path = frame_path::<P>(&key);
         self.on_strips = path.is_strips();
+        self.strips_defer = matches!(path, FramePath::Strips { deferred: Some(_), .. });
         let frame = Frame { view, view_projection, terms, textured, width, height, model };
         self.setup_triangles(scene, &frame);
         self.stage_times.setup = lap();
-        self.stage_times.per_pixel = self.set_up.per_pixel();
         self.size_buffers(width, height, !scene.lines.is_empty(), scene.wireframe);
         self.stage_times.bin = lap();
         self.shade_bands(scene, &needs, (&key, path), width, target);
         self.stage_times.shade = lap();
         draw_lines(&scene.lines, view_projection, width, height, scene.output.srgb, &mut self.depth, target);
         self.stage_times.lines = lap();
-        self.stage_times.triangles = if self.on_strips { self.strip_triangles } else { self.set_up.count() };
+        (self.stage_times.triangles, self.stage_times.per_pixel) = if self.on_strips {
+            self.strip_triangles
+        } else {
+            (self.set_up.count(), self.set_up.per_pixel())
+        };
     }
 
     /// How long each stage of the last frame took (for profiling; a few clock reads a frame).
@@ -430,8 +442,7 @@ impl Renderer {
         let keeps_planes = frame.model.is_per_pixel()
             && !scene.wireframe
             && self.frames[..scene.objects.len()].iter().any(|f| f.at_eye);
-        let kept = if mixed { Shading::Phong } else { frame.model };
-        let window = AttributeWindow::of(kept, frame.textured);
+        let window = AttributeWindow::of(frame.model, frame.textured);
         self.set_up.start(window, keeps_planes, frame.height);
         self.strips.start(frame.height);
         let mut part_id = 0u32;
@@ -453,7 +464,8 @@ impl Renderer {
             if shading == Shading::Adaptive {
                 decisions.refresh(scene, object, shading_frame);
             }
-            let decisions = if shading == Shading::Adaptive { &decisions.per_triangle[..] } else { &[] };
+            let decisions =
+                if shading == Shading::Adaptive { decisions.decided() } else { Decided::default() };
             let per_vertex = lights_vertices(shading, scene.flat_source);
             // Shading is relative to the object's centre (see `ShadingFrame`).
             let lighting =
@@ -521,7 +533,7 @@ impl Renderer {
             if self.depth.is_empty() && scratch.depth.len() < band {
                 scratch.depth.resize(band, 1.0);
             }
-            if !self.on_strips && scratch.ids.len() < band {
+            if (!self.on_strips || self.strips_defer) && scratch.ids.len() < band {
                 scratch.ids.resize(band, u32::MAX);
             }
         }
@@ -544,9 +556,6 @@ impl Renderer {
         target: &mut [P],
     ) {
         let model = key.model;
-        // Adaptive: the first pass shades the interpolated triangles and leaves the others'
-        // ids for the deferred kernel, which then shades only those.
-        let forward_shaded = matches!(path, FramePath::VisibilityBuffer { interpolated: Some(_), .. });
         let inputs = ShadeInputs {
             triangles: self.set_up.triangles(),
             attributes: self.set_up.attributes(),
@@ -561,28 +570,34 @@ impl Renderer {
             background: scene.output.background,
             srgb: scene.output.srgb,
             mixed: model == Shading::Adaptive,
-            forward_shaded,
+            forward_shaded: false,
         };
         let row = width as usize;
         let (triangles, bins, wireframe) = (self.set_up.triangles(), self.set_up.bins(), scene.wireframe);
         let band_rows = row * BAND_ROWS;
         let (set_up, partial_clear) = (&self.set_up, !wireframe && scene.lines.is_empty());
-        let (interpolated, kernel) = match path {
-            FramePath::VisibilityBuffer { interpolated, deferred } => (interpolated, deferred),
-            FramePath::Strips(kernel) => {
+        let kernel = match path {
+            FramePath::VisibilityBuffer { deferred } => deferred,
+            FramePath::Strips { kernel, deferred } => {
                 let height = (target.len() / row.max(1)) as u32;
                 let strip_frame = StripFrame {
                     scene,
                     strips: &self.strips,
                     scratches: &self.scratches,
                     frames: &self.frames,
+                    mixed: model == Shading::Adaptive,
+                    decisions: &self.decisions,
                     precision: self.options.precision,
                     terms: key.terms,
                     width,
                     height,
                 };
                 let strip_rows = row * STRIP_ROWS;
-                let shade = |strip: usize, colors: &mut [P], depth: &mut [f32]| {
+                let shade = |strip: usize,
+                             colors: &mut [P],
+                             depth: &mut [f32],
+                             ids: &mut [u32],
+                             list: &mut PerPixelList| {
                     let start = (strip * STRIP_ROWS) as i32;
                     let end = start + (colors.len() / row) as i32;
                     // Rasterization reads depth only across the columns the strip's triangles
@@ -592,20 +607,28 @@ impl Renderer {
                     for depth in depth.chunks_exact_mut(row) {
                         depth[clear.clone()].fill(1.0);
                     }
-                    kernel(&inputs, &strip_frame, (start, end), row, depth, colors)
+                    let deferral = deferred.map(|kernel| Deferral { ids, list, kernel });
+                    kernel(&inputs, &strip_frame, ((start, end), row), depth, colors, deferral)
                 };
+                let sum = |a: (usize, usize), b: (usize, usize)| (a.0 + b.0, a.1 + b.1);
                 let (strips, scratch) = (target.par_chunks_mut(strip_rows).enumerate(), &self.scratch);
                 self.strip_triangles = if self.depth.is_empty() {
                     strips
                         .map(|(strip, colors)| {
-                            with_band_scratch(scratch, colors.len(), |depth, _| shade(strip, colors, depth))
+                            with_band_scratch(scratch, colors.len(), |depth, ids, list| {
+                                shade(strip, colors, depth, ids, list)
+                            })
                         })
-                        .sum()
+                        .reduce(|| (0, 0), sum)
                 } else {
                     strips
                         .zip(self.depth.par_chunks_mut(strip_rows))
-                        .map(|((strip, colors), depth)| shade(strip, colors, depth))
-                        .sum()
+                        .map(|((strip, colors), depth)| {
+                            with_band_scratch(scratch, colors.len(), |_, ids, list| {
+                                shade(strip, colors, depth, ids, list)
+                            })
+                        })
+                        .reduce(|| (0, 0), sum)
                 };
                 return;
             }
@@ -619,27 +642,6 @@ impl Renderer {
             let clear = low.min(high)..high;
             for depth in depth.chunks_exact_mut(row) {
                 depth[clear.clone()].fill(1.0);
-            }
-            if let Some(forward) = interpolated {
-                // Adaptive: ids are kept, and the kernel run, only across the columns of the
-                // band's per-pixel triangles (none: the forward pass does everything).
-                let (mut low, mut high) = (row, 0);
-                for &t in &bins[band] {
-                    let t = &triangles[t as usize];
-                    if t.per_pixel {
-                        (low, high) = (low.min(t.x0 as usize), high.max(t.x1 as usize));
-                    }
-                }
-                if low >= high {
-                    forward(&inputs, &bins[band], (start, end), row, depth, &mut [], colors);
-                    return;
-                }
-                for ids in ids.chunks_exact_mut(row) {
-                    ids[low..high].fill(u32::MAX);
-                }
-                forward(&inputs, &bins[band], (start, end), row, depth, ids, colors);
-                kernel(&inputs, start, row, (low, high), ids, edges, colors);
-                return;
             }
             // Colors need no clear: the shading pass writes every pixel.
             for ids in ids.chunks_exact_mut(row) {
@@ -657,7 +659,7 @@ impl Renderer {
         let (bands, scratch) = (target.par_chunks_mut(band_rows).enumerate(), &self.scratch);
         if self.depth.is_empty() {
             bands.for_each(|(band, colors)| {
-                with_band_scratch(scratch, colors.len(), |depth, ids| {
+                with_band_scratch(scratch, colors.len(), |depth, ids, _| {
                     shade(band, colors, depth, ids, &mut [])
                 })
             });
@@ -665,7 +667,7 @@ impl Renderer {
         }
         let bands = bands.zip(self.depth.par_chunks_mut(band_rows));
         let shade = |band: usize, colors: &mut [P], depth: &mut [f32], edges: &mut [u8]| {
-            with_band_scratch(scratch, colors.len(), |_, ids| shade(band, colors, depth, ids, edges))
+            with_band_scratch(scratch, colors.len(), |_, ids, _| shade(band, colors, depth, ids, edges))
         };
         if wireframe {
             bands
@@ -734,6 +736,8 @@ fn mean_triangle_area(mesh: &mesh::Mesh) -> f64 {
 struct BandScratch {
     depth: Vec<f32>,
     ids: Vec<u32>,
+    /// A mixed strip's per-pixel triangles.
+    list: PerPixelList,
 }
 
 /// Runs `f` with the calling thread's band of depth and ids, `pixels` long each (empty where
@@ -741,16 +745,16 @@ struct BandScratch {
 fn with_band_scratch<R>(
     scratch: &[Mutex<BandScratch>],
     pixels: usize,
-    f: impl FnOnce(&mut [f32], &mut [u32]) -> R,
+    f: impl FnOnce(&mut [f32], &mut [u32], &mut PerPixelList) -> R,
 ) -> R {
     match thread_band_scratch(scratch) {
         Some(mut own) => {
-            let BandScratch { depth, ids } = &mut *own;
+            let BandScratch { depth, ids, list } = &mut *own;
             let (depth_len, ids_len) = (pixels.min(depth.len()), pixels.min(ids.len()));
-            f(&mut depth[..depth_len], &mut ids[..ids_len])
+            f(&mut depth[..depth_len], &mut ids[..ids_len], list)
         }
         // (Only were bands ever to nest.)
-        None => f(&mut vec![1.0; pixels], &mut vec![u32::MAX; pixels]),
+        None => f(&mut vec![1.0; pixels], &mut vec![u32::MAX; pixels], &mut PerPixelList::default()),
     }
 }
 
@@ -900,12 +904,70 @@ mod tests {
         // Adaptive itself, though its triangles are small enough to fall back to Phong.
         let options = RenderOptions::default().with_threads(2).with_adaptive_fallback(false);
         let mut listed = Renderer::with_options(options).unwrap();
+        listed.lists_only = true;
         let expected = listed.render(&scene).unwrap();
         assert!(!listed.on_strips && listed.stage_times().per_pixel == 0);
         let covered = expected.pixels().iter().filter(|&&p| p != scene.output.background).count();
         assert!(covered > 20_000, "{covered} pixels covered");
         assert!(image.pixels() == expected.pixels(), "the strip-path frame differs from the listed one");
         assert_eq!(immediate.stage_times().triangles, listed.stage_times().triangles);
+    }
+
+    #[test]
+    fn mixed_strips_shade_their_per_pixel_triangles_as_the_frame_list_does() {
+        // An adaptive sphere with a tight highlight that the near plane cuts (clipped pieces),
+        // a flat torus and a Phong cube over an adaptive ground plane shaded from the eye (its
+        // planes formed for the rebuilt positions), with and without lines. With a budget no
+        // interpolation meets every adaptive triangle is shaded per pixel: the strips' deferred
+        // pass must give the frame list's image bit for bit. At the default budget the strips
+        // also interpolate the regions of a per-pixel triangle the bound allows (the list
+        // shades all of such a triangle per pixel): within the budget of the list's image.
+        let text = "shading = \"adaptive\"\n[output]\nwidth = 160\nheight = 120\n\
+                    [camera]\neye = [0.4, 0.6, 2.2]\ntarget = [0.0, 0.0, 0.0]\nnear = 1.3\n\
+                    [[lights]]\ntype = \"ambient\"\ncolor = [0.2, 0.2, 0.2]\n\
+                    [[lights]]\ntype = \"point\"\nposition = [1.0, 1.5, 2.0]\n\
+                    [[objects]]\nmesh = \"sphere\"\nsegments = 24\nrings = 12\n\
+                    [objects.material]\nspecular = [0.9, 0.9, 0.9]\nshininess = 120.0\n\
+                    [[objects]]\nmesh = \"torus\"\nshading = \"flat\"\ntranslate = [0.45, 0.1, 0.7]\nscale = 0.3\n\
+                    [[objects]]\nmesh = \"cube\"\nshading = \"phong\"\ntranslate = [-0.9, 0.0, -0.5]\nscale = 0.4\n\
+                    [[objects]]\nmesh = \"plane\"\nsegments = 4\nrotate = [1.0, 0.0, 0.0, -90.0]\n\
+                    translate = [0.0, -0.6, 0.0]\nscale = 20.0\n";
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/assets/inline.toml");
+        let mut scene = scene::parse_scene(text, &base).unwrap();
+        let options = RenderOptions::default().with_threads(2).with_adaptive_fallback(false);
+        for lines in [false, true] {
+            scene.lines = if lines { scene::axes(1.5) } else { Vec::new() };
+            for budget in [1e-12, lighting_math::DEFAULT_ERROR_BUDGET] {
+                scene.error_budget = budget;
+                let mut strips = Renderer::with_options(options).unwrap();
+                let image = strips.render(&scene).unwrap();
+                assert!(strips.on_strips && strips.strips_defer);
+                let mut listed = Renderer::with_options(options).unwrap();
+                listed.lists_only = true;
+                let expected = listed.render(&scene).unwrap();
+                assert!(!listed.on_strips);
+                assert!(listed.frames.iter().any(|f| f.at_eye), "no object shaded from the eye");
+                let (a, b) = (strips.stage_times(), listed.stage_times());
+                assert_eq!(
+                    (a.triangles, a.per_pixel),
+                    (b.triangles, b.per_pixel),
+                    "lines {lines}, budget {budget}"
+                );
+                assert!(a.per_pixel > 100, "{} per pixel", a.per_pixel);
+                let largest = image
+                    .pixels()
+                    .iter()
+                    .zip(expected.pixels())
+                    .map(|(p, q)| (*p - *q).abs().max_element())
+                    .fold(0.0, f32::max);
+                if budget < 1e-9 {
+                    assert!(image.pixels() == expected.pixels(), "lines {lines}: differs by {largest}");
+                } else {
+                    assert!(largest > 0.0, "lines {lines}: no region interpolated");
+                    assert!(largest <= budget, "lines {lines}: {largest} over the budget");
+                }
+            }
+        }
     }
 
     #[test]
@@ -945,6 +1007,7 @@ mod tests {
         // Adaptive itself, though its triangles are small enough to fall back to Phong.
         let options = RenderOptions::default().with_threads(2).with_adaptive_fallback(false);
         let mut listed = Renderer::with_options(options).unwrap();
+        listed.lists_only = true;
         let expected = listed.render(&scene).unwrap();
         assert!(!listed.on_strips);
         let (set_up, slots) = (listed.stage_times().triangles, scene.objects[0].mesh.indices.len() / 3);

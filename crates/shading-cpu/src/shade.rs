@@ -14,10 +14,11 @@ use scene::TextureFilter;
 use crate::assemble::{CornerAttributes, Corners};
 use crate::light_lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::model::{self, AttributeWindow};
-use crate::raster::{prefetch, LaneRow, Triangle, PREFETCH_AHEAD};
+use crate::raster::{LaneRow, Triangle};
+use crate::simd::blend_f32;
 use crate::vertex::{layout, ShadingFrame};
 use crate::Pixel;
-use lighting_math::{SurfacePoint, Terms};
+use lighting_math::{PerPixelRegions, SurfacePoint, Terms};
 
 /// Everything the shading pass of one frame reads.
 pub struct ShadeInputs<'a> {
@@ -189,6 +190,56 @@ fn uniform_attributes<const MODEL: u8>(
     a
 }
 
+/// The most triangles a chunk of lanes may hold and still be interpolated lane-parallel
+/// ([`blended_attributes`]); a chunk of more is gathered lane by lane.
+const BLENDED_TRIANGLES: usize = 3;
+
+/// The attributes of lanes `x..x + ids.len()` of row `y`, of up to [`BLENDED_TRIANGLES`]
+/// triangles: each triangle's interpolated lane-parallel across all lanes (its planes
+/// extrapolated past its edges), then kept in its own lanes. The same values as
+/// [`gathered_attributes`], bit for bit, without a division a lane. `None`: more triangles.
+#[inline(always)]
+fn blended_attributes<const MODEL: u8>(
+    triangles: &[Triangle],
+    (attributes, window): (&CornerAttributes, AttributeWindow),
+    ids: &[u32],
+    texture: bool,
+    x: i32,
+    y: i32,
+) -> Option<Attributes> {
+    let mut distinct = [u32::MAX; BLENDED_TRIANGLES];
+    let mut count = 0;
+    for &id in ids {
+        if !distinct[..count].contains(&id) {
+            *distinct.get_mut(count)? = id;
+            count += 1;
+        }
+    }
+    // Unused lanes repeat lane 0's triangle, as the gathered ones do.
+    let mut lanes = [ids[0]; LANES];
+    lanes[..ids.len()].copy_from_slice(ids);
+    // No closure: one is compiled apart, without the AVX2 of the kernel it runs in.
+    let (first, corners) = (distinct[0], attributes.of(distinct[0], window));
+    let mut a = uniform_attributes::<MODEL>(&triangles[first as usize], &corners, texture, x, y);
+    for &id in &distinct[1..count] {
+        let corners = attributes.of(id, window);
+        let b = uniform_attributes::<MODEL>(&triangles[id as usize], &corners, texture, x, y);
+        let mut mask: Mask = [0; LANES];
+        for i in 0..LANES {
+            mask[i] = if lanes[i] == id { u32::MAX } else { 0 };
+        }
+        for (a, b) in [(&mut a.position, &b.position), (&mut a.normal, &b.normal), (&mut a.color, &b.color)] {
+            a.x = blend_f32(&mask, &b.x, &a.x);
+            a.y = blend_f32(&mask, &b.y, &a.y);
+            a.z = blend_f32(&mask, &b.z, &a.z);
+        }
+        for k in 0..2 {
+            a.uv[k] = blend_f32(&mask, &b.uv[k], &a.uv[k]);
+        }
+    }
+    Some(a)
+}
+
 /// The attributes of lanes `x..x + ids.len()` of row `y`, each from its own triangle.
 #[inline(always)]
 fn gathered_attributes<const MODEL: u8>(
@@ -352,15 +403,15 @@ fn shade_band_body<
             } else {
                 let edges = if wireframe { &edges[start..end] } else { &[] };
                 let ids = &ids[start..end];
-                gathered_attributes::<MODEL>(
-                    triangles,
-                    (&inputs.attributes, window),
-                    ids,
-                    edges,
-                    sampled,
-                    x,
-                    y,
-                )
+                let attributes = (&inputs.attributes, window);
+                let blended = if wireframe {
+                    None
+                } else {
+                    blended_attributes::<MODEL>(triangles, attributes, ids, sampled, x, y)
+                };
+                blended.unwrap_or_else(|| {
+                    gathered_attributes::<MODEL>(triangles, attributes, ids, edges, sampled, x, y)
+                })
             };
             let count = end - start;
             let mut lit = a.color;
@@ -422,44 +473,11 @@ fn shade_band_body<
     }
 }
 
-/// Forward shading of one band for the cheap models (flat and Gouraud, untextured): each
-/// triangle of `bin` is depth-tested and shaded span by span as it is rasterized, and no
-/// visibility buffer is read back. The image is the same as the deferred pass gives: the same
-/// depths, the same weights, and "less" keeps the first of equal depths in both.
-#[inline(always)]
-fn forward_band_body<P: Pixel, const MODEL: u8>(
-    inputs: &ShadeInputs,
-    bin: &[u32],
-    (band_start, band_end): (i32, i32),
-    width: usize,
-    depth: &mut [f32],
-    ids: &mut [u32],
-    pixels: &mut [P],
-) {
-    pixels.fill(P::from_linear(inputs.background, inputs.srgb));
-    let window = model::window(MODEL, false);
-    for (i, &id) in bin.iter().enumerate() {
-        if let Some(&ahead) = bin.get(i + PREFETCH_AHEAD) {
-            prefetch(&inputs.triangles[ahead as usize]);
-            if MODEL != model::FLAT {
-                inputs.attributes.prefetch(ahead, window);
-            }
-        }
-        let t = &inputs.triangles[id as usize];
-        let corners = inputs.attributes.of(id, window);
-        forward_triangle::<P, MODEL>(
-            inputs,
-            (id, t, &corners),
-            (band_start, band_end),
-            width,
-            depth,
-            (ids, pixels),
-        );
-    }
-}
-
-/// Depth-tests and shades triangle `t` (`id`, with its `corners`) in one band as it is
-/// rasterized (see [`forward_band_body`]).
+/// Depth-tests and shades triangle `t` (`id`, with its `corners`) in the rows `band_start..
+/// band_end` of a strip as it is rasterized (flat and untextured Gouraud, and a mixed frame's
+/// interpolated triangles: the same depths and weights as the deferred pass, and "less" keeps
+/// the first of equal depths in both). In a mixed frame a triangle shaded per pixel leaves
+/// its `id` in `ids` instead (where that is not empty).
 #[inline(always)]
 pub(crate) fn forward_triangle<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
@@ -526,17 +544,25 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
     }
     // Adaptive, in a band with per-pixel triangles (else `ids` is empty).
     if MODEL == model::ADAPTIVE && !ids.is_empty() {
-        let mark = if t.per_pixel { id } else { u32::MAX };
-        if first + LANES <= ids.len() {
-            let ids: &mut [u32; LANES] = (&mut ids[first..first + LANES]).try_into().unwrap();
+        if t.per_pixel && !t.regions.is_all() {
+            // Per pixel in some regions: those lanes leave their id, the others interpolate
+            // the lit corners.
+            let w = weights_lanes(t, x, row.y);
+            let per_pixel = regions_lanes(t.regions, &w);
+            let mut marks = [u32::MAX; LANES];
+            let mut interpolated = mask;
             for i in 0..LANES {
-                ids[i] = if mask[i] != 0 { mark } else { ids[i] };
+                marks[i] = if per_pixel[i] != 0 { id } else { u32::MAX };
+                interpolated[i] &= !per_pixel[i];
             }
-        } else {
-            for (slot, &m) in ids[first..].iter_mut().zip(&mask) {
-                *slot = if m != 0 { mark } else { *slot };
-            }
+            mark_ids(&mask, &marks, first, ids);
+            let color = interpolate3(corners, &w, layout::LIT);
+            let stored = LANES.min(pixels.len() - first);
+            P::store_masked(&color, inputs.srgb, &interpolated, &mut pixels[first..first + stored]);
+            return;
         }
+        let mark = if t.per_pixel { id } else { u32::MAX };
+        mark_ids(&mask, &[mark; LANES], first, ids);
         if t.per_pixel {
             return;
         }
@@ -550,6 +576,37 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
     P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
 }
 
+/// Writes `marks[i]` into `ids[first + i]` where `mask[i]` is set (lanes past the band's end
+/// dropped).
+#[inline(always)]
+fn mark_ids(mask: &Mask, marks: &[u32; LANES], first: usize, ids: &mut [u32]) {
+    if first + LANES <= ids.len() {
+        let ids: &mut [u32; LANES] = (&mut ids[first..first + LANES]).try_into().unwrap();
+        for i in 0..LANES {
+            ids[i] = if mask[i] != 0 { marks[i] } else { ids[i] };
+        }
+    } else {
+        for ((slot, &m), &mark) in ids[first..].iter_mut().zip(mask).zip(marks) {
+            *slot = if m != 0 { mark } else { *slot };
+        }
+    }
+}
+
+/// Per lane, whether its point (weights `w`, in the triangle's set-up order) lies in one of
+/// `regions` ([`PerPixelRegions::index_at`]): all bits set where it does.
+#[inline(always)]
+fn regions_lanes(regions: PerPixelRegions, w: &[Lanes; 3]) -> Mask {
+    let bits = regions.bits();
+    let (low, high) = (bits as u32, (bits >> 32) as u32);
+    let mut out = [0; LANES];
+    for i in 0..LANES {
+        let index = PerPixelRegions::index_at(w[1][i], w[2][i]);
+        let word = if index < 32 { low } else { high };
+        out[i] = 0u32.wrapping_sub((word >> (index & 31)) & 1);
+    }
+    out
+}
+
 /// Each lane's index as a float.
 const LANE_INDEX: Lanes = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
 
@@ -558,27 +615,6 @@ const LANE_INDEX: Lanes = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
 fn depth_test_row(row: &LaneRow, depth: &mut [f32; LANES], mask: &mut Mask) {
     *mask = crate::simd::depth_test_less(&row.z, &row.covered, depth);
 }
-
-crate::with_avx2! {
-    /// Rasterizes and shades one band in one pass, with AVX2 where the CPU has it: each
-    /// triangle of `bin` is depth-tested and shaded span by span as it is rasterized (flat and
-    /// untextured Gouraud), giving the image the deferred pass gives.
-    #[inline(never)]
-    pub fn forward_band[P: Pixel, const MODEL: u8][P, MODEL](
-        inputs: &ShadeInputs,
-        bin: &[u32],
-        rows: (i32, i32),
-        width: usize,
-        depth: &mut [f32],
-        ids: &mut [u32],
-        pixels: &mut [P],
-    ) => forward_band_body
-}
-
-/// A forward kernel: one instantiation of [`forward_band`]. The arguments: inputs, the bin,
-/// the band's rows (first, end), the width, the band's depth, ids (adaptive, in a band with
-/// per-pixel triangles; else empty) and pixels.
-pub type ForwardKernel<P> = fn(&ShadeInputs, &[u32], (i32, i32), usize, &mut [f32], &mut [u32], &mut [P]);
 
 /// A shading kernel: one instantiation of the band shader.
 /// The arguments: inputs, the band's first row, the width, the columns any triangle reaches,

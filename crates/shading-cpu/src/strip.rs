@@ -15,13 +15,14 @@ use rayon::prelude::*;
 use scene::{Scene, Shading};
 
 use crate::assemble::{
-    prefetch_corners, set_up_triangle, Corners, PartJob, PartShading, Sink, Target, PREFETCH_AHEAD,
+    prefetch_corners, set_up_triangle, CornerAttributes, Corners, Decided, Decisions, PartJob, PartShading,
+    Sink, Target, PREFETCH_AHEAD,
 };
 use crate::clip::classify;
 use crate::model::{self, AttributeWindow};
 use crate::pixel::Pixel;
 use crate::raster::{pixels_between, CullFace, Triangle};
-use crate::shade::{forward_triangle, ShadeInputs};
+use crate::shade::{forward_triangle, Kernel, ShadeInputs};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 
 /// Rows per strip: the unit of parallel work of a strip-path frame.
@@ -278,6 +279,11 @@ pub(crate) struct StripFrame<'a> {
     pub scratches: &'a [VertexScratch],
     /// Each object's shading frame.
     pub frames: &'a [ShadingFrame],
+    /// A frame of several models or an adaptive one: each triangle decided as it is set up
+    /// (an adaptive object's decisions kept in `decisions`).
+    pub mixed: bool,
+    /// Each object's decisions (adaptive objects').
+    pub decisions: &'a [Decisions],
     /// The lighting's arithmetic and terms.
     pub precision: Precision,
     pub terms: lighting_math::Terms,
@@ -286,7 +292,49 @@ pub(crate) struct StripFrame<'a> {
     pub height: u32,
 }
 
-/// Shades each triangle a strip's setup gives it at once, into the strip's depth and pixels.
+/// A strip's triangles shaded per pixel (in a mixed frame), kept for the deferred pass once
+/// the strip has rasterized them all: the strip's visibility buffer names them.
+#[derive(Default)]
+pub(crate) struct PerPixelList {
+    triangles: Vec<Triangle>,
+    /// Their corners' attributes (the frame's window).
+    attributes: Vec<f32>,
+    /// Their planes, where their object is shaded from the eye (else zero).
+    planes: Vec<[f32; 4]>,
+    /// The columns `low..high` they reach.
+    columns: (usize, usize),
+}
+
+impl PerPixelList {
+    /// Empties the list (keeping its capacity).
+    fn clear(&mut self) {
+        self.triangles.clear();
+        self.attributes.clear();
+        self.planes.clear();
+        self.columns = (usize::MAX, 0);
+    }
+}
+
+/// The strip's own buffers for its per-pixel triangles (a mixed frame): its visibility
+/// buffer (`ids`, its rows), the list, and the pass that shades them.
+pub(crate) struct Deferral<'a, P> {
+    pub ids: &'a mut [u32],
+    pub list: &'a mut PerPixelList,
+    pub kernel: Kernel<P>,
+}
+
+/// The mesh triangle being set up, for the plane of a per-pixel piece of an object shaded
+/// from the eye (formed in f64 from the mesh, as the frame list forms it).
+#[derive(Clone, Copy)]
+struct MeshTriangle<'a> {
+    object: &'a scene::Object,
+    frame: &'a ShadingFrame,
+    corners: [usize; 3],
+}
+
+/// Shades each triangle a strip's setup gives it at once, into the strip's depth and pixels;
+/// in a mixed frame, a triangle shaded per pixel (in all or some of its regions) leaves its
+/// id in the strip's visibility buffer instead, for the deferred pass.
 struct ForwardSink<'a, 'b, P: Pixel, const MODEL: u8> {
     inputs: &'a ShadeInputs<'b>,
     rows: (i32, i32),
@@ -294,41 +342,117 @@ struct ForwardSink<'a, 'b, P: Pixel, const MODEL: u8> {
     depth: &'a mut [f32],
     pixels: &'a mut [P],
     window: AttributeWindow,
-    /// How many triangles whose first row is in the strip it has set up.
+    /// How many triangles whose first row is in the strip it has set up, and how many of
+    /// those are shaded per pixel.
     count: usize,
+    per_pixel: usize,
+    /// A mixed frame's visibility buffer and list.
+    deferral: Option<Deferral<'a, P>>,
+    /// Whether the visibility buffer is in use (cleared at the first per-pixel triangle:
+    /// until then every pixel is shaded).
+    ids_live: bool,
+    /// The columns the strip's triangles may reach (where the buffer is cleared).
+    columns: (usize, usize),
+    /// The mesh triangle being set up.
+    mesh_triangle: Option<MeshTriangle<'a>>,
 }
 
 impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
+    /// A mixed frame's interpolated triangles: their lit colors only.
+    #[inline(always)]
+    fn window(&self, window: AttributeWindow, per_pixel: bool) -> AttributeWindow {
+        if MODEL == model::ADAPTIVE && !per_pixel {
+            AttributeWindow::of(Shading::Gouraud, false)
+        } else {
+            window
+        }
+    }
+
     #[inline(always)]
     fn push(&mut self, t: Triangle, corners: &[f32]) {
         if t.y1 <= self.rows.0 || t.y0 >= self.rows.1 {
             return;
         }
         // Counted once: in the strip of its first row (which sets it up too).
-        self.count += (t.y0 >= self.rows.0) as usize;
-        let corners = Corners::new(corners, self.window);
+        let first_row = (t.y0 >= self.rows.0) as usize;
+        self.count += first_row;
+        let window = self.window(self.window, t.per_pixel);
         let (depth, pixels) = (&mut *self.depth, &mut *self.pixels);
-        forward_triangle::<P, MODEL>(
-            self.inputs,
-            (0, &t, &corners),
-            self.rows,
-            self.width,
-            depth,
-            (&mut [], pixels),
-        );
+        let target = (self.rows, self.width);
+        match &mut self.deferral {
+            Some(deferral) if MODEL == model::ADAPTIVE && t.per_pixel => {
+                self.per_pixel += first_row;
+                if !self.ids_live {
+                    let (low, high) = self.columns;
+                    for ids in deferral.ids.chunks_exact_mut(self.width) {
+                        ids[low.min(high)..high.min(self.width)].fill(u32::MAX);
+                    }
+                    self.ids_live = true;
+                }
+                let list = &mut *deferral.list;
+                let id = list.triangles.len() as u32;
+                list.triangles.push(t);
+                list.attributes.extend_from_slice(corners);
+                let plane = match self.mesh_triangle {
+                    Some(MeshTriangle { object, frame, corners }) if frame.at_eye => {
+                        let model = object.model.as_dmat4();
+                        mesh::triangle_plane(corners.map(|v| {
+                            model.transform_point3(object.mesh.positions[v].as_dvec3()) - frame.origin
+                        }))
+                    }
+                    _ => [0.0; 4],
+                };
+                list.planes.push(plane);
+                list.columns = (list.columns.0.min(t.x0 as usize), list.columns.1.max(t.x1 as usize));
+                let corners = Corners::new(corners, window);
+                forward_triangle::<P, MODEL>(
+                    self.inputs,
+                    (id, &t, &corners),
+                    target.0,
+                    target.1,
+                    depth,
+                    (deferral.ids, pixels),
+                );
+            }
+            deferral => {
+                let ids = match deferral {
+                    Some(deferral) if self.ids_live => &mut *deferral.ids,
+                    _ => &mut [],
+                };
+                let corners = Corners::new(corners, window);
+                forward_triangle::<P, MODEL>(
+                    self.inputs,
+                    (0, &t, &corners),
+                    target.0,
+                    target.1,
+                    depth,
+                    (ids, pixels),
+                );
+            }
+        }
     }
 }
 
 /// Sets up, in submission order, the triangles binned for strip `strip` of `frame`, each
 /// into `sink` (corners keeping `window`).
 #[inline(always)]
-fn walk_strip<S: Sink>(frame: &StripFrame, strip: usize, window: AttributeWindow, sink: &mut S) {
+fn walk_strip<'a, P: Pixel, const MODEL: u8>(
+    frame: &'a StripFrame,
+    strip: usize,
+    window: AttributeWindow,
+    sink: &mut ForwardSink<'a, '_, P, MODEL>,
+) {
     let strips = frame.strips;
     let scene = frame.scene;
     for part in &strips.parts {
         let o = part.object as usize;
         let object = &scene.objects[o];
-        let lighting = Lighting { frame: &frame.frames[o], precision: frame.precision, terms: frame.terms };
+        let shading_frame = &frame.frames[o];
+        let lighting = Lighting { frame: shading_frame, precision: frame.precision, terms: frame.terms };
+        let decisions = match frame.decisions.get(o) {
+            Some(decisions) if part.shading == Shading::Adaptive => decisions.decided(),
+            _ => Decided::default(),
+        };
         let job = PartJob {
             scene,
             object,
@@ -338,14 +462,15 @@ fn walk_strip<S: Sink>(frame: &StripFrame, strip: usize, window: AttributeWindow
             target: Target { width: frame.width, height: frame.height, cull: part.cull, part: part.part_id },
             how: PartShading {
                 shading: part.shading,
-                mixed: false,
+                mixed: frame.mixed,
                 budget: scene.error_budget,
-                decisions: &[],
+                decisions,
             },
             window,
         };
         let corners = |[_, a, b, c]: Entry| [a as usize, b as usize, c as usize];
         let here = strip as u32;
+        let of = (object, shading_frame);
         for chunk in &strips.chunks[part.chunks.0..part.chunks.1] {
             // The strip's bin and the chunk's wide triangles that reach it, merged in order.
             let (bin, wide) = (&chunk.bins[strip], &chunk.wide);
@@ -356,38 +481,87 @@ fn walk_strip<S: Sink>(frame: &StripFrame, strip: usize, window: AttributeWindow
                 }
                 while let Some(&(wide_entry, (low, high))) = wide.get(w).filter(|(e, _)| e[0] < entry[0]) {
                     if low <= here && here < high {
-                        set_up_triangle(&job, wide_entry[0] as usize, corners(wide_entry), sink);
+                        set_up_entry(&job, of, wide_entry, sink);
                     }
                     w += 1;
                 }
-                set_up_triangle(&job, entry[0] as usize, corners(entry), sink);
+                set_up_entry(&job, of, entry, sink);
             }
             for &(wide_entry, (low, high)) in &wide[w..] {
                 if low <= here && here < high {
-                    set_up_triangle(&job, wide_entry[0] as usize, corners(wide_entry), sink);
+                    set_up_entry(&job, of, wide_entry, sink);
                 }
             }
         }
     }
 }
 
+/// Sets up one binned triangle of `job` (of `object`, in `frame`) into `sink`.
+#[inline(always)]
+fn set_up_entry<'a, P: Pixel, const MODEL: u8>(
+    job: &PartJob,
+    (object, frame): (&'a scene::Object, &'a ShadingFrame),
+    [t, a, b, c]: Entry,
+    sink: &mut ForwardSink<'a, '_, P, MODEL>,
+) {
+    let corners = [a as usize, b as usize, c as usize];
+    if MODEL == model::ADAPTIVE {
+        sink.mesh_triangle = Some(MeshTriangle { object, frame, corners });
+    }
+    set_up_triangle(job, t as usize, corners, sink);
+}
+
 /// Sets up and shades rows `rows` (first, end) of a strip-path frame into the strip's `depth`
-/// (cleared where read) and `pixels` (filled with the background first); returns how many
-/// triangles it set up whose first row is in the strip.
+/// (cleared where read) and `pixels` (filled with the background first), then (a mixed
+/// frame) shades its per-pixel triangles' pixels from its visibility buffer; returns how
+/// many triangles it set up whose first row is in the strip, and how many of those are
+/// shaded per pixel.
 #[inline(always)]
 fn forward_strip_body<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
     frame: &StripFrame,
-    rows: (i32, i32),
-    width: usize,
+    (rows, width): ((i32, i32), usize),
     depth: &mut [f32],
     pixels: &mut [P],
-) -> usize {
+    deferral: Option<Deferral<'_, P>>,
+) -> (usize, usize) {
     pixels.fill(P::from_linear(inputs.background, inputs.srgb));
     let window = model::window(MODEL, false);
-    let mut sink = ForwardSink::<P, MODEL> { inputs, rows, width, depth, pixels, window, count: 0 };
-    walk_strip(frame, rows.0 as usize / STRIP_ROWS, window, &mut sink);
-    sink.count
+    let strip = rows.0 as usize / STRIP_ROWS;
+    let mut deferral = deferral;
+    if let Some(d) = &mut deferral {
+        d.list.clear();
+    }
+    let mut sink = ForwardSink::<P, MODEL> {
+        inputs,
+        rows,
+        width,
+        depth,
+        pixels,
+        window,
+        count: 0,
+        per_pixel: 0,
+        deferral,
+        ids_live: false,
+        columns: frame.strips.columns(strip),
+        mesh_triangle: None,
+    };
+    walk_strip(frame, strip, window, &mut sink);
+    let (count, per_pixel) = (sink.count, sink.per_pixel);
+    if let (Some(deferral), true) = (sink.deferral, sink.ids_live) {
+        let list = &*deferral.list;
+        let any_plane = list.planes.iter().any(|p| *p != [0.0; 4]);
+        let deferred = ShadeInputs {
+            triangles: &list.triangles,
+            attributes: CornerAttributes { data: &list.attributes, window },
+            planes: if any_plane { &list.planes } else { &[] },
+            mixed: true,
+            forward_shaded: true,
+            ..*inputs
+        };
+        (deferral.kernel)(&deferred, rows.0, width, list.columns, deferral.ids, &[], sink.pixels);
+    }
+    (count, per_pixel)
 }
 
 crate::with_avx2! {
@@ -397,13 +571,19 @@ crate::with_avx2! {
     pub fn forward_strip[P: Pixel, const MODEL: u8][P, MODEL](
         inputs: &ShadeInputs,
         frame: &StripFrame,
-        rows: (i32, i32),
-        width: usize,
+        target: ((i32, i32), usize),
         depth: &mut [f32],
         pixels: &mut [P],
-    ) -> usize => forward_strip_body
+        deferral: Option<Deferral<'_, P>>,
+    ) -> (usize, usize) => forward_strip_body
 }
 
 /// A strip kernel: one instantiation of [`forward_strip`].
-pub(crate) type StripKernel<P> =
-    fn(&ShadeInputs, &StripFrame, (i32, i32), usize, &mut [f32], &mut [P]) -> usize;
+pub(crate) type StripKernel<P> = fn(
+    &ShadeInputs,
+    &StripFrame,
+    ((i32, i32), usize),
+    &mut [f32],
+    &mut [P],
+    Option<Deferral<'_, P>>,
+) -> (usize, usize);

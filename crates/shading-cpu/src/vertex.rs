@@ -18,6 +18,9 @@ pub mod layout {
     pub const COLOR: usize = 6;
     /// Texture coordinates (every model, when textured).
     pub const UV: usize = 9;
+    /// Adaptive: the lit corner colors of a triangle shaded per pixel in some of its regions
+    /// only (interpolated in the others).
+    pub const LIT: usize = 11;
 }
 
 /// The arithmetic the lighting equation runs in.
