@@ -2,6 +2,8 @@
 //! sub-triangles of three levels of subdivision ([`PerPixelRegions`], which
 //! [`gouraud_regions`](crate::gouraud_regions) computes).
 
+use crate::Real;
+
 /// Which of a triangle's [`PerPixelRegions::COUNT`] sub-triangles need per-pixel shading: the
 /// triangle cut into [`PerPixelRegions::SEGMENTS`] segments an edge, the sub-triangles
 /// numbered row by row from corner 0 (see [`PerPixelRegions::index_at`]), bit `k` set where
@@ -89,8 +91,8 @@ impl PerPixelRegions {
         let k = Self::SEGMENTS as f32;
         let (s, t) = (b1 * k, b2 * k);
         // `as` saturates (NaN: 0), and the clamps keep `i + j ≤ 7`.
-        let i = (s.floor() as i32).clamp(0, 7);
-        let j = (t.floor() as i32).clamp(0, 7 - i);
+        let i = (Real::floor(s) as i32).clamp(0, 7);
+        let j = (Real::floor(t) as i32).clamp(0, 7 - i);
         let beside = ((s - i as f32) + (t - j as f32) > 1.0) & (i + j < 7);
         (i * (16 - i) + 2 * j + beside as i32) as u32
     }

@@ -15,7 +15,7 @@ use crate::assemble::{CornerAttributes, Corners};
 use crate::light_lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::model::{self, AttributeWindow};
 use crate::raster::{LaneRow, Triangle};
-use crate::simd::blend_f32;
+use crate::simd::{blend, blend_f32};
 use crate::vertex::{layout, ShadingFrame};
 use crate::Pixel;
 use lighting_math::{PerPixelRegions, SurfacePoint, Terms};
@@ -582,9 +582,8 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
 fn mark_ids(mask: &Mask, marks: &[u32; LANES], first: usize, ids: &mut [u32]) {
     if first + LANES <= ids.len() {
         let ids: &mut [u32; LANES] = (&mut ids[first..first + LANES]).try_into().unwrap();
-        for i in 0..LANES {
-            ids[i] = if mask[i] != 0 { marks[i] } else { ids[i] };
-        }
+        // Bitwise (a select per lane became eight scalar stores).
+        *ids = blend(mask, marks, ids);
     } else {
         for ((slot, &m), &mark) in ids[first..].iter_mut().zip(mask).zip(marks) {
             *slot = if m != 0 { mark } else { *slot };
