@@ -262,13 +262,20 @@ pub fn gouraud_within(
         return true;
     }
     let exact = Exact::new(&corners, material, lights, specular, eye);
-    search.settles(&exact, 3)
+    if search.settles(&exact, 2) {
+        return true;
+    }
+    let grid = Grid::new(&exact, 3);
+    // A difference seen at a grid point: Gouraud is not within the budget there.
+    search.suffices(grid.largest()) && search.regions(&grid, true).is_none()
 }
 
 /// Where on `triangle` Gouraud may not be within `budget` of Phong, sub-triangle by
 /// sub-triangle ([`PerPixelRegions`]): none where [`gouraud_within`] keeps Gouraud, else each
 /// of the 64 sub-triangles of three levels whose bound in [`refined_gouraud_error_bound`]
-/// (its corners' exact difference plus its analytic bound) does not suffice. That bound is
+/// (its corners' exact difference plus its analytic bound) does not suffice, nor its parent's
+/// of two levels (the 16 parents are bounded first, and only the children of those that do
+/// not suffice). That bound is
 /// of `|G − F|` on the sub-triangle with `G` the *whole* triangle's interpolation, so a
 /// renderer may interpolate the triangle's lit corners wherever the regions say so, and
 /// shade only the rest per pixel. `gouraud_regions(…).is_none()` is `gouraud_within(…)`.
@@ -312,14 +319,7 @@ pub fn gouraud_regions(
     if search.settles(&exact, 2) {
         return PerPixelRegions::NONE;
     }
-    let grid = Grid::new(&exact, 3);
-    let mut regions = PerPixelRegions::NONE;
-    for (index, vertices) in grid.sub_triangles().enumerate() {
-        if !search.suffices(grid.sub_bound(vertices, material, lights, specular)) {
-            regions = regions.with(index as u32);
-        }
-    }
-    regions
+    search.regions(&Grid::new(&exact, 3), false)
 }
 
 /// The staged search of [`gouraud_within`] past the analytic bound.
@@ -353,6 +353,56 @@ impl Search<'_> {
             }
         }
         false
+    }
+
+    /// The regions of the third level's `grid` (`2^3` segments an edge) whose bound does not
+    /// suffice, found from the second level down: a second-level sub-triangle whose own bound
+    /// suffices keeps Gouraud on all of it (the bound holds at any level), so only the four
+    /// children of the others are bounded. `first`: stop at the first region found.
+    fn regions(&self, grid: &Grid, first: bool) -> PerPixelRegions {
+        let (material, lights, specular) = (self.material, self.lights, self.specular);
+        let mut regions = PerPixelRegions::NONE;
+        // The second level's sub-triangles, on the third level's grid (every other point).
+        for i in 0..4 {
+            for j in 0..4 - i {
+                for beside in [false, true] {
+                    if beside && i + j + 1 == 4 {
+                        continue;
+                    }
+                    let parent = Grid::vertices(2 * i, 2 * j, beside, 2);
+                    if self.suffices(grid.sub_bound(parent, material, lights, specular)) {
+                        continue;
+                    }
+                    // Its four children: three at its corners, and the one between them,
+                    // which points the other way.
+                    let children = if beside {
+                        [
+                            (2 * i + 1, 2 * j, true),
+                            (2 * i + 1, 2 * j + 1, true),
+                            (2 * i, 2 * j + 1, true),
+                            (2 * i + 1, 2 * j + 1, false),
+                        ]
+                    } else {
+                        [
+                            (2 * i, 2 * j, false),
+                            (2 * i + 1, 2 * j, false),
+                            (2 * i, 2 * j + 1, false),
+                            (2 * i, 2 * j, true),
+                        ]
+                    };
+                    for (ci, cj, flipped) in children {
+                        let vertices = Grid::vertices(ci, cj, flipped, 1);
+                        if !self.suffices(grid.sub_bound(vertices, material, lights, specular)) {
+                            regions = regions.with(PerPixelRegions::index_of(ci, cj, flipped));
+                            if first {
+                                return regions;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        regions
     }
 }
 
@@ -392,16 +442,14 @@ impl<'a> Grid<'a> {
         self.differences.iter().fold(0.0, |m: f64, &d| if d <= m { m } else { d })
     }
 
-    /// The sub-triangles, as the corners' grid points, in [`PerPixelRegions`]'s order: row by
-    /// row, the one pointing away from corner 0 at `(i, j)`, then the one beside it.
-    fn sub_triangles(&self) -> impl Iterator<Item = [(u32, u32); 3]> {
-        let k = self.k;
-        (0..k).flat_map(move |i| {
-            (0..k - i).flat_map(move |j| {
-                let beside = (i + j + 1 < k).then_some([(i + 1, j), (i + 1, j + 1), (i, j + 1)]);
-                core::iter::once([(i, j), (i + 1, j), (i, j + 1)]).chain(beside)
-            })
-        })
+    /// The sub-triangle at `(i, j)` of the grid, `size` points an edge: the one pointing away
+    /// from corner 0, or the one `beside` it, as its corners' grid points.
+    fn vertices(i: u32, j: u32, beside: bool, size: u32) -> [(u32, u32); 3] {
+        if beside {
+            [(i + size, j), (i + size, j + size), (i, j + size)]
+        } else {
+            [(i, j), (i + size, j), (i, j + size)]
+        }
     }
 
     /// One sub-triangle's bound on `|G − F|`: its corners' largest difference plus its own
@@ -425,14 +473,21 @@ impl<'a> Grid<'a> {
     /// The largest, over the sub-triangles, of their corners' largest difference plus their
     /// analytic bound; the search ends at the first above `limit` (returned).
     fn bound(&self, material: &Material, lights: &LightSet, specular: SpecularModel, limit: f64) -> f64 {
-        let mut largest: f64 = 0.0;
-        for vertices in self.sub_triangles() {
-            let bound = self.sub_bound(vertices, material, lights, specular);
-            if !(bound <= largest) {
-                largest = if bound.is_nan() { f64::INFINITY } else { bound };
-            }
-            if largest > limit {
-                break;
+        let (k, mut largest) = (self.k, 0.0f64);
+        for i in 0..k {
+            for j in 0..k - i {
+                for beside in [false, true] {
+                    if beside && i + j + 1 == k {
+                        continue;
+                    }
+                    let bound = self.sub_bound(Self::vertices(i, j, beside, 1), material, lights, specular);
+                    if !(bound <= largest) {
+                        largest = if bound.is_nan() { f64::INFINITY } else { bound };
+                    }
+                    if largest > limit {
+                        return largest;
+                    }
+                }
             }
         }
         largest
