@@ -939,7 +939,13 @@ mod tests {
             scene.lines = if lines { scene::axes(1.5) } else { Vec::new() };
             for budget in [1e-12, lighting_math::DEFAULT_ERROR_BUDGET] {
                 scene.error_budget = budget;
+                // The strips' buffers first hold another view's ids: none may be read.
                 let mut strips = Renderer::with_options(options).unwrap();
+                let mut other = scene.clone();
+                for eye in [[-0.9, 0.3, 2.0], [0.9, -0.2, 2.1]] {
+                    other.camera.eye = glam::Vec3::from(eye);
+                    strips.render(&other).unwrap();
+                }
                 let image = strips.render(&scene).unwrap();
                 assert!(strips.on_strips && strips.strips_defer);
                 let mut listed = Renderer::with_options(options).unwrap();
