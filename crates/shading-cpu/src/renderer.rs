@@ -3,8 +3,9 @@
 //!
 //! - **Visibility buffer**: clipping, setup and binning into bands of rows (`assemble.rs`),
 //!   then per band (in parallel) rasterization into triangle ids and shading (`shade.rs`).
-//! - **Strips** (flat and Gouraud, untextured, filled; `strip.rs`): the setup stage only bins
-//!   the mesh triangles by strip, and each strip sets its triangles up as it shades them.
+//! - **Strips** (flat, Gouraud and f32 adaptive, untextured, filled; `strip.rs`): the setup
+//!   stage only bins the mesh triangles by strip, and each strip sets its triangles up as it
+//!   shades them (an adaptive strip defers its per-pixel triangles to the end of the strip).
 //!
 //! Each band (or strip) processes its triangles in submission order and none reads another's
 //! pixels, so the image is bit-identical for any number of threads.

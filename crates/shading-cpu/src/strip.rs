@@ -1,6 +1,9 @@
-//! Immediate frames: flat and Gouraud (no texture, no wireframe) set up and shaded strip by
-//! strip of rows, each triangle rasterized as soon as it is set up, while it is still in
-//! registers: no list of set-up triangles is written to memory and read back.
+//! Immediate frames: flat, Gouraud and (in f32) adaptive or mixed (no texture, no wireframe)
+//! set up and shaded strip by strip of rows, each triangle rasterized as soon as it is set up,
+//! while it is still in registers: no list of set-up triangles is written to memory and read
+//! back. An adaptive strip lists only its triangles shaded per pixel (in some or all of their
+//! regions), leaves their ids in its own visibility buffer, and shades those pixels with the
+//! deferred kernel once it has rasterized everything.
 //!
 //! The setup stage transforms (and lights) the vertices and bins each mesh triangle, in
 //! parallel chunks of [`CHUNK`], by the strips of [`STRIP_ROWS`] rows its bounding box reaches
