@@ -923,6 +923,8 @@ mod tests {
         // pass must give the frame list's image bit for bit. At the default budget the strips
         // also interpolate the regions of a per-pixel triangle the bound allows (the list
         // shades all of such a triangle per pixel): within the budget of the list's image.
+        // With an unlimited budget only the Phong cube is shaded per pixel: the triangles
+        // drawn before it in each strip have no ids to clear, again bit for bit.
         let text = "shading = \"adaptive\"\n[output]\nwidth = 160\nheight = 120\n\
                     [camera]\neye = [0.4, 0.6, 2.2]\ntarget = [0.0, 0.0, 0.0]\nnear = 1.3\n\
                     [[lights]]\ntype = \"ambient\"\ncolor = [0.2, 0.2, 0.2]\n\
@@ -938,7 +940,7 @@ mod tests {
         let options = RenderOptions::default().with_threads(2).with_adaptive_fallback(false);
         for lines in [false, true] {
             scene.lines = if lines { scene::axes(1.5) } else { Vec::new() };
-            for budget in [1e-12, lighting_math::DEFAULT_ERROR_BUDGET] {
+            for budget in [1e-12, lighting_math::DEFAULT_ERROR_BUDGET, f32::INFINITY] {
                 scene.error_budget = budget;
                 // The strips' buffers first hold another view's ids: none may be read.
                 let mut strips = Renderer::with_options(options).unwrap();
@@ -960,14 +962,18 @@ mod tests {
                     (b.triangles, b.per_pixel),
                     "lines {lines}, budget {budget}"
                 );
-                assert!(a.per_pixel > 100, "{} per pixel", a.per_pixel);
+                let cube = 12;
+                match budget.is_infinite() {
+                    true => assert!(0 < a.per_pixel && a.per_pixel <= 2 * cube, "{} per pixel", a.per_pixel),
+                    false => assert!(a.per_pixel > 100, "{} per pixel", a.per_pixel),
+                }
                 let largest = image
                     .pixels()
                     .iter()
                     .zip(expected.pixels())
                     .map(|(p, q)| (*p - *q).abs().max_element())
                     .fold(0.0, f32::max);
-                if budget < 1e-9 {
+                if budget < 1e-9 || budget.is_infinite() {
                     assert!(image.pixels() == expected.pixels(), "lines {lines}: differs by {largest}");
                 } else {
                     assert!(largest > 0.0, "lines {lines}: no region interpolated");
