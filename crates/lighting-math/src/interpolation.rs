@@ -255,19 +255,11 @@ pub fn gouraud_within(
     eye: impl Into<Eye>,
     budget: f32,
 ) -> bool {
-    let eye: Eye<DVec3> = eye.into().convert();
-    let corners = Corners::of(triangle);
     let search = Search { material, lights, specular, budget };
-    if search.suffices(analytic_bound(&corners, material, lights, specular, eye)) {
-        return true;
-    }
-    let exact = Exact::new(&corners, material, lights, specular, eye);
-    if search.settles(&exact, 2) {
-        return true;
-    }
-    let grid = Grid::new(&exact, 3);
-    // A difference seen at a grid point: Gouraud is not within the budget there.
-    search.suffices(grid.largest()) && search.regions(&grid, true).is_none()
+    search.past_two_levels(&Corners::of(triangle), eye.into().convert(), true, |grid| {
+        // A difference seen at a grid point: Gouraud is not within the budget there.
+        search.suffices(grid.largest()) && search.regions(grid, true).is_none()
+    })
 }
 
 /// Where on `triangle` Gouraud may not be within `budget` of Phong, sub-triangle by
@@ -309,17 +301,10 @@ pub fn gouraud_regions(
     eye: impl Into<Eye>,
     budget: f32,
 ) -> PerPixelRegions {
-    let eye: Eye<DVec3> = eye.into().convert();
-    let corners = Corners::of(triangle);
     let search = Search { material, lights, specular, budget };
-    if search.suffices(analytic_bound(&corners, material, lights, specular, eye)) {
-        return PerPixelRegions::NONE;
-    }
-    let exact = Exact::new(&corners, material, lights, specular, eye);
-    if search.settles(&exact, 2) {
-        return PerPixelRegions::NONE;
-    }
-    search.regions(&Grid::new(&exact, 3), false)
+    search.past_two_levels(&Corners::of(triangle), eye.into().convert(), PerPixelRegions::NONE, |grid| {
+        search.regions(grid, false)
+    })
 }
 
 /// The staged search of [`gouraud_within`] past the analytic bound.
@@ -334,6 +319,26 @@ impl Search<'_> {
     /// Whether `bound` keeps Gouraud ([`gouraud_suffices`]; NaN does not).
     fn suffices(&self, bound: f64) -> bool {
         !bound.is_nan() && gouraud_suffices(to_f32(bound), self.budget)
+    }
+
+    /// The stages both decisions share: `settled` where the analytic bound or the grids of one
+    /// and two levels keep Gouraud on the whole triangle, else `rest` of its three-level grid.
+    fn past_two_levels<R>(
+        &self,
+        corners: &Corners,
+        eye: Eye<DVec3>,
+        settled: R,
+        rest: impl FnOnce(&Grid) -> R,
+    ) -> R {
+        let (material, lights, specular) = (self.material, self.lights, self.specular);
+        if self.suffices(analytic_bound(corners, material, lights, specular, eye)) {
+            return settled;
+        }
+        let exact = Exact::new(corners, material, lights, specular, eye);
+        if self.settles(&exact, 2) {
+            return settled;
+        }
+        rest(&Grid::new(&exact, 3))
     }
 
     /// Whether the grids of one to `levels` levels settle Gouraud: at each, the exact
