@@ -87,7 +87,8 @@ fn benches(c: &mut Criterion) {
 /// The adaptive model's decision on every lit triangle of a 64-segment sphere with a tight
 /// highlight (α = 120) from a close point light (issue #30's case): the analytic bound alone
 /// against `gouraud_within`, which refines it where it does not settle the triangle, and
-/// `gouraud_regions`, which also says where on a triangle it does not.
+/// `gouraud_regions`, which also says where on a triangle it does not, and
+/// `subdivided_regions`, where of those the sub-triangles' own lit corners would do.
 fn decisions(c: &mut Criterion) {
     let (segments, rings) = (64usize, 32usize);
     let point = |i: usize, j: usize| {
@@ -148,6 +149,17 @@ fn decisions(c: &mut Criterion) {
                 .iter()
                 .map(|t| {
                     gouraud_regions(t, &material, &lights, SpecularModel::Phong, eye, DEFAULT_ERROR_BUDGET)
+                        .count()
+                })
+                .sum::<u32>()
+        })
+    });
+    group.bench_function("subdivided_regions", |b| {
+        b.iter(|| {
+            triangles
+                .iter()
+                .map(|t| {
+                    subdivided_regions(t, &material, &lights, SpecularModel::Phong, eye, DEFAULT_ERROR_BUDGET)
                         .count()
                 })
                 .sum::<u32>()

@@ -3,7 +3,9 @@
 //! per triangle whether per-vertex interpolation is good enough ([`gouraud_error_bound`];
 //! [`refined_gouraud_error_bound`] sharpens it by subdividing the triangle, and
 //! [`gouraud_within`], the renderers' decision, takes the cheapest of the two that settles it;
-//! [`gouraud_regions`] says where on a triangle it does not, sub-triangle by sub-triangle).
+//! [`gouraud_regions`] says where on a triangle it does not, sub-triangle by sub-triangle, and
+//! [`subdivided_regions`] where, of those, interpolating `F` at the sub-triangle's own corners
+//! is).
 //!
 //! ## The setting
 //!
@@ -159,6 +161,12 @@ impl Corners {
         }
     }
 
+    /// The sub-triangle with corners at `vertices` of the grid of `k` segments an edge.
+    fn sub(&self, k: u32, vertices: [(u32, u32); 3]) -> Corners {
+        let [a, b, c] = vertices.map(|(i, j)| self.at(Grid::weights(k, i, j)));
+        Corners { positions: [a.0, b.0, c.0], normals: [a.1, b.1, c.1], colors: [a.2, b.2, c.2] }
+    }
+
     /// The point of barycentric weights `b`: every attribute interpolated.
     fn at(&self, b: [f64; 3]) -> (DVec3, DVec3, DVec3) {
         let mix = |v: &[DVec3; 3]| v[0] * b[0] + v[1] * b[1] + v[2] * b[2];
@@ -305,6 +313,68 @@ pub fn gouraud_regions(
     search.past_two_levels(&Corners::of(triangle), eye.into().convert(), PerPixelRegions::NONE, |grid| {
         search.regions(grid, false)
     })
+}
+
+/// Of a triangle's [`gouraud_regions`], those where Phong's `F` sampled at the
+/// sub-triangle's own three corners and interpolated is within `budget` of `F`: the
+/// sub-triangle's analytic bound alone ([`gouraud_error_bound`]'s, on the sub-triangle) suffices,
+/// because its corners are now exact. A renderer lights the triangle's
+/// [grid points](PerPixelRegions::grid_point) once and interpolates them there
+/// ([`PerPixelRegions::cell_at`]), instead of evaluating the equation at every pixel; only the
+/// rest of `regions` is shaded per pixel.
+///
+/// ```
+/// use ilumina_lighting_math::glam::Vec3;
+/// use ilumina_lighting_math::*;
+/// // A tight highlight on a triangle of a unit sphere: per pixel everywhere on the whole
+/// // triangle's corners, but its sub-triangles may interpolate their own lit corners in part.
+/// let light = PointLight::new(Vec3::new(0.3, 0.3, 2.0), LightColors::all(Vec3::ONE), Attenuation::NONE)?;
+/// let lights = LightSet::new(&[light.into()]);
+/// let material = Material::new(Vec3::ZERO, Vec3::splat(0.5), Vec3::ONE, 60.0)?;
+/// let corners = [Vec3::new(-0.1, -0.1, 1.0), Vec3::new(0.1, -0.1, 1.0), Vec3::new(0.0, 0.1, 1.0)];
+/// let positions = corners.map(Vec3::normalize);
+/// let triangle = ShadedTriangle { positions, normals: positions, colors: [Vec3::ONE; 3] };
+/// let (eye, budget) = (Vec3::new(0.0, 0.0, 4.0), DEFAULT_ERROR_BUDGET);
+/// let regions = gouraud_regions(&triangle, &material, &lights, SpecularModel::Phong, eye, budget);
+/// let subdivided = subdivided_regions(&triangle, &material, &lights, SpecularModel::Phong, eye, budget);
+/// assert!(regions.is_all() && subdivided.count() > 16 && !subdivided.is_all());
+/// assert_eq!(subdivided.bits() & !regions.bits(), 0);
+/// # Ok::<(), ParameterError>(())
+/// ```
+#[must_use]
+pub fn subdivided_regions(
+    triangle: &ShadedTriangle,
+    material: &Material,
+    lights: &LightSet,
+    specular: SpecularModel,
+    eye: impl Into<Eye>,
+    budget: f32,
+) -> PerPixelRegions {
+    let eye: Eye = eye.into();
+    let regions = gouraud_regions(triangle, material, lights, specular, eye, budget);
+    if regions.is_none() {
+        return regions;
+    }
+    let eye: Eye<DVec3> = eye.convert();
+    let search = Search { material, lights, specular, budget };
+    let corners = Corners::of(triangle);
+    let k = PerPixelRegions::SEGMENTS;
+    let mut subdivided = PerPixelRegions::NONE;
+    for i in 0..k {
+        for j in 0..k - i {
+            for beside in [false, true] {
+                let index = PerPixelRegions::index_of(i, j, beside);
+                if (beside && i + j + 1 == k) || !regions.contains(index) {
+                    continue;
+                }
+                let sub = corners.sub(k, Grid::vertices(i, j, beside, 1));
+                if search.suffices(analytic_bound(&sub, material, lights, specular, eye)) {
+                    subdivided = subdivided.with(index);
+                }
+            }
+        }
+    }
+    subdivided
 }
 
 /// The staged search of [`gouraud_within`] past the analytic bound.
@@ -467,8 +537,7 @@ impl<'a> Grid<'a> {
         specular: SpecularModel,
     ) -> f64 {
         let (k, corners, eye) = (self.k, self.exact.corners, self.exact.eye);
-        let [a, b, c] = vertices.map(|(i, j)| corners.at(Self::weights(k, i, j)));
-        let sub = Corners { positions: [a.0, b.0, c.0], normals: [a.1, b.1, c.1], colors: [a.2, b.2, c.2] };
+        let sub = corners.sub(k, vertices);
         // NaN carries on.
         let at_corners =
             vertices.iter().fold(0.0, |m: f64, &(i, j)| if self.at(i, j) <= m { m } else { self.at(i, j) });

@@ -131,7 +131,7 @@ pub use error::{Parameter, ParameterError};
 pub use explain::{explain, Explanation, LightKind, LightTerm};
 pub use interpolation::{
     gouraud_error_bound, gouraud_regions, gouraud_suffices, gouraud_within, refined_gouraud_error_bound,
-    ShadedTriangle, DEFAULT_ERROR_BUDGET,
+    subdivided_regions, ShadedTriangle, DEFAULT_ERROR_BUDGET,
 };
 pub use light::{
     AmbientLight, Attenuation, DirectionalLight, Light, LightColors, PointLight, SpotCone, SpotLight,
@@ -139,7 +139,7 @@ pub use light::{
 pub use light_set::{LightSet, LightSummary, Terms};
 pub use material::{Material, MAX_SHININESS};
 pub use real::{convert, Real, Vector3};
-pub use regions::PerPixelRegions;
+pub use regions::{Cell, PerPixelRegions};
 pub use shade::{ambient_term, is_degenerate_normal, light_contribution, shade, SurfacePoint};
 
 /// glam, whose vectors the whole API takes: depend on this crate alone and use `glam` from it.

@@ -88,13 +88,68 @@ impl PerPixelRegions {
     #[must_use]
     #[inline]
     pub fn index_at(b1: f32, b2: f32) -> u32 {
+        let (i, j, _, _, beside) = Self::locate(b1, b2);
+        i * (16 - i) + 2 * j + beside as u32
+    }
+
+    /// `(i, j, fi, fj, beside)` of [`index_at`](Self::index_at), in float operations only (a
+    /// lane loop of them vectorizes).
+    #[inline(always)]
+    fn locate(b1: f32, b2: f32) -> (u32, u32, f32, f32, bool) {
         let k = Self::SEGMENTS as f32;
         let (s, t) = (b1 * k, b2 * k);
-        // `as` saturates (NaN: 0), and the clamps keep `i + j ≤ 7`.
-        let i = (Real::floor(s) as i32).clamp(0, 7);
-        let j = (Real::floor(t) as i32).clamp(0, 7 - i);
-        let beside = ((s - i as f32) + (t - j as f32) > 1.0) & (i + j < 7);
-        (i * (16 - i) + 2 * j + beside as i32) as u32
+        // `max` takes 0 over NaN, and the clamps keep `i + j ≤ 7`.
+        let i = Real::floor(s).max(0.0).min(k - 1.0);
+        let j = Real::floor(t).max(0.0).min(k - 1.0 - i);
+        let (u, v) = (s - i, t - j);
+        let beside = (u + v > 1.0) & (i + j < k - 1.0);
+        // Small integers in floats: adding 2²³ puts them in the mantissa's low bits.
+        let integer = |x: f32| (x + 8_388_608.0).to_bits() & 15;
+        (integer(i), integer(j), u, v, beside)
+    }
+
+    /// The points of the grid the sub-triangles' corners lie on: `(i, j)` with `i + j ≤ 8`.
+    pub const GRID_POINTS: u32 = (Self::SEGMENTS + 1) * (Self::SEGMENTS + 2) / 2;
+
+    /// Grid point `(i, j)` (`i + j ≤ 8`, barycentric weights `(8 − i − j, i, j) / 8`), numbered
+    /// row by row: row `i` starts at `i·(19 − i)/2`.
+    #[must_use]
+    #[inline]
+    pub const fn grid_point(i: u32, j: u32) -> u32 {
+        i * (2 * Self::SEGMENTS + 3 - i) / 2 + j
+    }
+
+    /// The sub-triangle of the point with barycentric weights `b1`, `b2` as [`index_at`]
+    /// finds it, its corners' [grid points](Self::grid_point) and the point's weights on
+    /// them (which sum to 1): what a renderer interpolates there in a
+    /// [subdivided](crate::subdivided_regions) region.
+    ///
+    /// [`index_at`]: Self::index_at
+    ///
+    /// ```
+    /// use ilumina_lighting_math::PerPixelRegions;
+    /// // The centre of sub-triangle 0 (at corner 0): corners (0, 0), (1, 0) and (0, 1).
+    /// let cell = PerPixelRegions::cell_at(1.0 / 24.0, 1.0 / 24.0);
+    /// assert_eq!((cell.index, cell.points), (0, [0, 9, 1]));
+    /// assert!(cell.weights.iter().all(|w| (w - 1.0 / 3.0).abs() < 1e-6));
+    /// ```
+    #[must_use]
+    #[inline(always)]
+    pub fn cell_at(b1: f32, b2: f32) -> Cell {
+        let (i, j, u, v, beside) = Self::locate(b1, b2);
+        let index = i * (16 - i) + 2 * j + beside as u32;
+        let (at, right, up) =
+            (Self::grid_point(i, j), Self::grid_point(i + 1, j), Self::grid_point(i, j + 1));
+        if beside {
+            // Corners (i + 1, j), (i, j + 1), (i + 1, j + 1).
+            Cell {
+                index,
+                points: [right, up, Self::grid_point(i + 1, j + 1)],
+                weights: [1.0 - v, 1.0 - u, u + v - 1.0],
+            }
+        } else {
+            Cell { index, points: [at, right, up], weights: [1.0 - u - v, u, v] }
+        }
     }
 
     /// Whether the point with barycentric weights `b1`, `b2` of corners 1 and 2 is in a
@@ -125,6 +180,17 @@ impl PerPixelRegions {
     pub(crate) const fn index_of(i: u32, j: u32, beside: bool) -> u32 {
         i * (2 * Self::SEGMENTS - i) + 2 * j + beside as u32
     }
+}
+
+/// Where a point lies on a triangle's grid of sub-triangles ([`PerPixelRegions::cell_at`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cell {
+    /// Its sub-triangle ([`PerPixelRegions::index_at`]).
+    pub index: u32,
+    /// The sub-triangle's corners, as [grid points](PerPixelRegions::grid_point).
+    pub points: [u32; 3],
+    /// The point's weights on those corners.
+    pub weights: [f32; 3],
 }
 
 /// Each sub-triangle's index once corners 1 and 2 are exchanged.
@@ -174,6 +240,32 @@ mod tests {
             }
         }
         assert_eq!(seen, u64::MAX);
+    }
+
+    #[test]
+    fn a_cell_is_its_sub_triangle_and_its_weights_give_the_point_back() {
+        let k = PerPixelRegions::SEGMENTS;
+        let point = |p: u32| {
+            let i = (0..=k).rev().find(|&i| PerPixelRegions::grid_point(i, 0) <= p).unwrap();
+            let j = p - PerPixelRegions::grid_point(i, 0);
+            assert!(i + j <= k);
+            (i as f32 / k as f32, j as f32 / k as f32)
+        };
+        assert_eq!(PerPixelRegions::grid_point(k, 0) + 1, PerPixelRegions::GRID_POINTS);
+        for x in 0..=50 {
+            for y in 0..=50 - x {
+                let (b1, b2) = (x as f32 / 50.0, y as f32 / 50.0);
+                let cell = PerPixelRegions::cell_at(b1, b2);
+                assert_eq!(cell.index, PerPixelRegions::index_at(b1, b2));
+                assert!(cell.weights.iter().all(|&w| (-1e-5..=1.0 + 1e-5).contains(&w)), "{cell:?}");
+                assert!((cell.weights.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+                let back = (0..3).fold((0.0, 0.0), |(s, t), c| {
+                    let (i, j) = point(cell.points[c]);
+                    (s + i * cell.weights[c], t + j * cell.weights[c])
+                });
+                assert!((back.0 - b1).abs() < 1e-5 && (back.1 - b2).abs() < 1e-5, "{b1} {b2}: {cell:?}");
+            }
+        }
     }
 
     #[test]

@@ -210,6 +210,68 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Where the regions are subdivided, Phong's colour interpolated from the sub-triangle's
+    /// own lit corners (the grid points, exactly) is within the budget of Phong at every point
+    /// of a 40-segment grid; and the subdivided regions are some of the per-pixel ones.
+    #[test]
+    fn subdivided_regions_keep_their_own_corners_within_the_budget(case in case()) {
+        let set = LightSet::new(&case.lights);
+        let phong = phong_at(&case);
+        let k = PerPixelRegions::SEGMENTS;
+        let mut grid = vec![DVec3::ZERO; PerPixelRegions::GRID_POINTS as usize];
+        for i in 0..=k {
+            for j in 0..=k - i {
+                let b = [(k - i - j) as f64, i as f64, j as f64].map(|x| x / k as f64);
+                grid[PerPixelRegions::grid_point(i, j) as usize] = phong(b);
+            }
+        }
+        let steps = 40;
+        for budget in [1.0 / 255.0, 0.02, 0.1] {
+            let regions = gouraud_regions(&case.triangle, &case.material, &set, case.model, case.eye, budget);
+            let subdivided = subdivided_regions(&case.triangle, &case.material, &set, case.model, case.eye, budget);
+            prop_assert_eq!(subdivided.bits() & !regions.bits(), 0);
+            if subdivided.is_none() {
+                continue;
+            }
+            for i in 0..=steps {
+                for j in 0..=steps - i {
+                    let b = [(steps - i - j) as f64, i as f64, j as f64].map(|x| x / steps as f64);
+                    let cell = PerPixelRegions::cell_at(b[1] as f32, b[2] as f32);
+                    if !subdivided.contains(cell.index) {
+                        continue;
+                    }
+                    let interpolated: DVec3 =
+                        (0..3).map(|c| grid[cell.points[c] as usize] * cell.weights[c] as f64).sum();
+                    let exact = phong(b);
+                    let tolerance = 1e-6 * (1.0 + exact.abs().max_element());
+                    let difference = (interpolated - exact).abs().max_element() - tolerance;
+                    prop_assert!(
+                        difference <= budget as f64,
+                        "subdivided region {} at {:?}: {} over the budget {}", cell.index, b, difference, budget
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Phong's colour on the case's triangle at barycentric weights `b`, in f64.
+fn phong_at(case: &Case) -> impl Fn([f64; 3]) -> DVec3 + '_ {
+    let lights: Vec<Light<DVec3>> = case.lights.iter().map(|l| l.convert()).collect();
+    let material: Material<DVec3> = case.material.convert();
+    let t = &case.triangle;
+    let (p, n, c) =
+        (t.positions.map(|p| p.as_dvec3()), t.normals.map(|n| n.as_dvec3()), t.colors.map(|c| c.as_dvec3()));
+    let eye: Eye<DVec3> = case.eye.convert();
+    move |b: [f64; 3]| {
+        let mix = |v: [DVec3; 3]| v[0] * b[0] + v[1] * b[1] + v[2] * b[2];
+        shade(&material, &lights, case.model, SurfacePoint::new(mix(p), mix(n), mix(c)), eye)
+    }
+}
+
 /// A UV sphere of radius 1 as corner triangles with exact normals.
 fn sphere(segments: usize) -> Vec<ShadedTriangle> {
     let rings = segments / 2;
@@ -407,11 +469,13 @@ fn tightness() {
         highlight.refined_ratio
     );
     println!(
-        "tight highlight: the area per pixel, in triangles: {:.1} by gouraud_within, {:.1} by gouraud_regions, {:.1} by the true difference",
+        "tight highlight: the area per pixel, in triangles: {:.1} by gouraud_within, {:.1} by gouraud_regions, {:.1} once subdivided, {:.1} by the true difference",
         highlight.by_decision,
         highlight.by_regions,
+        highlight.by_subdivision,
         highlight.truth_area
     );
+    assert!(highlight.by_subdivision * 3.0 < highlight.by_regions, "subdivision interpolates most regions");
     assert!(
         highlight.by_regions * 1.5 < highlight.by_decision as f64,
         "the regions send far less area per pixel"
@@ -436,11 +500,13 @@ fn tightness() {
         narrow.share(narrow.by_truth)
     );
     println!(
-        "narrow spot: the area per pixel, in triangles: {} by gouraud_within, {:.1} by gouraud_regions, {:.1} by the true difference",
+        "narrow spot: the area per pixel, in triangles: {} by gouraud_within, {:.1} by gouraud_regions, {:.1} once subdivided, {:.1} by the true difference",
         narrow.by_decision,
         narrow.by_regions,
+        narrow.by_subdivision,
         narrow.truth_area
     );
+    assert!(narrow.by_subdivision * 3.0 < narrow.by_regions, "subdivision interpolates most regions");
 }
 
 /// The visible triangles of a 64-segment sphere seen from `(0, 0, 4)` under `lights`: how many
@@ -457,6 +523,8 @@ struct Decided {
     by_regions: f64,
     /// The area whose true difference needs it, in triangles (the share of a grid's points).
     truth_area: f64,
+    /// The area of those regions that [`subdivided_regions`] does not interpolate, in triangles.
+    by_subdivision: f64,
 }
 
 impl Decided {
@@ -477,6 +545,7 @@ fn sphere_decisions(material: Material, lights: &[Light]) -> Decided {
         refined_ratio: 0.0,
         by_regions: 0.0,
         truth_area: 0.0,
+        by_subdivision: 0.0,
     };
     let (mut ratios, mut refined) = (Vec::new(), Vec::new());
     for triangle in sphere(64) {
@@ -500,6 +569,15 @@ fn sphere_decisions(material: Material, lights: &[Light]) -> Decided {
         let regions =
             gouraud_regions(&case.triangle, &material, &set, SpecularModel::Phong, eye, DEFAULT_ERROR_BUDGET);
         out.by_regions += f64::from(regions.count()) / 64.0;
+        let subdivided = subdivided_regions(
+            &case.triangle,
+            &material,
+            &set,
+            SpecularModel::Phong,
+            eye,
+            DEFAULT_ERROR_BUDGET,
+        );
+        out.by_subdivision += f64::from(regions.count() - subdivided.count()) / 64.0;
         let points = differences(&case, 24);
         let over = points.iter().filter(|(_, d)| !gouraud_suffices(*d as f32, DEFAULT_ERROR_BUDGET)).count();
         out.truth_area += over as f64 / points.len() as f64;
