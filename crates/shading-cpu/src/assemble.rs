@@ -616,10 +616,7 @@ fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk, mut slots: Slots
         let emitted = set_up_triangle(part_job, t, object.mesh.triangle(t), &mut sink);
         if keeps_planes && emitted > 0 {
             let plane = if forms_planes {
-                let corners = object.mesh.triangle(t);
-                mesh::triangle_plane(
-                    corners.map(|v| model.transform_point3(object.mesh.positions[v].as_dvec3()) - origin),
-                )
+                eye_plane(object, &model, origin, object.mesh.triangle(t))
             } else {
                 [0.0; 4]
             };
@@ -627,6 +624,21 @@ fn set_up_chunk_body(job: &ChunkJob, c: usize, out: &mut Chunk, mut slots: Slots
             sink.chunk.extra_planes.extend(std::iter::repeat_n(plane, emitted - 1));
         }
     }
+}
+
+/// The plane of mesh triangle `corners` of `object` (`model`: its transform in f64) relative to
+/// the shading frame's `origin`, for positions rebuilt from the eye. The frame list and the
+/// strips both form it here, so their per-pixel images agree bit for bit.
+#[inline(always)]
+pub(crate) fn eye_plane(
+    object: &scene::Object,
+    model: &glam::DMat4,
+    origin: glam::DVec3,
+    corners: [usize; 3],
+) -> [f32; 4] {
+    mesh::triangle_plane(
+        corners.map(|v| model.transform_point3(object.mesh.positions[v].as_dvec3()) - origin),
+    )
 }
 
 crate::with_avx2! {

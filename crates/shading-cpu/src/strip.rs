@@ -18,8 +18,8 @@ use rayon::prelude::*;
 use scene::{Scene, Shading};
 
 use crate::assemble::{
-    prefetch_corners, set_up_triangle, CornerAttributes, Corners, Decided, Decisions, PartJob, PartShading,
-    Sink, Target, PREFETCH_AHEAD,
+    eye_plane, prefetch_corners, set_up_triangle, CornerAttributes, Corners, Decided, Decisions, PartJob,
+    PartShading, Sink, Target, PREFETCH_AHEAD,
 };
 use crate::clip::classify;
 use crate::model::{self, AttributeWindow};
@@ -398,10 +398,7 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
                 list.attributes.extend_from_slice(corners);
                 let plane = match self.mesh_triangle {
                     Some(MeshTriangle { object, frame, corners }) if frame.at_eye => {
-                        let model = object.model.as_dmat4();
-                        mesh::triangle_plane(corners.map(|v| {
-                            model.transform_point3(object.mesh.positions[v].as_dvec3()) - frame.origin
-                        }))
+                        eye_plane(object, &object.model.as_dmat4(), frame.origin, corners)
                     }
                     _ => [0.0; 4],
                 };
