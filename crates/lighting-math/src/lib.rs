@@ -139,7 +139,7 @@ pub use light::{
 pub use light_set::{LightSet, LightSummary, Terms};
 pub use material::{Material, MAX_SHININESS};
 pub use real::{convert, Real, Vector3};
-pub use regions::{Cell, PerPixelRegions};
+pub use regions::{GridCell, PerPixelRegions};
 pub use shade::{ambient_term, is_degenerate_normal, light_contribution, shade, SurfacePoint};
 
 /// glam, whose vectors the whole API takes: depend on this crate alone and use `glam` from it.

@@ -135,20 +135,20 @@ impl PerPixelRegions {
     /// ```
     #[must_use]
     #[inline(always)]
-    pub fn cell_at(b1: f32, b2: f32) -> Cell {
+    pub fn cell_at(b1: f32, b2: f32) -> GridCell {
         let (i, j, u, v, beside) = Self::locate(b1, b2);
         let index = i * (16 - i) + 2 * j + beside as u32;
         let (at, right, up) =
             (Self::grid_point(i, j), Self::grid_point(i + 1, j), Self::grid_point(i, j + 1));
         if beside {
             // Corners (i + 1, j), (i, j + 1), (i + 1, j + 1).
-            Cell {
+            GridCell {
                 index,
                 points: [right, up, Self::grid_point(i + 1, j + 1)],
                 weights: [1.0 - v, 1.0 - u, u + v - 1.0],
             }
         } else {
-            Cell { index, points: [at, right, up], weights: [1.0 - u - v, u, v] }
+            GridCell { index, points: [at, right, up], weights: [1.0 - u - v, u, v] }
         }
     }
 
@@ -184,7 +184,7 @@ impl PerPixelRegions {
 
 /// Where a point lies on a triangle's grid of sub-triangles ([`PerPixelRegions::cell_at`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cell {
+pub struct GridCell {
     /// Its sub-triangle ([`PerPixelRegions::index_at`]).
     pub index: u32,
     /// The sub-triangle's corners, as [grid points](PerPixelRegions::grid_point).
