@@ -321,7 +321,7 @@ pub fn gouraud_regions(
 /// because its corners are now exact. A renderer lights the triangle's
 /// [grid points](PerPixelRegions::grid_point) once and interpolates them there
 /// ([`PerPixelRegions::cell_at`]), instead of evaluating the equation at every pixel; only the
-/// rest of `regions` is shaded per pixel.
+/// rest of the triangle's regions is shaded per pixel.
 ///
 /// ```
 /// use ilumina_lighting_math::glam::Vec3;
@@ -360,18 +360,14 @@ pub fn subdivided_regions(
     let corners = Corners::of(triangle);
     let k = PerPixelRegions::SEGMENTS;
     let mut subdivided = PerPixelRegions::NONE;
-    for i in 0..k {
-        for j in 0..k - i {
-            for beside in [false, true] {
-                let index = PerPixelRegions::index_of(i, j, beside);
-                if (beside && i + j + 1 == k) || !regions.contains(index) {
-                    continue;
-                }
-                let sub = corners.sub(k, Grid::vertices(i, j, beside, 1));
-                if search.suffices(analytic_bound(&sub, material, lights, specular, eye)) {
-                    subdivided = subdivided.with(index);
-                }
-            }
+    for (i, j, beside) in Grid::cells(k) {
+        let index = PerPixelRegions::index_of(i, j, beside);
+        if !regions.contains(index) {
+            continue;
+        }
+        let sub = corners.sub(k, Grid::vertices(i, j, beside, 1));
+        if search.suffices(analytic_bound(&sub, material, lights, specular, eye)) {
+            subdivided = subdivided.with(index);
         }
     }
     subdivided
@@ -438,41 +434,34 @@ impl Search<'_> {
         let (material, lights, specular) = (self.material, self.lights, self.specular);
         let mut regions = PerPixelRegions::NONE;
         // The second level's sub-triangles, on the third level's grid (every other point).
-        for i in 0..4 {
-            for j in 0..4 - i {
-                for beside in [false, true] {
-                    if beside && i + j + 1 == 4 {
-                        continue;
-                    }
-                    let parent = Grid::vertices(2 * i, 2 * j, beside, 2);
-                    if self.suffices(grid.sub_bound(parent, material, lights, specular)) {
-                        continue;
-                    }
-                    // Its four children: three at its corners, and the one between them,
-                    // which points the other way.
-                    let children = if beside {
-                        [
-                            (2 * i + 1, 2 * j, true),
-                            (2 * i + 1, 2 * j + 1, true),
-                            (2 * i, 2 * j + 1, true),
-                            (2 * i + 1, 2 * j + 1, false),
-                        ]
-                    } else {
-                        [
-                            (2 * i, 2 * j, false),
-                            (2 * i + 1, 2 * j, false),
-                            (2 * i, 2 * j + 1, false),
-                            (2 * i, 2 * j, true),
-                        ]
-                    };
-                    for (ci, cj, flipped) in children {
-                        let vertices = Grid::vertices(ci, cj, flipped, 1);
-                        if !self.suffices(grid.sub_bound(vertices, material, lights, specular)) {
-                            regions = regions.with(PerPixelRegions::index_of(ci, cj, flipped));
-                            if first {
-                                return regions;
-                            }
-                        }
+        for (i, j, beside) in Grid::cells(4) {
+            let parent = Grid::vertices(2 * i, 2 * j, beside, 2);
+            if self.suffices(grid.sub_bound(parent, material, lights, specular)) {
+                continue;
+            }
+            // Its four children: three at its corners, and the one between them,
+            // which points the other way.
+            let children = if beside {
+                [
+                    (2 * i + 1, 2 * j, true),
+                    (2 * i + 1, 2 * j + 1, true),
+                    (2 * i, 2 * j + 1, true),
+                    (2 * i + 1, 2 * j + 1, false),
+                ]
+            } else {
+                [
+                    (2 * i, 2 * j, false),
+                    (2 * i + 1, 2 * j, false),
+                    (2 * i, 2 * j + 1, false),
+                    (2 * i, 2 * j, true),
+                ]
+            };
+            for (ci, cj, flipped) in children {
+                let vertices = Grid::vertices(ci, cj, flipped, 1);
+                if !self.suffices(grid.sub_bound(vertices, material, lights, specular)) {
+                    regions = regions.with(PerPixelRegions::index_of(ci, cj, flipped));
+                    if first {
+                        return regions;
                     }
                 }
             }
@@ -517,6 +506,17 @@ impl<'a> Grid<'a> {
         self.differences.iter().fold(0.0, |m: f64, &d| if d <= m { m } else { d })
     }
 
+    /// The sub-triangles of a grid of `k` segments an edge, row by row, as `(i, j, beside)`:
+    /// the one pointing away from corner 0 at `(i, j)`, then (but at a row's end) the one
+    /// beside it.
+    fn cells(k: u32) -> impl Iterator<Item = (u32, u32, bool)> {
+        (0..k).flat_map(move |i| {
+            (0..k - i)
+                .flat_map(move |j| [(i, j, false), (i, j, true)])
+                .filter(move |&(_, j, beside)| !beside || i + j + 1 < k)
+        })
+    }
+
     /// The sub-triangle at `(i, j)` of the grid, `size` points an edge: the one pointing away
     /// from corner 0, or the one `beside` it, as its corners' grid points.
     fn vertices(i: u32, j: u32, beside: bool, size: u32) -> [(u32, u32); 3] {
@@ -548,20 +548,13 @@ impl<'a> Grid<'a> {
     /// analytic bound; the search ends at the first above `limit` (returned).
     fn bound(&self, material: &Material, lights: &LightSet, specular: SpecularModel, limit: f64) -> f64 {
         let (k, mut largest) = (self.k, 0.0f64);
-        for i in 0..k {
-            for j in 0..k - i {
-                for beside in [false, true] {
-                    if beside && i + j + 1 == k {
-                        continue;
-                    }
-                    let bound = self.sub_bound(Self::vertices(i, j, beside, 1), material, lights, specular);
-                    if !(bound <= largest) {
-                        largest = if bound.is_nan() { f64::INFINITY } else { bound };
-                    }
-                    if largest > limit {
-                        return largest;
-                    }
-                }
+        for (i, j, beside) in Self::cells(k) {
+            let bound = self.sub_bound(Self::vertices(i, j, beside, 1), material, lights, specular);
+            if !(bound <= largest) {
+                largest = if bound.is_nan() { f64::INFINITY } else { bound };
+            }
+            if largest > limit {
+                return largest;
             }
         }
         largest
