@@ -128,8 +128,13 @@ fn weights_lanes(t: &Triangle, x: i32, y: i32) -> [Lanes; 3] {
 /// Attribute `at..at + 3` interpolated in every lane.
 #[inline(always)]
 fn interpolate3(corners: &Corners, w: &[Lanes; 3], at: usize) -> Vec3Lanes {
+    interpolate_values(&[corners.vec3(0, at), corners.vec3(1, at), corners.vec3(2, at)], w)
+}
+
+/// Three corner values interpolated in every lane.
+#[inline(always)]
+fn interpolate_values(&[a0, a1, a2]: &[Vec3; 3], w: &[Lanes; 3]) -> Vec3Lanes {
     let mut out = Vec3Lanes::default();
-    let (a0, a1, a2) = (corners.vec3(0, at), corners.vec3(1, at), corners.vec3(2, at));
     for i in 0..LANES {
         out.x[i] = a0.x * w[0][i] + a1.x * w[1][i] + a2.x * w[2][i];
         out.y[i] = a0.y * w[0][i] + a1.y * w[1][i] + a2.y * w[2][i];
@@ -487,8 +492,16 @@ pub(crate) fn forward_triangle<P: Pixel, const MODEL: u8>(
     depth: &mut [f32],
     (ids, pixels): (&mut [u32], &mut [P]),
 ) {
+    // The colors its interpolated lanes read, read once here: an adaptive frame's corner
+    // window depends on the triangle, so each group of lanes would index it afresh.
+    let colors = match MODEL {
+        model::FLAT => [Vec3::ZERO; 3],
+        model::ADAPTIVE if t.per_pixel && t.regions.is_all() => [Vec3::ZERO; 3],
+        model::ADAPTIVE if t.per_pixel => [0, 1, 2].map(|k| corners.vec3(k, layout::LIT)),
+        _ => [0, 1, 2].map(|k| corners.vec3(k, layout::COLOR)),
+    };
     let mut shade = |row: &LaneRow, x: i32, depth: &mut [f32], pixels: &mut [P]| {
-        forward_lanes::<P, MODEL>(inputs, (id, t, corners), row, x, depth, (ids, pixels))
+        forward_lanes::<P, MODEL>(inputs, (id, t, &colors), row, x, depth, (ids, pixels))
     };
     if t.fits_lanes() {
         // A small triangle: each row's lanes tested against the edges, no span solved.
@@ -521,7 +534,7 @@ pub(crate) fn forward_triangle<P: Pixel, const MODEL: u8>(
 #[inline(always)]
 fn forward_lanes<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
-    (id, t, corners): (u32, &Triangle, &Corners),
+    (id, t, colors): (u32, &Triangle, &[Vec3; 3]),
     row: &LaneRow,
     x: i32,
     depth: &mut [f32],
@@ -556,7 +569,7 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
                 interpolated[i] &= !per_pixel[i];
             }
             mark_ids(&mask, &marks, first, ids);
-            let color = interpolate3(corners, &w, layout::LIT);
+            let color = interpolate_values(colors, &w);
             let stored = LANES.min(pixels.len() - first);
             P::store_masked(&color, inputs.srgb, &interpolated, &mut pixels[first..first + stored]);
             return;
@@ -570,7 +583,7 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
     let color = if MODEL == model::FLAT {
         splat(t.flat_color)
     } else {
-        interpolate3(corners, &weights_lanes(t, x, row.y), layout::COLOR)
+        interpolate_values(colors, &weights_lanes(t, x, row.y))
     };
     let stored = LANES.min(pixels.len() - first);
     P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
