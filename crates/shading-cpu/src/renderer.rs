@@ -923,8 +923,9 @@ mod tests {
         // pass must give the frame list's image bit for bit. At the default budget the strips
         // also interpolate the regions of a per-pixel triangle the bound allows (the list
         // shades all of such a triangle per pixel): within the budget of the list's image.
-        // With an unlimited budget only the Phong cube is shaded per pixel: the triangles
-        // drawn before it in each strip have no ids to clear, again bit for bit.
+        // With an unlimited budget only the Phong cube is shaded per pixel, again bit for bit.
+        // The cube and the sphere hide parts of the plane and of each other: a per-pixel
+        // triangle's hidden pixels must keep what is in front of them.
         let text = "shading = \"adaptive\"\n[output]\nwidth = 160\nheight = 120\n\
                     [camera]\neye = [0.4, 0.6, 2.2]\ntarget = [0.0, 0.0, 0.0]\nnear = 1.3\n\
                     [[lights]]\ntype = \"ambient\"\ncolor = [0.2, 0.2, 0.2]\n\

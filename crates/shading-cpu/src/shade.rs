@@ -14,7 +14,7 @@ use scene::TextureFilter;
 use crate::assemble::{CornerAttributes, Corners};
 use crate::light_lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::model::{self, AttributeWindow};
-use crate::raster::{LaneRow, Triangle};
+use crate::raster::{LaneRow, Span, Triangle};
 use crate::simd::{blend, blend_f32};
 use crate::vertex::{layout, ShadingFrame};
 use crate::Pixel;
@@ -128,7 +128,13 @@ fn weights_lanes(t: &Triangle, x: i32, y: i32) -> [Lanes; 3] {
 /// Attribute `at..at + 3` interpolated in every lane.
 #[inline(always)]
 fn interpolate3(corners: &Corners, w: &[Lanes; 3], at: usize) -> Vec3Lanes {
-    interpolate_values(&[corners.vec3(0, at), corners.vec3(1, at), corners.vec3(2, at)], w)
+    interpolate_values(&corner_values(corners, at), w)
+}
+
+/// Attribute `at..at + 3` of the three corners (spelled out: `array::map` is not inlined).
+#[inline(always)]
+fn corner_values(corners: &Corners, at: usize) -> [Vec3; 3] {
+    [corners.vec3(0, at), corners.vec3(1, at), corners.vec3(2, at)]
 }
 
 /// Three corner values interpolated in every lane.
@@ -478,67 +484,109 @@ fn shade_band_body<
     }
 }
 
-/// Depth-tests and shades triangle `t` (`id`, with its `corners`) in the rows `band_start..
-/// band_end` of a strip as it is rasterized (flat and untextured Gouraud, and a mixed frame's
-/// interpolated triangles: the same depths and weights as the deferred pass, and "less" keeps
-/// the first of equal depths in both). In a mixed frame a triangle shaded per pixel leaves
-/// its `id` in `ids` instead (where that is not empty).
+/// Depth-tests and shades triangle `t` (its corners' lit `colors`, unread for flat) in the
+/// rows `band_start..band_end` of a strip as it is rasterized: flat, untextured Gouraud and a
+/// mixed frame's first pass (the same depths and weights as the deferred pass, and "less"
+/// keeps the first of equal depths in both).
 #[inline(always)]
 pub(crate) fn forward_triangle<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
-    (id, t, corners): (u32, &Triangle, &Corners),
-    (band_start, band_end): (i32, i32),
+    (t, colors): (&Triangle, &[Vec3; 3]),
+    band: (i32, i32),
     width: usize,
     depth: &mut [f32],
-    (ids, pixels): (&mut [u32], &mut [P]),
+    pixels: &mut [P],
 ) {
-    // The colors its interpolated lanes read, read once here: an adaptive frame's corner
-    // window depends on the triangle, so each group of lanes would index it afresh.
-    let colors = match MODEL {
+    for_each_lane_group(t, band, width, &mut ForwardLanes::<P, MODEL> { inputs, t, colors, depth, pixels });
+}
+
+/// What is done with each group of a triangle's lanes ([`for_each_lane_group`]; a trait with
+/// an inlined method, not a closure: a closure is compiled apart, without the AVX2 of the
+/// kernel it runs in).
+trait LaneGroup {
+    /// Handles the [`LANES`] pixels of `row`, columns from `x`.
+    fn lanes(&mut self, row: &LaneRow, x: i32);
+}
+
+/// The first pass's lanes ([`forward_lanes`]).
+struct ForwardLanes<'a, 'b, P, const MODEL: u8> {
+    inputs: &'a ShadeInputs<'b>,
+    t: &'a Triangle,
+    colors: &'a [Vec3; 3],
+    depth: &'a mut [f32],
+    pixels: &'a mut [P],
+}
+
+impl<P: Pixel, const MODEL: u8> LaneGroup for ForwardLanes<'_, '_, P, MODEL> {
+    #[inline(always)]
+    fn lanes(&mut self, row: &LaneRow, x: i32) {
+        forward_lanes::<P, MODEL>(self.inputs, (self.t, self.colors), row, x, self.depth, self.pixels)
+    }
+}
+
+/// The lit colors a triangle's interpolated lanes read: its corners' `COLOR`, or (shaded per
+/// pixel in some regions) `LIT`; read once per triangle, not in every group of lanes (a mixed
+/// frame's corner window depends on the triangle, so each group would index it afresh).
+#[inline(always)]
+pub(crate) fn lit_corners<const MODEL: u8>(t: &Triangle, corners: &Corners) -> [Vec3; 3] {
+    match MODEL {
         model::FLAT => [Vec3::ZERO; 3],
+        // Shaded per pixel everywhere: the deferred pass shades every pixel it keeps.
         model::ADAPTIVE if t.per_pixel && t.regions.is_all() => [Vec3::ZERO; 3],
-        model::ADAPTIVE if t.per_pixel => [0, 1, 2].map(|k| corners.vec3(k, layout::LIT)),
-        _ => [0, 1, 2].map(|k| corners.vec3(k, layout::COLOR)),
-    };
-    let mut shade = |row: &LaneRow, x: i32, depth: &mut [f32], pixels: &mut [P]| {
-        forward_lanes::<P, MODEL>(inputs, (id, t, &colors), row, x, depth, (ids, pixels))
-    };
+        model::ADAPTIVE if t.per_pixel => corner_values(corners, layout::LIT),
+        _ => corner_values(corners, layout::COLOR),
+    }
+}
+
+/// Calls `group.lanes(row, x)` for each group of [`LANES`] pixels (columns from `x`) of
+/// triangle `t`'s rows `band_start..band_end`, its covered lanes and depths in `row`.
+#[inline(always)]
+fn for_each_lane_group(
+    t: &Triangle,
+    (band_start, band_end): (i32, i32),
+    width: usize,
+    group: &mut impl LaneGroup,
+) {
     if t.fits_lanes() {
         // A small triangle: each row's lanes tested against the edges, no span solved.
         for row in t.lane_rows(band_start, band_end, width) {
-            shade(&row, t.x0, depth, pixels);
+            group.lanes(&row, t.x0);
         }
         return;
     }
     for span in t.spans(band_start, band_end, width) {
         for k in (0..span.count).step_by(LANES) {
-            // Lanes k..k + LANES of the span, those past its end uncovered.
-            let n = LANES.min(span.count - k);
-            let mut row = LaneRow { y: span.y, first: span.first + k, covered: [0; LANES], z: [0.0; LANES] };
-            for i in 0..LANES {
-                row.covered[i] = if i < n { u32::MAX } else { 0 };
-                // (k + i) as a float, built from exact small-integer floats (a usize → f32
-                // conversion per lane does not vectorize).
-                row.z[i] = span.z_start + (k as f32 + LANE_INDEX[i]) * span.z_step;
-            }
-            shade(&row, span.x + k as i32, depth, pixels);
+            group.lanes(&span_lanes(&span, k), span.x + k as i32);
         }
     }
+}
+
+/// Lanes `k..k + LANES` of `span`, those past its end uncovered.
+#[inline(always)]
+fn span_lanes(span: &Span, k: usize) -> LaneRow {
+    let n = LANES.min(span.count - k);
+    let mut row = LaneRow { y: span.y, first: span.first + k, covered: [0; LANES], z: [0.0; LANES] };
+    for i in 0..LANES {
+        row.covered[i] = if i < n { u32::MAX } else { 0 };
+        // (k + i) as a float, built from exact small-integer floats (a usize → f32
+        // conversion per lane does not vectorize).
+        row.z[i] = span.z_start + (k as f32 + LANE_INDEX[i]) * span.z_step;
+    }
+    row
 }
 
 /// Depth-tests and shades the [`LANES`] pixels of `row` (columns from `x`) of triangle `t`
 /// in a band's `depth` and `pixels`: whole lanes where the band has them (the uncovered ones
 /// fail and are written back unchanged: fixed-size loads and stores, where a copy of fewer
-/// pixels would call `memmove`), padded with depth −∞ at the band's end. Adaptive: a triangle
-/// shaded per pixel only leaves its id in `ids` for the kernel; an interpolated one clears it.
+/// pixels would call `memmove`), padded with depth −∞ at the band's end.
 #[inline(always)]
 fn forward_lanes<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
-    (id, t, colors): (u32, &Triangle, &[Vec3; 3]),
+    (t, colors): (&Triangle, &[Vec3; 3]),
     row: &LaneRow,
     x: i32,
     depth: &mut [f32],
-    (ids, pixels): (&mut [u32], &mut [P]),
+    pixels: &mut [P],
 ) {
     let first = row.first;
     let mut mask: Mask = [0; LANES];
@@ -555,31 +603,6 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
     if crate::simd::sign_bits(&mask) == 0 {
         return;
     }
-    // Adaptive, in a band with per-pixel triangles (else `ids` is empty).
-    if MODEL == model::ADAPTIVE && !ids.is_empty() {
-        if t.per_pixel && !t.regions.is_all() {
-            // Per pixel in some regions: those lanes leave their id, the others interpolate
-            // the lit corners.
-            let w = weights_lanes(t, x, row.y);
-            let per_pixel = regions_lanes(t.regions, &w);
-            let mut marks = [u32::MAX; LANES];
-            let mut interpolated = mask;
-            for i in 0..LANES {
-                marks[i] = if per_pixel[i] != 0 { id } else { u32::MAX };
-                interpolated[i] &= !per_pixel[i];
-            }
-            mark_ids(&mask, &marks, first, ids);
-            let color = interpolate_values(colors, &w);
-            let stored = LANES.min(pixels.len() - first);
-            P::store_masked(&color, inputs.srgb, &interpolated, &mut pixels[first..first + stored]);
-            return;
-        }
-        let mark = if t.per_pixel { id } else { u32::MAX };
-        mark_ids(&mask, &[mark; LANES], first, ids);
-        if t.per_pixel {
-            return;
-        }
-    }
     let color = if MODEL == model::FLAT {
         splat(t.flat_color)
     } else {
@@ -587,6 +610,63 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
     };
     let stored = LANES.min(pixels.len() - first);
     P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
+}
+
+/// A mixed frame's second pass: leaves `id` in `ids` wherever triangle `t` (shaded per pixel
+/// in all or some of its regions) is what the first pass kept (its depth is the buffer's) and
+/// the pixel lies in a per-pixel region. Interpolated triangles never touch `ids`, and the
+/// deferred pass shades only the pixels left there. (Of exactly equal depths, the first pass
+/// kept the first triangle and this one names the last: a tie of coplanar surfaces.)
+#[inline(always)]
+pub(crate) fn mark_visible(
+    (id, t): (u32, &Triangle),
+    band: (i32, i32),
+    width: usize,
+    depth: &[f32],
+    ids: &mut [u32],
+) {
+    for_each_lane_group(t, band, width, &mut MarkLanes { id, t, partial: !t.regions.is_all(), depth, ids });
+}
+
+/// The second pass's lanes ([`mark_visible`]).
+struct MarkLanes<'a> {
+    id: u32,
+    t: &'a Triangle,
+    /// Whether it interpolates some regions.
+    partial: bool,
+    depth: &'a [f32],
+    ids: &'a mut [u32],
+}
+
+impl LaneGroup for MarkLanes<'_> {
+    #[inline(always)]
+    fn lanes(&mut self, row: &LaneRow, x: i32) {
+        let (depth, t) = (self.depth, self.t);
+        let first = row.first;
+        // Fixed-size where the band has whole lanes (a copy of fewer calls `memmove`).
+        let d: [f32; LANES] = match depth.get(first..first + LANES) {
+            Some(d) => d.try_into().unwrap(),
+            None => {
+                let mut d = [f32::NEG_INFINITY; LANES];
+                d[..depth.len() - first].copy_from_slice(&depth[first..]);
+                d
+            }
+        };
+        let mut mask: Mask = [0; LANES];
+        for i in 0..LANES {
+            mask[i] = if row.z[i] == d[i] { row.covered[i] } else { 0 };
+        }
+        if crate::simd::sign_bits(&mask) == 0 {
+            return;
+        }
+        if self.partial {
+            let per_pixel = regions_lanes(t.regions, &weights_lanes(t, x, row.y));
+            for i in 0..LANES {
+                mask[i] &= per_pixel[i];
+            }
+        }
+        mark_ids(&mask, &[self.id; LANES], first, self.ids);
+    }
 }
 
 /// Writes `marks[i]` into `ids[first + i]` where `mask[i]` is set (lanes past the band's end

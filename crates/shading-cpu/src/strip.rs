@@ -1,9 +1,11 @@
 //! Immediate frames: flat, Gouraud and (in f32) adaptive or mixed (no texture, no wireframe)
 //! set up and shaded strip by strip of rows, each triangle rasterized as soon as it is set up,
 //! while it is still in registers: no list of set-up triangles is written to memory and read
-//! back. An adaptive strip lists only its triangles shaded per pixel (in some or all of their
-//! regions), leaves their ids in its own visibility buffer, and shades those pixels with the
-//! deferred kernel once it has rasterized everything.
+//! back. An adaptive strip draws every triangle interpolated first (Gouraud's arithmetic, its
+//! lit corners) and lists only those shaded per pixel (in some or all of their regions). Once
+//! it has rasterized everything, each listed triangle leaves its id in the strip's own
+//! visibility buffer where its depth is still the buffer's (and its region is per pixel), and
+//! the deferred kernel shades just those pixels.
 //!
 //! The setup stage transforms (and lights) the vertices and bins each mesh triangle, in
 //! parallel chunks of [`CHUNK`], by the strips of [`STRIP_ROWS`] rows its bounding box reaches
@@ -25,7 +27,7 @@ use crate::clip::classify;
 use crate::model::{self, AttributeWindow};
 use crate::pixel::Pixel;
 use crate::raster::{pixels_between, CullFace, Triangle};
-use crate::shade::{forward_triangle, Kernel, ShadeInputs};
+use crate::shade::{forward_triangle, lit_corners, mark_visible, Kernel, ShadeInputs};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 
 /// Rows per strip: the unit of parallel work of a strip-path frame.
@@ -336,8 +338,8 @@ struct MeshTriangle<'a> {
 }
 
 /// Shades each triangle a strip's setup gives it at once, into the strip's depth and pixels;
-/// in a mixed frame, a triangle shaded per pixel (in all or some of its regions) leaves its
-/// id in the strip's visibility buffer instead, for the deferred pass.
+/// in a mixed frame, a triangle shaded per pixel (in all or some of its regions) also goes
+/// into the strip's list, for the second pass.
 struct ForwardSink<'a, 'b, P: Pixel, const MODEL: u8> {
     inputs: &'a ShadeInputs<'b>,
     rows: (i32, i32),
@@ -351,11 +353,6 @@ struct ForwardSink<'a, 'b, P: Pixel, const MODEL: u8> {
     per_pixel: usize,
     /// A mixed frame's visibility buffer and list.
     deferral: Option<Deferral<'a, P>>,
-    /// Whether the visibility buffer is in use (cleared at the first per-pixel triangle:
-    /// until then every pixel is shaded).
-    ids_live: bool,
-    /// The columns the strip's triangles may reach (where the buffer is cleared).
-    columns: (usize, usize),
     /// The mesh triangle being set up.
     mesh_triangle: Option<MeshTriangle<'a>>,
 }
@@ -380,56 +377,43 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
         let first_row = (t.y0 >= self.rows.0) as usize;
         self.count += first_row;
         let window = self.window(self.window, t.per_pixel);
-        let (depth, pixels) = (&mut *self.depth, &mut *self.pixels);
+        let colors = lit_corners::<MODEL>(&t, &Corners::new(corners, window));
         let target = (self.rows, self.width);
-        match &mut self.deferral {
-            Some(deferral) if MODEL == model::ADAPTIVE && t.per_pixel => {
-                self.per_pixel += first_row;
-                if !self.ids_live {
-                    let (low, high) = self.columns;
-                    for ids in deferral.ids.chunks_exact_mut(self.width) {
-                        ids[low.min(high)..high.min(self.width)].fill(u32::MAX);
-                    }
-                    self.ids_live = true;
-                }
-                let list = &mut *deferral.list;
-                let id = list.triangles.len() as u32;
-                list.triangles.push(t);
-                list.attributes.extend_from_slice(corners);
-                let plane = match self.mesh_triangle {
-                    Some(MeshTriangle { object, frame, corners }) if frame.at_eye => {
-                        eye_plane(object, &object.model.as_dmat4(), frame.origin, corners)
-                    }
-                    _ => [0.0; 4],
-                };
-                list.planes.push(plane);
-                list.columns = (list.columns.0.min(t.x0 as usize), list.columns.1.max(t.x1 as usize));
-                let corners = Corners::new(corners, window);
-                forward_triangle::<P, MODEL>(
-                    self.inputs,
-                    (id, &t, &corners),
-                    target.0,
-                    target.1,
-                    depth,
-                    (deferral.ids, pixels),
-                );
-            }
-            deferral => {
-                let ids = match deferral {
-                    Some(deferral) if self.ids_live => &mut *deferral.ids,
-                    _ => &mut [],
-                };
-                let corners = Corners::new(corners, window);
-                forward_triangle::<P, MODEL>(
-                    self.inputs,
-                    (0, &t, &corners),
-                    target.0,
-                    target.1,
-                    depth,
-                    (ids, pixels),
-                );
-            }
+        if MODEL != model::ADAPTIVE {
+            forward_triangle::<P, MODEL>(
+                self.inputs,
+                (&t, &colors),
+                target.0,
+                target.1,
+                self.depth,
+                self.pixels,
+            );
+            return;
         }
+        if let (Some(deferral), true) = (&mut self.deferral, t.per_pixel) {
+            self.per_pixel += first_row;
+            let list = &mut *deferral.list;
+            list.triangles.push(t);
+            list.attributes.extend_from_slice(corners);
+            let plane = match self.mesh_triangle {
+                Some(MeshTriangle { object, frame, corners }) if frame.at_eye => {
+                    eye_plane(object, &object.model.as_dmat4(), frame.origin, corners)
+                }
+                _ => [0.0; 4],
+            };
+            list.planes.push(plane);
+            list.columns = (list.columns.0.min(t.x0 as usize), list.columns.1.max(t.x1 as usize));
+        }
+        // The first pass: every triangle interpolated, by Gouraud's arithmetic (a per-pixel
+        // triangle's per-pixel lanes are shaded again by the deferred pass).
+        forward_triangle::<P, { model::GOURAUD }>(
+            self.inputs,
+            (&t, &colors),
+            target.0,
+            target.1,
+            self.depth,
+            self.pixels,
+        );
     }
 }
 
@@ -542,14 +526,20 @@ fn forward_strip_body<P: Pixel, const MODEL: u8>(
         count: 0,
         per_pixel: 0,
         deferral,
-        ids_live: false,
-        columns: frame.strips.columns(strip),
         mesh_triangle: None,
     };
     walk_strip(frame, strip, window, &mut sink);
     let (count, per_pixel) = (sink.count, sink.per_pixel);
-    if let (Some(deferral), true) = (sink.deferral, sink.ids_live) {
+    if let Some(deferral) = sink.deferral.filter(|d| !d.list.triangles.is_empty()) {
         let list = &*deferral.list;
+        // The second pass: the per-pixel triangles' kept pixels named in the visibility buffer.
+        let (low, high) = list.columns;
+        for ids in deferral.ids.chunks_exact_mut(width) {
+            ids[low.min(high)..high.min(width)].fill(u32::MAX);
+        }
+        for (id, t) in list.triangles.iter().enumerate() {
+            mark_visible((id as u32, t), rows, width, sink.depth, deferral.ids);
+        }
         let any_plane = list.planes.iter().any(|p| *p != [0.0; 4]);
         let deferred = ShadeInputs {
             triangles: &list.triangles,
