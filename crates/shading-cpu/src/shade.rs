@@ -600,7 +600,10 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
         depth_test_row(row, &mut d, &mut mask);
         depth[first..].copy_from_slice(&d[..n]);
     }
-    if crate::simd::sign_bits(&mask) == 0 {
+    // A mixed frame's triangle shaded per pixel everywhere (the first pass gives Gouraud's
+    // kernel only those as `per_pixel`): its depth only, since the deferred pass shades every
+    // pixel it keeps.
+    if crate::simd::sign_bits(&mask) == 0 || (MODEL == model::GOURAUD && t.per_pixel) {
         return;
     }
     let color = if MODEL == model::FLAT {

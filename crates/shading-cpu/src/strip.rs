@@ -405,7 +405,12 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
             list.columns = (list.columns.0.min(t.x0 as usize), list.columns.1.max(t.x1 as usize));
         }
         // The first pass: every triangle interpolated, by Gouraud's arithmetic (a per-pixel
-        // triangle's per-pixel lanes are shaded again by the deferred pass).
+        // triangle's per-pixel lanes are shaded again by the deferred pass), or its depth
+        // alone where it has no lit corners.
+        // (Gouraud's kernel reads `per_pixel` as "its depth only": so where it is shaded per
+        // pixel everywhere.)
+        let mut t = t;
+        t.per_pixel = t.per_pixel && t.regions.is_all();
         forward_triangle::<P, { model::GOURAUD }>(
             self.inputs,
             (&t, &colors),
