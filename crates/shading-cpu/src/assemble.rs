@@ -807,6 +807,21 @@ struct Pieces<'a, S: Sink, F: Fn() -> Vec3, G: Fn() -> Interpolation> {
     pushed: usize,
 }
 
+/// Packs `window` of the corners `tri` in `order` into `out`; returns `window`.
+#[inline(always)]
+fn pack_corners(
+    tri: &[ScreenVertex; 3],
+    order: [usize; 3],
+    window: AttributeWindow,
+    out: &mut [f32; 3 * MAX_ATTRIBUTES],
+) -> AttributeWindow {
+    let range = window.first..window.first + window.len;
+    for (k, &corner) in order.iter().enumerate() {
+        out[k * window.len..(k + 1) * window.len].copy_from_slice(&tri[corner].attributes[range.clone()]);
+    }
+    window
+}
+
 impl<S: Sink, F: Fn() -> Vec3, G: Fn() -> Interpolation> Pieces<'_, S, F, G> {
     /// Sets up one piece (the triangle, or a triangle of its clipped fan) and appends it.
     #[inline(always)]
@@ -830,13 +845,14 @@ impl<S: Sink, F: Fn() -> Vec3, G: Fn() -> Interpolation> Pieces<'_, S, F, G> {
             }
             // Setup swapped corners 1 and 2 to make the triangle clockwise.
             let order = if t.swapped { [0, 2, 1] } else { [0, 1, 2] };
-            let window = self.out.window(self.window, t.per_pixel);
-            let range = window.first..window.first + window.len;
+            // Each branch packs a window known when compiled (a copy of a run-time length
+            // calls `memmove`); outside a mixed frame the two are the same.
             let mut corners = [0.0; 3 * MAX_ATTRIBUTES];
-            for (k, &corner) in order.iter().enumerate() {
-                corners[k * window.len..(k + 1) * window.len]
-                    .copy_from_slice(&tri[corner].attributes[range.clone()]);
-            }
+            let window = if t.per_pixel {
+                pack_corners(&tri, order, self.out.window(self.window, true), &mut corners)
+            } else {
+                pack_corners(&tri, order, self.out.window(self.window, false), &mut corners)
+            };
             self.out.push(t, &corners[..window.stride()]);
             self.pushed += 1;
         }
