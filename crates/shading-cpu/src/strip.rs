@@ -378,17 +378,10 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
         self.count += first_row;
         let window = self.window(self.window, t.per_pixel);
         let colors = lit_corners::<MODEL>(&t, &Corners::new(corners, window));
-        let target = (self.rows, self.width);
+        let (inputs, rows, width) = (self.inputs, self.rows, self.width);
+        let (depth, pixels) = (&mut *self.depth, &mut *self.pixels);
         if MODEL != model::ADAPTIVE {
-            forward_triangle::<P, MODEL>(
-                self.inputs,
-                (&t, &colors),
-                target.0,
-                target.1,
-                self.depth,
-                self.pixels,
-            );
-            return;
+            return forward_triangle::<P, MODEL>(inputs, (&t, &colors), rows, width, depth, pixels);
         }
         if let (Some(deferral), true) = (&mut self.deferral, t.per_pixel) {
             self.per_pixel += first_row;
@@ -411,14 +404,7 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
         // pixel everywhere.)
         let mut t = t;
         t.per_pixel = t.per_pixel && t.regions.is_all();
-        forward_triangle::<P, { model::GOURAUD }>(
-            self.inputs,
-            (&t, &colors),
-            target.0,
-            target.1,
-            self.depth,
-            self.pixels,
-        );
+        forward_triangle::<P, { model::GOURAUD }>(inputs, (&t, &colors), rows, width, depth, pixels);
     }
 }
 
