@@ -500,6 +500,22 @@ pub(crate) fn forward_triangle<P: Pixel, const MODEL: u8>(
     for_each_lane_group(t, band, width, &mut ForwardLanes::<P, MODEL> { inputs, t, colors, depth, pixels });
 }
 
+crate::with_avx2! {
+    /// [`forward_triangle`], with AVX2 where the CPU has it, as a function of its own: a mixed
+    /// strip's first pass calls it for Gouraud (inlined into the mixed kernel, its loop lost
+    /// registers to the rest of that kernel; Gouraud's own strips keep it inlined, where a call
+    /// per triangle costs more than it gains).
+    #[inline(never)]
+    pub(crate) fn forward_triangle_apart[P: Pixel, const MODEL: u8][P, MODEL](
+        inputs: &ShadeInputs,
+        triangle: (&Triangle, &[Vec3; 3]),
+        band: (i32, i32),
+        width: usize,
+        depth: &mut [f32],
+        pixels: &mut [P],
+    ) => forward_triangle
+}
+
 /// What is done with each group of a triangle's lanes ([`for_each_lane_group`]; a trait with
 /// an inlined method, not a closure: a closure is compiled apart, without the AVX2 of the
 /// kernel it runs in).

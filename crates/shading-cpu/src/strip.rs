@@ -27,7 +27,9 @@ use crate::clip::classify;
 use crate::model::{self, AttributeWindow};
 use crate::pixel::Pixel;
 use crate::raster::{pixels_between, CullFace, Triangle};
-use crate::shade::{forward_triangle, lit_corners, mark_visible, Kernel, ShadeInputs};
+use crate::shade::{
+    forward_triangle, forward_triangle_apart, lit_corners, mark_visible, Kernel, ShadeInputs,
+};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 
 /// Rows per strip: the unit of parallel work of a strip-path frame.
@@ -404,7 +406,7 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
         // pixel everywhere.)
         let mut t = t;
         t.per_pixel = t.per_pixel && t.regions.is_all();
-        forward_triangle::<P, { model::GOURAUD }>(inputs, (&t, &colors), rows, width, depth, pixels);
+        forward_triangle_apart::<P, { model::GOURAUD }>(inputs, (&t, &colors), rows, width, depth, pixels);
     }
 }
 
