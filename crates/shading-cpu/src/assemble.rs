@@ -17,7 +17,7 @@ use crate::model::{
     flat_color, interpolation, lit_colors, lit_material, prefetch_vertex, triangle_vertices, AttributeWindow,
     Interpolation,
 };
-use crate::raster::{setup, CullFace, ScreenVertex, Triangle};
+use crate::raster::{dropped_before_setup, setup, CullFace, ScreenVertex, Triangle};
 use crate::vertex::{layout, project, Lighting, VertexScratch};
 
 /// Rows per band: the unit of parallel work (here, where triangles are binned by band).
@@ -668,6 +668,20 @@ pub(crate) fn prefetch_corners(job: &PartJob, corners: [usize; 3]) {
 #[inline(always)]
 pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize; 3], out: &mut S) -> usize {
     let PartJob { scene, object, part, scratch, lighting, target, how, window } = *job;
+    let outcodes = [scratch.outcodes[corners[0]], scratch.outcodes[corners[1]], scratch.outcodes[corners[2]]];
+    let class = classify(outcodes[0], outcodes[1], outcodes[2]);
+    // Wholly outside, or a face setup drops for its facing (a back face of a closed mesh,
+    // most often): none of its attributes is read. (Without culling, setup drops only faces
+    // without area, too rare to test for here.)
+    if class.is_none() {
+        return 0;
+    }
+    if target.cull != CullFace::None && class == Some(false) {
+        let snapped = [scratch.snapped[corners[0]], scratch.snapped[corners[1]], scratch.snapped[corners[2]]];
+        if dropped_before_setup(snapped, target.cull) {
+            return 0;
+        }
+    }
     let (shading, flat_source) = (how.shading, scene.flat_source);
     // A mixed frame keeps Phong's attributes for a triangle that may be shaded per pixel; one
     // known to be interpolated reads its lit colors only (the others stay zero).
@@ -704,8 +718,6 @@ pub(crate) fn set_up_triangle<S: Sink>(job: &PartJob, t: usize, corners: [usize;
     };
     let decide = Decide { mixed: how.mixed, per_pixel: shading.is_per_pixel(), gouraud };
     let projected = corners.map(|v| scratch.screen[v]);
-    let outcodes = corners.map(|v| scratch.outcodes[v]);
-    let class = classify(outcodes[0], outcodes[1], outcodes[2]);
     emit(out, window, (vertices, projected, class), flat, decide, target)
 }
 

@@ -131,6 +131,30 @@ fn planes(p: [(f64, f64); 3]) -> (f64, [(f64, f64); 3], (f64, f64)) {
     (area, q, (ox, oy))
 }
 
+/// Twice the signed area of the snapped corners `x`, `y` ([`snap`]), with y pointing down:
+/// negative for counter-clockwise in NDC.
+#[inline(always)]
+fn snapped_area(x: [i64; 3], y: [i64; 3]) -> i64 {
+    (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0])
+}
+
+/// Whether [`setup`] drops a triangle of signed `area` ([`snapped_area`]) for its area or
+/// its facing.
+#[inline(always)]
+fn dropped_by_area(area: i64, cull: CullFace) -> bool {
+    area == 0 || (area > 0 && cull == CullFace::Back) || (area < 0 && cull == CullFace::Front)
+}
+
+/// Whether [`setup`] will drop the triangle whose corners snap to `snapped` (as
+/// `VertexScratch::snapped` holds them) for its area or its facing: known before any of its
+/// attributes are read.
+#[inline(always)]
+pub(crate) fn dropped_before_setup(snapped: [[i32; 2]; 3], cull: CullFace) -> bool {
+    let x = [snapped[0][0] as i64, snapped[1][0] as i64, snapped[2][0] as i64];
+    let y = [snapped[0][1] as i64, snapped[1][1] as i64, snapped[2][1] as i64];
+    dropped_by_area(snapped_area(x, y), cull)
+}
+
 /// Sets up a triangle for a `width × height` viewport. Returns `None` for a triangle with
 /// no area, one covering no pixel centre's bounding box, or a face that `cull` drops.
 /// Front faces are counter-clockwise in normalized device coordinates, as in OpenGL.
@@ -138,19 +162,12 @@ fn planes(p: [(f64, f64); 3]) -> (f64, [(f64, f64); 3], (f64, f64)) {
 pub fn setup(mut v: [ScreenVertex; 3], width: u32, height: u32, cull: CullFace) -> Option<Triangle> {
     let mut x = [snap(v[0].x), snap(v[1].x), snap(v[2].x)];
     let mut y = [snap(v[0].y), snap(v[1].y), snap(v[2].y)];
-    // Twice the signed area with y pointing down: negative for counter-clockwise in NDC.
-    let area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
-    if area == 0 {
-        return None;
-    }
-    if area > 0 && cull == CullFace::Back {
+    let area = snapped_area(x, y);
+    if dropped_by_area(area, cull) {
         return None;
     }
     let swapped = area < 0;
     if swapped {
-        if cull == CullFace::Front {
-            return None;
-        }
         v.swap(1, 2);
         x.swap(1, 2);
         y.swap(1, 2);
@@ -693,6 +710,36 @@ mod tests {
         assert_eq!(ids_lanes, ids_spans, "{what}");
         let bits = |d: &[f32]| d.iter().map(|z| z.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&depth_lanes), bits(&depth_spans), "{what}");
+    }
+
+    #[test]
+    fn a_face_dropped_before_setup_is_one_setup_drops() {
+        // Random triangles (some degenerate: corners snapped onto each other, or in a line),
+        // each way round, for every cull mode: where the early test drops a face, setup drops
+        // it too; where setup keeps one, the early test keeps it; and facing alone decides.
+        let mut random = crate::test_numbers(0x51f1_5eed_0dd5_cafe);
+        let (width, height) = (64u32, 48u32);
+        let mut dropped = [0; 3];
+        for n in 0..6000 {
+            let mut tri = [0, 1, 2].map(|_| vertex(random() * 80.0 - 8.0, random() * 64.0 - 8.0));
+            match n % 5 {
+                0 => tri[2] = tri[0],
+                1 => (tri[2].x, tri[2].y) = (2.0 * tri[1].x - tri[0].x, 2.0 * tri[1].y - tri[0].y),
+                _ => {}
+            }
+            let snapped = tri.map(|v| [snap(v.x) as i32, snap(v.y) as i32]);
+            for (c, cull) in [CullFace::None, CullFace::Back, CullFace::Front].into_iter().enumerate() {
+                let early = dropped_before_setup(snapped, cull);
+                let kept = setup(tri, width, height, cull).is_some();
+                assert!(!(early && kept), "{tri:?} {cull:?}: dropped early, kept by setup");
+                dropped[c] += early as usize;
+            }
+        }
+        // Without culling only the faces without area; with it, about half besides.
+        assert!(
+            dropped[0] > 1000 && dropped[1] > dropped[0] + 1500 && dropped[2] > dropped[0] + 1500,
+            "{dropped:?}"
+        );
     }
 
     #[test]
