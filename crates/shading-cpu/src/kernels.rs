@@ -8,7 +8,7 @@ use lighting_math::Terms;
 use scene::Shading;
 
 use crate::model::{ADAPTIVE, FLAT, GOURAUD, PHONG};
-use crate::shade::{shade_band, shade_band_f64, Kernel};
+use crate::shade::{shade_band, shade_band_f64, shade_visible, Kernel, VisiblePass};
 use crate::strip::{forward_strip, StripKernel};
 use crate::vertex::Precision;
 use crate::Pixel;
@@ -37,13 +37,12 @@ pub(crate) enum FramePath<P> {
     /// Strip by strip (`strip.rs`): flat, Gouraud and (in f32) adaptive or mixed frames,
     /// without a texture or wireframe. The setup stage only bins the mesh triangles by strip;
     /// each strip sets its triangles up and shades them as it rasterizes, keeping no triangle
-    /// list; a mixed frame's strip keeps its per-pixel triangles (and their ids) for
-    /// `deferred`.
+    /// list; a mixed frame's strip keeps its per-pixel triangles for `per_pixel`.
     Strips {
         /// The strip kernel.
         kernel: StripKernel<P>,
-        /// A mixed frame's per-pixel pass over each strip's ids.
-        deferred: Option<Kernel<P>>,
+        /// A mixed frame's second pass over each strip's per-pixel triangles.
+        per_pixel: Option<VisiblePass<P>>,
     },
     /// Through a visibility buffer: triangles set up and binned by band (`assemble.rs`), each
     /// band rasterized into triangle ids and `deferred` shading each covered pixel once.
@@ -63,19 +62,30 @@ impl<P> FramePath<P> {
 /// The path and kernels of a frame of `key`.
 pub(crate) fn frame_path<P: Pixel>(key: &FrameKey) -> FramePath<P> {
     let FrameKey { model, precision, textured, wireframe, terms, strips } = *key;
-    let deferred = deferred_kernel(precision, model, textured, terms);
     match (model, textured, wireframe) {
         (Shading::Flat, false, false) if strips => {
-            FramePath::Strips { kernel: forward_strip::<P, FLAT>, deferred: None }
+            FramePath::Strips { kernel: forward_strip::<P, FLAT>, per_pixel: None }
         }
         (Shading::Gouraud, false, false) if strips => {
-            FramePath::Strips { kernel: forward_strip::<P, GOURAUD>, deferred: None }
+            FramePath::Strips { kernel: forward_strip::<P, GOURAUD>, per_pixel: None }
         }
         // The f64 kernel shades every pixel itself.
         (Shading::Adaptive, false, false) if strips && precision == Precision::F32 => {
-            FramePath::Strips { kernel: forward_strip::<P, ADAPTIVE>, deferred: Some(deferred) }
+            FramePath::Strips { kernel: forward_strip::<P, ADAPTIVE>, per_pixel: Some(visible_pass(terms)) }
         }
-        _ => FramePath::VisibilityBuffer { deferred },
+        _ => FramePath::VisibilityBuffer { deferred: deferred_kernel(precision, model, textured, terms) },
+    }
+}
+
+/// A mixed strip's second pass for the terms the scene needs.
+fn visible_pass<P: Pixel>(terms: Terms) -> VisiblePass<P> {
+    match (terms.specular, terms.attenuation, terms.blinn) {
+        (false, false, _) => shade_visible::<P, false, false, false>,
+        (false, true, _) => shade_visible::<P, false, true, false>,
+        (true, false, false) => shade_visible::<P, true, false, false>,
+        (true, true, false) => shade_visible::<P, true, true, false>,
+        (true, false, true) => shade_visible::<P, true, false, true>,
+        (true, true, true) => shade_visible::<P, true, true, true>,
     }
 }
 

@@ -193,8 +193,6 @@ pub struct Renderer {
     strips: Strips,
     /// Whether this frame is drawn strip by strip.
     on_strips: bool,
-    /// Whether its strips keep their per-pixel triangles for a deferred pass (a mixed frame).
-    strips_defer: bool,
     /// Every frame through the visibility buffer (for tests that compare the two paths).
     lists_only: bool,
     /// How many triangles the strips of a frame drawn strip by strip set up, and how many of
@@ -379,7 +377,6 @@ impl Renderer {
         };
         let path = frame_path::<P>(&key);
         self.on_strips = path.is_strips();
-        self.strips_defer = matches!(path, FramePath::Strips { deferred: Some(_), .. });
         let frame = Frame { view, view_projection, terms, textured, width, height, model };
         self.setup_triangles(scene, &frame);
         self.stage_times.setup = lap();
@@ -534,7 +531,7 @@ impl Renderer {
             if self.depth.is_empty() && scratch.depth.len() < band {
                 scratch.depth.resize(band, 1.0);
             }
-            if (!self.on_strips || self.strips_defer) && scratch.ids.len() < band {
+            if !self.on_strips && scratch.ids.len() < band {
                 scratch.ids.resize(band, u32::MAX);
             }
         }
@@ -571,7 +568,6 @@ impl Renderer {
             background: scene.output.background,
             srgb: scene.output.srgb,
             mixed: model == Shading::Adaptive,
-            forward_shaded: false,
         };
         let row = width as usize;
         let (triangles, bins, wireframe) = (self.set_up.triangles(), self.set_up.bins(), scene.wireframe);
@@ -579,7 +575,7 @@ impl Renderer {
         let (set_up, partial_clear) = (&self.set_up, !wireframe && scene.lines.is_empty());
         let kernel = match path {
             FramePath::VisibilityBuffer { deferred } => deferred,
-            FramePath::Strips { kernel, deferred } => {
+            FramePath::Strips { kernel, per_pixel } => {
                 let height = (target.len() / row.max(1)) as u32;
                 let strip_frame = StripFrame {
                     scene,
@@ -594,11 +590,7 @@ impl Renderer {
                     height,
                 };
                 let strip_rows = row * STRIP_ROWS;
-                let shade = |strip: usize,
-                             colors: &mut [P],
-                             depth: &mut [f32],
-                             ids: &mut [u32],
-                             list: &mut PerPixelList| {
+                let shade = |strip: usize, colors: &mut [P], depth: &mut [f32], list: &mut PerPixelList| {
                     let start = (strip * STRIP_ROWS) as i32;
                     let end = start + (colors.len() / row) as i32;
                     // Rasterization reads depth only across the columns the strip's triangles
@@ -608,7 +600,7 @@ impl Renderer {
                     for depth in depth.chunks_exact_mut(row) {
                         depth[clear.clone()].fill(1.0);
                     }
-                    let deferral = deferred.map(|kernel| Deferral { ids, list, kernel });
+                    let deferral = per_pixel.map(|pass| Deferral { list, pass });
                     kernel(&inputs, &strip_frame, ((start, end), row), depth, colors, deferral)
                 };
                 let sum = |a: (usize, usize), b: (usize, usize)| (a.0 + b.0, a.1 + b.1);
@@ -616,8 +608,8 @@ impl Renderer {
                 self.strip_triangles = if self.depth.is_empty() {
                     strips
                         .map(|(strip, colors)| {
-                            with_band_scratch(scratch, colors.len(), |depth, ids, list| {
-                                shade(strip, colors, depth, ids, list)
+                            with_band_scratch(scratch, colors.len(), |depth, _, list| {
+                                shade(strip, colors, depth, list)
                             })
                         })
                         .reduce(|| (0, 0), sum)
@@ -625,8 +617,8 @@ impl Renderer {
                     strips
                         .zip(self.depth.par_chunks_mut(strip_rows))
                         .map(|((strip, colors), depth)| {
-                            with_band_scratch(scratch, colors.len(), |_, ids, list| {
-                                shade(strip, colors, depth, ids, list)
+                            with_band_scratch(scratch, colors.len(), |_, _, list| {
+                                shade(strip, colors, depth, list)
                             })
                         })
                         .reduce(|| (0, 0), sum)
@@ -943,7 +935,7 @@ mod tests {
             scene.lines = if lines { scene::axes(1.5) } else { Vec::new() };
             for budget in [1e-12, lighting_math::DEFAULT_ERROR_BUDGET, f32::INFINITY] {
                 scene.error_budget = budget;
-                // The strips' buffers first hold another view's ids: none may be read.
+                // The strips' buffers first hold another view's depths and lists: none may be read.
                 let mut strips = Renderer::with_options(options).unwrap();
                 let mut other = scene.clone();
                 for eye in [[-0.9, 0.3, 2.0], [0.9, -0.2, 2.1]] {
@@ -951,7 +943,7 @@ mod tests {
                     strips.render(&other).unwrap();
                 }
                 let image = strips.render(&scene).unwrap();
-                assert!(strips.on_strips && strips.strips_defer);
+                assert!(strips.on_strips);
                 let mut listed = Renderer::with_options(options).unwrap();
                 listed.lists_only = true;
                 let expected = listed.render(&scene).unwrap();

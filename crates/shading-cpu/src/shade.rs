@@ -15,7 +15,7 @@ use crate::assemble::{CornerAttributes, Corners};
 use crate::light_lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::model::{self, AttributeWindow};
 use crate::raster::{LaneRow, Span, Triangle};
-use crate::simd::{blend, blend_f32};
+use crate::simd::blend_f32;
 use crate::vertex::{layout, ShadingFrame};
 use crate::Pixel;
 use lighting_math::{PerPixelRegions, SurfacePoint, Terms};
@@ -49,9 +49,6 @@ pub struct ShadeInputs<'a> {
     /// A frame of several models, or an adaptive one: each triangle's
     /// [`Triangle::per_pixel`] says whether it is shaded per pixel.
     pub mixed: bool,
-    /// Whether a forward pass has shaded the interpolated triangles already: pixels with no
-    /// id are then left as they are (not cleared to the background).
-    pub forward_shaded: bool,
 }
 
 /// The view rays of the target's pixels in f32: see [`scene::Camera::pixel_rays`].
@@ -175,20 +172,29 @@ fn uniform_attributes<const MODEL: u8>(
     x: i32,
     y: i32,
 ) -> Attributes {
+    if MODEL == model::FLAT && !texture {
+        return Attributes { color: splat(t.flat_color), ..Attributes::default() };
+    }
+    attributes_at::<MODEL>(t, corners, &weights_lanes(t, x, y), texture)
+}
+
+/// The attributes of triangle `t` at weights `w` in every lane ([`uniform_attributes`]).
+#[inline(always)]
+fn attributes_at<const MODEL: u8>(
+    t: &Triangle,
+    corners: &Corners,
+    w: &[Lanes; 3],
+    texture: bool,
+) -> Attributes {
     let interpolated = MODEL == model::GOURAUD || (MODEL == model::ADAPTIVE && !t.per_pixel);
     let mut a = Attributes::default();
-    if MODEL == model::FLAT && !texture {
-        a.color = splat(t.flat_color);
-        return a;
-    }
-    let w = weights_lanes(t, x, y);
     match MODEL {
         model::FLAT => a.color = splat(t.flat_color),
-        _ if interpolated => a.color = interpolate3(corners, &w, layout::COLOR),
+        _ if interpolated => a.color = interpolate3(corners, w, layout::COLOR),
         _ => {
-            a.position = interpolate3(corners, &w, layout::POSITION);
-            a.normal = interpolate3(corners, &w, layout::NORMAL);
-            a.color = interpolate3(corners, &w, layout::COLOR);
+            a.position = interpolate3(corners, w, layout::POSITION);
+            a.normal = interpolate3(corners, w, layout::NORMAL);
+            a.color = interpolate3(corners, w, layout::COLOR);
         }
     }
     if texture {
@@ -363,10 +369,8 @@ fn shade_band_body<
         let y = band_start + row as i32;
         let edges = if wireframe { &edges[row * width..(row + 1) * width] } else { &[] };
         let (first, last) = (columns.0.min(width), columns.1.min(width));
-        if !inputs.forward_shaded {
-            pixels[..first].fill(background);
-            pixels[last.max(first)..].fill(background);
-        }
+        pixels[..first].fill(background);
+        pixels[last.max(first)..].fill(background);
         let mut start = first;
         while start < last {
             let id = ids[start];
@@ -379,9 +383,7 @@ fn shade_band_body<
                 while end < last && ids[end] == u32::MAX {
                     end += 1;
                 }
-                if !inputs.forward_shaded {
-                    pixels[start..end].fill(background);
-                }
+                pixels[start..end].fill(background);
                 start = end;
                 continue;
             }
@@ -631,33 +633,83 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
     P::store_masked(&color, inputs.srgb, &mask, &mut pixels[first..first + stored]);
 }
 
-/// A mixed frame's second pass: leaves `id` in `ids` wherever triangle `t` (shaded per pixel
-/// in all or some of its regions) is what the first pass kept (its depth is the buffer's) and
-/// the pixel lies in a per-pixel region. Interpolated triangles never touch `ids`, and the
-/// deferred pass shades only the pixels left there. (Of exactly equal depths, the first pass
-/// kept the first triangle and this one names the last: a tie of coplanar surfaces.)
+/// A mixed frame's second pass over a strip: shades, per pixel, each listed triangle
+/// (`inputs.triangles`, shaded per pixel in all or some of its regions) wherever it is what
+/// the first pass kept (its depth is the buffer's) and the pixel lies in a per-pixel region,
+/// over the first pass's interpolated colour. So no pixel is shaded per pixel twice, nor one
+/// that is hidden. (Of exactly equal depths, the first pass kept the first triangle and this
+/// one shades the last: a tie of coplanar surfaces, as the frame list's deferred pass does.)
+/// The same weights, attributes and equation as the frame list's deferred pass, so the same
+/// colour bit for bit.
 #[inline(always)]
-pub(crate) fn mark_visible(
-    (id, t): (u32, &Triangle),
+fn shade_visible_body<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
+    inputs: &ShadeInputs,
     band: (i32, i32),
     width: usize,
     depth: &[f32],
-    ids: &mut [u32],
+    pixels: &mut [P],
 ) {
-    for_each_lane_group(t, band, width, &mut MarkLanes { id, t, partial: !t.regions.is_all(), depth, ids });
+    let window = model::window(model::ADAPTIVE, false);
+    for (id, t) in inputs.triangles.iter().enumerate() {
+        let (o, p) = inputs.parts[t.part as usize];
+        let frame = &inputs.frames[o as usize];
+        let mut lanes = VisibleLanes::<P, SPECULAR, ATTENUATION, BLINN> {
+            inputs,
+            t,
+            corners: inputs.attributes.of(id as u32, window),
+            material: &inputs.scene.objects[o as usize].parts[p as usize].material,
+            frame,
+            power: inputs.powers[t.part as usize],
+            plane: inputs.planes.get(id).filter(|_| frame.at_eye).copied(),
+            partial: !t.regions.is_all(),
+            depth,
+            pixels,
+        };
+        for_each_lane_group(t, band, width, &mut lanes);
+    }
 }
 
-/// The second pass's lanes ([`mark_visible`]).
-struct MarkLanes<'a> {
-    id: u32,
+crate::with_avx2! {
+    /// A mixed strip's second pass ([`VisiblePass`]), with AVX2 where the CPU has it.
+    #[inline(never)]
+    pub(crate) fn shade_visible[
+        P: Pixel,
+        const SPECULAR: bool,
+        const ATTENUATION: bool,
+        const BLINN: bool,
+    ][P, SPECULAR, ATTENUATION, BLINN](
+        inputs: &ShadeInputs,
+        band: (i32, i32),
+        width: usize,
+        depth: &[f32],
+        pixels: &mut [P],
+    ) => shade_visible_body
+}
+
+/// A mixed strip's second pass: one instantiation of [`shade_visible`] for the terms the
+/// scene needs. The arguments: inputs (the strip's per-pixel triangles), the strip's rows
+/// (first, end), the width, and the strip's depth and pixels.
+pub(crate) type VisiblePass<P> = fn(&ShadeInputs, (i32, i32), usize, &[f32], &mut [P]);
+
+/// The second pass's lanes ([`shade_visible`]).
+struct VisibleLanes<'a, 'b, P, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> {
+    inputs: &'a ShadeInputs<'b>,
     t: &'a Triangle,
+    corners: Corners<'a>,
+    material: &'a lighting_math::Material,
+    frame: &'a ShadingFrame,
+    power: Power,
+    /// Its plane, where its object is shaded from the eye ([`rebuild_positions`]).
+    plane: Option<[f32; 4]>,
     /// Whether it interpolates some regions.
     partial: bool,
     depth: &'a [f32],
-    ids: &'a mut [u32],
+    pixels: &'a mut [P],
 }
 
-impl LaneGroup for MarkLanes<'_> {
+impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> LaneGroup
+    for VisibleLanes<'_, '_, P, SPECULAR, ATTENUATION, BLINN>
+{
     #[inline(always)]
     fn lanes(&mut self, row: &LaneRow, x: i32) {
         let (depth, t) = (self.depth, self.t);
@@ -678,28 +730,35 @@ impl LaneGroup for MarkLanes<'_> {
         if crate::simd::sign_bits(&mask) == 0 {
             return;
         }
+        let w = weights_lanes(t, x, row.y);
         if self.partial {
-            let per_pixel = regions_lanes(t.regions, &weights_lanes(t, x, row.y));
+            let per_pixel = regions_lanes(t.regions, &w);
             for i in 0..LANES {
                 mask[i] &= per_pixel[i];
             }
+            if crate::simd::sign_bits(&mask) == 0 {
+                return;
+            }
         }
-        mark_ids(&mask, &[self.id; LANES], first, self.ids);
-    }
-}
-
-/// Writes `marks[i]` into `ids[first + i]` where `mask[i]` is set (lanes past the band's end
-/// dropped).
-#[inline(always)]
-fn mark_ids(mask: &Mask, marks: &[u32; LANES], first: usize, ids: &mut [u32]) {
-    if first + LANES <= ids.len() {
-        let ids: &mut [u32; LANES] = (&mut ids[first..first + LANES]).try_into().unwrap();
-        // Bitwise (a select per lane became eight scalar stores).
-        *ids = blend(mask, marks, ids);
-    } else {
-        for ((slot, &m), &mark) in ids[first..].iter_mut().zip(mask).zip(marks) {
-            *slot = if m != 0 { mark } else { *slot };
+        let mut a = attributes_at::<{ model::ADAPTIVE }>(t, &self.corners, &w, false);
+        if let Some(plane) = &self.plane {
+            let planes = std::slice::from_ref(plane);
+            rebuild_positions(&self.inputs.rays, planes, (0, None), LANES, (x, row.y), &mut a.position);
         }
+        let mut lit = Vec3Lanes::default();
+        shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
+            &self.frame.lights,
+            (self.material, self.material.emission),
+            self.power,
+            self.frame.view,
+            &a.position,
+            &a.normal,
+            &a.color,
+            LANES,
+            &mut lit,
+        );
+        let stored = LANES.min(self.pixels.len() - first);
+        P::store_masked(&lit, self.inputs.srgb, &mask, &mut self.pixels[first..first + stored]);
     }
 }
 

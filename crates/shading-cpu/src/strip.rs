@@ -3,9 +3,9 @@
 //! while it is still in registers: no list of set-up triangles is written to memory and read
 //! back. An adaptive strip draws every triangle interpolated first (Gouraud's arithmetic, its
 //! lit corners) and lists only those shaded per pixel (in some or all of their regions). Once
-//! it has rasterized everything, each listed triangle leaves its id in the strip's own
-//! visibility buffer where its depth is still the buffer's (and its region is per pixel), and
-//! the deferred kernel shades just those pixels.
+//! it has rasterized everything, each listed triangle is rasterized again and shaded per pixel
+//! where its depth is still the buffer's (and its region is per pixel): each visible pixel
+//! once, with no visibility buffer.
 //!
 //! The setup stage transforms (and lights) the vertices and bins each mesh triangle, in
 //! parallel chunks of [`CHUNK`], by the strips of [`STRIP_ROWS`] rows its bounding box reaches
@@ -27,9 +27,7 @@ use crate::clip::classify;
 use crate::model::{self, AttributeWindow};
 use crate::pixel::Pixel;
 use crate::raster::{pixels_between, CullFace, Triangle};
-use crate::shade::{
-    forward_triangle, forward_triangle_apart, lit_corners, mark_visible, Kernel, ShadeInputs,
-};
+use crate::shade::{forward_triangle, forward_triangle_apart, lit_corners, ShadeInputs, VisiblePass};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 
 /// Rows per strip: the unit of parallel work of a strip-path frame.
@@ -299,8 +297,8 @@ pub(crate) struct StripFrame<'a> {
     pub height: u32,
 }
 
-/// A strip's triangles shaded per pixel (in a mixed frame), kept for the deferred pass once
-/// the strip has rasterized them all: the strip's visibility buffer names them.
+/// A strip's triangles shaded per pixel (in a mixed frame), kept for the second pass once
+/// the strip has rasterized them all.
 #[derive(Default)]
 pub(crate) struct PerPixelList {
     triangles: Vec<Triangle>,
@@ -308,8 +306,6 @@ pub(crate) struct PerPixelList {
     attributes: Vec<f32>,
     /// Their planes, where their object is shaded from the eye (else zero).
     planes: Vec<[f32; 4]>,
-    /// The columns `low..high` they reach.
-    columns: (usize, usize),
 }
 
 impl PerPixelList {
@@ -318,16 +314,13 @@ impl PerPixelList {
         self.triangles.clear();
         self.attributes.clear();
         self.planes.clear();
-        self.columns = (usize::MAX, 0);
     }
 }
 
-/// The strip's own buffers for its per-pixel triangles (a mixed frame): its visibility
-/// buffer (`ids`, its rows), the list, and the pass that shades them.
+/// A mixed frame's strip's per-pixel triangles: the list, and the pass that shades them.
 pub(crate) struct Deferral<'a, P> {
-    pub ids: &'a mut [u32],
     pub list: &'a mut PerPixelList,
-    pub kernel: Kernel<P>,
+    pub pass: VisiblePass<P>,
 }
 
 /// The mesh triangle being set up, for the plane of a per-pixel piece of an object shaded
@@ -353,7 +346,7 @@ struct ForwardSink<'a, 'b, P: Pixel, const MODEL: u8> {
     /// those are shaded per pixel.
     count: usize,
     per_pixel: usize,
-    /// A mixed frame's visibility buffer and list.
+    /// A mixed frame's list of per-pixel triangles.
     deferral: Option<Deferral<'a, P>>,
     /// The mesh triangle being set up.
     mesh_triangle: Option<MeshTriangle<'a>>,
@@ -397,10 +390,9 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
                 _ => [0.0; 4],
             };
             list.planes.push(plane);
-            list.columns = (list.columns.0.min(t.x0 as usize), list.columns.1.max(t.x1 as usize));
         }
         // The first pass: every triangle interpolated, by Gouraud's arithmetic (a per-pixel
-        // triangle's per-pixel lanes are shaded again by the deferred pass), or its depth
+        // triangle's per-pixel lanes are shaded again by the second pass), or its depth
         // alone where it has no lit corners.
         // (Gouraud's kernel reads `per_pixel` as "its depth only": so where it is shaded per
         // pixel everywhere.)
@@ -490,9 +482,8 @@ fn set_up_entry<'a, P: Pixel, const MODEL: u8>(
 
 /// Sets up and shades rows `rows` (first, end) of a strip-path frame into the strip's `depth`
 /// (cleared where read) and `pixels` (filled with the background first), then (a mixed
-/// frame) shades its per-pixel triangles' pixels from its visibility buffer; returns how
-/// many triangles it set up whose first row is in the strip, and how many of those are
-/// shaded per pixel.
+/// frame) shades its per-pixel triangles' visible pixels; returns how many triangles it set
+/// up whose first row is in the strip, and how many of those are shaded per pixel.
 #[inline(always)]
 fn forward_strip_body<P: Pixel, const MODEL: u8>(
     inputs: &ShadeInputs,
@@ -525,24 +516,14 @@ fn forward_strip_body<P: Pixel, const MODEL: u8>(
     let (count, per_pixel) = (sink.count, sink.per_pixel);
     if let Some(deferral) = sink.deferral.filter(|d| !d.list.triangles.is_empty()) {
         let list = &*deferral.list;
-        // The second pass: the per-pixel triangles' kept pixels named in the visibility buffer.
-        let (low, high) = list.columns;
-        for ids in deferral.ids.chunks_exact_mut(width) {
-            ids[low.min(high)..high.min(width)].fill(u32::MAX);
-        }
-        for (id, t) in list.triangles.iter().enumerate() {
-            mark_visible((id as u32, t), rows, width, sink.depth, deferral.ids);
-        }
-        let any_plane = list.planes.iter().any(|p| *p != [0.0; 4]);
-        let deferred = ShadeInputs {
+        // The second pass: each per-pixel triangle shaded where the first pass kept it.
+        let listed = ShadeInputs {
             triangles: &list.triangles,
             attributes: CornerAttributes { data: &list.attributes, window },
-            planes: if any_plane { &list.planes } else { &[] },
-            mixed: true,
-            forward_shaded: true,
+            planes: &list.planes,
             ..*inputs
         };
-        (deferral.kernel)(&deferred, rows.0, width, list.columns, deferral.ids, &[], sink.pixels);
+        (deferral.pass)(&listed, rows, width, sink.depth, sink.pixels);
     }
     (count, per_pixel)
 }
