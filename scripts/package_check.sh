@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The crates as crates.io would serve them: every package (the five libraries and the
-# `ilumina` command) packaged and verified by cargo, `cargo test` run inside each unpacked
-# tarball, and a new crate that depends on the tarballs only (.ci/user-crate) built and run.
+# `ilumina` command) packaged, `cargo test` run inside each unpacked tarball (each built from
+# its packaged files only, against the other tarballs), and a new crate that depends on the
+# tarballs only (.ci/user-crate) built and run.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$PWD
@@ -21,7 +22,11 @@ rm -rf target/package
 rm -rf target/debug/.fingerprint/ilumina-* target/debug/deps/libilumina_* target/debug/deps/ilumina_*
 packages=()
 for crate in "${crates[@]}"; do packages+=(-p "$crate"); done
-CARGO_PROFILE_DEV_DEBUG=false cargo package -j2 --allow-dirty "${packages[@]}"
+# Not cargo's own verification: it builds each package with the package's default profile,
+# that is every dependency once more, for nothing the tarballs' tests below do not build
+# (each tarball's library and tests, against the other tarballs): from an empty target it
+# took 12.9 minutes of a 2-core machine.
+cargo package -j2 --allow-dirty --no-verify "${packages[@]}"
 
 # A workspace of the unpacked tarballs, each dependency on another resolved to its unpacked
 # copy ([patch.crates-io], as if published), with the repository's lock file and build
