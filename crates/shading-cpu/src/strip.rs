@@ -395,7 +395,8 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
         // triangle's per-pixel lanes are shaded again by the second pass), or its depth
         // alone where it has no lit corners.
         // (Gouraud's kernel reads `per_pixel` as "its depth only": so where it is shaded per
-        // pixel everywhere.)
+        // pixel everywhere. A flag of the triangle, not an argument: as an argument, this
+        // out-of-line call lost its code generation, +12% a frame.)
         let mut t = t;
         t.per_pixel = t.per_pixel && t.regions.is_all();
         forward_triangle_apart::<P, { model::GOURAUD }>(inputs, (&t, &colors), rows, width, depth, pixels);
