@@ -8,18 +8,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root=$PWD
 crates=(ilumina-lighting-math ilumina-mesh ilumina-scene ilumina-shading-cpu ilumina-shading-gpu ilumina)
 version=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
-# Cargo verifies each package against the others through a temporary registry whose crates it
-# unpacks under $CARGO_HOME/registry/src/-<hash>/ and never unpacks again: a checkout at the same
-# path (a reused CI machine) would verify against the last run's sources of the same version.
-rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/ilumina* "${CARGO_HOME:-$HOME/.cargo}"/registry/cache/-*/ilumina*
-# The verification builds too: a package's files carry one fixed time, so a dependency built
-# from the last run's package of the same version (same path, same time) would pass for up to
-# date, and a package would be verified against an older copy of the crates it uses.
+# No tarball of an earlier run is unpacked below.
 rm -rf target/package
-# Cargo takes a registry crate's build for up to date whatever its sources (a registry's crates
-# never change), so a reused target would link the verification against our crates' last build
-# of the same name and version: those builds go (ours only; the dependencies' stay).
-rm -rf target/debug/.fingerprint/ilumina-* target/debug/deps/libilumina_* target/debug/deps/ilumina_*
 packages=()
 for crate in "${crates[@]}"; do packages+=(-p "$crate"); done
 # Not cargo's own verification: it builds each package with the package's default profile,

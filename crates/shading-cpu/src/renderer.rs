@@ -911,7 +911,7 @@ mod tests {
         // An adaptive sphere with a tight highlight that the near plane cuts (clipped pieces),
         // a flat torus and a Phong cube over an adaptive ground plane shaded from the eye (its
         // planes formed for the rebuilt positions), with and without lines. With a budget no
-        // interpolation meets every adaptive triangle is shaded per pixel: the strips' deferred
+        // interpolation meets every adaptive triangle is shaded per pixel: the strips' second
         // pass must give the frame list's image bit for bit. At the default budget the strips
         // also interpolate the regions of a per-pixel triangle the bound allows (the list
         // shades all of such a triangle per pixel): within the budget of the list's image.

@@ -549,7 +549,7 @@ impl<P: Pixel, const MODEL: u8> LaneGroup for ForwardLanes<'_, '_, P, MODEL> {
 pub(crate) fn lit_corners<const MODEL: u8>(t: &Triangle, corners: &Corners) -> [Vec3; 3] {
     match MODEL {
         model::FLAT => [Vec3::ZERO; 3],
-        // Shaded per pixel everywhere: the deferred pass shades every pixel it keeps.
+        // Shaded per pixel everywhere: the second pass shades every pixel it keeps.
         model::ADAPTIVE if t.per_pixel && t.regions.is_all() => [Vec3::ZERO; 3],
         model::ADAPTIVE if t.per_pixel => corner_values(corners, layout::LIT),
         _ => corner_values(corners, layout::COLOR),
@@ -619,7 +619,7 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
         depth[first..].copy_from_slice(&d[..n]);
     }
     // A mixed frame's triangle shaded per pixel everywhere (the first pass gives Gouraud's
-    // kernel only those as `per_pixel`): its depth only, since the deferred pass shades every
+    // kernel only those as `per_pixel`): its depth only, since the second pass shades every
     // pixel it keeps.
     if crate::simd::sign_bits(&mask) == 0 || (MODEL == model::GOURAUD && t.per_pixel) {
         return;
@@ -745,6 +745,8 @@ impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
             let planes = std::slice::from_ref(plane);
             rebuild_positions(&self.inputs.rays, planes, (0, None), LANES, (x, row.y), &mut a.position);
         }
+        // All 8 lanes, those the mask drops unstored: a dropped lane (outside the triangle)
+        // that the plain normalization cannot take is shaded exactly, at a scalar cost, rarely.
         let mut lit = Vec3Lanes::default();
         shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
             &self.frame.lights,
