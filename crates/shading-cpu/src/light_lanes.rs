@@ -333,7 +333,13 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
         for i in 0..LANES {
             attenuated[i] = factor[i] * spot[i];
         }
-        factor = blend_f32(&above(&spot, 0.0), &attenuated, &[0.0; LANES]);
+        let inside = above(&spot, 0.0);
+        // No lane inside the cone: the light adds exactly nothing (a zero factor times
+        // saturated terms), so its terms are skipped.
+        if sign_bits(&inside) == 0 {
+            continue;
+        }
+        factor = blend_f32(&inside, &attenuated, &[0.0; LANES]);
         let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
         add_direct::<SPECULAR, BLINN>(
             &mut sum,
@@ -474,6 +480,71 @@ mod tests {
             check::<true, false, false>(shininess);
             check::<false, true, false>(shininess);
             check::<false, false, false>(shininess);
+        }
+    }
+
+    /// A narrow spot over groups of lanes all outside its cone (its terms skipped), all inside,
+    /// and mixed: every lane as lighting-math shades it, and a group outside exactly as
+    /// without the spot.
+    #[test]
+    fn a_spot_outside_every_lane_adds_exactly_nothing() {
+        let ambient = Light::Ambient(AmbientLight::new(Vec3::splat(0.2)).unwrap());
+        let spot = Light::Spot(SpotLight {
+            position: Vec3::new(0.0, 0.0, 3.0),
+            direction: Vec3::NEG_Z,
+            cone: SpotCone::from_degrees(10.0, 10.0, 8.0).unwrap(),
+            attenuation: Attenuation::new(1.0, 0.0, 0.1).unwrap(),
+            la: Vec3::ZERO,
+            ld: Vec3::splat(0.9),
+            ls: Vec3::splat(0.7),
+        });
+        let (with, without) = (LightSet::new(&[ambient, spot]), LightSet::new(&[ambient]));
+        let material = material(30.0);
+        let eye = Eye::At(Vec3::new(0.0, 0.0, 4.0));
+        // Lane i at x = offset + step·i on the plane z = 0 (the cone's radius there: 0.53).
+        for (offset, step, inside) in [(0.8, 0.1, 0), (-0.2, 0.05, LANES), (0.3, 0.05, 5)] {
+            let (mut p, mut n, mut c) = (Vec3Lanes::default(), Vec3Lanes::default(), Vec3Lanes::default());
+            for i in 0..LANES {
+                p.set(i, Vec3::new(offset + step * i as f32, 0.1, 0.0));
+                n.set(i, Vec3::new(0.1, 0.0, 1.0));
+                c.set(i, Vec3::ONE);
+            }
+            let shade = |lights: &LightSet| {
+                let mut out = Vec3Lanes::default();
+                let lit = (&material, material.emission);
+                shade_lanes::<true, true, false>(
+                    lights,
+                    lit,
+                    Power::new(30.0),
+                    eye,
+                    &p,
+                    &n,
+                    &c,
+                    LANES,
+                    &mut out,
+                );
+                out
+            };
+            let out = shade(&with);
+            let mut lit_lanes = 0;
+            for i in 0..LANES {
+                let point = SurfacePoint::new(p.get(i), n.get(i), c.get(i));
+                let expected = with.shade_with::<true, true, false>(&material, point, eye);
+                assert!(
+                    (out.get(i) - expected).abs().max_element() <= 1e-5,
+                    "lane {i}: {} vs {expected}",
+                    out.get(i)
+                );
+                let unlit = without.shade_with::<true, true, false>(&material, point, eye);
+                lit_lanes += usize::from(expected.x > unlit.x + 1e-3);
+            }
+            assert_eq!(lit_lanes, inside, "lanes inside the cone at offset {offset}");
+            if inside == 0 {
+                let alone = shade(&without);
+                for i in 0..LANES {
+                    assert_eq!(out.get(i).to_array(), alone.get(i).to_array());
+                }
+            }
         }
     }
 

@@ -14,6 +14,9 @@ pub trait Pixel: Copy + Send + Sync + 'static {
     fn store(lanes: &Vec3Lanes, srgb: bool, out: &mut [Self]);
     /// Stores lane `i` where `mask[i]` is set, for the first `out.len()` lanes.
     fn store_masked(lanes: &Vec3Lanes, srgb: bool, mask: &Mask, out: &mut [Self]);
+    /// Stores lane `i` at `out[indices[i]]`, for the first `indices.len()` (at most
+    /// [`LANES`]) lanes; an index past `out` is skipped.
+    fn store_at(lanes: &Vec3Lanes, srgb: bool, indices: &[u32], out: &mut [Self]);
 }
 
 impl Pixel for Vec3 {
@@ -33,6 +36,15 @@ impl Pixel for Vec3 {
     fn store_masked(lanes: &Vec3Lanes, _srgb: bool, mask: &Mask, out: &mut [Self]) {
         for (i, out) in out.iter_mut().enumerate() {
             if mask[i] != 0 {
+                *out = lanes.get(i);
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn store_at(lanes: &Vec3Lanes, _srgb: bool, indices: &[u32], out: &mut [Self]) {
+        for (i, &k) in indices.iter().enumerate() {
+            if let Some(out) = out.get_mut(k as usize) {
                 *out = lanes.get(i);
             }
         }
@@ -81,6 +93,23 @@ impl Pixel for [u8; 4] {
         }
         for (out, packed) in out.iter_mut().zip(pack(lanes)) {
             *out = packed.to_le_bytes();
+        }
+    }
+
+    #[inline(always)]
+    fn store_at(lanes: &Vec3Lanes, srgb: bool, indices: &[u32], out: &mut [Self]) {
+        if srgb {
+            for (i, &k) in indices.iter().enumerate() {
+                if let Some(out) = out.get_mut(k as usize) {
+                    *out = Self::from_linear(lanes.get(i), true);
+                }
+            }
+            return;
+        }
+        for (&k, packed) in indices.iter().zip(pack(lanes)) {
+            if let Some(out) = out.get_mut(k as usize) {
+                *out = packed.to_le_bytes();
+            }
         }
     }
 

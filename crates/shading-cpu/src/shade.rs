@@ -82,16 +82,26 @@ fn rebuild_positions(
     (x, y): (i32, i32),
     position: &mut Vec3Lanes,
 ) {
-    let row = rays.start + rays.down * (y as f32 + 0.5);
     for i in 0..count {
-        let plane = planes[ids.map_or(id, |ids| ids[i]) as usize];
-        let normal = Vec3::new(plane[0], plane[1], plane[2]);
-        let ray = row + rays.across * ((x + i as i32) as f32 + 0.5);
-        let along = normal.dot(ray);
-        // A ray in the plane (or a plane not formed) keeps the interpolated position.
-        if along.abs() > 1e-6 * ray.length() {
-            position.set(i, ray * (plane[3] / along));
+        let plane = &planes[ids.map_or(id, |ids| ids[i]) as usize];
+        if let Some(p) = rebuilt_position(rays, plane, (x + i as i32, y)) {
+            position.set(i, p);
         }
+    }
+}
+
+/// [`rebuild_positions`] of one pixel `(x, y)`: `None` where its ray lies in the plane.
+#[inline(always)]
+fn rebuilt_position(rays: &PixelRays, plane: &[f32; 4], (x, y): (i32, i32)) -> Option<Vec3> {
+    let row = rays.start + rays.down * (y as f32 + 0.5);
+    let normal = Vec3::new(plane[0], plane[1], plane[2]);
+    let ray = row + rays.across * (x as f32 + 0.5);
+    let along = normal.dot(ray);
+    // A ray in the plane (or a plane not formed) keeps the interpolated position.
+    if along.abs() > 1e-6 * ray.length() {
+        Some(ray * (plane[3] / along))
+    } else {
+        None
     }
 }
 
@@ -650,13 +660,18 @@ fn shade_visible_body<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, c
     pixels: &mut [P],
 ) {
     let window = model::window(model::ADAPTIVE, false);
+    let mut pending = Pending::default();
     for (id, t) in inputs.triangles.iter().enumerate() {
         let (o, p) = inputs.parts[t.part as usize];
         let frame = &inputs.frames[o as usize];
         let mut lanes = VisibleLanes::<P, SPECULAR, ATTENUATION, BLINN> {
             inputs,
             t,
-            corners: inputs.attributes.of(id as u32, window),
+            corners: {
+                let corners = inputs.attributes.of(id as u32, window);
+                let values = |at| corner_values(&corners, at);
+                [values(layout::POSITION), values(layout::NORMAL), values(layout::COLOR)]
+            },
             material: &inputs.scene.objects[o as usize].parts[p as usize].material,
             frame,
             power: inputs.powers[t.part as usize],
@@ -664,8 +679,15 @@ fn shade_visible_body<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, c
             partial: !t.regions.is_all(),
             depth,
             pixels,
+            pending: &mut pending,
+            band_start: band.0,
+            width,
         };
         for_each_lane_group(t, band, width, &mut lanes);
+        let left = lanes.pending.len;
+        if left > 0 {
+            lanes.shade_pending(left);
+        }
     }
 }
 
@@ -695,7 +717,8 @@ pub(crate) type VisiblePass<P> = fn(&ShadeInputs, (i32, i32), usize, &[f32], &mu
 struct VisibleLanes<'a, 'b, P, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> {
     inputs: &'a ShadeInputs<'b>,
     t: &'a Triangle,
-    corners: Corners<'a>,
+    /// Its corners' positions, normals and colours.
+    corners: [[Vec3; 3]; 3],
     material: &'a lighting_math::Material,
     frame: &'a ShadingFrame,
     power: Power,
@@ -705,6 +728,105 @@ struct VisibleLanes<'a, 'b, P, const SPECULAR: bool, const ATTENUATION: bool, co
     partial: bool,
     depth: &'a [f32],
     pixels: &'a mut [P],
+    /// Its visible per-pixel pixels not shaded yet.
+    pending: &'a mut Pending,
+    /// The strip's first row and its width (a pixel's place from its index).
+    band_start: i32,
+    width: usize,
+}
+
+/// The pixels of one triangle that the second pass has found visible and per pixel, gathered
+/// across its rows until they fill the [`LANES`] of one call of the equation: a row's group
+/// of lanes holds fewer (4.8 of 8 under the bench's narrow spot), its ends and the regions
+/// the triangle interpolates left out.
+struct Pending {
+    /// Each pixel's weights, as [`weights_lanes`] gave them in its row.
+    weights: [[f32; 2 * LANES]; 3],
+    /// Its index in the strip's buffers.
+    index: [u32; 2 * LANES],
+    /// How many are waiting (below [`LANES`] between groups).
+    len: usize,
+}
+
+impl Default for Pending {
+    fn default() -> Self {
+        Pending { weights: [[0.0; 2 * LANES]; 3], index: [0; 2 * LANES], len: 0 }
+    }
+}
+
+impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
+    VisibleLanes<'_, '_, P, SPECULAR, ATTENUATION, BLINN>
+{
+    /// Shades the first `count` (`1..=LANES`) pending pixels and keeps the rest waiting.
+    #[inline(always)]
+    fn shade_pending(&mut self, count: usize) {
+        let pending = &mut *self.pending;
+        let mut w = [[0.0; LANES]; 3];
+        for k in 0..3 {
+            w[k] = first_lanes(&pending.weights[k]);
+            // Lanes past `count` repeat lane 0: shaded, harmlessly, and not stored.
+            for i in count..LANES {
+                w[k][i] = w[k][0];
+            }
+        }
+        let [position, normal, color] = &self.corners;
+        let mut a = Attributes {
+            position: interpolate_values(position, &w),
+            normal: interpolate_values(normal, &w),
+            color: interpolate_values(color, &w),
+            ..Attributes::default()
+        };
+        if let Some(plane) = &self.plane {
+            for i in 0..count {
+                // The pixel's column and row, from its index in the strip's buffers.
+                let (index, width) = (pending.index[i] as usize, self.width);
+                let at = ((index % width) as i32, self.band_start + (index / width) as i32);
+                if let Some(p) = rebuilt_position(&self.inputs.rays, plane, at) {
+                    a.position.set(i, p);
+                }
+            }
+            for i in count..LANES {
+                a.position.set(i, a.position.get(0));
+            }
+        }
+        let mut lit = Vec3Lanes::default();
+        shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
+            &self.frame.lights,
+            (self.material, self.material.emission),
+            self.power,
+            self.frame.view,
+            &a.position,
+            &a.normal,
+            &a.color,
+            count,
+            &mut lit,
+        );
+        P::store_at(&lit, self.inputs.srgb, &pending.index[..count], self.pixels);
+        // The rest (fewer than LANES) moves down: fixed-size copies, where a copy of the
+        // rest's length calls `memmove`.
+        for k in 0..3 {
+            pending.weights[k] = shifted(&pending.weights[k]);
+        }
+        pending.index = shifted(&pending.index);
+        pending.len -= count;
+    }
+}
+
+/// The first [`LANES`] of a queue of twice as many.
+#[inline(always)]
+fn first_lanes<T: Copy + Default>(queue: &[T; 2 * LANES]) -> [T; LANES] {
+    // (Copies of a constant length: a few vector moves, no `memmove` call.)
+    let mut out = [T::default(); LANES];
+    out.copy_from_slice(&queue[..LANES]);
+    out
+}
+
+/// A queue of `2 × LANES` with its second half moved into the first (a full group shaded).
+#[inline(always)]
+fn shifted<T: Copy>(queue: &[T; 2 * LANES]) -> [T; 2 * LANES] {
+    let mut out = *queue;
+    out[..LANES].copy_from_slice(&queue[LANES..]);
+    out
 }
 
 impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> LaneGroup
@@ -740,27 +862,20 @@ impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
                 return;
             }
         }
-        let mut a = attributes_at::<{ model::ADAPTIVE }>(t, &self.corners, &w, false);
-        if let Some(plane) = &self.plane {
-            let planes = std::slice::from_ref(plane);
-            rebuild_positions(&self.inputs.rays, planes, (0, None), LANES, (x, row.y), &mut a.position);
+        let pending = &mut *self.pending;
+        let mut bits = crate::simd::sign_bits(&mask);
+        while bits != 0 {
+            let (i, q) = (bits.trailing_zeros() as usize, pending.len);
+            for k in 0..3 {
+                pending.weights[k][q] = w[k][i];
+            }
+            pending.index[q] = (first + i) as u32;
+            pending.len = q + 1;
+            bits &= bits - 1;
         }
-        // All 8 lanes, those the mask drops unstored: a dropped lane (outside the triangle)
-        // that the plain normalization cannot take is shaded exactly, at a scalar cost, rarely.
-        let mut lit = Vec3Lanes::default();
-        shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
-            &self.frame.lights,
-            (self.material, self.material.emission),
-            self.power,
-            self.frame.view,
-            &a.position,
-            &a.normal,
-            &a.color,
-            LANES,
-            &mut lit,
-        );
-        let stored = LANES.min(self.pixels.len() - first);
-        P::store_masked(&lit, self.inputs.srgb, &mask, &mut self.pixels[first..first + stored]);
+        if pending.len >= LANES {
+            self.shade_pending(LANES);
+        }
     }
 }
 
