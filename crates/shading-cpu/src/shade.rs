@@ -862,17 +862,18 @@ impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
                 return;
             }
         }
+        // Every lane written at the queue's end, which moves past the kept ones only: no
+        // branch on the mask (a loop over its set bits mispredicts its count).
         let pending = &mut *self.pending;
-        let mut bits = crate::simd::sign_bits(&mask);
-        while bits != 0 {
-            let (i, q) = (bits.trailing_zeros() as usize, pending.len);
+        let mut q = pending.len;
+        for i in 0..LANES {
             for k in 0..3 {
                 pending.weights[k][q] = w[k][i];
             }
             pending.index[q] = (first + i) as u32;
-            pending.len = q + 1;
-            bits &= bits - 1;
+            q += (mask[i] & 1) as usize;
         }
+        pending.len = q;
         if pending.len >= LANES {
             self.shade_pending(LANES);
         }
