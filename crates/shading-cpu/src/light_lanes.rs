@@ -398,16 +398,26 @@ mod tests {
                 ld: Vec3::splat(0.4),
                 ls: Vec3::splat(0.5),
             }),
-            Light::Spot(SpotLight {
-                position: Vec3::new(0.0, 0.0, 3.0),
-                direction: Vec3::NEG_Z,
-                cone: SpotCone::from_degrees(40.0, 25.0, 3.5).unwrap(),
-                attenuation: Attenuation::new(0.5, 0.0, 0.1).unwrap(),
-                la: Vec3::ZERO,
-                ld: Vec3::splat(0.6),
-                ls: Vec3::splat(0.6),
-            }),
+            spot_down(
+                SpotCone::from_degrees(40.0, 25.0, 3.5).unwrap(),
+                Attenuation::new(0.5, 0.0, 0.1).unwrap(),
+                0.6,
+                0.6,
+            ),
         ])
+    }
+
+    /// A spot at `(0, 0, 3)` pointing down the z axis, of grey colours `ld`, `ls`.
+    fn spot_down(cone: SpotCone, attenuation: Attenuation, ld: f32, ls: f32) -> Light {
+        Light::Spot(SpotLight {
+            position: Vec3::new(0.0, 0.0, 3.0),
+            direction: Vec3::NEG_Z,
+            cone,
+            attenuation,
+            la: Vec3::ZERO,
+            ld: Vec3::splat(ld),
+            ls: Vec3::splat(ls),
+        })
     }
 
     fn material(shininess: f32) -> Material {
@@ -489,15 +499,8 @@ mod tests {
     #[test]
     fn a_spot_outside_every_lane_adds_exactly_nothing() {
         let ambient = Light::Ambient(AmbientLight::new(Vec3::splat(0.2)).unwrap());
-        let spot = Light::Spot(SpotLight {
-            position: Vec3::new(0.0, 0.0, 3.0),
-            direction: Vec3::NEG_Z,
-            cone: SpotCone::from_degrees(10.0, 10.0, 8.0).unwrap(),
-            attenuation: Attenuation::new(1.0, 0.0, 0.1).unwrap(),
-            la: Vec3::ZERO,
-            ld: Vec3::splat(0.9),
-            ls: Vec3::splat(0.7),
-        });
+        let cone = SpotCone::from_degrees(10.0, 10.0, 8.0).unwrap();
+        let spot = spot_down(cone, Attenuation::new(1.0, 0.0, 0.1).unwrap(), 0.9, 0.7);
         let (with, without) = (LightSet::new(&[ambient, spot]), LightSet::new(&[ambient]));
         let material = material(30.0);
         let eye = Eye::At(Vec3::new(0.0, 0.0, 4.0));
