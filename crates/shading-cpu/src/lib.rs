@@ -80,6 +80,8 @@ pub(crate) mod renderer;
 mod model;
 // Leaf: the vector instructions, and the lane types.
 mod simd;
+// Leaf: eight lanes as one vector, on the instruction set chosen at run time.
+mod wide;
 
 pub use assemble::BAND_ROWS;
 pub use pixel::Pixel;

@@ -1,9 +1,9 @@
 //! The lighting equation over [`LANES`] pixels at once, in structure-of-arrays form.
 //!
-//! This is [`LightSet::shade_with`] rewritten lane by lane so that the compiler turns each
-//! loop over lanes into SIMD instructions (SSE2 always, AVX2 where the shading pass detects
-//! it at run time): no branch depends on a lane, a light's type is its loop, and the
-//! specular power is [`Power`], chosen once per material. The equation is
+//! This is [`LightSet::shade_with`] rewritten on eight-lane vectors (`wide.rs`: one AVX2
+//! register where the CPU has AVX2, two SSE2 halves elsewhere, the same bits on both): no
+//! branch depends on a lane, a light's type is its loop, and the specular power is
+//! [`Power`], chosen once per material. The equation is
 //! [lighting-math's](lighting_math#the-lighting-equation); a lane whose vectors leave the
 //! range where the plain normalization is exact (a normal or light vector of squared length
 //! outside `(1e-30, 1e30)`, a NaN, the light or the eye at the point, a half vector of zero
@@ -14,7 +14,7 @@ use glam::Vec3;
 use lighting_math::SurfacePoint;
 use lighting_math::{Eye, LightSet, Material, Vector3, ATTENUATION_FLOOR};
 
-use crate::simd::{above, at_least, between, blend_f32, sign_bits};
+use crate::wide::{Baseline, F32x8, Isa, Mask8};
 // The lane types live with the lane helpers (a leaf module); the lighting is written on them.
 pub use crate::simd::{Lanes, Mask, LANES};
 
@@ -78,29 +78,80 @@ impl Power {
     #[inline(always)]
     #[must_use]
     pub fn apply(self, x: &Lanes) -> Lanes {
+        self.apply_wide(F32x8::load(Baseline, x)).to_array()
+    }
+
+    /// [`Power::apply`] on a vector of any instruction set.
+    #[inline(always)]
+    pub(crate) fn apply_wide<I: Isa>(self, x: F32x8<I>) -> F32x8<I> {
         match self {
-            Self::One => [1.0; LANES],
+            Self::One => x.splat_like(1.0),
             Self::Integer(k) => {
-                let mut result = [1.0; LANES];
-                let mut base = *x;
+                let mut result = x.splat_like(1.0);
+                let mut base = x;
                 let mut k = k;
                 loop {
                     if k & 1 == 1 {
-                        for i in 0..LANES {
-                            result[i] *= base[i];
-                        }
+                        result = result * base;
                     }
                     k >>= 1;
                     if k == 0 {
                         break;
                     }
-                    for i in 0..LANES {
-                        base[i] *= base[i];
-                    }
+                    base = base * base;
                 }
                 result
             }
-            Self::Real(alpha) => x.map(|x| if x > 0.0 { x.powf(alpha) } else { 0.0 }),
+            Self::Real(alpha) => {
+                let powers = x.to_array().map(|x| if x > 0.0 { x.powf(alpha) } else { 0.0 });
+                F32x8::load(x.isa(), &powers)
+            }
+        }
+    }
+}
+
+/// A vector per lane, in registers of the instruction set `I` (the kernel's working form of
+/// [`Vec3Lanes`]).
+#[derive(Clone, Copy)]
+struct Vec3x8<I: Isa> {
+    x: F32x8<I>,
+    y: F32x8<I>,
+    z: F32x8<I>,
+}
+
+impl<I: Isa> Vec3x8<I> {
+    /// The lanes of `v`.
+    #[inline(always)]
+    fn load(isa: I, v: &Vec3Lanes) -> Self {
+        Self { x: F32x8::load(isa, &v.x), y: F32x8::load(isa, &v.y), z: F32x8::load(isa, &v.z) }
+    }
+
+    /// `v` in every lane.
+    #[inline(always)]
+    fn splat(isa: I, v: Vec3) -> Self {
+        Self { x: F32x8::splat(isa, v.x), y: F32x8::splat(isa, v.y), z: F32x8::splat(isa, v.z) }
+    }
+
+    /// The lanes as arrays.
+    #[inline(always)]
+    fn store(self) -> Vec3Lanes {
+        Vec3Lanes { x: self.x.to_array(), y: self.y.to_array(), z: self.z.to_array() }
+    }
+
+    /// `a · b` per lane, summed x, y, z in that order.
+    #[inline(always)]
+    fn dot(self, other: Self) -> F32x8<I> {
+        self.x * other.x + self.y * other.y + self.z * other.z
+    }
+
+    /// `point − self` per lane.
+    #[inline(always)]
+    fn toward(self, point: Vec3) -> Self {
+        let isa = self.x.isa();
+        Self {
+            x: F32x8::splat(isa, point.x) - self.x,
+            y: F32x8::splat(isa, point.y) - self.y,
+            z: F32x8::splat(isa, point.z) - self.z,
         }
     }
 }
@@ -112,141 +163,119 @@ const SAFE_MAX_SQUARED: f32 = 1.0e30;
 /// Normalizes each lane, returning the lengths; lanes outside the plain range are flagged
 /// in `exceptional` (and get a harmless unit-length placeholder).
 #[inline(always)]
-fn normalize(v: &mut Vec3Lanes, exceptional: &mut Mask) -> Lanes {
-    let mut squared = [0.0; LANES];
-    for i in 0..LANES {
-        squared[i] = v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i];
-    }
-    // (Masks from the SSE2 helpers: as `bool`s, each lane became a branch.)
-    let plain = between(&squared, SAFE_MIN_SQUARED, SAFE_MAX_SQUARED);
-    let squared = blend_f32(&plain, &squared, &[1.0; LANES]);
-    let mut length = [0.0; LANES];
-    for i in 0..LANES {
-        exceptional[i] |= !plain[i];
-        length[i] = squared[i].sqrt();
-        let inverse = 1.0 / length[i];
-        v.x[i] *= inverse;
-        v.y[i] *= inverse;
-        v.z[i] *= inverse;
-    }
+fn normalize<I: Isa>(v: &mut Vec3x8<I>, exceptional: &mut Mask8<I>) -> F32x8<I> {
+    let squared = v.dot(*v);
+    let splat = |x| squared.splat_like(x);
+    let plain = squared.gt(splat(SAFE_MIN_SQUARED)) & squared.lt(splat(SAFE_MAX_SQUARED));
+    let squared = plain.select(squared, splat(1.0));
+    *exceptional = exceptional.or_not(plain);
+    let length = squared.sqrt();
+    let inverse = splat(1.0) / length;
+    *v = Vec3x8 { x: v.x * inverse, y: v.y * inverse, z: v.z * inverse };
     length
 }
 
 /// One light's contribution in every lane: `Kd ⊙ Ld · max(n·l, 0) + Ks ⊙ Ls · S`, times
 /// `factor` (attenuation and spot), added into `sum`.
 #[inline(always)]
-fn add_direct<const SPECULAR: bool, const BLINN: bool>(
-    sum: &mut Vec3Lanes,
-    n: &Vec3Lanes,
-    l: &Vec3Lanes,
-    v: &Vec3Lanes,
-    kd_ld: Vec3,
-    ks_ls: Vec3,
+fn add_direct<I: Isa, const SPECULAR: bool, const BLINN: bool>(
+    sum: &mut Vec3x8<I>,
+    (n, l, v): (&Vec3x8<I>, &Vec3x8<I>, &Vec3x8<I>),
+    (kd_ld, ks_ls): (Vec3, Vec3),
     power: Power,
-    factor: Option<&Lanes>,
-    exceptional: &mut Mask,
+    factor: Option<F32x8<I>>,
+    exceptional: &mut Mask8<I>,
 ) {
-    let mut n_dot_l = [0.0; LANES];
-    for i in 0..LANES {
-        n_dot_l[i] = n.x[i] * l.x[i] + n.y[i] * l.y[i] + n.z[i] * l.z[i];
-    }
-    let mut specular = [0.0; LANES];
+    let splat = |x| n.x.splat_like(x);
+    let zero = splat(0.0);
+    let n_dot_l = n.dot(*l);
+    let mut specular = zero;
     if SPECULAR {
-        let mut cosine = [0.0; LANES];
-        let mut h = Vec3Lanes::default();
-        let mut squared = [0.0; LANES];
-        if BLINN {
-            for i in 0..LANES {
-                (h.x[i], h.y[i], h.z[i]) = (l.x[i] + v.x[i], l.y[i] + v.y[i], l.z[i] + v.z[i]);
-                squared[i] = h.x[i] * h.x[i] + h.y[i] * h.y[i] + h.z[i] * h.z[i];
-            }
-            let plain = above(&squared, SAFE_MIN_SQUARED);
-            squared = blend_f32(&plain, &squared, &[1.0; LANES]);
-            for i in 0..LANES {
-                exceptional[i] |= !plain[i];
-            }
-        }
-        for i in 0..LANES {
-            let c = if BLINN {
-                let inverse = 1.0 / squared[i].sqrt();
-                n.x[i] * (h.x[i] * inverse) + n.y[i] * (h.y[i] * inverse) + n.z[i] * (h.z[i] * inverse)
-            } else {
-                let twice = 2.0 * n_dot_l[i];
-                let (rx, ry, rz) =
-                    (n.x[i] * twice - l.x[i], n.y[i] * twice - l.y[i], n.z[i] * twice - l.z[i]);
-                v.x[i] * rx + v.y[i] * ry + v.z[i] * rz
-            };
-            cosine[i] = c.max(0.0);
-        }
-        specular = power.apply(&cosine);
-    }
-    for i in 0..LANES {
-        let lit = n_dot_l[i] > 0.0;
-        let d = if lit { n_dot_l[i] } else { 0.0 };
-        let s = if lit { specular[i] } else { 0.0 };
-        let f = match factor {
-            Some(f) => f[i],
-            None => 1.0,
+        let cosine = if BLINN {
+            let h = Vec3x8 { x: l.x + v.x, y: l.y + v.y, z: l.z + v.z };
+            let squared = h.dot(h);
+            let plain = squared.gt(splat(SAFE_MIN_SQUARED));
+            let squared = plain.select(squared, splat(1.0));
+            *exceptional = exceptional.or_not(plain);
+            let inverse = splat(1.0) / squared.sqrt();
+            n.x * (h.x * inverse) + n.y * (h.y * inverse) + n.z * (h.z * inverse)
+        } else {
+            let twice = splat(2.0) * n_dot_l;
+            let r = Vec3x8 { x: n.x * twice - l.x, y: n.y * twice - l.y, z: n.z * twice - l.z };
+            v.dot(r)
         };
-        let (mut r, mut g, mut b) = (kd_ld.x * d, kd_ld.y * d, kd_ld.z * d);
-        if SPECULAR {
-            r += ks_ls.x * s;
-            g += ks_ls.y * s;
-            b += ks_ls.z * s;
-        }
-        // Saturating, as lighting-math: finite terms never make an infinity or a NaN.
-        let m = f32::MAX;
-        sum.x[i] = (sum.x[i] + (r.min(m) * f).min(m)).min(m);
-        sum.y[i] = (sum.y[i] + (g.min(m) * f).min(m)).min(m);
-        sum.z[i] = (sum.z[i] + (b.min(m) * f).min(m)).min(m);
+        specular = power.apply_wide(cosine.max(zero));
     }
+    let lit = n_dot_l.gt(zero);
+    let d = lit.select(n_dot_l, zero);
+    let mut color = Vec3x8 { x: splat(kd_ld.x) * d, y: splat(kd_ld.y) * d, z: splat(kd_ld.z) * d };
+    if SPECULAR {
+        let s = lit.select(specular, zero);
+        color = Vec3x8 {
+            x: color.x + splat(ks_ls.x) * s,
+            y: color.y + splat(ks_ls.y) * s,
+            z: color.z + splat(ks_ls.z) * s,
+        };
+    }
+    // Saturating, as lighting-math: finite terms never make an infinity or a NaN.
+    let m = splat(f32::MAX);
+    let scaled = |c: F32x8<I>| match factor {
+        Some(f) => (c.min(m) * f).min(m),
+        // `× 1` is exact, and `c.min(m)` is never a NaN.
+        None => c.min(m),
+    };
+    *sum = Vec3x8 {
+        x: (sum.x + scaled(color.x)).min(m),
+        y: (sum.y + scaled(color.y)).min(m),
+        z: (sum.z + scaled(color.z)).min(m),
+    };
 }
 
 /// `1 / max(kc + kl·d + kq·d², 1e-6)` per lane (`d` finite, below `1e15`).
 #[inline(always)]
-fn attenuation(distance: &Lanes, k: &lighting_math::Attenuation) -> Lanes {
-    let floor = ATTENUATION_FLOOR as f32;
-    let mut f = [0.0; LANES];
-    for i in 0..LANES {
-        let d = distance[i];
-        let mut denominator = k.kc;
-        if k.kl > 0.0 {
-            denominator += k.kl * d;
-        }
-        if k.kq > 0.0 {
-            denominator += k.kq * d * d;
-        }
-        f[i] = 1.0 / denominator.max(floor);
+fn attenuation<I: Isa>(distance: F32x8<I>, k: &lighting_math::Attenuation) -> F32x8<I> {
+    let splat = |x| distance.splat_like(x);
+    let d = distance;
+    let mut denominator = splat(k.kc);
+    if k.kl > 0.0 {
+        denominator = denominator + splat(k.kl) * d;
     }
-    f
+    if k.kq > 0.0 {
+        denominator = denominator + splat(k.kq) * d * d;
+    }
+    splat(1.0) / denominator.max(splat(ATTENUATION_FLOOR as f32))
 }
 
 /// The unit vectors from the lanes' points `p` to a light at `position`, and the distances.
 #[inline(always)]
-fn to_light_body(position: Vec3, p: &Vec3Lanes, exceptional: &mut Mask) -> (Vec3Lanes, Lanes) {
-    let mut l = Vec3Lanes::default();
-    for i in 0..LANES {
-        l.x[i] = position.x - p.x[i];
-        l.y[i] = position.y - p.y[i];
-        l.z[i] = position.z - p.z[i];
-    }
+fn to_light<I: Isa>(position: Vec3, p: &Vec3x8<I>, exceptional: &mut Mask8<I>) -> (Vec3x8<I>, F32x8<I>) {
+    let mut l = p.toward(position);
     let d = normalize(&mut l, exceptional);
     (l, d)
 }
 
 crate::with_avx2! {
-    /// [`to_light_body`], with AVX2 where the CPU has it: a function of its own (inlined into
-    /// the kernels it makes them slower, sphere Phong +6%, spot +14%, by the registers it
-    /// takes), but not compiled apart without AVX2 as a closure would be.
+    /// Shades `count` lanes (`count ≤ LANES`): writes `C ⊙ (ambient + Σ direct)` for point
+    /// `p`, normal `n` (any length) and surface color `c` into `out`, with the eye at `eye`,
+    /// on AVX2 where the CPU has it. `power` must be `Power::new(material.shininess)`.
     #[inline(never)]
-    fn to_light[][](position: Vec3, p: &Vec3Lanes, exceptional: &mut Mask) -> (Vec3Lanes, Lanes) => to_light_body
+    pub fn shade_lanes[const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool][SPECULAR, ATTENUATION, BLINN](
+        lights: &LightSet,
+        lit: (&Material, Vec3),
+        power: Power,
+        eye: Eye,
+        p: &Vec3Lanes,
+        normal: &Vec3Lanes,
+        c: &Vec3Lanes,
+        count: usize,
+        out: &mut Vec3Lanes,
+    ) => shade_lanes_on(isa)
 }
 
-/// Shades `count` lanes (`count ≤ LANES`): writes `C ⊙ (ambient + Σ direct)` for point `p`,
-/// normal `n` (any length) and surface color `c` into `out`, with the eye at `eye`.
-/// `power` must be `Power::new(material.shininess)`.
+/// [`shade_lanes`] on the instruction set `isa`, for the kernels that run on it.
 #[inline(always)]
-pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
+pub(crate) fn shade_lanes_on<I: Isa, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
+    isa: I,
     lights: &LightSet,
     (material, emission): (&Material, Vec3),
     power: Power,
@@ -257,113 +286,91 @@ pub fn shade_lanes<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: b
     count: usize,
     out: &mut Vec3Lanes,
 ) {
-    let mut exceptional: Mask = [0; LANES];
-    let mut n = *normal;
+    let splat = |x| F32x8::splat(isa, x);
+    let mut exceptional = Mask8::none(isa);
+    let point = Vec3x8::load(isa, p);
+    let mut n = Vec3x8::load(isa, normal);
     normalize(&mut n, &mut exceptional);
-    let mut v = Vec3Lanes::default();
+    let mut v = n;
     if SPECULAR {
         match eye {
             Eye::At(eye) => {
-                for i in 0..LANES {
-                    v.x[i] = eye.x - p.x[i];
-                    v.y[i] = eye.y - p.y[i];
-                    v.z[i] = eye.z - p.z[i];
-                }
+                v = point.toward(eye);
                 normalize(&mut v, &mut exceptional);
             }
             // The infinite viewer: one v (n where the camera gives none).
-            Eye::Toward(toward) if toward != Vec3::ZERO => {
-                v = Vec3Lanes { x: [toward.x; LANES], y: [toward.y; LANES], z: [toward.z; LANES] };
-            }
-            Eye::Toward(_) => v = n,
+            Eye::Toward(toward) if toward != Vec3::ZERO => v = Vec3x8::splat(isa, toward),
+            Eye::Toward(_) => {}
         }
     }
-    let ambient = lights.ambient(material);
-    let mut sum = Vec3Lanes { x: [ambient.x; LANES], y: [ambient.y; LANES], z: [ambient.z; LANES] };
+    let mut sum = Vec3x8::splat(isa, lights.ambient(material));
+    let colors = |ld: Vec3, ls: Vec3| ((material.kd * ld).saturate(), (material.ks * ls).saturate());
     for light in &lights.points {
-        let (l, d) = to_light(light.position, p, &mut exceptional);
-        let f = if ATTENUATION { Some(attenuation(&d, &light.attenuation)) } else { None };
-        let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
-        add_direct::<SPECULAR, BLINN>(
+        let (l, d) = to_light(light.position, &point, &mut exceptional);
+        let f = if ATTENUATION { Some(attenuation(d, &light.attenuation)) } else { None };
+        let vectors = (&n, &l, &v);
+        add_direct::<I, SPECULAR, BLINN>(
             &mut sum,
-            &n,
-            &l,
-            &v,
-            kd_ld,
-            ks_ls,
+            vectors,
+            colors(light.ld, light.ls),
             power,
-            f.as_ref(),
+            f,
             &mut exceptional,
         );
     }
     for light in &lights.directionals {
-        let l = Vec3Lanes {
-            x: [-light.direction.x; LANES],
-            y: [-light.direction.y; LANES],
-            z: [-light.direction.z; LANES],
-        };
-        let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
-        add_direct::<SPECULAR, BLINN>(&mut sum, &n, &l, &v, kd_ld, ks_ls, power, None, &mut exceptional);
-    }
-    for light in &lights.spots {
-        let (l, d) = to_light(light.position, p, &mut exceptional);
-        let cone = &light.cone;
-        // cosθ = −l·s, and max(cosθ, 0) for the falloff's power.
-        let mut cosine = [0.0; LANES];
-        let mut positive = [0.0; LANES];
-        for i in 0..LANES {
-            cosine[i] =
-                -(l.x[i] * light.direction.x + l.y[i] * light.direction.y + l.z[i] * light.direction.z);
-            positive[i] = cosine[i].max(0.0);
-        }
-        let falloff = Power::new(cone.exponent).apply(&positive);
-        let mut factor = if ATTENUATION { attenuation(&d, &light.attenuation) } else { [1.0; LANES] };
-        let mut spot = [0.0; LANES];
-        for i in 0..LANES {
-            let c = cosine[i];
-            let ramp = if cone.cos_inner > cone.cos_cutoff {
-                ((c - cone.cos_cutoff) / (cone.cos_inner - cone.cos_cutoff)).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
-            spot[i] = ramp * falloff[i];
-        }
-        let spot = blend_f32(&at_least(&cosine, cone.cos_cutoff), &spot, &[0.0; LANES]);
-        let mut attenuated = [0.0; LANES];
-        for i in 0..LANES {
-            attenuated[i] = factor[i] * spot[i];
-        }
-        let inside = above(&spot, 0.0);
-        // No lane inside the cone: the light adds exactly nothing (a zero factor times
-        // saturated terms), so its terms are skipped.
-        if sign_bits(&inside) == 0 {
-            continue;
-        }
-        factor = blend_f32(&inside, &attenuated, &[0.0; LANES]);
-        let (kd_ld, ks_ls) = ((material.kd * light.ld).saturate(), (material.ks * light.ls).saturate());
-        add_direct::<SPECULAR, BLINN>(
+        let l = Vec3x8::splat(isa, -light.direction);
+        let vectors = (&n, &l, &v);
+        add_direct::<I, SPECULAR, BLINN>(
             &mut sum,
-            &n,
-            &l,
-            &v,
-            kd_ld,
-            ks_ls,
+            vectors,
+            colors(light.ld, light.ls),
             power,
-            Some(&factor),
+            None,
             &mut exceptional,
         );
     }
+    for light in &lights.spots {
+        let (l, d) = to_light(light.position, &point, &mut exceptional);
+        let cone = &light.cone;
+        // cosθ = −l·s, and max(cosθ, 0) for the falloff's power.
+        let cosine = -l.dot(Vec3x8::splat(isa, light.direction));
+        let falloff = Power::new(cone.exponent).apply_wide(cosine.max(splat(0.0)));
+        let factor = if ATTENUATION { attenuation(d, &light.attenuation) } else { splat(1.0) };
+        let spot = if cone.cos_inner > cone.cos_cutoff {
+            let ramp = (cosine - splat(cone.cos_cutoff)) / splat(cone.cos_inner - cone.cos_cutoff);
+            // Clamped to [0, 1] (a NaN only in an exceptional lane, shaded again).
+            ramp.min(splat(1.0)).max(splat(0.0)) * falloff
+        } else {
+            falloff
+        };
+        let spot = cosine.ge(splat(cone.cos_cutoff)).select(spot, splat(0.0));
+        let inside = spot.gt(splat(0.0));
+        // No lane inside the cone: the light adds exactly nothing (a zero factor times
+        // saturated terms), so its terms are skipped.
+        if !inside.any() {
+            continue;
+        }
+        let factor = inside.select(factor * spot, splat(0.0));
+        let vectors = (&n, &l, &v);
+        let colors = colors(light.ld, light.ls);
+        add_direct::<I, SPECULAR, BLINN>(&mut sum, vectors, colors, power, Some(factor), &mut exceptional);
+    }
     // Every lane at once (those past `count` are not used), then the rare exceptional ones.
     // `I = E + C ⊙ Σ`: E is `emission` (zero where the kernel adds it after a texture).
-    for i in 0..LANES {
-        out.x[i] = (emission.x + (c.x[i] * sum.x[i]).min(f32::MAX)).min(f32::MAX);
-        out.y[i] = (emission.y + (c.y[i] * sum.y[i]).min(f32::MAX)).min(f32::MAX);
-        out.z[i] = (emission.z + (c.z[i] * sum.z[i]).min(f32::MAX)).min(f32::MAX);
+    let (c_lanes, m) = (Vec3x8::load(isa, c), splat(f32::MAX));
+    let e = Vec3x8::splat(isa, emission);
+    *out = Vec3x8 {
+        x: (e.x + (c_lanes.x * sum.x).min(m)).min(m),
+        y: (e.y + (c_lanes.y * sum.y).min(m)).min(m),
+        z: (e.z + (c_lanes.z * sum.z).min(m)).min(m),
     }
-    if sign_bits(&exceptional) != 0 {
+    .store();
+    let exceptional = exceptional.bits();
+    if exceptional != 0 {
         let material = Material { emission, ..*material };
         for i in 0..count {
-            if exceptional[i] != 0 {
+            if exceptional >> i & 1 != 0 {
                 let exact = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
                     &material,
                     SurfacePoint::new(p.get(i), normal.get(i), c.get(i)),
@@ -427,6 +434,19 @@ mod tests {
         Material { ka, kd, ks, shininess, emission, ..Material::default() }
     }
 
+    /// [`shade_lanes_on`] of all lanes on `isa`.
+    fn shade_on<I: Isa, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
+        isa: I,
+        (lights, material, power, eye, [p, n, c]): (&LightSet, &Material, Power, Eye, [&Vec3Lanes; 3]),
+    ) -> Vec3Lanes {
+        let mut out = Vec3Lanes::default();
+        let lit = (material, material.emission);
+        shade_lanes_on::<I, SPECULAR, ATTENUATION, BLINN>(
+            isa, lights, lit, power, eye, p, n, c, LANES, &mut out,
+        );
+        out
+    }
+
     /// Lanes against lighting-math on a grid of points, normals and exponents, including
     /// lanes that take the exceptional path.
     fn check<const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(shininess: f32) {
@@ -466,6 +486,18 @@ mod tests {
                 LANES,
                 &mut out,
             );
+            // Each instruction set gives the same bits (what the one chosen at run time gave).
+            let inputs = (&lights, &material, power, eye, [&p, &n, &c]);
+            let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+            let same = |a: &Vec3Lanes| (0..LANES).all(|i| bits(a.get(i)) == bits(out.get(i)));
+            assert!(
+                same(&shade_on::<_, SPECULAR, ATTENUATION, BLINN>(Baseline, inputs)),
+                "seed {seed}: baseline"
+            );
+            #[cfg(target_arch = "x86_64")]
+            if let Some(isa) = crate::wide::Avx2::detect() {
+                assert!(same(&shade_on::<_, SPECULAR, ATTENUATION, BLINN>(isa, inputs)), "seed {seed}: AVX2");
+            }
             for i in 0..LANES {
                 let expected = lights.shade_with::<SPECULAR, ATTENUATION, BLINN>(
                     &material,

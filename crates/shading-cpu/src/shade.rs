@@ -12,11 +12,12 @@ use mesh::Texture;
 use scene::TextureFilter;
 
 use crate::assemble::{CornerAttributes, Corners};
-use crate::light_lanes::{shade_lanes, Lanes, Mask, Power, Vec3Lanes, LANES};
+use crate::light_lanes::{shade_lanes_on, Lanes, Mask, Power, Vec3Lanes, LANES};
 use crate::model::{self, AttributeWindow};
 use crate::raster::{LaneRow, Span, Triangle};
 use crate::simd::blend_f32;
 use crate::vertex::{layout, ShadingFrame};
+use crate::wide::Isa;
 use crate::Pixel;
 use lighting_math::{PerPixelRegions, SurfacePoint, Terms};
 
@@ -356,6 +357,7 @@ fn interpolate2(corners: &Corners, w: &[f32; 3], at: usize) -> Vec2 {
 /// (small triangles) gathers each lane's attributes from its own triangle.
 #[inline(always)]
 fn shade_band_body<
+    I: Isa,
     P: Pixel,
     const MODEL: u8,
     const TEXTURE: bool,
@@ -363,6 +365,7 @@ fn shade_band_body<
     const ATTENUATION: bool,
     const BLINN: bool,
 >(
+    isa: I,
     inputs: &ShadeInputs,
     band_start: i32,
     width: usize,
@@ -452,7 +455,8 @@ fn shade_band_body<
                     );
                 }
                 let emission = if emission_after { Vec3::ZERO } else { part.material.emission };
-                shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
+                shade_lanes_on::<I, SPECULAR, ATTENUATION, BLINN>(
+                    isa,
                     &frame.lights,
                     (&part.material, emission),
                     inputs.powers[part_id as usize],
@@ -652,7 +656,8 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
 /// The same weights, attributes and equation as the frame list's deferred pass, so the same
 /// colour bit for bit.
 #[inline(always)]
-fn shade_visible_body<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
+fn shade_visible_body<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
+    isa: I,
     inputs: &ShadeInputs,
     band: (i32, i32),
     width: usize,
@@ -664,7 +669,8 @@ fn shade_visible_body<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, c
     for (id, t) in inputs.triangles.iter().enumerate() {
         let (o, p) = inputs.parts[t.part as usize];
         let frame = &inputs.frames[o as usize];
-        let mut lanes = VisibleLanes::<P, SPECULAR, ATTENUATION, BLINN> {
+        let mut lanes = VisibleLanes::<I, P, SPECULAR, ATTENUATION, BLINN> {
+            isa,
             inputs,
             t,
             corners: {
@@ -705,7 +711,7 @@ crate::with_avx2! {
         width: usize,
         depth: &[f32],
         pixels: &mut [P],
-    ) => shade_visible_body
+    ) => shade_visible_body(isa)
 }
 
 /// A mixed strip's second pass: one instantiation of [`shade_visible`] for the terms the
@@ -714,7 +720,9 @@ crate::with_avx2! {
 pub(crate) type VisiblePass<P> = fn(&ShadeInputs, (i32, i32), usize, &[f32], &mut [P]);
 
 /// The second pass's lanes ([`shade_visible`]).
-struct VisibleLanes<'a, 'b, P, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> {
+struct VisibleLanes<'a, 'b, I, P, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> {
+    /// The instruction set of the equation.
+    isa: I,
     inputs: &'a ShadeInputs<'b>,
     t: &'a Triangle,
     /// Its corners' positions, normals and colours.
@@ -754,8 +762,8 @@ impl Default for Pending {
     }
 }
 
-impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
-    VisibleLanes<'_, '_, P, SPECULAR, ATTENUATION, BLINN>
+impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
+    VisibleLanes<'_, '_, I, P, SPECULAR, ATTENUATION, BLINN>
 {
     /// Shades the first `count` (`1..=LANES`) pending pixels and keeps the rest waiting.
     #[inline(always)]
@@ -790,7 +798,8 @@ impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
             }
         }
         let mut lit = Vec3Lanes::default();
-        shade_lanes::<SPECULAR, ATTENUATION, BLINN>(
+        shade_lanes_on::<I, SPECULAR, ATTENUATION, BLINN>(
+            self.isa,
             &self.frame.lights,
             (self.material, self.material.emission),
             self.power,
@@ -829,8 +838,8 @@ fn shifted<T: Copy>(queue: &[T; 2 * LANES]) -> [T; 2 * LANES] {
     out
 }
 
-impl<P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> LaneGroup
-    for VisibleLanes<'_, '_, P, SPECULAR, ATTENUATION, BLINN>
+impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> LaneGroup
+    for VisibleLanes<'_, '_, I, P, SPECULAR, ATTENUATION, BLINN>
 {
     #[inline(always)]
     fn lanes(&mut self, row: &LaneRow, x: i32) {
@@ -928,7 +937,7 @@ crate::with_avx2! {
         ids: &[u32],
         edges: &[u8],
         pixels: &mut [P],
-    ) => shade_band_body
+    ) => shade_band_body(isa)
 }
 
 /// The Phong pass in f64 ([`Precision::F64`]): per covered pixel, the weights and the

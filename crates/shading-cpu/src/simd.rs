@@ -1,8 +1,9 @@
-//! The one place the crate chooses AVX2 at run time ([`with_avx2!`](crate::with_avx2)), asks
-//! for memory ahead of use ([`prefetch_lines`]) and names x86-64 vector instructions (the
-//! lane helpers: [`sign_bits`], [`inside_edges`], [`depth_test_less`], the comparisons and
-//! the blends): its only `unsafe` calls. The lane types ([`Lanes`], [`Mask`]) live here, a
-//! leaf: the lighting over lanes (`lanes.rs`) and the rasterizer use them.
+//! Where the crate chooses AVX2 at run time ([`with_avx2!`](crate::with_avx2)), asks for
+//! memory ahead of use ([`prefetch_lines`]) and names the rasterizer's x86-64 vector
+//! instructions (the lane helpers: [`sign_bits`], [`inside_edges`], [`depth_test_less`], the
+//! blends); with `wide.rs` (the lighting kernel's vectors), its only `unsafe` calls. The lane
+//! types ([`Lanes`], [`Mask`]) live here, a leaf: the lighting over lanes (`light_lanes.rs`)
+//! and the rasterizer use them.
 
 /// Pixels shaded together.
 pub const LANES: usize = 8;
@@ -115,64 +116,6 @@ pub fn depth_test_less(z: &Lanes, covered: &Mask, depth: &mut [f32; LANES]) -> M
     passed
 }
 
-/// `u32::MAX` in the lanes where `low < x` (not for a NaN), else 0.
-#[inline(always)]
-pub fn above(x: &Lanes, low: f32) -> Mask {
-    beyond::<false>(x, low)
-}
-
-/// `u32::MAX` in the lanes where `low ≤ x` (not for a NaN), else 0.
-#[inline(always)]
-pub fn at_least(x: &Lanes, low: f32) -> Mask {
-    beyond::<true>(x, low)
-}
-
-/// [`above`] (`OR_EQUAL` false) or [`at_least`] (true).
-#[inline(always)]
-fn beyond<const OR_EQUAL: bool>(x: &Lanes, low: f32) -> Mask {
-    let mut out = [0; LANES];
-    #[cfg(target_arch = "x86_64")]
-    for h in 0..2 {
-        // SAFETY: SSE2 is in the x86-64 baseline; the load and the store stay within their
-        // arrays.
-        #[allow(unsafe_code)]
-        unsafe {
-            use sse::*;
-            let (x, low) = (half_f(x, h), _mm_set1_ps(low));
-            let beyond = if OR_EQUAL { _mm_cmpge_ps(x, low) } else { _mm_cmpgt_ps(x, low) };
-            store_half_i(&mut out, h, _mm_castps_si128(beyond));
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    for i in 0..LANES {
-        out[i] = if low < x[i] || (OR_EQUAL && low == x[i]) { u32::MAX } else { 0 };
-    }
-    out
-}
-
-/// `u32::MAX` in the lanes where `low < x < high` (not for a NaN), else 0.
-#[inline(always)]
-pub fn between(x: &Lanes, low: f32, high: f32) -> Mask {
-    let mut out = [0; LANES];
-    #[cfg(target_arch = "x86_64")]
-    for h in 0..2 {
-        // SAFETY: SSE2 is in the x86-64 baseline; the load and the store stay within their
-        // arrays.
-        #[allow(unsafe_code)]
-        unsafe {
-            use sse::*;
-            let x = half_f(x, h);
-            let inside = _mm_and_ps(_mm_cmpgt_ps(x, _mm_set1_ps(low)), _mm_cmplt_ps(x, _mm_set1_ps(high)));
-            store_half_i(&mut out, h, _mm_castps_si128(inside));
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    for i in 0..LANES {
-        out[i] = if low < x[i] && x[i] < high { u32::MAX } else { 0 };
-    }
-    out
-}
-
 /// Lane `i` of `new` where `mask[i]` is set, else of `old` (floats, bit for bit).
 #[inline(always)]
 pub fn blend_f32(mask: &Mask, new: &Lanes, old: &Lanes) -> Lanes {
@@ -259,10 +202,38 @@ mod sse {
 /// Defines a function that runs `$body` (an `#[inline(always)]` function of the same
 /// arguments) compiled for AVX2 where the CPU has it, and compiled for the baseline (SSE2 on
 /// x86-64) elsewhere. `[$($decl)*]` are the generic parameters as declared, `[$($use)*]` as
-/// passed on. This macro holds one of the crate's two `unsafe` calls.
+/// passed on. Written `=> $body(isa)`, the body also takes the instruction set's token
+/// ([`crate::wide::Avx2`] or [`crate::wide::Baseline`]) first. This macro holds the crate's
+/// `unsafe` calls of `target_feature` functions.
 #[macro_export]
 #[doc(hidden)]
 macro_rules! with_avx2 {
+    // `$body(isa)`: the body's first generic parameter is an instruction set
+    // ([`crate::wide::Isa`]) and its first argument that set's token.
+    (
+        $(#[$attr:meta])*
+        $vis:vis fn $name:ident [$($decl:tt)*] [$($use:tt)*] ($($arg:ident : $ty:ty),* $(,)?) $(-> $ret:ty)? => $body:ident(isa)
+    ) => {
+        $(#[$attr])*
+        $vis fn $name<$($decl)*>($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                fn avx2<$($decl)*>(isa: $crate::wide::Avx2, $($arg: $ty),*) $(-> $ret)? {
+                    $body::<$crate::wide::Avx2, $($use)*>(isa, $($arg),*)
+                }
+                if let Some(isa) = $crate::wide::Avx2::detect() {
+                    // SAFETY: the only requirement of a `target_feature` function is that
+                    // the CPU has the feature, which the token proves.
+                    #[allow(unsafe_code)]
+                    unsafe {
+                        return avx2::<$($use)*>(isa, $($arg),*);
+                    }
+                }
+            }
+            $body::<$crate::wide::Baseline, $($use)*>($crate::wide::Baseline, $($arg),*)
+        }
+    };
     (
         $(#[$attr:meta])*
         $vis:vis fn $name:ident [$($decl:tt)*] [$($use:tt)*] ($($arg:ident : $ty:ty),* $(,)?) $(-> $ret:ty)? => $body:ident
@@ -292,52 +263,10 @@ macro_rules! with_avx2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Eight lanes of values around `low` and `high` (equal, one ulp off, signed zeros,
-    /// infinities, NaN) and random ones, many times over.
-    fn lane_sets() -> Vec<Lanes> {
-        let mut random = crate::test_numbers(0x9e37_79b9_7f4a_7c15);
-        let special = [
-            0.0,
-            -0.0,
-            1.0,
-            f32::from_bits(1.0f32.to_bits() + 1),
-            f32::from_bits(1.0f32.to_bits() - 1),
-            -1.0,
-            0.5,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-            f32::NAN,
-            f32::MIN_POSITIVE,
-            1e-30,
-        ];
-        (0..400)
-            .map(|_| {
-                std::array::from_fn(|_| {
-                    let r = random();
-                    if r < 0.5 {
-                        special[(random() * special.len() as f32) as usize % special.len()]
-                    } else {
-                        random() * 4.0 - 2.0
-                    }
-                })
-            })
-            .collect()
-    }
+    use crate::wide::tests::lane_sets;
 
     fn mask_of(f: impl Fn(usize) -> bool) -> Mask {
         std::array::from_fn(|i| if f(i) { u32::MAX } else { 0 })
-    }
-
-    #[test]
-    fn the_float_masks_are_their_scalar_comparisons() {
-        for x in lane_sets() {
-            for (low, high) in [(0.0, 1.0), (-0.0, 0.5), (1.0, f32::INFINITY), (f32::MIN_POSITIVE, 1e-30)] {
-                assert_eq!(above(&x, low), mask_of(|i| low < x[i]), "{x:?} > {low}");
-                assert_eq!(at_least(&x, low), mask_of(|i| low <= x[i]), "{x:?} >= {low}");
-                assert_eq!(between(&x, low, high), mask_of(|i| low < x[i] && x[i] < high), "{x:?}");
-            }
-        }
     }
 
     #[test]
