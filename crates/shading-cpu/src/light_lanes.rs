@@ -335,6 +335,12 @@ pub(crate) fn shade_lanes_on<I: Isa, const SPECULAR: bool, const ATTENUATION: bo
         let cone = &light.cone;
         // cosθ = −l·s, and max(cosθ, 0) for the falloff's power.
         let cosine = -l.dot(Vec3x8::splat(isa, light.direction));
+        let within = cosine.ge(splat(cone.cos_cutoff));
+        // No lane inside the cone: the light adds exactly nothing (a zero factor times
+        // saturated terms), so its terms are skipped.
+        if !within.any() {
+            continue;
+        }
         let falloff = Power::new(cone.exponent).apply_wide(cosine.max(splat(0.0)));
         let factor = if ATTENUATION { attenuation(d, &light.attenuation) } else { splat(1.0) };
         let spot = if cone.cos_inner > cone.cos_cutoff {
@@ -344,10 +350,9 @@ pub(crate) fn shade_lanes_on<I: Isa, const SPECULAR: bool, const ATTENUATION: bo
         } else {
             falloff
         };
-        let spot = cosine.ge(splat(cone.cos_cutoff)).select(spot, splat(0.0));
+        let spot = within.select(spot, splat(0.0));
         let inside = spot.gt(splat(0.0));
-        // No lane inside the cone: the light adds exactly nothing (a zero factor times
-        // saturated terms), so its terms are skipped.
+        // (Nor where the falloff is zero in every lane.)
         if !inside.any() {
             continue;
         }

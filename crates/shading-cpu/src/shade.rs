@@ -17,7 +17,7 @@ use crate::model::{self, AttributeWindow};
 use crate::raster::{LaneRow, Span, Triangle};
 use crate::simd::blend_f32;
 use crate::vertex::{layout, ShadingFrame};
-use crate::wide::Isa;
+use crate::wide::{F32x8, Isa, KEPT_LANES};
 use crate::Pixel;
 use lighting_math::{PerPixelRegions, SurfacePoint, Terms};
 
@@ -871,18 +871,21 @@ impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLIN
                 return;
             }
         }
-        // Every lane written at the queue's end, which moves past the kept ones only: no
-        // branch on the mask (a loop over its set bits mispredicts its count).
+        // The kept lanes moved down and written at the queue's end as whole groups (which
+        // the queue's room for twice LANES holds): no branch on the mask, and a few vector
+        // stores rather than one per lane and value.
+        let bits = crate::simd::sign_bits(&mask);
         let pending = &mut *self.pending;
-        let mut q = pending.len;
-        for i in 0..LANES {
-            for k in 0..3 {
-                pending.weights[k][q] = w[k][i];
-            }
-            pending.index[q] = (first + i) as u32;
-            q += (mask[i] & 1) as usize;
+        let q = pending.len;
+        for k in 0..3 {
+            let kept = F32x8::load(self.isa, &w[k]).kept(bits).to_array();
+            pending.weights[k][q..q + LANES].copy_from_slice(&kept);
         }
-        pending.len = q;
+        let order = &KEPT_LANES[bits as usize];
+        for j in 0..LANES {
+            pending.index[q + j] = first as u32 + order[j];
+        }
+        pending.len = q + bits.count_ones() as usize;
         if pending.len >= LANES {
             self.shade_pending(LANES);
         }

@@ -63,6 +63,30 @@ pub(crate) trait Isa: Copy {
     fn select(self, m: Self::M, a: Self::F, b: Self::F) -> Self::F;
     /// The flags, lane `i` in bit `i`.
     fn bits(self, m: Self::M) -> u32;
+    /// The lanes of `v` whose bit is set in `bits` (`< 256`), in order, then lane 0's.
+    fn compress(self, v: Self::F, bits: u32) -> Self::F;
+}
+
+/// For each set of lanes (bit `i` for lane `i`), the lanes in it in order, then lane 0s: what
+/// [`Isa::compress`] gathers.
+pub(crate) static KEPT_LANES: [[u32; 8]; 256] = kept_lanes();
+
+/// [`KEPT_LANES`], computed at compile time.
+const fn kept_lanes() -> [[u32; 8]; 256] {
+    let mut table = [[0; 8]; 256];
+    let mut bits = 0;
+    while bits < 256 {
+        let (mut lane, mut kept) = (0, 0);
+        while lane < 8 {
+            if bits >> lane & 1 == 1 {
+                table[bits][kept] = lane as u32;
+                kept += 1;
+            }
+            lane += 1;
+        }
+        bits += 1;
+    }
+    table
 }
 
 /// Eight `f32` lanes on the instruction set `I`.
@@ -126,6 +150,13 @@ impl<I: Isa> F32x8<I> {
     #[inline(always)]
     pub fn max(self, other: Self) -> Self {
         Self { v: self.isa.max(self.v, other.v), ..self }
+    }
+
+    /// The lanes whose bit is set in `bits` (lane `i` in bit `i`, `bits < 256`), moved down in
+    /// order; lane 0's after them.
+    #[inline(always)]
+    pub fn kept(self, bits: u32) -> Self {
+        Self { v: self.isa.compress(self.v, bits), ..self }
     }
 
     /// The lanes greater than `other`'s.
@@ -244,9 +275,9 @@ mod x86 {
     use super::{Avx2, Baseline, Isa, Lanes};
     use std::arch::x86_64::*;
 
-    // SAFETY (every `unsafe` block of this impl): the intrinsics need AVX (and AVX2 for
-    // none of them here beyond AVX), and an `Avx2` exists only where `Avx2::detect` found
-    // AVX2, which implies AVX; the loads and stores are unaligned ones of whole arrays.
+    // SAFETY (every `unsafe` block of this impl): the intrinsics need AVX or AVX2, and an
+    // `Avx2` exists only where `Avx2::detect` found AVX2 (which implies AVX); the loads and
+    // stores are unaligned ones of whole arrays.
     #[allow(unsafe_code)]
     impl Isa for Avx2 {
         type F = __m256;
@@ -332,6 +363,11 @@ mod x86 {
         #[inline(always)]
         fn bits(self, m: __m256) -> u32 {
             unsafe { _mm256_movemask_ps(m) as u32 }
+        }
+        #[inline(always)]
+        fn compress(self, v: __m256, bits: u32) -> __m256 {
+            let order = &super::KEPT_LANES[bits as usize & 255];
+            unsafe { _mm256_permutevar8x32_ps(v, _mm256_loadu_si256(order.as_ptr() as *const __m256i)) }
         }
     }
 
@@ -435,6 +471,11 @@ mod x86 {
         fn bits(self, m: [__m128; 2]) -> u32 {
             unsafe { (_mm_movemask_ps(m[0]) | _mm_movemask_ps(m[1]) << 4) as u32 }
         }
+        #[inline(always)]
+        fn compress(self, v: [__m128; 2], bits: u32) -> [__m128; 2] {
+            let (lanes, order) = (self.store(v), &super::KEPT_LANES[bits as usize & 255]);
+            self.load(&order.map(|i| lanes[i as usize]))
+        }
     }
 }
 
@@ -531,6 +572,10 @@ mod portable {
         fn bits(self, m: Lanes) -> u32 {
             (0..8).fold(0, |bits, i| bits | (m[i].to_bits() >> 31) << i)
         }
+        #[inline(always)]
+        fn compress(self, v: Lanes, bits: u32) -> Lanes {
+            super::KEPT_LANES[bits as usize & 255].map(|i| v[i as usize])
+        }
     }
 }
 
@@ -614,6 +659,8 @@ pub(crate) mod tests {
             assert_eq!(Mask8::none(isa).bits(), 0);
             assert_eq!(m.any(), mb != 0);
             assert_lanes(m.select(x, y).to_array(), |i| if mb >> i & 1 == 1 { a[i] } else { b[i] }, "select");
+            let kept: Vec<f32> = (0..LANES).filter(|&i| mb >> i & 1 == 1).map(|i| a[i]).collect();
+            assert_lanes(x.kept(mb).to_array(), |j| kept.get(j).copied().unwrap_or(a[0]), "kept");
         }
     }
 
