@@ -858,7 +858,8 @@ impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLIN
         for i in 0..LANES {
             mask[i] = if row.z[i] == d[i] { row.covered[i] } else { 0 };
         }
-        if crate::simd::sign_bits(&mask) == 0 {
+        let mut bits = crate::simd::sign_bits(&mask);
+        if bits == 0 {
             return;
         }
         let w = weights_lanes(t, x, row.y);
@@ -867,14 +868,14 @@ impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLIN
             for i in 0..LANES {
                 mask[i] &= per_pixel[i];
             }
-            if crate::simd::sign_bits(&mask) == 0 {
+            bits = crate::simd::sign_bits(&mask);
+            if bits == 0 {
                 return;
             }
         }
         // The kept lanes moved down and written at the queue's end as whole groups (which
         // the queue's room for twice LANES holds): no branch on the mask, and a few vector
         // stores rather than one per lane and value.
-        let bits = crate::simd::sign_bits(&mask);
         let pending = &mut *self.pending;
         let q = pending.len;
         for k in 0..3 {
