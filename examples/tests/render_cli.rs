@@ -334,3 +334,30 @@ fn probe_explains_a_pixel() {
     let (code, _, err) = run(&[&scene_path(), "--probe", "3"]);
     assert_eq!(code, 2, "{err}");
 }
+
+#[test]
+fn model_ratio_times_each_model_against_the_first_frame_by_frame() {
+    let scene = root().join("examples/scenes/bench/adaptive_spot.toml");
+    let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
+        .args([scene.to_str().unwrap(), "--frames", "3", "gouraud", "adaptive"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 2, "{text}");
+    assert!(
+        lines[0].starts_with("gouraud: median=") && lines[0].ends_with("ratio_to_gouraud=1.000"),
+        "{text}"
+    );
+    let ratio: f64 =
+        lines[1].strip_prefix("adaptive: ").unwrap().rsplit('=').next().unwrap().parse().unwrap();
+    assert!(ratio > 0.0 && ratio.is_finite(), "{text}");
+    // A model it does not know is refused, naming it.
+    let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
+        .args([scene.to_str().unwrap(), "gouraud", "toon"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("toon"));
+}

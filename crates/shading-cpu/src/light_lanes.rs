@@ -87,20 +87,18 @@ impl Power {
         match self {
             Self::One => x.splat_like(1.0),
             Self::Integer(k) => {
-                let mut result = x.splat_like(1.0);
-                let mut base = x;
-                let mut k = k;
-                loop {
-                    if k & 1 == 1 {
-                        result = result * base;
-                    }
-                    k >>= 1;
-                    if k == 0 {
-                        break;
-                    }
-                    base = base * base;
+                // The common exponents with their multiplications unrolled (the loop's
+                // tests and shifts cost more than its multiplications), the same ones in the
+                // same order, so the same bits.
+                macro_rules! unrolled {
+                    ($($n:literal)*) => {
+                        match k {
+                            $($n => square_and_multiply(x, $n),)*
+                            _ => square_and_multiply(x, k),
+                        }
+                    };
                 }
-                result
+                unrolled!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 20 24 25 30 32 40 50 60 64 100 128)
             }
             Self::Real(alpha) => {
                 let powers = x.to_array().map(|x| if x > 0.0 { x.powf(alpha) } else { 0.0 });
@@ -108,6 +106,26 @@ impl Power {
             }
         }
     }
+}
+
+/// `x^k` by square-and-multiply (`k ≥ 1`): the powers `x^(2^j)` of the set bits of `k`
+/// multiplied from the lowest, starting from 1.
+#[inline(always)]
+fn square_and_multiply<I: Isa>(x: F32x8<I>, k: u32) -> F32x8<I> {
+    let mut result = x.splat_like(1.0);
+    let mut base = x;
+    let mut k = k;
+    loop {
+        if k & 1 == 1 {
+            result = result * base;
+        }
+        k >>= 1;
+        if k == 0 {
+            break;
+        }
+        base = base * base;
+    }
+    result
 }
 
 /// A vector per lane, in registers of the instruction set `I` (the kernel's working form of
@@ -584,6 +602,26 @@ mod tests {
                 for i in 0..LANES {
                     assert_eq!(out.get(i).to_array(), alone.get(i).to_array());
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn every_integer_power_is_square_and_multiply_bit_for_bit() {
+        // The unrolled exponents and the loop: the same multiplications in the same order.
+        let x = [0.0, 1e-3, 0.25, 0.5, 0.9, 0.999_9, 1.0, 0.75];
+        for k in 1..=1024 {
+            let got = Power::Integer(k).apply(&x);
+            for i in 0..LANES {
+                let (mut result, mut base, mut bits) = (1.0f32, x[i], k);
+                while bits > 0 {
+                    if bits & 1 == 1 {
+                        result *= base;
+                    }
+                    base *= base;
+                    bits >>= 1;
+                }
+                assert_eq!(got[i].to_bits(), result.to_bits(), "{}^{k}", x[i]);
             }
         }
     }

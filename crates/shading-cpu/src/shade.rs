@@ -17,7 +17,7 @@ use crate::model::{self, AttributeWindow};
 use crate::raster::{LaneRow, Span, Triangle};
 use crate::simd::blend_f32;
 use crate::vertex::{layout, ShadingFrame};
-use crate::wide::{F32x8, Isa, KEPT_LANES};
+use crate::wide::{F32x8, Isa};
 use crate::Pixel;
 use lighting_math::{PerPixelRegions, SurfacePoint, Terms};
 
@@ -513,7 +513,26 @@ pub(crate) fn forward_triangle<P: Pixel, const MODEL: u8>(
     depth: &mut [f32],
     pixels: &mut [P],
 ) {
-    for_each_lane_group(t, band, width, &mut ForwardLanes::<P, MODEL> { inputs, t, colors, depth, pixels });
+    let mut lanes = ForwardLanes::<P, MODEL> { inputs, t, colors, depth, pixels };
+    for_each_lane_group(t, band, width, &mut lanes, None);
+}
+
+/// [`forward_triangle`] of a triangle that a second pass shades again: its spans also kept,
+/// after those of the triangles before it, in `kept` (which that pass walks).
+#[inline(always)]
+fn forward_kept<P: Pixel, const MODEL: u8>(
+    inputs: &ShadeInputs,
+    (t, colors): (&Triangle, &[Vec3; 3]),
+    band: (i32, i32),
+    width: usize,
+    depth: &mut [f32],
+    pixels: &mut [P],
+    kept: &mut KeptSpans,
+) {
+    let mut lanes = ForwardLanes::<P, MODEL> { inputs, t, colors, depth, pixels };
+    for_each_lane_group(t, band, width, &mut lanes, Some(&mut kept.spans));
+    // (At most a strip's rows per triangle: u32 holds the spans of 2^27 of them.)
+    kept.ends.push(kept.spans.len() as u32);
 }
 
 crate::with_avx2! {
@@ -532,12 +551,34 @@ crate::with_avx2! {
     ) => forward_triangle
 }
 
+crate::with_avx2! {
+    /// [`forward_kept`], with AVX2 where the CPU has it, as a function of its own (as
+    /// [`forward_triangle_apart`]): a mixed strip's first pass over its per-pixel triangles.
+    #[inline(never)]
+    pub(crate) fn forward_kept_apart[P: Pixel, const MODEL: u8][P, MODEL](
+        inputs: &ShadeInputs,
+        triangle: (&Triangle, &[Vec3; 3]),
+        band: (i32, i32),
+        width: usize,
+        depth: &mut [f32],
+        pixels: &mut [P],
+        kept: &mut KeptSpans,
+    ) => forward_kept
+}
+
 /// What is done with each group of a triangle's lanes ([`for_each_lane_group`]; a trait with
 /// an inlined method, not a closure: a closure is compiled apart, without the AVX2 of the
 /// kernel it runs in).
 trait LaneGroup {
     /// Handles the [`LANES`] pixels of `row`, columns from `x`.
     fn lanes(&mut self, row: &LaneRow, x: i32);
+
+    /// Handles lanes `k..k + LANES` of `span` (those past its end uncovered): its
+    /// [`span_lanes`] as a [`LaneRow`], unless the group reads the span directly.
+    #[inline(always)]
+    fn span_lanes(&mut self, span: &Span, k: usize) {
+        self.lanes(&span_lanes(span, k), span.x + k as i32);
+    }
 }
 
 /// The first pass's lanes ([`forward_lanes`]).
@@ -571,13 +612,16 @@ pub(crate) fn lit_corners<const MODEL: u8>(t: &Triangle, corners: &Corners) -> [
 }
 
 /// Calls `group.lanes(row, x)` for each group of [`LANES`] pixels (columns from `x`) of
-/// triangle `t`'s rows `band_start..band_end`, its covered lanes and depths in `row`.
+/// triangle `t`'s rows `band_start..band_end`, its covered lanes and depths in `row`; and,
+/// where it solves the rows' spans (a triangle that does not fit lanes), appends each to
+/// `kept`, where given, for a second pass over the same rows ([`for_each_kept_group`]).
 #[inline(always)]
 fn for_each_lane_group(
     t: &Triangle,
     (band_start, band_end): (i32, i32),
     width: usize,
     group: &mut impl LaneGroup,
+    mut kept: Option<&mut Vec<Span>>,
 ) {
     if t.fits_lanes() {
         // A small triangle: each row's lanes tested against the edges, no span solved.
@@ -587,9 +631,64 @@ fn for_each_lane_group(
         return;
     }
     for span in t.spans(band_start, band_end, width) {
-        for k in (0..span.count).step_by(LANES) {
-            group.lanes(&span_lanes(&span, k), span.x + k as i32);
+        if let Some(kept) = &mut kept {
+            kept.push(span);
         }
+        span_groups(&span, group);
+    }
+}
+
+/// [`for_each_lane_group`] of a triangle whose spans a first pass kept (`kept`, those of
+/// rows `band_start..band_end`): the same groups, no row solved again.
+#[inline(always)]
+fn for_each_kept_group(
+    t: &Triangle,
+    (band_start, band_end): (i32, i32),
+    width: usize,
+    kept: &[Span],
+    group: &mut impl LaneGroup,
+) {
+    if t.fits_lanes() {
+        for row in t.lane_rows(band_start, band_end, width) {
+            group.lanes(&row, t.x0);
+        }
+        return;
+    }
+    for span in kept {
+        span_groups(span, group);
+    }
+}
+
+/// Calls `group.span_lanes` for each group of [`LANES`] pixels of `span`.
+#[inline(always)]
+fn span_groups(span: &Span, group: &mut impl LaneGroup) {
+    for k in (0..span.count).step_by(LANES) {
+        group.span_lanes(span, k);
+    }
+}
+
+/// The spans a strip's first pass solved for each triangle of its second pass (none for a
+/// triangle that fits lanes, whose rows cost no division to find again).
+#[derive(Default)]
+pub(crate) struct KeptSpans {
+    /// Every triangle's spans, in the list's order.
+    spans: Vec<Span>,
+    /// Where each triangle's spans end in `spans`.
+    ends: Vec<u32>,
+}
+
+impl KeptSpans {
+    /// Empties the spans (keeping their capacity).
+    pub(crate) fn clear(&mut self) {
+        self.spans.clear();
+        self.ends.clear();
+    }
+
+    /// Triangle `id`'s spans.
+    #[inline(always)]
+    fn of(&self, id: usize) -> &[Span] {
+        let start = if id == 0 { 0 } else { self.ends[id - 1] as usize };
+        &self.spans[start..self.ends[id] as usize]
     }
 }
 
@@ -659,13 +758,13 @@ fn forward_lanes<P: Pixel, const MODEL: u8>(
 fn shade_visible_body<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>(
     isa: I,
     inputs: &ShadeInputs,
-    band: (i32, i32),
+    (band, kept): ((i32, i32), &KeptSpans),
     width: usize,
     depth: &[f32],
     pixels: &mut [P],
 ) {
     let window = model::window(model::ADAPTIVE, false);
-    let mut pending = Pending::default();
+    let zero = F32x8::splat(isa, 0.0);
     for (id, t) in inputs.triangles.iter().enumerate() {
         let (o, p) = inputs.parts[t.part as usize];
         let frame = &inputs.frames[o as usize];
@@ -685,14 +784,16 @@ fn shade_visible_body<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION:
             partial: !t.regions.is_all(),
             depth,
             pixels,
-            pending: &mut pending,
+            pending: Pending { weights: [zero; 3], index: zero, len: 0 },
             band_start: band.0,
             width,
         };
-        for_each_lane_group(t, band, width, &mut lanes);
-        let left = lanes.pending.len;
-        if left > 0 {
-            lanes.shade_pending(left);
+        for_each_kept_group(t, band, width, kept.of(id), &mut lanes);
+        let Pending { weights, index, len } = lanes.pending;
+        if len > 0 {
+            // Lanes past `len` repeat lane 0: shaded, harmlessly, and not stored.
+            let first = (1 << len) - 1;
+            lanes.shade_pending(weights.map(|w| w.kept(first)), index, len);
         }
     }
 }
@@ -707,7 +808,7 @@ crate::with_avx2! {
         const BLINN: bool,
     ][P, SPECULAR, ATTENUATION, BLINN](
         inputs: &ShadeInputs,
-        band: (i32, i32),
+        rows: ((i32, i32), &KeptSpans),
         width: usize,
         depth: &[f32],
         pixels: &mut [P],
@@ -716,11 +817,12 @@ crate::with_avx2! {
 
 /// A mixed strip's second pass: one instantiation of [`shade_visible`] for the terms the
 /// scene needs. The arguments: inputs (the strip's per-pixel triangles), the strip's rows
-/// (first, end), the width, and the strip's depth and pixels.
-pub(crate) type VisiblePass<P> = fn(&ShadeInputs, (i32, i32), usize, &[f32], &mut [P]);
+/// (first, end) and the spans its first pass kept of them, the width, and the strip's depth
+/// and pixels.
+pub(crate) type VisiblePass<P> = fn(&ShadeInputs, ((i32, i32), &KeptSpans), usize, &[f32], &mut [P]);
 
 /// The second pass's lanes ([`shade_visible`]).
-struct VisibleLanes<'a, 'b, I, P, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> {
+struct VisibleLanes<'a, 'b, I: Isa, P, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> {
     /// The instruction set of the equation.
     isa: I,
     inputs: &'a ShadeInputs<'b>,
@@ -737,7 +839,7 @@ struct VisibleLanes<'a, 'b, I, P, const SPECULAR: bool, const ATTENUATION: bool,
     depth: &'a [f32],
     pixels: &'a mut [P],
     /// Its visible per-pixel pixels not shaded yet.
-    pending: &'a mut Pending,
+    pending: Pending<I>,
     /// The strip's first row and its width (a pixel's place from its index).
     band_start: i32,
     width: usize,
@@ -746,48 +848,37 @@ struct VisibleLanes<'a, 'b, I, P, const SPECULAR: bool, const ATTENUATION: bool,
 /// The pixels of one triangle that the second pass has found visible and per pixel, gathered
 /// across its rows until they fill the [`LANES`] of one call of the equation: a row's group
 /// of lanes holds fewer (4.8 of 8 under the bench's narrow spot), its ends and the regions
-/// the triangle interpolates left out.
-struct Pending {
-    /// Each pixel's weights, as [`weights_lanes`] gave them in its row.
-    weights: [[f32; 2 * LANES]; 3],
-    /// Its index in the strip's buffers.
-    index: [u32; 2 * LANES],
+/// the triangle interpolates left out. Held in registers: stored to memory and read back at
+/// once as vectors, a queue stalls on store forwarding.
+#[derive(Clone, Copy)]
+struct Pending<I: Isa> {
+    /// Each pixel's weights, as [`weights_wide`] gave them in its row, in lanes `0..len`.
+    weights: [F32x8<I>; 3],
+    /// Its index in the strip's buffers, as the bits of the lanes `0..len`.
+    index: F32x8<I>,
     /// How many are waiting (below [`LANES`] between groups).
     len: usize,
-}
-
-impl Default for Pending {
-    fn default() -> Self {
-        Pending { weights: [[0.0; 2 * LANES]; 3], index: [0; 2 * LANES], len: 0 }
-    }
 }
 
 impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
     VisibleLanes<'_, '_, I, P, SPECULAR, ATTENUATION, BLINN>
 {
-    /// Shades the first `count` (`1..=LANES`) pending pixels and keeps the rest waiting.
+    /// Shades the first `count` (`1..=LANES`) of the pixels of weights `w` and buffer
+    /// indices `index` (as bits), the lanes past `count` valid values that are not stored.
     #[inline(always)]
-    fn shade_pending(&mut self, count: usize) {
-        let pending = &mut *self.pending;
-        let mut w = [[0.0; LANES]; 3];
-        for k in 0..3 {
-            w[k] = first_lanes(&pending.weights[k]);
-            // Lanes past `count` repeat lane 0: shaded, harmlessly, and not stored.
-            for i in count..LANES {
-                w[k][i] = w[k][0];
-            }
-        }
+    fn shade_pending(&mut self, w: [F32x8<I>; 3], index: F32x8<I>, count: usize) {
+        let index = index.to_array().map(f32::to_bits);
         let [position, normal, color] = &self.corners;
         let mut a = Attributes {
-            position: interpolate_values(position, &w),
-            normal: interpolate_values(normal, &w),
-            color: interpolate_values(color, &w),
+            position: interpolate_wide(position, &w),
+            normal: interpolate_wide(normal, &w),
+            color: interpolate_wide(color, &w),
             ..Attributes::default()
         };
         if let Some(plane) = &self.plane {
             for i in 0..count {
                 // The pixel's column and row, from its index in the strip's buffers.
-                let (index, width) = (pending.index[i] as usize, self.width);
+                let (index, width) = (index[i] as usize, self.width);
                 let at = ((index % width) as i32, self.band_start + (index / width) as i32);
                 if let Some(p) = rebuilt_position(&self.inputs.rays, plane, at) {
                     a.position.set(i, p);
@@ -810,32 +901,37 @@ impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLIN
             count,
             &mut lit,
         );
-        P::store_at(&lit, self.inputs.srgb, &pending.index[..count], self.pixels);
-        // The rest (fewer than LANES) moves down: fixed-size copies, where a copy of the
-        // rest's length calls `memmove`.
-        for k in 0..3 {
-            pending.weights[k] = shifted(&pending.weights[k]);
-        }
-        pending.index = shifted(&pending.index);
-        pending.len -= count;
+        P::store_at(&lit, self.inputs.srgb, &index[..count], self.pixels);
     }
 }
 
-/// The first [`LANES`] of a queue of twice as many.
+/// [`weights_lanes`] on vectors of the instruction set `isa`, operation for operation.
 #[inline(always)]
-fn first_lanes<T: Copy + Default>(queue: &[T; 2 * LANES]) -> [T; LANES] {
-    // (Copies of a constant length: a few vector moves, no `memmove` call.)
-    let mut out = [T::default(); LANES];
-    out.copy_from_slice(&queue[..LANES]);
-    out
+fn weights_wide<I: Isa>(isa: I, t: &Triangle, x: i32, y: i32) -> [F32x8<I>; 3] {
+    let splat = |v| F32x8::splat(isa, v);
+    let dy = y as f32 + 0.5 - t.origin[1];
+    let dx = ((splat(x as f32) + F32x8::load(isa, &LANE_INDEX)) + splat(0.5)) - splat(t.origin[0]);
+    let p = |k: usize| {
+        ((splat(t.weight_a[k]) * dx + splat(t.weight_b[k] * dy)) + splat(t.weight_c[k])) * splat(t.inv_w[k])
+    };
+    let (p0, p1, p2) = (p(0), p(1), p(2));
+    let s = splat(1.0) / ((p0 + p1) + p2);
+    [p0 * s, p1 * s, p2 * s]
 }
 
-/// A queue of `2 × LANES` with its second half moved into the first (a full group shaded).
+/// [`interpolate_values`] of weights in vectors, operation for operation.
 #[inline(always)]
-fn shifted<T: Copy>(queue: &[T; 2 * LANES]) -> [T; 2 * LANES] {
-    let mut out = *queue;
-    out[..LANES].copy_from_slice(&queue[LANES..]);
-    out
+fn interpolate_wide<I: Isa>(&[a0, a1, a2]: &[Vec3; 3], w: &[F32x8<I>; 3]) -> Vec3Lanes {
+    let isa = w[0].isa();
+    let component = |c0: f32, c1: f32, c2: f32| {
+        let splat = |v| F32x8::splat(isa, v);
+        ((splat(c0) * w[0] + splat(c1) * w[1]) + splat(c2) * w[2]).to_array()
+    };
+    Vec3Lanes {
+        x: component(a0.x, a1.x, a2.x),
+        y: component(a0.y, a1.y, a2.y),
+        z: component(a0.z, a1.z, a2.z),
+    }
 }
 
 impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool> LaneGroup
@@ -843,52 +939,77 @@ impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLIN
 {
     #[inline(always)]
     fn lanes(&mut self, row: &LaneRow, x: i32) {
-        let (depth, t) = (self.depth, self.t);
-        let first = row.first;
+        let d = self.depth_lanes(row.first);
+        let mut mask: Mask = [0; LANES];
+        for i in 0..LANES {
+            mask[i] = if row.z[i] == d[i] { row.covered[i] } else { 0 };
+        }
+        self.visible(crate::simd::sign_bits(&mask), row.first, x, row.y);
+    }
+
+    #[inline(always)]
+    fn span_lanes(&mut self, span: &Span, k: usize) {
+        // [`span_lanes`]'s depths, operation for operation, on vectors: no row built.
+        let (isa, first) = (self.isa, span.first + k);
+        let splat = |v| F32x8::splat(isa, v);
+        let z = splat(span.z_start) + (splat(k as f32) + F32x8::load(isa, &LANE_INDEX)) * splat(span.z_step);
+        let covered = (1u32 << LANES.min(span.count - k)) - 1;
+        let bits = z.eq(F32x8::load(isa, &self.depth_lanes(first))).bits() & covered;
+        self.visible(bits, first, span.x + k as i32, span.y);
+    }
+}
+
+impl<I: Isa, P: Pixel, const SPECULAR: bool, const ATTENUATION: bool, const BLINN: bool>
+    VisibleLanes<'_, '_, I, P, SPECULAR, ATTENUATION, BLINN>
+{
+    /// The depths of the [`LANES`] pixels from index `first`, −∞ past the band's end.
+    #[inline(always)]
+    fn depth_lanes(&self, first: usize) -> [f32; LANES] {
+        let depth = self.depth;
         // Fixed-size where the band has whole lanes (a copy of fewer calls `memmove`).
-        let d: [f32; LANES] = match depth.get(first..first + LANES) {
+        match depth.get(first..first + LANES) {
             Some(d) => d.try_into().unwrap(),
             None => {
                 let mut d = [f32::NEG_INFINITY; LANES];
                 d[..depth.len() - first].copy_from_slice(&depth[first..]);
                 d
             }
-        };
-        let mut mask: Mask = [0; LANES];
-        for i in 0..LANES {
-            mask[i] = if row.z[i] == d[i] { row.covered[i] } else { 0 };
         }
-        let mut bits = crate::simd::sign_bits(&mask);
+    }
+
+    /// Queues the lanes of `bits` (those where the triangle is what the first pass kept) of
+    /// the [`LANES`] pixels from index `first` (column `x`, row `y`) that lie in its
+    /// per-pixel regions, and shades the queue's first [`LANES`] when it has them.
+    #[inline(always)]
+    fn visible(&mut self, mut bits: u32, first: usize, x: i32, y: i32) {
+        let (isa, t) = (self.isa, self.t);
         if bits == 0 {
             return;
         }
-        let w = weights_lanes(t, x, row.y);
+        let w = weights_wide(isa, t, x, y);
         if self.partial {
-            let per_pixel = regions_lanes(t.regions, &w);
-            for i in 0..LANES {
-                mask[i] &= per_pixel[i];
-            }
-            bits = crate::simd::sign_bits(&mask);
+            bits &= crate::simd::sign_bits(&regions_lanes(t.regions, &w.map(F32x8::to_array)));
             if bits == 0 {
                 return;
             }
         }
-        // The kept lanes moved down and written at the queue's end as whole groups (which
-        // the queue's room for twice LANES holds): no branch on the mask, and a few vector
-        // stores rather than one per lane and value.
-        let pending = &mut *self.pending;
-        let q = pending.len;
-        for k in 0..3 {
-            let kept = F32x8::load(self.isa, &w[k]).kept(bits).to_array();
-            pending.weights[k][q..q + LANES].copy_from_slice(&kept);
-        }
-        let order = &KEPT_LANES[bits as usize];
-        for j in 0..LANES {
-            pending.index[q + j] = first as u32 + order[j];
-        }
-        pending.len = q + bits.count_ones() as usize;
-        if pending.len >= LANES {
-            self.shade_pending(LANES);
+        // The kept lanes go after the queue's, in registers: rotated up by its length, the
+        // queue's own lanes blended in below, and the ones past lane 7 starting the next
+        // queue. No branch on the mask, nothing stored.
+        let Pending { weights, index, len } = self.pending;
+        let indices: [f32; LANES] = std::array::from_fn(|i| f32::from_bits(first as u32 + i as u32));
+        let moved = |v: F32x8<I>| v.kept_at(bits, len);
+        let (new_weights, new_index) = (w.map(moved), moved(F32x8::load(isa, &indices)));
+        let queued = F32x8::load(isa, &LANE_INDEX).lt(F32x8::splat(isa, len as f32));
+        let joined = |old: F32x8<I>, new: F32x8<I>| queued.select(old, new);
+        let full_weights = [0, 1, 2].map(|k| joined(weights[k], new_weights[k]));
+        let full_index = joined(index, new_index);
+        let len = len + bits.count_ones() as usize;
+        if len >= LANES {
+            self.shade_pending(full_weights, full_index, LANES);
+            self.pending = Pending { weights: new_weights, index: new_index, len: len - LANES };
+        } else {
+            self.pending = Pending { weights: full_weights, index: full_index, len };
         }
     }
 }

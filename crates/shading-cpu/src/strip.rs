@@ -27,7 +27,10 @@ use crate::clip::classify;
 use crate::model::{self, AttributeWindow};
 use crate::pixel::Pixel;
 use crate::raster::{pixels_between, CullFace, Triangle};
-use crate::shade::{forward_triangle, forward_triangle_apart, lit_corners, ShadeInputs, VisiblePass};
+use crate::shade::{
+    forward_kept_apart, forward_triangle, forward_triangle_apart, lit_corners, KeptSpans, ShadeInputs,
+    VisiblePass,
+};
 use crate::vertex::{Lighting, Precision, ShadingFrame, VertexScratch};
 
 /// Rows per strip: the unit of parallel work of a strip-path frame.
@@ -306,6 +309,8 @@ pub(crate) struct PerPixelList {
     attributes: Vec<f32>,
     /// Their planes, where their object is shaded from the eye (else zero).
     planes: Vec<[f32; 4]>,
+    /// The spans the first pass solved for them.
+    kept: KeptSpans,
 }
 
 impl PerPixelList {
@@ -314,6 +319,7 @@ impl PerPixelList {
         self.triangles.clear();
         self.attributes.clear();
         self.planes.clear();
+        self.kept.clear();
     }
 }
 
@@ -378,6 +384,14 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
         if MODEL != model::ADAPTIVE {
             return forward_triangle::<P, MODEL>(inputs, (&t, &colors), rows, width, depth, pixels);
         }
+        // The first pass: every triangle interpolated, by Gouraud's arithmetic (a per-pixel
+        // triangle's per-pixel lanes are shaded again by the second pass), or its depth
+        // alone where it has no lit corners.
+        // (Gouraud's kernel reads `per_pixel` as "its depth only": so where it is shaded per
+        // pixel everywhere. A flag of the triangle, not an argument: as an argument, this
+        // out-of-line call lost its code generation, +12% a frame.)
+        let mut first = t;
+        first.per_pixel = t.per_pixel && t.regions.is_all();
         if let (Some(deferral), true) = (&mut self.deferral, t.per_pixel) {
             self.per_pixel += first_row;
             let list = &mut *deferral.list;
@@ -390,16 +404,21 @@ impl<P: Pixel, const MODEL: u8> Sink for ForwardSink<'_, '_, P, MODEL> {
                 _ => [0.0; 4],
             };
             list.planes.push(plane);
+            // Its spans kept for the second pass, which then solves no row again.
+            let kept = &mut list.kept;
+            let first = (&first, &colors);
+            return forward_kept_apart::<P, { model::GOURAUD }>(
+                inputs, first, rows, width, depth, pixels, kept,
+            );
         }
-        // The first pass: every triangle interpolated, by Gouraud's arithmetic (a per-pixel
-        // triangle's per-pixel lanes are shaded again by the second pass), or its depth
-        // alone where it has no lit corners.
-        // (Gouraud's kernel reads `per_pixel` as "its depth only": so where it is shaded per
-        // pixel everywhere. A flag of the triangle, not an argument: as an argument, this
-        // out-of-line call lost its code generation, +12% a frame.)
-        let mut t = t;
-        t.per_pixel = t.per_pixel && t.regions.is_all();
-        forward_triangle_apart::<P, { model::GOURAUD }>(inputs, (&t, &colors), rows, width, depth, pixels);
+        forward_triangle_apart::<P, { model::GOURAUD }>(
+            inputs,
+            (&first, &colors),
+            rows,
+            width,
+            depth,
+            pixels,
+        );
     }
 }
 
@@ -524,7 +543,7 @@ fn forward_strip_body<P: Pixel, const MODEL: u8>(
             planes: &list.planes,
             ..*inputs
         };
-        (deferral.pass)(&listed, rows, width, sink.depth, sink.pixels);
+        (deferral.pass)(&listed, (rows, &list.kept), width, sink.depth, sink.pixels);
     }
     (count, per_pixel)
 }

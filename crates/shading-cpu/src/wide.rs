@@ -49,6 +49,8 @@ pub(crate) trait Isa: Copy {
     fn ge(self, a: Self::F, b: Self::F) -> Self::M;
     /// `a < b` (false for a NaN).
     fn lt(self, a: Self::F, b: Self::F) -> Self::M;
+    /// `a == b` per lane (false where either is a NaN).
+    fn eq(self, a: Self::F, b: Self::F) -> Self::M;
     /// Both flags.
     fn and(self, a: Self::M, b: Self::M) -> Self::M;
     /// Either flag.
@@ -65,11 +67,30 @@ pub(crate) trait Isa: Copy {
     fn bits(self, m: Self::M) -> u32;
     /// The lanes of `v` whose bit is set in `bits` (`< 256`), in order, then lane 0's.
     fn compress(self, v: Self::F, bits: u32) -> Self::F;
+    /// [`Isa::compress`] rotated up by `at` (`< 8`) lanes: kept lane `j` in lane
+    /// `(at + j) mod 8`.
+    fn compress_at(self, v: Self::F, bits: u32, at: usize) -> Self::F;
 }
 
 /// For each set of lanes (bit `i` for lane `i`), the lanes in it in order, then lane 0s: what
 /// [`Isa::compress`] gathers.
 pub(crate) static KEPT_LANES: [[u32; 8]; 256] = kept_lanes();
+
+/// For each rotation `at`, the lane each lane takes its value from: `(i − at) mod 8` (what
+/// [`Isa::compress_at`] applies to [`KEPT_LANES`]).
+pub(crate) static ROTATED_LANES: [[u32; 8]; 8] = {
+    let mut table = [[0; 8]; 8];
+    let mut at = 0;
+    while at < 8 {
+        let mut lane = 0;
+        while lane < 8 {
+            table[at][lane] = ((lane + 8 - at) % 8) as u32;
+            lane += 1;
+        }
+        at += 1;
+    }
+    table
+};
 
 /// [`KEPT_LANES`], computed at compile time.
 const fn kept_lanes() -> [[u32; 8]; 256] {
@@ -159,6 +180,14 @@ impl<I: Isa> F32x8<I> {
         Self { v: self.isa.compress(self.v, bits), ..self }
     }
 
+    /// [`F32x8::kept`] from lane `at` (`< 8`) on, wrapping: the kept lane `j` in lane
+    /// `(at + j) mod 8`, the others lane 0's. (A queue of `at` lanes takes them after its
+    /// own, the ones past lane 7 starting the next.)
+    #[inline(always)]
+    pub fn kept_at(self, bits: u32, at: usize) -> Self {
+        Self { v: self.isa.compress_at(self.v, bits, at), ..self }
+    }
+
     /// The lanes greater than `other`'s.
     #[inline(always)]
     pub fn gt(self, other: Self) -> Mask8<I> {
@@ -175,6 +204,12 @@ impl<I: Isa> F32x8<I> {
     #[inline(always)]
     pub fn lt(self, other: Self) -> Mask8<I> {
         Mask8 { m: self.isa.lt(self.v, other.v), isa: self.isa }
+    }
+
+    /// The lanes equal to `other`'s.
+    #[inline(always)]
+    pub fn eq(self, other: Self) -> Mask8<I> {
+        Mask8 { m: self.isa.eq(self.v, other.v), isa: self.isa }
     }
 }
 
@@ -337,6 +372,10 @@ mod x86 {
             unsafe { _mm256_cmp_ps::<_CMP_LT_OQ>(a, b) }
         }
         #[inline(always)]
+        fn eq(self, a: __m256, b: __m256) -> __m256 {
+            unsafe { _mm256_cmp_ps::<_CMP_EQ_OQ>(a, b) }
+        }
+        #[inline(always)]
         fn and(self, a: __m256, b: __m256) -> __m256 {
             unsafe { _mm256_and_ps(a, b) }
         }
@@ -368,6 +407,16 @@ mod x86 {
         fn compress(self, v: __m256, bits: u32) -> __m256 {
             let order = &super::KEPT_LANES[bits as usize & 255];
             unsafe { _mm256_permutevar8x32_ps(v, _mm256_loadu_si256(order.as_ptr() as *const __m256i)) }
+        }
+        #[inline(always)]
+        fn compress_at(self, v: __m256, bits: u32, at: usize) -> __m256 {
+            let order = &super::KEPT_LANES[bits as usize & 255];
+            let rotation = &super::ROTATED_LANES[at & 7];
+            unsafe {
+                let order = _mm256_loadu_si256(order.as_ptr() as *const __m256i);
+                let rotation = _mm256_loadu_si256(rotation.as_ptr() as *const __m256i);
+                _mm256_permutevar8x32_ps(v, _mm256_permutevar8x32_epi32(order, rotation))
+            }
         }
     }
 
@@ -442,6 +491,10 @@ mod x86 {
             unsafe { halves!(_mm_cmplt_ps, a, b) }
         }
         #[inline(always)]
+        fn eq(self, a: [__m128; 2], b: [__m128; 2]) -> [__m128; 2] {
+            unsafe { halves!(_mm_cmpeq_ps, a, b) }
+        }
+        #[inline(always)]
         fn and(self, a: [__m128; 2], b: [__m128; 2]) -> [__m128; 2] {
             unsafe { halves!(_mm_and_ps, a, b) }
         }
@@ -475,6 +528,12 @@ mod x86 {
         fn compress(self, v: [__m128; 2], bits: u32) -> [__m128; 2] {
             let (lanes, order) = (self.store(v), &super::KEPT_LANES[bits as usize & 255]);
             self.load(&order.map(|i| lanes[i as usize]))
+        }
+        #[inline(always)]
+        fn compress_at(self, v: [__m128; 2], bits: u32, at: usize) -> [__m128; 2] {
+            let (lanes, order) = (self.store(v), &super::KEPT_LANES[bits as usize & 255]);
+            let rotation = &super::ROTATED_LANES[at & 7];
+            self.load(&rotation.map(|j| lanes[order[j as usize] as usize]))
         }
     }
 }
@@ -545,6 +604,10 @@ mod portable {
             std::array::from_fn(|i| flag(a[i] < b[i]))
         }
         #[inline(always)]
+        fn eq(self, a: Lanes, b: Lanes) -> Lanes {
+            std::array::from_fn(|i| flag(a[i] == b[i]))
+        }
+        #[inline(always)]
         fn and(self, a: Lanes, b: Lanes) -> Lanes {
             std::array::from_fn(|i| f32::from_bits(a[i].to_bits() & b[i].to_bits()))
         }
@@ -575,6 +638,11 @@ mod portable {
         #[inline(always)]
         fn compress(self, v: Lanes, bits: u32) -> Lanes {
             super::KEPT_LANES[bits as usize & 255].map(|i| v[i as usize])
+        }
+        #[inline(always)]
+        fn compress_at(self, v: Lanes, bits: u32, at: usize) -> Lanes {
+            let order = &super::KEPT_LANES[bits as usize & 255];
+            super::ROTATED_LANES[at & 7].map(|j| v[order[j as usize] as usize])
         }
     }
 }
@@ -648,6 +716,9 @@ pub(crate) mod tests {
             assert_eq!(x.gt(y).bits(), bits(&|i| a[i] > b[i]), "gt {a:?} {b:?}");
             assert_eq!(x.ge(y).bits(), bits(&|i| a[i] >= b[i]), "ge {a:?} {b:?}");
             assert_eq!(x.lt(y).bits(), bits(&|i| a[i] < b[i]), "lt {a:?} {b:?}");
+            assert_eq!(x.eq(y).bits(), bits(&|i| a[i] == b[i]), "eq {a:?} {b:?}");
+            // A lane against itself: equal unless a NaN.
+            assert_eq!(x.eq(x).bits(), bits(&|i| !a[i].is_nan()), "eq {a:?}");
             // Masks of a pattern that changes with k, combined.
             let pattern = F32x8::load(isa, &std::array::from_fn(|i| ((k >> i) & 1) as f32));
             let (m, n) = (pattern.gt(x.splat_like(0.5)), x.lt(y));
@@ -661,6 +732,10 @@ pub(crate) mod tests {
             assert_lanes(m.select(x, y).to_array(), |i| if mb >> i & 1 == 1 { a[i] } else { b[i] }, "select");
             let kept: Vec<f32> = (0..LANES).filter(|&i| mb >> i & 1 == 1).map(|i| a[i]).collect();
             assert_lanes(x.kept(mb).to_array(), |j| kept.get(j).copied().unwrap_or(a[0]), "kept");
+            for at in 0..LANES {
+                let expected = |i: usize| kept.get((i + LANES - at) % LANES).copied().unwrap_or(a[0]);
+                assert_lanes(x.kept_at(mb, at).to_array(), expected, "kept_at");
+            }
         }
     }
 
