@@ -944,6 +944,17 @@ mod tests {
                 }
                 let image = strips.render(&scene).unwrap();
                 assert!(strips.on_strips);
+                // Past its limit of kept spans, a strip solves the rest's rows again: the same
+                // image, whether it keeps none, some or all.
+                for most in [0, 40] {
+                    let mut capped = Renderer::with_options(options).unwrap();
+                    capped.render(&other).unwrap();
+                    for scratch in &mut capped.scratch {
+                        scratch.get_mut().unwrap().list.limit_kept_spans(most);
+                    }
+                    let again = capped.render(&scene).unwrap();
+                    assert!(again.pixels() == image.pixels(), "{most} spans kept, budget {budget}");
+                }
                 let mut listed = Renderer::with_options(options).unwrap();
                 listed.lists_only = true;
                 let expected = listed.render(&scene).unwrap();

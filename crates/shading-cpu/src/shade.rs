@@ -530,9 +530,16 @@ fn forward_kept<P: Pixel, const MODEL: u8>(
     kept: &mut KeptSpans,
 ) {
     let mut lanes = ForwardLanes::<P, MODEL> { inputs, t, colors, depth, pixels };
+    let rows = (t.y1.min(band.1) - t.y0.max(band.0)).max(0) as usize;
+    if t.fits_lanes() || kept.spans.len() + rows > kept.most {
+        for_each_lane_group(t, band, width, &mut lanes, None);
+        kept.ranges.push(None);
+        return;
+    }
+    // (Within MOST_KEPT_SPANS: the indices fit u32.)
+    let start = kept.spans.len() as u32;
     for_each_lane_group(t, band, width, &mut lanes, Some(&mut kept.spans));
-    // (At most a strip's rows per triangle: u32 holds the spans of 2^27 of them.)
-    kept.ends.push(kept.spans.len() as u32);
+    kept.ranges.push(Some((start, kept.spans.len() as u32)));
 }
 
 crate::with_avx2! {
@@ -639,23 +646,24 @@ fn for_each_lane_group(
 }
 
 /// [`for_each_lane_group`] of a triangle whose spans a first pass kept (`kept`, those of
-/// rows `band_start..band_end`): the same groups, no row solved again.
+/// rows `band_start..band_end`): the same groups, no row solved again; or, where it kept
+/// none (a triangle that fits lanes, or one past [`MOST_KEPT_SPANS`]), solved as the first
+/// pass did.
 #[inline(always)]
 fn for_each_kept_group(
     t: &Triangle,
-    (band_start, band_end): (i32, i32),
+    band: (i32, i32),
     width: usize,
-    kept: &[Span],
+    kept: Option<&[Span]>,
     group: &mut impl LaneGroup,
 ) {
-    if t.fits_lanes() {
-        for row in t.lane_rows(band_start, band_end, width) {
-            group.lanes(&row, t.x0);
+    match kept {
+        Some(spans) => {
+            for span in spans {
+                span_groups(span, group);
+            }
         }
-        return;
-    }
-    for span in kept {
-        span_groups(span, group);
+        None => for_each_lane_group(t, band, width, group, None),
     }
 }
 
@@ -667,28 +675,46 @@ fn span_groups(span: &Span, group: &mut impl LaneGroup) {
     }
 }
 
-/// The spans a strip's first pass solved for each triangle of its second pass (none for a
-/// triangle that fits lanes, whose rows cost no division to find again).
-#[derive(Default)]
+/// The most spans a strip's list keeps (1 MiB of them, per thread): the triangles past it
+/// have their rows solved again by the second pass, so that no input (many tall per-pixel
+/// triangles over one strip) makes the list outgrow the triangles' memory budget.
+pub(crate) const MOST_KEPT_SPANS: usize = 1 << 15;
+
+/// The spans a strip's first pass solved for each triangle of its second pass: none for a
+/// triangle that fits lanes (its rows cost no division to find again), nor past
+/// [`MOST_KEPT_SPANS`].
 pub(crate) struct KeptSpans {
-    /// Every triangle's spans, in the list's order.
+    /// Every kept triangle's spans, in the list's order.
     spans: Vec<Span>,
-    /// Where each triangle's spans end in `spans`.
-    ends: Vec<u32>,
+    /// Where each triangle's spans lie in `spans`, if it kept them.
+    ranges: Vec<Option<(u32, u32)>>,
+    /// The most spans kept ([`MOST_KEPT_SPANS`]).
+    most: usize,
+}
+
+impl Default for KeptSpans {
+    fn default() -> Self {
+        Self { spans: Vec::new(), ranges: Vec::new(), most: MOST_KEPT_SPANS }
+    }
 }
 
 impl KeptSpans {
     /// Empties the spans (keeping their capacity).
     pub(crate) fn clear(&mut self) {
         self.spans.clear();
-        self.ends.clear();
+        self.ranges.clear();
     }
 
-    /// Triangle `id`'s spans.
+    /// Keeps at most `most` spans from now on (the tests' smaller limits).
+    #[cfg(test)]
+    pub(crate) fn limit(&mut self, most: usize) {
+        self.most = most;
+    }
+
+    /// Triangle `id`'s spans, if it kept them.
     #[inline(always)]
-    fn of(&self, id: usize) -> &[Span] {
-        let start = if id == 0 { 0 } else { self.ends[id - 1] as usize };
-        &self.spans[start..self.ends[id] as usize]
+    fn of(&self, id: usize) -> Option<&[Span]> {
+        self.ranges[id].map(|(start, end)| &self.spans[start as usize..end as usize])
     }
 }
 

@@ -314,6 +314,12 @@ pub(crate) struct PerPixelList {
 }
 
 impl PerPixelList {
+    /// Keeps at most `most` spans for the second pass ([`KeptSpans::limit`]).
+    #[cfg(test)]
+    pub(crate) fn limit_kept_spans(&mut self, most: usize) {
+        self.kept.limit(most);
+    }
+
     /// Empties the list (keeping its capacity).
     fn clear(&mut self) {
         self.triangles.clear();
