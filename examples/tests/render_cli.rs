@@ -347,12 +347,54 @@ fn model_ratio_times_each_model_against_the_first_frame_by_frame() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 2, "{text}");
     assert!(
-        lines[0].starts_with("gouraud: median=") && lines[0].ends_with("ratio_to_gouraud=1.000"),
+        lines[0].starts_with("gouraud: median=")
+            && lines[0].contains(" ratio_to_gouraud=1.000 quick_ratio=1.000 quick_rounds="),
         "{text}"
     );
-    let ratio: f64 =
-        lines[1].strip_prefix("adaptive: ").unwrap().rsplit('=').next().unwrap().parse().unwrap();
-    assert!(ratio > 0.0 && ratio.is_finite(), "{text}");
+    let field = |line: &str, name: &str| -> f64 {
+        let at = line.find(&format!(" {name}=")).unwrap_or_else(|| panic!("{name}: {text}"));
+        line[at + name.len() + 2..].split(' ').next().unwrap().parse().unwrap()
+    };
+    for name in ["ratio_to_gouraud", "quick_ratio"] {
+        let ratio = field(lines[1], name);
+        assert!(ratio > 0.0 && ratio.is_finite(), "{name}: {text}");
+    }
+    // At least the fastest round is quick, and at most every round.
+    let quick = field(lines[1], "quick_rounds");
+    assert!((1.0..=3.0).contains(&quick), "{text}");
+    // Blocks of frames, each round printed: a line a round, then the two lines; a block of
+    // 0 is refused.
+    let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
+        .args([
+            scene.to_str().unwrap(),
+            "--frames",
+            "2",
+            "--block",
+            "3",
+            "--each-round",
+            "gouraud",
+            "adaptive",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4, "{text}");
+    for (k, line) in lines[..2].iter().enumerate() {
+        let fields: Vec<&str> = line.split(' ').collect();
+        assert_eq!(fields[0], format!("round={}", k + 1), "{text}");
+        assert!(fields[1].starts_with("gouraud=") && fields[2].starts_with("adaptive="), "{text}");
+        let time: f64 = fields[2].strip_prefix("adaptive=").unwrap().parse().unwrap();
+        assert!(time > 0.0 && time.is_finite(), "{text}");
+    }
+    assert!(lines[2].starts_with("gouraud: median=") && lines[3].starts_with("adaptive: median="), "{text}");
+    let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
+        .args([scene.to_str().unwrap(), "--block", "0", "gouraud"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--block"));
     // A model it does not know is refused, naming it.
     let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
         .args([scene.to_str().unwrap(), "gouraud", "toon"])
