@@ -338,10 +338,10 @@ fn probe_explains_a_pixel() {
 #[test]
 fn model_ratio_times_each_model_against_the_first_frame_by_frame() {
     let scene = root().join("examples/scenes/bench/adaptive_spot.toml");
-    let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
-        .args([scene.to_str().unwrap(), "--frames", "3", "gouraud", "adaptive"])
-        .output()
-        .unwrap();
+    let model_ratio = |arguments: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_model_ratio")).arg(&scene).args(arguments).output().unwrap()
+    };
+    let output = model_ratio(&["--frames", "3", "gouraud", "adaptive"]);
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let lines: Vec<&str> = text.lines().collect();
@@ -364,19 +364,7 @@ fn model_ratio_times_each_model_against_the_first_frame_by_frame() {
     assert!((1.0..=3.0).contains(&quick), "{text}");
     // Blocks of frames, each round printed: a line a round, then the two lines; a block of
     // 0 is refused.
-    let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
-        .args([
-            scene.to_str().unwrap(),
-            "--frames",
-            "2",
-            "--block",
-            "3",
-            "--each-round",
-            "gouraud",
-            "adaptive",
-        ])
-        .output()
-        .unwrap();
+    let output = model_ratio(&["--frames", "2", "--block", "3", "--each-round", "gouraud", "adaptive"]);
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let lines: Vec<&str> = text.lines().collect();
@@ -389,17 +377,11 @@ fn model_ratio_times_each_model_against_the_first_frame_by_frame() {
         assert!(time > 0.0 && time.is_finite(), "{text}");
     }
     assert!(lines[2].starts_with("gouraud: median=") && lines[3].starts_with("adaptive: median="), "{text}");
-    let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
-        .args([scene.to_str().unwrap(), "--block", "0", "gouraud"])
-        .output()
-        .unwrap();
+    let output = model_ratio(&["--block", "0", "gouraud"]);
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("--block"));
     // A model it does not know is refused, naming it.
-    let output = Command::new(env!("CARGO_BIN_EXE_model_ratio"))
-        .args([scene.to_str().unwrap(), "gouraud", "toon"])
-        .output()
-        .unwrap();
+    let output = model_ratio(&["gouraud", "toon"]);
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("toon"));
 }

@@ -23,7 +23,7 @@ use scene::Shading;
 struct Arguments {
     /// The scene file.
     scene: PathBuf,
-    /// Rounds to time (one frame of each model a round), after one warm-up round.
+    /// Rounds to time (a block of frames of each model a round), after one warm-up round.
     #[arg(long, default_value_t = 200)]
     frames: usize,
     /// Frames of one model in a row each round; with more than 1, the first of each block is
@@ -59,6 +59,9 @@ fn main() -> std::process::ExitCode {
         ilumina::complain(&format!("error: {}", ilumina::bounded(&message)));
         std::process::ExitCode::from(2)
     };
+    if arguments.block == 0 || arguments.block > 1000 {
+        return fail("--block must be 1 to 1000".into());
+    }
     let scene = match scene::load_scene(&arguments.scene) {
         Ok(s) => s,
         Err(e) => return fail(e.to_string()),
@@ -86,9 +89,6 @@ fn main() -> std::process::ExitCode {
             Err(e) => return fail(e.to_string()),
         };
         runs.push((scene, renderer, Vec::new()));
-    }
-    if arguments.block == 0 || arguments.block > 1000 {
-        return fail("--block must be 1 to 1000".into());
     }
     let mut image = shading_cpu::Rgba8Framebuffer::default();
     let mut block = Vec::with_capacity(arguments.block);
